@@ -1,0 +1,1 @@
+//! Experiments that reproduce and beat the paper's figures, written as CSV plus plots.

@@ -1,0 +1,18 @@
+//! hopdrone: a pure-Rust vision and flight system for the DJI Tello EDU.
+//!
+//! The modules follow the data, one way:
+//! `video` (datagrams → frames) → `detect` (frame → marker corners and bits) →
+//! `hopfield` (bits → stored pattern, or rejection) → `pilot` (votes → commands) → `tello` (SDK client).
+//! `render` draws markers and scenes (the tests' fixtures and the simulator's camera), and
+//! `experiment` measures the whole. Only `pilot` knows every stage; each other module stands alone.
+
+pub mod detect;
+pub mod experiment;
+pub mod grid;
+pub mod hopfield;
+pub mod pilot;
+pub mod render;
+pub mod tello;
+pub mod video;
+
+pub use grid::{BitGrid, GridError, GridSize};

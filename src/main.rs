@@ -1,0 +1,74 @@
+//! The `hopdrone` command: a thin layer over the library. Each subcommand lives in `src/cli/`.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cli;
+
+/// Fly a DJI Tello EDU by reading printed square markers with a Hopfield network.
+#[derive(Parser, Debug)]
+#[command(name = "hopdrone", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    /// More log output (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    /// Only errors on stderr.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Fly the built-in simulator with the default mission and show what happens.
+    Demo(cli::demo::Args),
+    /// Find markers in images, folders of images or .h264 files.
+    Detect(cli::detect::Args),
+    /// Draw printable markers, mission sheets or camera scenes.
+    #[command(subcommand)]
+    Render(cli::render::Command),
+    /// Generate and inspect pattern sets.
+    #[command(subcommand)]
+    Patterns(cli::patterns::Command),
+    /// Run an experiment and write CSV and plots.
+    #[command(subcommand)]
+    Experiment(cli::experiment::Command),
+    /// Send SDK commands to a Tello and print the replies, or print its telemetry.
+    Tello(cli::tello::Args),
+    /// Run a simulated Tello on loopback.
+    Sim(cli::sim::Args),
+    /// Fly a Tello (or a simulator) with a mission.
+    Fly(cli::fly::Args),
+    /// Inspect missions.
+    #[command(subcommand)]
+    Mission(cli::mission::Command),
+    /// Measure the speed of each stage and print the results.
+    #[command(subcommand)]
+    Bench(cli::bench::Command),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    cli::init_logging(cli.verbose, cli.quiet);
+    let result = match cli.command {
+        Command::Demo(a) => cli::demo::run(a),
+        Command::Detect(a) => cli::detect::run(a),
+        Command::Render(c) => cli::render::run(c),
+        Command::Patterns(c) => cli::patterns::run(c),
+        Command::Experiment(c) => cli::experiment::run(c),
+        Command::Tello(a) => cli::tello::run(a),
+        Command::Sim(a) => cli::sim::run(a),
+        Command::Fly(a) => cli::fly::run(a),
+        Command::Mission(c) => cli::mission::run(c),
+        Command::Bench(c) => cli::bench::run(c),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(cli::EXIT_FAILURE)
+        }
+    }
+}

@@ -1,0 +1,2 @@
+//! From frames to flight: missions, voting over frames, and the safe flight loop. The only module
+//! that knows every stage.
