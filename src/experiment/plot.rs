@@ -1,0 +1,1 @@
+//! Charts for the experiments (plotters, SVG): mean ± std bands, heat maps.
