@@ -1,8 +1,136 @@
+//! `hopdrone sim`: a simulated Tello on loopback, for trying the client and the pilot without a
+//! drone. Prints what it receives and does; Ctrl-C stops it (and writes the record if asked).
+
+use std::net::IpAddr;
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use anyhow::Context;
+use hopdrone::tello::sim::record::EventKind;
+use hopdrone::tello::sim::{Scenario, SimConfig, Simulator};
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+#[command(
+    after_help = "Then, in another terminal:\n  hopdrone tello --drone 127.0.0.1 command battery? takeoff \"forward 50\" land"
+)]
+pub struct Args {
+    /// Address to listen on (keep it on loopback).
+    #[arg(long, default_value = "127.0.0.1")]
+    pub bind: IpAddr,
+    /// Scenario file (TOML); the built-in course when omitted.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Command port.
+    #[arg(long, default_value_t = 8889)]
+    pub port: u16,
+    /// Port on the client's host that state packets go to.
+    #[arg(long, default_value_t = 8890)]
+    pub state_port: u16,
+    /// Port on the client's host that video goes to.
+    #[arg(long, default_value_t = 11111)]
+    pub video_port: u16,
+    /// Simulated seconds per real second.
+    #[arg(long, default_value_t = 1.0)]
+    pub time_scale: f64,
+    /// Video frame rate (lower it on a small CPU).
+    #[arg(long, default_value_t = 30)]
+    pub fps: u32,
+    /// Write everything received and done as JSON here on exit.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Print the scenario (TOML) and exit: a starting point for your own.
+    #[arg(long)]
+    pub show_scenario: bool,
+    /// Stop after this many seconds (0 = until Ctrl-C).
+    #[arg(long, default_value_t = 0.0)]
+    pub duration: f64,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("'hopdrone sim' is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let scenario = match &args.scenario {
+        Some(p) => Scenario::load(p)?,
+        None => Scenario::builtin(),
+    };
+    if args.show_scenario {
+        print!("{}", scenario.to_toml_string());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let cfg = SimConfig {
+        bind: args.bind,
+        command_port: args.port,
+        state_port: args.state_port,
+        video_port: args.video_port,
+        time_scale: args.time_scale,
+        fps: args.fps,
+        video: None,
+        ..SimConfig::default()
+    };
+    let sim = Simulator::start(cfg, scenario)?;
+    println!(
+        "simulated Tello on {} (state to port {}, video to port {}); Ctrl-C to stop",
+        sim.command_addr(),
+        args.state_port,
+        args.video_port
+    );
+    let stop = Arc::new(AtomicBool::new(false));
+    let s2 = stop.clone();
+    let _ = ctrlc::set_handler(move || s2.store(true, Ordering::SeqCst));
+    let start = std::time::Instant::now();
+    let mut shown = 0usize;
+    while !stop.load(Ordering::SeqCst)
+        && (args.duration <= 0.0 || start.elapsed().as_secs_f64() < args.duration)
+    {
+        std::thread::sleep(Duration::from_millis(50));
+        let rec = sim.record();
+        for e in &rec.events[shown.min(rec.events.len())..] {
+            if let Some(line) = describe(&e.kind) {
+                println!("{:8.2}  {line}", e.t);
+            }
+        }
+        shown = rec.events.len();
+    }
+    let rec = sim.shutdown();
+    if let Some(path) = &args.record {
+        std::fs::write(path, rec.to_json())
+            .with_context(|| format!("cannot write the record to {}", path.display()))?;
+        println!("record written to {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn describe(k: &EventKind) -> Option<String> {
+    Some(match k {
+        EventKind::Received { from, text } => format!("{from} > {text}"),
+        EventKind::Ignored { from, text } => {
+            format!("{from} > {text}   (ignored: send 'command' first)")
+        }
+        EventKind::Replied { to, text } => format!("{to} < {text}"),
+        EventKind::ReplyDropped { text, .. } => format!("reply '{text}' dropped (fault injection)"),
+        EventKind::AutoLand { reason } => format!("auto-land: {reason}"),
+        EventKind::Emergency { .. } => "EMERGENCY: motors off".into(),
+        EventKind::Landed { pose } => format!(
+            "landed at x {:.2} y {:.2} yaw {:.0}",
+            pose.x, pose.y, pose.yaw_deg
+        ),
+        EventKind::TookOff { pose } => format!("airborne at height {:.2} m", pose.z),
+        EventKind::MotionDone {
+            command,
+            pose,
+            completed,
+        } => format!(
+            "{command} {}: x {:.2} y {:.2} z {:.2} yaw {:.0}",
+            if *completed { "done" } else { "cut short" },
+            pose.x,
+            pose.y,
+            pose.z,
+            pose.yaw_deg
+        ),
+        EventKind::StreamOn { to } => format!("video to {to}"),
+        EventKind::StreamOff => "video off".into(),
+        EventKind::VideoError { message } => format!("video error: {message}"),
+        EventKind::MotionStarted { .. } => return None,
+    })
 }

@@ -117,6 +117,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             }
         }
     }
+    if client.is_airborne() {
+        eprintln!("note: the drone is still airborne; it lands by itself 15 s after the last command (send 'land')");
+    }
     Ok(ExitCode::SUCCESS)
 }
 

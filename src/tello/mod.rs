@@ -8,6 +8,7 @@
 pub mod client;
 pub mod command;
 pub mod reply;
+pub mod sim;
 pub mod state;
 
 pub use client::{Client, ClientConfig, TelloError};

@@ -1,0 +1,448 @@
+//! The simulator's world, read from TOML: markers, the drone's start, light, background, and
+//! the faults to inject. Everything has a default, so a scenario file only says what differs.
+//!
+//! World frame: metres, z up; yaw is a compass heading in degrees, clockwise seen from above,
+//! 0 = facing +y, 90 = facing +x (the same sense as the Tello's `cw`).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::pose::Pose;
+use crate::grid::{BitGrid, GridSize};
+
+/// A scenario could not be read or makes no sense.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("cannot read scenario {path}: {source}")]
+    Read {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("scenario {path} is not valid TOML for a scenario: {message}")]
+    Parse { path: String, message: String },
+    #[error("scenario marker '{name}': {message}")]
+    Marker { name: String, message: String },
+    #[error("scenario: {0}")]
+    Invalid(String),
+}
+
+/// One printed marker standing in the world.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarkerSpec {
+    /// The pattern's name (as in the pattern set / mission).
+    pub name: String,
+    /// Data cells as `0`/`1`, row-major from the printed top-left (white space ignored). When
+    /// absent, the bits are looked up by name with [`Scenario::resolve_patterns`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bits: Option<String>,
+    /// Data cells per side; taken from the bits (square) when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rows: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cols: Option<usize>,
+    /// Side of the black border's outer edge (m).
+    pub size_m: f64,
+    /// Centre of the marker (m).
+    pub position: [f64; 3],
+    /// Compass direction the printed face looks toward (degrees): a marker with yaw 180
+    /// faces a drone that looks along yaw 0.
+    #[serde(default)]
+    pub yaw_deg: f64,
+    /// Tilt back from vertical (degrees; 90 = lying face up).
+    #[serde(default)]
+    pub pitch_deg: f64,
+    /// In-plane rotation of the print, clockwise as seen from the front (degrees).
+    #[serde(default)]
+    pub roll_deg: f64,
+    /// White quiet zone around the border, in cells.
+    #[serde(default = "default_quiet")]
+    pub quiet_cells: u32,
+}
+
+fn default_quiet() -> u32 {
+    2
+}
+
+impl MarkerSpec {
+    /// The marker's bits, if given or resolved.
+    pub fn grid(&self) -> Result<Option<BitGrid>, ScenarioError> {
+        let Some(bits) = &self.bits else {
+            return Ok(None);
+        };
+        let err = |message: String| ScenarioError::Marker {
+            name: self.name.clone(),
+            message,
+        };
+        let n = bits.chars().filter(|c| *c == '0' || *c == '1').count();
+        let (rows, cols) = match (self.rows, self.cols) {
+            (Some(r), Some(c)) => (r, c),
+            (Some(r), None) => (r, n.checked_div(r).unwrap_or(0)),
+            (None, Some(c)) => (n.checked_div(c).unwrap_or(0), c),
+            (None, None) => {
+                let side = (n as f64).sqrt().round() as usize;
+                (side, side)
+            }
+        };
+        let size = GridSize::new(rows, cols).map_err(|e| err(e.to_string()))?;
+        BitGrid::parse(size, bits)
+            .map(Some)
+            .map_err(|e| err(format!("{e} (give rows × cols bits of 0 and 1)")))
+    }
+}
+
+/// Light on the scene (passed to the renderer).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LightingSpec {
+    /// Multiplies intensities (1 = as printed).
+    pub gain: f64,
+    /// Added to intensities, in 0..255 units.
+    pub offset: f64,
+    /// Linear brightness change across the image per image width, (x, y), in 0..255 units.
+    pub gradient: [f64; 2],
+}
+
+impl Default for LightingSpec {
+    fn default() -> Self {
+        LightingSpec {
+            gain: 1.0,
+            offset: 0.0,
+            gradient: [0.0, 0.0],
+        }
+    }
+}
+
+/// What is behind the markers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BackgroundSpec {
+    #[default]
+    Flat,
+    Clutter,
+    PaperOnTable,
+    TvDistractor,
+}
+
+/// The drone at the start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DroneSpec {
+    pub start: Pose,
+    /// Battery at the start (%).
+    pub battery: f64,
+    /// Takeoff is refused below this (%).
+    pub min_takeoff_battery: f64,
+    /// Flips are refused below this (%), as on the real drone.
+    pub min_flip_battery: f64,
+    /// Battery drain while the motors run (% per simulated minute).
+    pub drain_flying_per_min: f64,
+    /// Battery drain on the ground in SDK mode (% per simulated minute).
+    pub drain_idle_per_min: f64,
+    /// Height after takeoff (m).
+    pub takeoff_height_m: f64,
+}
+
+impl Default for DroneSpec {
+    fn default() -> Self {
+        DroneSpec {
+            start: Pose::default(),
+            battery: 90.0,
+            min_takeoff_battery: 10.0,
+            min_flip_battery: 50.0,
+            drain_flying_per_min: 8.0,
+            drain_idle_per_min: 0.5,
+            takeoff_height_m: 0.8,
+        }
+    }
+}
+
+/// Faults to inject, so that the client's and pilot's error handling is exercised.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FaultSpec {
+    /// Probability that a state or video datagram is lost.
+    pub loss: f64,
+    /// Probability that a video datagram is sent after the next one.
+    pub reorder: f64,
+    /// Extra network latency on every reply and state packet (real milliseconds).
+    pub latency_ms: u64,
+    /// Probability that a command reply is never sent.
+    pub reply_drop: f64,
+    /// Probability that a command reply is delayed by `reply_delay_ms`.
+    pub reply_delay_rate: f64,
+    /// Delay of a delayed reply (real milliseconds).
+    pub reply_delay_ms: u64,
+}
+
+impl Default for FaultSpec {
+    fn default() -> Self {
+        FaultSpec {
+            loss: 0.0,
+            reorder: 0.0,
+            latency_ms: 0,
+            reply_drop: 0.0,
+            reply_delay_rate: 0.0,
+            reply_delay_ms: 0,
+        }
+    }
+}
+
+/// Camera rendering extras.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CameraSpec {
+    /// Gaussian noise σ (0..255 units).
+    pub noise_sigma: f64,
+    /// Blur σ (pixels).
+    pub blur_sigma: f64,
+}
+
+impl Default for CameraSpec {
+    fn default() -> Self {
+        CameraSpec {
+            noise_sigma: 2.0,
+            blur_sigma: 0.6,
+        }
+    }
+}
+
+/// A whole scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Seed of every random choice (faults, noise), so a run can be repeated.
+    pub seed: u64,
+    pub drone: DroneSpec,
+    pub lighting: LightingSpec,
+    pub background: BackgroundSpec,
+    pub camera: CameraSpec,
+    pub faults: FaultSpec,
+    pub markers: Vec<MarkerSpec>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario::builtin()
+    }
+}
+
+fn marker(name: &str, position: [f64; 3], yaw_deg: f64) -> MarkerSpec {
+    MarkerSpec {
+        name: name.to_string(),
+        bits: None,
+        rows: None,
+        cols: None,
+        size_m: 0.2,
+        position,
+        yaw_deg,
+        pitch_deg: 0.0,
+        roll_deg: 0.0,
+        quiet_cells: 2,
+    }
+}
+
+impl Scenario {
+    /// The built-in course for the default mission (take off, forward 60, go over, turn 180°,
+    /// go around, flip, land). The drone starts at the origin facing +y; each marker stands
+    /// where the camera looks straight at it before the step it triggers, 1 m ahead at flight
+    /// height, facing the drone. Marker bits are looked up by name
+    /// ([`Scenario::resolve_patterns`]) from the mission's pattern set.
+    pub fn builtin() -> Scenario {
+        let h = DroneSpec::default().takeoff_height_m;
+        Scenario {
+            seed: 1,
+            drone: DroneSpec::default(),
+            lighting: LightingSpec::default(),
+            background: BackgroundSpec::Flat,
+            camera: CameraSpec::default(),
+            faults: FaultSpec::default(),
+            markers: vec![
+                // Seen from the ground at the start.
+                marker("takeoff", [0.0, 1.0, 0.25], 180.0),
+                // Seen after takeoff (0, 0, 0.8): above the takeoff marker.
+                marker("forward", [0.0, 1.2, h + 0.15], 180.0),
+                // After forward 60 (0, 0.6, 0.8), off to the right so the marker before leaves.
+                marker("go_over", [0.25, 1.6, h], 180.0),
+                // After go over (0, 1.2, 0.8), facing +y.
+                marker("turn", [-0.25, 2.2, h], 180.0),
+                // After cw 180 (0, 1.2, 0.8), facing −y.
+                marker("go_around", [0.0, 0.2, h], 0.0),
+                // After go around (0, 0.6, 0.8), facing −y.
+                marker("flip", [0.3, -0.4, h], 0.0),
+                marker("land", [-0.3, -0.4, h], 0.0),
+            ],
+        }
+    }
+
+    /// Reads a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Self::from_toml_str(&text).map_err(|e| match e {
+            ScenarioError::Parse { message, .. } => ScenarioError::Parse {
+                path: path.display().to_string(),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// Parses and checks a scenario.
+    pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            path: "(text)".into(),
+            message: e.to_string(),
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Checks numbers and marker bits.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let bad = |m: &str| Err(ScenarioError::Invalid(m.to_string()));
+        let p = |v: f64| (0.0..=1.0).contains(&v);
+        let f = &self.faults;
+        if !(p(f.loss) && p(f.reorder) && p(f.reply_drop) && p(f.reply_delay_rate)) {
+            return bad("fault probabilities (loss, reorder, reply_drop, reply_delay_rate) must be between 0 and 1");
+        }
+        let d = &self.drone;
+        let pose = &d.start;
+        if ![pose.x, pose.y, pose.z, pose.yaw_deg]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            return bad("drone.start must be finite numbers");
+        }
+        if !(0.0..=100.0).contains(&d.battery) {
+            return bad("drone.battery must be 0..100 %");
+        }
+        if !(d.takeoff_height_m.is_finite() && d.takeoff_height_m > 0.1) {
+            return bad("drone.takeoff_height_m must be above 0.1 m");
+        }
+        if ![d.drain_flying_per_min, d.drain_idle_per_min]
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0)
+        {
+            return bad("battery drains must be finite and not negative");
+        }
+        for m in &self.markers {
+            let merr = |message: &str| {
+                Err(ScenarioError::Marker {
+                    name: m.name.clone(),
+                    message: message.to_string(),
+                })
+            };
+            if !(m.size_m.is_finite() && m.size_m > 0.0) {
+                return merr("size_m must be a positive number of metres");
+            }
+            if !m
+                .position
+                .iter()
+                .chain([m.yaw_deg, m.pitch_deg, m.roll_deg].iter())
+                .all(|v| v.is_finite())
+            {
+                return merr("position and angles must be finite numbers");
+            }
+            m.grid()?;
+        }
+        Ok(())
+    }
+
+    /// Fills in the bits of markers that name a pattern, e.g. from the mission's pattern set.
+    /// Returns the names that were not found (those markers are not drawn).
+    pub fn resolve_patterns(&mut self, lookup: impl Fn(&str) -> Option<BitGrid>) -> Vec<String> {
+        let mut missing = Vec::new();
+        for m in &mut self.markers {
+            if m.bits.is_some() {
+                continue;
+            }
+            match lookup(&m.name) {
+                Some(g) => {
+                    m.rows = Some(g.rows());
+                    m.cols = Some(g.cols());
+                    m.bits = Some(g.to_bit_string());
+                }
+                None => missing.push(m.name.clone()),
+            }
+        }
+        missing
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_round_trips_through_toml() {
+        let s = Scenario::builtin();
+        s.validate().unwrap();
+        let again = Scenario::from_toml_str(&s.to_toml_string()).unwrap();
+        assert_eq!(again, s);
+    }
+
+    #[test]
+    fn a_small_file_overrides_only_what_it_says() {
+        let s = Scenario::from_toml_str(
+            r#"
+            seed = 7
+            background = "tv_distractor"
+            [drone]
+            battery = 12
+            [faults]
+            loss = 0.05
+            [[markers]]
+            name = "a"
+            bits = "1010 0101 1010 0101"
+            size_m = 0.3
+            position = [0, 2, 1]
+            yaw_deg = 180
+            "#,
+        )
+        .unwrap();
+        assert_eq!(s.seed, 7);
+        assert_eq!(s.drone.battery, 12.0);
+        assert_eq!(s.drone.min_takeoff_battery, 10.0);
+        assert_eq!(s.faults.loss, 0.05);
+        assert_eq!(s.background, BackgroundSpec::TvDistractor);
+        let g = s.markers[0].grid().unwrap().unwrap();
+        assert_eq!((g.rows(), g.cols()), (4, 4));
+        assert!(g.get(0, 0) && !g.get(0, 1));
+    }
+
+    #[test]
+    fn bad_scenarios_are_clear_errors() {
+        let e = Scenario::from_toml_str("[faults]\nloss = 2.0").unwrap_err();
+        assert!(e.to_string().contains("between 0 and 1"), "{e}");
+        let e = Scenario::from_toml_str("[drone]\nbatery = 3").unwrap_err();
+        assert!(e.to_string().contains("batery"), "{e}");
+        let e = Scenario::from_toml_str(
+            "[[markers]]\nname = \"x\"\nbits = \"0101\"\nsize_m = 0.2\nposition = [0,0,0]",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("'x'"), "{e}");
+        let e =
+            Scenario::from_toml_str("[[markers]]\nname = \"y\"\nsize_m = -1\nposition = [0,0,0]")
+                .unwrap_err();
+        assert!(e.to_string().contains("size_m"), "{e}");
+    }
+
+    #[test]
+    fn patterns_are_resolved_by_name() {
+        let mut s = Scenario::builtin();
+        let g = BitGrid::filled(GridSize::DEFAULT, true);
+        let missing = s.resolve_patterns(|n| (n != "flip").then(|| g.clone()));
+        assert_eq!(missing, ["flip"]);
+        assert_eq!(s.markers[0].grid().unwrap().unwrap(), g);
+        s.validate().unwrap();
+    }
+}

@@ -1,0 +1,528 @@
+//! The simulator on loopback, driven by the real client and raw sockets (127.0.0.1 only).
+
+use std::net::{SocketAddr, UdpSocket};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use hopdrone::tello::client::{Client, ClientConfig, TelloError};
+use hopdrone::tello::reply::Reply;
+use hopdrone::tello::sim::record::EventKind;
+use hopdrone::tello::sim::{
+    Scenario, SimConfig, Simulator, VideoBackend, VideoContext, VideoStream,
+};
+use hopdrone::tello::state::{StateListener, StateListenerConfig};
+
+fn listener() -> StateListener {
+    StateListener::start(StateListenerConfig {
+        bind: "127.0.0.1:0".parse().unwrap(),
+        from_ip: Some("127.0.0.1".parse().unwrap()),
+        stale_after: Duration::from_millis(500),
+    })
+    .unwrap()
+}
+
+/// A simulator running `scale` times faster than real time, sending state to `state_port`.
+fn sim(scale: f64, state_port: u16, scenario: Scenario) -> Simulator {
+    Simulator::start(SimConfig::for_tests(scale, state_port), scenario).unwrap()
+}
+
+fn client(sim: &Simulator) -> Client {
+    Client::connect(ClientConfig {
+        drone: sim.command_addr(),
+        bind: "127.0.0.1:0".parse().unwrap(),
+        reply_timeout: Duration::from_secs(1),
+        read_timeout: Duration::from_millis(500),
+        takeoff_land_timeout: Duration::from_secs(3),
+        motion_factor: 1.0,
+        motion_margin: Duration::from_secs(1),
+        assumed_speed_cm_s: 100,
+        late_reply_grace: Duration::from_millis(50),
+        keepalive: None,
+        ..ClientConfig::default()
+    })
+    .unwrap()
+}
+
+/// A raw socket that sends text and returns the reply (or None).
+struct Raw {
+    sock: UdpSocket,
+    to: SocketAddr,
+}
+
+impl Raw {
+    fn new(to: SocketAddr) -> Raw {
+        let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+        sock.set_read_timeout(Some(Duration::from_millis(300)))
+            .unwrap();
+        Raw { sock, to }
+    }
+    fn ask(&self, text: &str) -> Option<String> {
+        self.ask_within(text, Duration::from_millis(300))
+    }
+    fn ask_within(&self, text: &str, wait: Duration) -> Option<String> {
+        self.sock.set_read_timeout(Some(wait)).unwrap();
+        self.sock.send_to(text.as_bytes(), self.to).unwrap();
+        let mut buf = [0u8; 512];
+        self.sock
+            .recv_from(&mut buf)
+            .ok()
+            .map(|(n, _)| String::from_utf8_lossy(&buf[..n]).to_string())
+    }
+}
+
+#[test]
+fn silent_until_command_then_answers_the_sender() {
+    let s = sim(10.0, 9, Scenario::builtin());
+    let raw = Raw::new(s.command_addr());
+    assert_eq!(raw.ask("battery?"), None, "silent before 'command'");
+    assert_eq!(raw.ask("command").as_deref(), Some("ok"));
+    let b: i32 = raw.ask("battery?").unwrap().parse().unwrap();
+    assert!((85..=90).contains(&b), "{b}");
+    assert_eq!(raw.ask("sdk?").as_deref(), Some("20"));
+    assert_eq!(raw.ask("speed?").as_deref(), Some("100.0"));
+    let rec = s.record();
+    assert!(rec.any(|e| matches!(e, EventKind::Ignored { text, .. } if text == "battery?")));
+    assert_eq!(rec.commands(), ["command", "battery?", "sdk?", "speed?"]);
+}
+
+#[test]
+fn out_of_range_and_unknown_commands_get_errors() {
+    let s = sim(20.0, 9, Scenario::builtin());
+    let raw = Raw::new(s.command_addr());
+    raw.ask("command").unwrap();
+    // On the ground, a valid move is refused too.
+    assert_eq!(raw.ask("forward 50").as_deref(), Some("error Motor stop"));
+    assert_eq!(raw.ask("takeoff").as_deref(), Some("ok"));
+    for bad in [
+        "forward 10",
+        "forward 501",
+        "cw 0",
+        "ccw 361",
+        "speed 5",
+        "speed 200",
+        "go 10 10 10 50",
+        "go 100 0 0 101",
+        "curve 100 0 0 200 0 0 30",
+        "rc 0 0 0 101",
+        "forward",
+        "forward ten",
+        "flip x",
+    ] {
+        let r = raw.ask(bad).unwrap_or_default();
+        assert!(
+            matches!(Reply::parse_str(&r), Reply::Error(_)),
+            "'{bad}' got '{r}'"
+        );
+    }
+    let r = raw.ask("hover").unwrap();
+    assert!(r.starts_with("error unknown command"), "{r}");
+    // A move that would end below the floor.
+    assert!(raw.ask("down 100").unwrap().starts_with("error"));
+    // Nothing above moved the drone.
+    let p = s.status().pose;
+    assert!(p.y.abs() < 1e-9 && (p.z - 0.8).abs() < 1e-9, "{p:?}");
+}
+
+#[test]
+fn movements_take_their_scaled_time_and_update_the_pose() {
+    let scale = 10.0;
+    let s = sim(scale, 9, Scenario::builtin());
+    let c = client(&s);
+    c.enter_sdk_mode().unwrap();
+    let t0 = Instant::now();
+    c.takeoff().unwrap();
+    let takeoff = t0.elapsed().as_secs_f64();
+    assert!(
+        (0.38..1.0).contains(&takeoff),
+        "takeoff 4 s / 10 took {takeoff}"
+    );
+    c.send_text("speed 50").unwrap();
+    let t0 = Instant::now();
+    c.send_text("forward 100").unwrap();
+    let fwd = t0.elapsed().as_secs_f64();
+    // 100 cm at 50 cm/s = 2 s simulated = 0.2 s real.
+    assert!((0.19..0.6).contains(&fwd), "forward took {fwd}");
+    let t0 = Instant::now();
+    c.send_text("cw 90").unwrap();
+    let turn = t0.elapsed().as_secs_f64();
+    assert!((0.09..0.5).contains(&turn), "cw 90 took {turn}");
+    // Facing +x now: forward moves along x.
+    c.send_text("forward 50").unwrap();
+    c.send_text("go 0 50 30 50").unwrap(); // 50 cm left (= +y), 30 cm up
+    let p = s.status().pose;
+    assert!((p.x - 0.5).abs() < 1e-6, "{p:?}");
+    assert!((p.y - 1.5).abs() < 1e-6, "{p:?}");
+    assert!((p.z - 1.1).abs() < 1e-6, "{p:?}");
+    assert!((p.yaw_deg - 90.0).abs() < 1e-6, "{p:?}");
+    c.land().unwrap();
+    let st = s.status();
+    assert!(!st.flying && !st.motors_on && st.pose.z == 0.0);
+}
+
+#[test]
+fn record_shows_the_commands_and_poses() {
+    let s = sim(20.0, 9, Scenario::builtin());
+    let c = client(&s);
+    for t in [
+        "command",
+        "takeoff",
+        "forward 60",
+        "battery?",
+        "cw 180",
+        "flip f",
+        "land",
+    ] {
+        c.send_text(t).unwrap();
+    }
+    c.rc(0, 0, 0, 0).unwrap();
+    std::thread::sleep(Duration::from_millis(30));
+    let rec = s.record();
+    assert_eq!(
+        rec.commands(),
+        [
+            "command",
+            "takeoff",
+            "forward 60",
+            "battery?",
+            "cw 180",
+            "flip f",
+            "land",
+            "rc 0 0 0 0"
+        ]
+    );
+    assert_eq!(
+        rec.motion_commands(),
+        ["takeoff", "forward 60", "cw 180", "flip f", "land"]
+    );
+    // Every command except rc got exactly one reply.
+    assert_eq!(rec.replies().len(), 7);
+    let poses = rec.poses();
+    assert_eq!(poses.len(), 5);
+    assert!((poses[1].y - 0.6).abs() < 1e-9, "{:?}", poses[1]);
+    assert!((poses[2].yaw_deg.abs() - 180.0).abs() < 1e-9);
+    assert_eq!(poses[4].z, 0.0);
+    assert!(rec.any(|e| matches!(e, EventKind::Landed { .. })));
+    // The record is JSON for users.
+    assert!(rec.to_json().contains("\"event\": \"received\""));
+}
+
+#[test]
+fn auto_lands_after_the_scaled_15_seconds() {
+    let scale = 40.0;
+    let s = sim(scale, 9, Scenario::builtin());
+    let c = client(&s);
+    c.enter_sdk_mode().unwrap();
+    c.takeoff().unwrap();
+    assert!(s.status().flying);
+    // 15 s simulated = 0.375 s real; landing from 0.8 m takes ~1.6 s simulated more.
+    assert!(s.wait_until(Duration::from_secs(3), |st| !st.flying));
+    let rec = s.record();
+    let took_off = rec
+        .events
+        .iter()
+        .find(|e| matches!(e.kind, EventKind::TookOff { .. }))
+        .unwrap()
+        .t;
+    let auto = rec
+        .events
+        .iter()
+        .find(|e| matches!(e.kind, EventKind::AutoLand { .. }))
+        .expect("auto-land recorded")
+        .t;
+    let idle = auto - took_off;
+    assert!(
+        (15.0..16.5).contains(&idle),
+        "auto-land after {idle} s simulated"
+    );
+    // The drone is down and refuses moves.
+    assert!(matches!(
+        c.send_text("forward 50"),
+        Err(TelloError::Refused { .. })
+    ));
+}
+
+#[test]
+fn the_clients_keepalive_prevents_the_auto_land() {
+    let scale = 40.0;
+    let s = sim(scale, 9, Scenario::builtin());
+    let mut cfg = ClientConfig {
+        drone: s.command_addr(),
+        bind: "127.0.0.1:0".parse().unwrap(),
+        ..ClientConfig::default()
+    };
+    // 5 s simulated between keep-alives.
+    cfg.keepalive = Some(Duration::from_secs_f64(5.0 / scale));
+    cfg.takeoff_land_timeout = Duration::from_secs(3);
+    let c = Client::connect(cfg).unwrap();
+    c.enter_sdk_mode().unwrap();
+    c.takeoff().unwrap();
+    // 45 s simulated of hovering.
+    std::thread::sleep(Duration::from_secs_f64(45.0 / scale));
+    assert!(s.status().flying, "kept alive");
+    assert!(!s.record().any(|e| matches!(e, EventKind::AutoLand { .. })));
+    assert!(c.stats().keepalives >= 5, "{:?}", c.stats());
+    c.land().unwrap();
+}
+
+#[test]
+fn low_battery_takeoff_is_refused() {
+    let mut sc = Scenario::builtin();
+    sc.drone.battery = 8.0;
+    let s = sim(20.0, 9, sc);
+    let c = client(&s);
+    c.enter_sdk_mode().unwrap();
+    let e = c.takeoff().unwrap_err();
+    assert!(
+        matches!(&e, TelloError::Refused { reply: Reply::Error(r), .. } if r == "Motor stop"),
+        "{e}"
+    );
+    assert!(!s.status().motors_on);
+    // Charged, it flies.
+    s.set_battery(60.0);
+    c.takeoff().unwrap();
+    assert!(s.status().flying);
+}
+
+#[test]
+fn emergency_stops_the_motors_at_once() {
+    let s = sim(5.0, 9, Scenario::builtin());
+    let c = client(&s);
+    c.enter_sdk_mode().unwrap();
+    c.takeoff().unwrap();
+    let c2 = c.clone();
+    // up 300 at 100 cm/s: 3 s simulated, 0.6 s real.
+    let mover = std::thread::spawn(move || c2.send_text("up 300"));
+    assert!(s.wait_until(Duration::from_secs(1), |st| st.moving));
+    std::thread::sleep(Duration::from_millis(100));
+    assert_eq!(c.emergency().unwrap(), Some(Reply::Ok));
+    let st = s.status();
+    assert!(
+        !st.motors_on && !st.flying && !st.moving && st.pose.z == 0.0,
+        "{st:?}"
+    );
+    assert!(matches!(
+        mover.join().unwrap(),
+        Err(TelloError::Aborted { .. })
+    ));
+    assert!(s.record().any(|e| matches!(e, EventKind::Emergency { .. })));
+}
+
+#[test]
+fn state_packets_parse_and_follow_the_pose() {
+    let l = listener();
+    let s = sim(1.0, l.local_addr().port(), Scenario::builtin());
+    let c = client(&s);
+    assert!(
+        l.wait_newer(None, Duration::from_millis(300)).is_none(),
+        "no state before command"
+    );
+    c.enter_sdk_mode().unwrap();
+    let first = l
+        .wait_newer(None, Duration::from_secs(1))
+        .expect("state after command");
+    let n0 = l.stats().packets;
+    std::thread::sleep(Duration::from_millis(1000));
+    let n = l.stats().packets - n0;
+    assert!((7..=13).contains(&n), "{n} packets in 1 s at 100 ms");
+    assert_eq!(l.stats().malformed, 0);
+    let st = first.state;
+    assert_eq!(st.mid, Some(-1));
+    assert_eq!(st.h, Some(0));
+    assert_eq!(st.tof, Some(10));
+    assert_eq!(st.agz, Some(-1000.0));
+    assert!(st.bat.is_some() && st.baro.is_some() && st.time == Some(0));
+    assert!(!l.is_stale());
+    drop(s);
+    std::thread::sleep(Duration::from_millis(600));
+    assert!(l.is_stale(), "simulator gone: state stale");
+}
+
+#[test]
+fn state_reports_height_yaw_battery_and_flight_time() {
+    let l = listener();
+    let mut sc = Scenario::builtin();
+    sc.drone.drain_flying_per_min = 60.0; // 1 %/s simulated, to see it move
+    let s = sim(10.0, l.local_addr().port(), sc);
+    let c = client(&s);
+    c.enter_sdk_mode().unwrap();
+    let bat0 = l
+        .wait_newer(None, Duration::from_secs(1))
+        .unwrap()
+        .state
+        .bat
+        .unwrap();
+    c.takeoff().unwrap();
+    c.send_text("cw 90").unwrap();
+    c.send_text("up 50").unwrap();
+    std::thread::sleep(Duration::from_millis(200));
+    let t = l
+        .wait_newer(Some(Instant::now()), Duration::from_secs(1))
+        .unwrap();
+    let st = t.state;
+    assert_eq!(st.h, Some(130), "{st:?}");
+    assert_eq!(st.tof, Some(130));
+    assert_eq!(st.yaw, Some(90));
+    let bat = st.bat.unwrap();
+    assert!(bat < bat0, "battery drained: {bat0} -> {bat}");
+    // takeoff 4 s + cw 1 s + up 0.5 s + 2 s hover, simulated.
+    let time = st.time.unwrap();
+    assert!((6..=10).contains(&time), "motor time {time}");
+    assert_eq!(st.airborne(), Some(true));
+    // While moving, the speeds show it.
+    let c2 = c.clone();
+    let mover = std::thread::spawn(move || c2.send_text("forward 200"));
+    std::thread::sleep(Duration::from_millis(100));
+    let moving = l
+        .wait_newer(Some(Instant::now()), Duration::from_secs(1))
+        .unwrap()
+        .state;
+    mover.join().unwrap().unwrap();
+    assert_eq!(
+        moving.vgx,
+        Some(10),
+        "forward at 100 cm/s = 10 dm/s: {moving:?}"
+    );
+}
+
+#[test]
+fn rc_gets_no_reply_and_flies() {
+    let s = sim(10.0, 9, Scenario::builtin());
+    let raw = Raw::new(s.command_addr());
+    raw.ask("command").unwrap();
+    assert_eq!(
+        raw.ask_within("takeoff", Duration::from_secs(2)).as_deref(),
+        Some("ok")
+    );
+    let t0 = Instant::now();
+    assert_eq!(
+        raw.ask_within("rc 0 50 0 0", Duration::from_millis(100)),
+        None,
+        "rc has no reply"
+    );
+    assert_eq!(
+        raw.ask_within("rc 0 0 0 0", Duration::from_millis(50)),
+        None
+    );
+    // 0.5 m/s forward for the time between the two rc commands (× 10 simulated).
+    let expected = 0.5 * t0.elapsed().as_secs_f64() * 10.0;
+    let y = s.status().pose.y;
+    assert!(
+        y > 0.3 && y < expected * 1.1,
+        "rc moved forward {y} m, at most {expected}"
+    );
+}
+
+#[test]
+fn dropped_and_delayed_replies_are_injected() {
+    let mut sc = Scenario::builtin();
+    sc.faults.reply_delay_rate = 1.0;
+    sc.faults.reply_delay_ms = 150;
+    let s = sim(20.0, 9, sc);
+    let c = client(&s);
+    let t0 = Instant::now();
+    c.enter_sdk_mode().unwrap();
+    assert!(
+        t0.elapsed() >= Duration::from_millis(140),
+        "{:?}",
+        t0.elapsed()
+    );
+
+    let mut sc = Scenario::builtin();
+    sc.faults.reply_drop = 1.0;
+    let s = sim(20.0, 9, sc);
+    let c = client(&s);
+    let e = c.enter_sdk_mode().unwrap_err();
+    assert!(matches!(e, TelloError::Timeout { attempts: 3, .. }), "{e}");
+    // The simulator did receive every attempt and dropped every reply.
+    let rec = s.record();
+    assert_eq!(rec.commands().len(), 3);
+    let dropped = rec
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::ReplyDropped { .. }))
+        .count();
+    assert_eq!(dropped, 3);
+}
+
+#[test]
+fn stop_cuts_a_movement_short_and_hovers() {
+    let s = sim(5.0, 9, Scenario::builtin());
+    let raw = Raw::new(s.command_addr());
+    raw.ask("command").unwrap();
+    assert_eq!(
+        raw.ask_within("takeoff", Duration::from_secs(2)).as_deref(),
+        Some("ok")
+    );
+    raw.sock.send_to(b"forward 500", s.command_addr()).unwrap();
+    std::thread::sleep(Duration::from_millis(200)); // 1 s simulated: ~1 m
+    assert!(raw.ask("takeoff").unwrap().starts_with("error"), "busy");
+    assert_eq!(raw.ask("stop").as_deref(), Some("ok"));
+    let st = s.status();
+    assert!(st.flying && !st.moving);
+    assert!((0.5..2.5).contains(&st.pose.y), "{:?}", st.pose);
+}
+
+struct CountingBackend {
+    started: AtomicUsize,
+    running: Arc<AtomicUsize>,
+    dest: Mutex<Option<SocketAddr>>,
+}
+
+struct CountingStream(Arc<AtomicUsize>);
+impl VideoStream for CountingStream {}
+impl Drop for CountingStream {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+impl VideoBackend for CountingBackend {
+    fn start(&self, ctx: VideoContext) -> Result<Box<dyn VideoStream>, String> {
+        self.started.fetch_add(1, Ordering::SeqCst);
+        self.running.fetch_add(1, Ordering::SeqCst);
+        *self.dest.lock().unwrap() = Some(ctx.dest);
+        // The feed reads the pose without deadlocking the simulator.
+        let _ = ctx.feed.pose();
+        Ok(Box::new(CountingStream(self.running.clone())))
+    }
+}
+
+#[test]
+fn streamon_starts_the_video_component_and_streamoff_stops_it() {
+    let backend = Arc::new(CountingBackend {
+        started: AtomicUsize::new(0),
+        running: Arc::new(AtomicUsize::new(0)),
+        dest: Mutex::new(None),
+    });
+    let mut cfg = SimConfig::for_tests(10.0, 9);
+    cfg.video_port = 7;
+    cfg.video = Some(backend.clone());
+    let s = Simulator::start(cfg, Scenario::builtin()).unwrap();
+    let c = client(&s);
+    c.enter_sdk_mode().unwrap();
+    c.send_text("streamon").unwrap();
+    c.send_text("streamon").unwrap(); // already on: not started twice
+    std::thread::sleep(Duration::from_millis(30));
+    assert_eq!(backend.started.load(Ordering::SeqCst), 1);
+    assert_eq!(backend.running.load(Ordering::SeqCst), 1);
+    assert_eq!(
+        *backend.dest.lock().unwrap(),
+        Some("127.0.0.1:7".parse().unwrap())
+    );
+    assert!(s.status().streaming);
+    c.send_text("streamoff").unwrap();
+    std::thread::sleep(Duration::from_millis(30));
+    assert_eq!(backend.running.load(Ordering::SeqCst), 0);
+}
+
+#[test]
+fn bad_configuration_is_refused() {
+    let mut cfg = SimConfig::for_tests(0.0, 9);
+    assert!(Simulator::start(cfg.clone(), Scenario::builtin()).is_err());
+    cfg.time_scale = 1.0;
+    let taken = UdpSocket::bind("127.0.0.1:0").unwrap();
+    cfg.command_port = taken.local_addr().unwrap().port();
+    let e = Simulator::start(cfg, Scenario::builtin()).err().unwrap();
+    assert!(e.to_string().contains("--port"), "{e}");
+}
