@@ -1,2 +1,6 @@
 //! From frames to flight: missions, voting over frames, and the safe flight loop. The only module
 //! that knows every stage.
+
+pub mod vote;
+
+pub use vote::{VoteConfig, Voter};
