@@ -1,0 +1,193 @@
+//! Bipolar states packed into `u64` words: bit `i` set = neuron `i` at +1 (a white cell).
+//!
+//! Every state of an N-neuron network is `words_for(N)` words with the padding bits beyond N kept
+//! at zero, so that XOR + popcount over whole words is the Hamming distance.
+
+use rand::Rng;
+
+use crate::grid::BitGrid;
+
+/// Number of `u64` words that hold `n` bits.
+pub const fn words_for(n: usize) -> usize {
+    n.div_ceil(64)
+}
+
+/// Hamming distance between two packed states of equal length.
+#[inline]
+pub fn hamming(a: &[u64], b: &[u64]) -> usize {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x ^ y).count_ones() as usize)
+        .sum()
+}
+
+/// Overlap `ξ·x` of two bipolar states of `n` neurons (N − 2·Hamming).
+#[inline]
+pub fn overlap(a: &[u64], b: &[u64], n: usize) -> i32 {
+    n as i32 - 2 * hamming(a, b) as i32
+}
+
+/// Reads neuron `i` (true = +1).
+#[inline]
+pub fn get(words: &[u64], i: usize) -> bool {
+    (words[i >> 6] >> (i & 63)) & 1 == 1
+}
+
+/// Sets neuron `i` (true = +1).
+#[inline]
+pub fn set(words: &mut [u64], i: usize, on: bool) {
+    let m = 1u64 << (i & 63);
+    if on {
+        words[i >> 6] |= m;
+    } else {
+        words[i >> 6] &= !m;
+    }
+}
+
+/// Inverts neuron `i`.
+#[inline]
+pub fn flip(words: &mut [u64], i: usize) {
+    words[i >> 6] ^= 1u64 << (i & 63);
+}
+
+/// An owned packed state: the convenient form for tests, experiments and pattern stores.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Bits {
+    len: usize,
+    words: Vec<u64>,
+}
+
+impl Bits {
+    /// All neurons at −1 (all black).
+    pub fn zeros(len: usize) -> Self {
+        Bits {
+            len,
+            words: vec![0; words_for(len)],
+        }
+    }
+
+    /// All neurons at +1 (all white).
+    pub fn ones(len: usize) -> Self {
+        let mut b = Bits::zeros(len);
+        for i in 0..len {
+            b.set(i, true);
+        }
+        b
+    }
+
+    /// From booleans (`true` = +1 = white).
+    pub fn from_bools(bits: &[bool]) -> Self {
+        let mut b = Bits::zeros(bits.len());
+        for (i, &v) in bits.iter().enumerate() {
+            if v {
+                b.words[i >> 6] |= 1u64 << (i & 63);
+            }
+        }
+        b
+    }
+
+    /// The grid's cells, row-major.
+    pub fn from_grid(grid: &BitGrid) -> Self {
+        Bits::from_bools(grid.bits())
+    }
+
+    /// From ±1 spins (any positive value is +1).
+    pub fn from_spins(spins: &[i8]) -> Self {
+        let mut b = Bits::zeros(spins.len());
+        for (i, &s) in spins.iter().enumerate() {
+            b.set(i, s > 0);
+        }
+        b
+    }
+
+    /// Uniformly random bits (each neuron ±1 with probability ½), as the paper drew its patterns.
+    pub fn random<R: Rng + ?Sized>(len: usize, rng: &mut R) -> Self {
+        let mut b = Bits::zeros(len);
+        for w in b.words.iter_mut() {
+            *w = rng.random::<u64>();
+        }
+        b.clear_padding();
+        b
+    }
+
+    fn clear_padding(&mut self) {
+        let rem = self.len & 63;
+        if rem != 0 {
+            if let Some(last) = self.words.last_mut() {
+                *last &= (1u64 << rem) - 1;
+            }
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    pub fn words(&self) -> &[u64] {
+        &self.words
+    }
+    /// Mutable words; callers must keep the padding bits beyond `len` at zero.
+    pub fn words_mut(&mut self) -> &mut [u64] {
+        &mut self.words
+    }
+    pub fn get(&self, i: usize) -> bool {
+        get(&self.words, i)
+    }
+    pub fn set(&mut self, i: usize, on: bool) {
+        set(&mut self.words, i, on)
+    }
+    pub fn flip(&mut self, i: usize) {
+        flip(&mut self.words, i)
+    }
+    /// Neuron `i` as a spin, +1 or −1.
+    pub fn spin(&self, i: usize) -> i8 {
+        if self.get(i) {
+            1
+        } else {
+            -1
+        }
+    }
+    pub fn count_ones(&self) -> usize {
+        self.words.iter().map(|w| w.count_ones() as usize).sum()
+    }
+    /// Number of differing neurons (lengths must match).
+    pub fn hamming(&self, other: &Bits) -> usize {
+        debug_assert_eq!(self.len, other.len);
+        hamming(&self.words, &other.words)
+    }
+    /// Every neuron inverted.
+    pub fn inverted(&self) -> Bits {
+        let mut b = Bits {
+            len: self.len,
+            words: self.words.iter().map(|w| !w).collect(),
+        };
+        b.clear_padding();
+        b
+    }
+    pub fn to_bools(&self) -> Vec<bool> {
+        (0..self.len).map(|i| self.get(i)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn packing_round_trips_and_padding_stays_clear() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let b = Bits::random(100, &mut rng);
+        assert_eq!(b.words().len(), 2);
+        assert_eq!(b.words()[1] >> 36, 0);
+        assert_eq!(Bits::from_bools(&b.to_bools()), b);
+        let inv = b.inverted();
+        assert_eq!(inv.words()[1] >> 36, 0);
+        assert_eq!(b.hamming(&inv), 100);
+        assert_eq!(Bits::ones(100).count_ones(), 100);
+        assert_eq!(overlap(b.words(), b.words(), 100), 100);
+        assert_eq!(overlap(b.words(), inv.words(), 100), -100);
+    }
+}

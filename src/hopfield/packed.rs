@@ -1,0 +1,166 @@
+//! The stored patterns in two layouts, and the bit-packed Hebbian fast path.
+//!
+//! Hebbian weights W = (1/N) Σ ξξᵀ with zero diagonal never need to exist: the field is
+//! N·(W·x)ᵢ = Σ_μ ξ_μᵢ (ξ_μ·x) − K·xᵢ, where each overlap ξ_μ·x is N − 2·popcount(ξ_μ ⊕ x).
+//! That is O(N·K) integer work instead of O(N²), and exact (no rounding, so ties are real ties).
+
+use rayon::prelude::*;
+
+use super::bits::{self, words_for, Bits};
+
+/// Networks at least this large compute one field in parallel; smaller ones stay on one thread.
+pub const PAR_NEURONS: usize = 1024;
+
+/// K patterns of N neurons: packed words (for overlaps and comparisons) and sign masks
+/// (0 for +1, −1 for −1: `(m ^ mask) − mask` is `±m` without a multiply, so the loops vectorise).
+#[derive(Debug, Clone)]
+pub struct PatternStore {
+    n: usize,
+    wpp: usize,
+    packed: Vec<u64>,
+    masks: Vec<i32>,
+}
+
+impl PatternStore {
+    /// Patterns must all have `n` neurons (checked by the callers that take outside input).
+    pub fn new(n: usize, patterns: &[Bits]) -> Self {
+        let wpp = words_for(n);
+        let mut packed = Vec::with_capacity(wpp * patterns.len());
+        let mut masks = Vec::with_capacity(n * patterns.len());
+        for p in patterns {
+            assert_eq!(p.len(), n, "pattern length must equal the neuron count");
+            packed.extend_from_slice(p.words());
+            masks.extend((0..n).map(|i| if p.get(i) { 0 } else { -1 }));
+        }
+        PatternStore {
+            n,
+            wpp,
+            packed,
+            masks,
+        }
+    }
+
+    pub fn neurons(&self) -> usize {
+        self.n
+    }
+    pub fn words_per_pattern(&self) -> usize {
+        self.wpp
+    }
+    pub fn len(&self) -> usize {
+        self.masks.len() / self.n.max(1)
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Pattern μ, packed.
+    pub fn pattern(&self, mu: usize) -> &[u64] {
+        &self.packed[mu * self.wpp..(mu + 1) * self.wpp]
+    }
+    /// Sign masks of pattern μ (0 = +1, −1 = −1).
+    pub fn masks(&self, mu: usize) -> &[i32] {
+        &self.masks[mu * self.n..(mu + 1) * self.n]
+    }
+    /// Spin of neuron i in pattern μ.
+    pub fn spin(&self, mu: usize, i: usize) -> i32 {
+        1 + 2 * self.masks[mu * self.n + i]
+    }
+
+    /// Overlaps ξ_μ·x for every pattern.
+    pub fn overlaps_into(&self, x: &[u64], out: &mut [i32]) {
+        for (mu, o) in out.iter_mut().enumerate() {
+            *o = bits::overlap(self.pattern(mu), x, self.n);
+        }
+    }
+
+    /// Index of the stored pattern equal to `x`, if any.
+    pub fn find(&self, x: &[u64]) -> Option<usize> {
+        (0..self.len()).find(|&mu| self.pattern(mu) == x)
+    }
+
+    /// Index and Hamming distance of the nearest stored pattern (lowest index on ties).
+    pub fn nearest(&self, x: &[u64]) -> (usize, usize) {
+        let mut best = (0, usize::MAX);
+        for mu in 0..self.len() {
+            let d = bits::hamming(self.pattern(mu), x);
+            if d < best.1 {
+                best = (mu, d);
+            }
+        }
+        best
+    }
+
+    /// Σ_μ m_μ ξ_μᵢ for every neuron (integer, exact), given the overlaps `m`.
+    pub fn combine_into(&self, m: &[i32], field: &mut [i32]) {
+        let n = self.n;
+        let chunk = |start: usize, out: &mut [i32]| {
+            out.fill(0);
+            for (mu, &mv) in m.iter().enumerate() {
+                let masks = &self.masks[mu * n + start..mu * n + start + out.len()];
+                for (h, &mk) in out.iter_mut().zip(masks) {
+                    *h += (mv ^ mk) - mk;
+                }
+            }
+        };
+        if n >= PAR_NEURONS {
+            field[..n]
+                .par_chunks_mut(256)
+                .enumerate()
+                .for_each(|(c, out)| chunk(c * 256, out));
+        } else {
+            chunk(0, &mut field[..n]);
+        }
+    }
+
+    /// The Hebbian field times N: Σ_μ ξ_μᵢ (ξ_μ·x) − K·xᵢ. Fills `m` with the overlaps.
+    pub fn hebbian_field_into(&self, x: &[u64], m: &mut [i32], field: &mut [i32]) {
+        self.overlaps_into(x, m);
+        self.combine_into(m, field);
+        let k = self.len() as i32;
+        for (i, h) in field[..self.n].iter_mut().enumerate() {
+            *h -= if bits::get(x, i) { k } else { -k };
+        }
+    }
+
+    /// Hebbian energy −½ xᵀWx with W = (1/N) Σ ξξᵀ, zero diagonal, from the overlaps of x.
+    pub fn hebbian_energy(&self, m: &[i32]) -> f64 {
+        let sq: i64 = m.iter().map(|&v| (v as i64) * (v as i64)).sum();
+        let k = self.len() as i64;
+        -((sq - k * self.n as i64) as f64) / (2.0 * self.n as f64)
+    }
+}
+
+/// Writes the sign of each field value into packed words. A value is a tie when |h| ≤ `eps`;
+/// ties go to +1, to −1, or keep the previous state, per `tie`. Returns the number of changes.
+pub fn threshold_into<T: Copy + PartialOrd + Default + std::ops::Neg<Output = T>>(
+    field: &[T],
+    eps: T,
+    tie: super::network::TieRule,
+    prev: &[u64],
+    out: &mut [u64],
+) -> usize {
+    use super::network::TieRule;
+    let n = field.len();
+    let mut changes = 0;
+    for (w, (o, p)) in out.iter_mut().zip(prev).enumerate() {
+        let start = w * 64;
+        let end = (start + 64).min(n);
+        let mut word = 0u64;
+        for (j, &h) in field[start..end].iter().enumerate() {
+            let on = if h > eps {
+                true
+            } else if h < -eps {
+                false
+            } else {
+                match tie {
+                    TieRule::Plus => true,
+                    TieRule::Minus => false,
+                    TieRule::Keep => (p >> j) & 1 == 1,
+                }
+            };
+            word |= (on as u64) << j;
+        }
+        changes += (word ^ p).count_ones() as usize;
+        *o = word;
+    }
+    changes
+}

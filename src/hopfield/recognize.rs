@@ -1,0 +1,307 @@
+//! Rotation-aware recognition with rejection: the step between the detector's bits and a command.
+//!
+//! For each rotation k whose shape fits the input, the input is turned back by k, recalled by the
+//! engine, and accepted only if the recalled state *is* a stored pattern and the input (turned
+//! back) lies within the rejection radius of it. The nearest accepted candidate wins; two at the
+//! same distance are rejected as ambiguous. Everything else is `Unknown`, never a command.
+
+use std::cell::RefCell;
+use std::fmt;
+use std::sync::Arc;
+
+use super::bits::{self, words_for};
+use super::codebook::{analyze, default_radius, rotation_map};
+use super::dense::DEFAULT_BETA;
+use super::engine::{Engine, EngineKind};
+use super::network::{RecallConfig, Scratch};
+use super::patterns::PatternSet;
+use super::HopfieldError;
+use crate::grid::{BitGrid, GridSize};
+
+/// Recognizer parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecognizerConfig {
+    /// Default: the dense associative memory, which reaches the nearest-neighbour bound.
+    pub engine: EngineKind,
+    /// Default: up to 5 synchronous iterations, ties to +1.
+    pub recall: RecallConfig,
+    /// Largest accepted Hamming distance between the input and the recalled pattern; `None`
+    /// derives it from the set's minimum distance ([`default_radius`]).
+    pub radius: Option<usize>,
+}
+
+impl Default for RecognizerConfig {
+    fn default() -> Self {
+        RecognizerConfig {
+            engine: EngineKind::Dense { beta: DEFAULT_BETA },
+            recall: RecallConfig::default(),
+            radius: None,
+        }
+    }
+}
+
+/// Why an input was not recognised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UnknownReason {
+    /// The grid is neither the set's size nor its transpose.
+    WrongSize { got: GridSize, expected: GridSize },
+    /// No rotation reached a stored pattern, and recall was still changing when it stopped.
+    NoConvergence,
+    /// Recall settled on a state that is not a stored pattern (a mixture or an inverse).
+    Spurious,
+    /// A stored pattern was recalled, but the input is further from it than the radius.
+    TooFar {
+        index: usize,
+        rotation: u8,
+        distance: usize,
+        radius: usize,
+    },
+    /// Two different codewords are equally close within the radius.
+    Ambiguous {
+        first: usize,
+        second: usize,
+        distance: usize,
+    },
+}
+
+impl fmt::Display for UnknownReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            UnknownReason::WrongSize { got, expected } => {
+                write!(f, "grid is {got}, patterns are {expected}")
+            }
+            UnknownReason::NoConvergence => f.write_str("recall did not converge"),
+            UnknownReason::Spurious => f.write_str("recall ended in a spurious state"),
+            UnknownReason::TooFar {
+                index,
+                distance,
+                radius,
+                ..
+            } => write!(
+                f,
+                "nearest recalled pattern {index} is {distance} bits away (radius {radius})"
+            ),
+            UnknownReason::Ambiguous {
+                first,
+                second,
+                distance,
+            } => write!(
+                f,
+                "patterns {first} and {second} are both {distance} bits away"
+            ),
+        }
+    }
+}
+
+/// The answer for one input.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Recognition {
+    Known {
+        index: usize,
+        /// Shared with the recognizer, so a recognition allocates nothing.
+        name: Arc<str>,
+        /// Quarter turns k: the input reads as `pattern.rotated(k)`.
+        rotation: u8,
+        /// Hamming distance between the input (turned back by k) and the pattern.
+        distance: usize,
+        iterations: u32,
+    },
+    Unknown {
+        reason: UnknownReason,
+    },
+}
+
+impl Recognition {
+    pub fn is_known(&self) -> bool {
+        matches!(self, Recognition::Known { .. })
+    }
+    /// (index, rotation) when known.
+    pub fn known(&self) -> Option<(usize, u8)> {
+        match self {
+            Recognition::Known {
+                index, rotation, ..
+            } => Some((*index, *rotation)),
+            Recognition::Unknown { .. } => None,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Plan {
+    rotation: u8,
+    observed: GridSize,
+    /// `perm[p]` = index in the observed grid of pattern-frame cell `p`.
+    perm: Vec<u16>,
+}
+
+/// Pattern set + engine + rejection rule.
+#[derive(Debug, Clone)]
+pub struct Recognizer {
+    set: PatternSet,
+    names: Vec<Arc<str>>,
+    engine: Engine,
+    config: RecognizerConfig,
+    radius: usize,
+    min_distance: usize,
+    plans: Vec<Plan>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::new());
+}
+
+impl Recognizer {
+    pub fn new(set: PatternSet, config: RecognizerConfig) -> Result<Self, HopfieldError> {
+        let engine = Engine::new(config.engine, &set.bits())?;
+        let min_distance = analyze(&set.grids()).min_distance;
+        let radius = config
+            .radius
+            .unwrap_or_else(|| default_radius(min_distance));
+        let size = set.size;
+        let plans = (0..4u8)
+            .map(|k| {
+                let observed = if k % 2 == 0 { size } else { size.transposed() };
+                let perm = rotation_map(observed, (4 - k) % 4)
+                    .into_iter()
+                    .map(|i| i as u16)
+                    .collect();
+                Plan {
+                    rotation: k,
+                    observed,
+                    perm,
+                }
+            })
+            .collect();
+        Ok(Recognizer {
+            names: set
+                .patterns
+                .iter()
+                .map(|p| Arc::from(p.name.as_str()))
+                .collect(),
+            set,
+            engine,
+            config,
+            radius,
+            min_distance,
+            plans,
+        })
+    }
+
+    /// The built-in set with the default engine and radius.
+    pub fn builtin() -> Self {
+        Recognizer::new(PatternSet::builtin(), RecognizerConfig::default())
+            .expect("built-in set builds")
+    }
+
+    pub fn set(&self) -> &PatternSet {
+        &self.set
+    }
+    pub fn engine(&self) -> &Engine {
+        &self.engine
+    }
+    pub fn config(&self) -> &RecognizerConfig {
+        &self.config
+    }
+    pub fn radius(&self) -> usize {
+        self.radius
+    }
+    /// Minimum distance of the set over all rotations.
+    pub fn min_distance(&self) -> usize {
+        self.min_distance
+    }
+
+    /// Recognises one grid read by the detector. Uses a per-thread scratch: no allocation once
+    /// warm, on one thread.
+    pub fn recognize(&self, grid: &BitGrid) -> Recognition {
+        SCRATCH.with(|s| match s.try_borrow_mut() {
+            Ok(mut s) => self.recognize_with(grid, &mut s),
+            Err(_) => self.recognize_with(grid, &mut Scratch::new()),
+        })
+    }
+
+    /// As [`Recognizer::recognize`] with caller-owned buffers.
+    pub fn recognize_with(&self, grid: &BitGrid, scratch: &mut Scratch) -> Recognition {
+        let n = self.set.size.cells();
+        let w = words_for(n);
+        let store = self.engine.patterns();
+        let input = grid.bits();
+        let mut fitted = false;
+        let mut best: Option<(usize, u8, usize, u32)> = None;
+        let mut tie_with: Option<usize> = None;
+        let mut too_far: Option<(usize, u8, usize)> = None;
+        let mut spurious = false;
+        let mut cand = [0u64; 4];
+        let mut out = [0u64; 4];
+        for plan in &self.plans {
+            if plan.observed != grid.size() {
+                continue;
+            }
+            fitted = true;
+            cand[..w].fill(0);
+            for (p, &src) in plan.perm.iter().enumerate() {
+                cand[p >> 6] |= (input[src as usize] as u64) << (p & 63);
+            }
+            let st =
+                self.engine
+                    .recall_into(&cand[..w], &mut out[..w], &self.config.recall, scratch);
+            let Some(index) = store.find(&out[..w]) else {
+                spurious |= st.converged;
+                continue;
+            };
+            let distance = bits::hamming(&cand[..w], store.pattern(index));
+            if distance > self.radius {
+                if too_far.is_none_or(|(_, _, d)| distance < d) {
+                    too_far = Some((index, plan.rotation, distance));
+                }
+                continue;
+            }
+            match best {
+                Some((bi, _, bd, _)) if distance == bd => {
+                    if bi != index {
+                        tie_with = Some(index);
+                    }
+                }
+                Some((_, _, bd, _)) if distance > bd => {}
+                _ => {
+                    best = Some((index, plan.rotation, distance, st.iterations));
+                    tie_with = None;
+                }
+            }
+        }
+        let reason = if !fitted {
+            UnknownReason::WrongSize {
+                got: grid.size(),
+                expected: self.set.size,
+            }
+        } else if let Some((index, rotation, distance, iterations)) = best {
+            match tie_with {
+                None => {
+                    return Recognition::Known {
+                        index,
+                        name: self.names[index].clone(),
+                        rotation,
+                        distance,
+                        iterations,
+                    }
+                }
+                Some(second) => UnknownReason::Ambiguous {
+                    first: index,
+                    second,
+                    distance,
+                },
+            }
+        } else if let Some((index, rotation, distance)) = too_far {
+            UnknownReason::TooFar {
+                index,
+                rotation,
+                distance,
+                radius: self.radius,
+            }
+        } else if spurious {
+            UnknownReason::Spurious
+        } else {
+            UnknownReason::NoConvergence
+        };
+        Recognition::Unknown { reason }
+    }
+}
