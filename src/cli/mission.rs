@@ -1,8 +1,38 @@
+use std::path::PathBuf;
 use std::process::ExitCode;
 
+use hopdrone::pilot::Mission;
+
 #[derive(clap::Subcommand, Debug)]
-pub enum Command {}
+pub enum Command {
+    /// Print a mission (the built-in default when no file is given) as TOML, or as JSON.
+    Show {
+        /// Mission file (TOML); omit for the built-in default.
+        file: Option<PathBuf>,
+        /// JSON instead of TOML.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// The mission a command should fly: the file's, or the built-in default.
+pub fn load(file: Option<&std::path::Path>) -> anyhow::Result<Mission> {
+    match file {
+        Some(p) => Ok(Mission::load(p)?),
+        None => Ok(Mission::builtin()),
+    }
+}
 
 pub fn run(command: Command) -> anyhow::Result<ExitCode> {
-    match command {}
+    match command {
+        Command::Show { file, json } => {
+            let mission = load(file.as_deref())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&mission.to_json())?);
+            } else {
+                print!("{}", mission.to_toml_string());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
 }

@@ -4,3 +4,6 @@
 pub mod vote;
 
 pub use vote::{VoteConfig, Voter};
+pub mod mission;
+
+pub use mission::{Binding, Mission, MissionError};

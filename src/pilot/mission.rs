@@ -1,0 +1,471 @@
+//! Missions: which SDK commands each pattern triggers, and how many frames must agree.
+//!
+//! ```toml
+//! name = "my course"
+//! # Optional: a pattern file. A [[pattern]] without `bits` takes them from it by name, and
+//! # the file's other patterns are still recognised, bound to nothing.
+//! patterns = "patterns.toml"
+//! size = "10x10"            # grid of inline patterns when there is no file (default 10x10)
+//!
+//! [vote]                    # optional; a pattern fires when seen in `need` of the last `window` frames
+//! need = 3
+//! window = 5
+//!
+//! [[pattern]]
+//! name = "takeoff"
+//! bits = "1001100011 0100111110 ..."   # row-major, 1 = white
+//! commands = ["takeoff"]
+//!
+//! [[pattern]]
+//! name = "spare"            # recognised, flies nothing
+//! commands = []
+//! ```
+//!
+//! Commands are checked when the mission loads (SDK ranges, and only flight, speed and read
+//! commands: a mission must not switch off the video or the motors), so a typo is found on the
+//! ground, not in the air.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::vote::VoteConfig;
+use crate::grid::{BitGrid, GridSize};
+use crate::hopfield::{NamedPattern, PatternSet};
+use crate::tello::Command;
+
+/// What a mission says for one pattern, in mission order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Binding {
+    pub name: String,
+    pub commands: Vec<Command>,
+}
+
+/// A loaded, checked mission.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mission {
+    pub name: String,
+    pub vote: VoteConfig,
+    /// Every pattern the recognizer knows; index `i` is bound to `bindings[i]`.
+    pub patterns: PatternSet,
+    pub bindings: Vec<Binding>,
+}
+
+/// Why a mission could not be loaded; each says what to change.
+#[derive(Debug, thiserror::Error)]
+pub enum MissionError {
+    #[error("cannot read mission file {path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("mission file {path} is not valid: {message}")]
+    Toml { path: String, message: String },
+    #[error("mission pattern file: {0}")]
+    Patterns(#[from] crate::hopfield::HopfieldError),
+    #[error("mission pattern '{name}' has no bits and the pattern file has no pattern of that name (it has: {known})")]
+    UnknownPattern { name: String, known: String },
+    #[error("mission pattern '{name}' has no bits: give `bits = \"…\"` or a `patterns = \"FILE\"` that holds it")]
+    NoBits { name: String },
+    #[error("mission pattern '{name}': {message}")]
+    BadPattern { name: String, message: String },
+    #[error("mission pattern '{name}', command '{text}': {message}")]
+    BadCommand {
+        name: String,
+        text: String,
+        message: String,
+    },
+    #[error("mission vote: {0}")]
+    BadVote(String),
+    #[error("mission has no patterns: add at least one [[pattern]]")]
+    Empty,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileMission {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    patterns: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    size: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    vote: Option<VoteConfig>,
+    #[serde(rename = "pattern", default)]
+    pattern: Vec<FileBinding>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileBinding {
+    name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    bits: Option<String>,
+    #[serde(default)]
+    commands: Vec<String>,
+}
+
+/// The original demonstration's course, bound to the built-in pattern set in order; the last
+/// three patterns fly nothing (as in the original).
+const BUILTIN: [(&str, &[&str]); 10] = [
+    ("takeoff", &["takeoff"]),
+    ("forward", &["forward 60"]),
+    ("go-over", &["up 30", "forward 60", "down 30"]),
+    ("turn", &["cw 180"]),
+    ("go-around", &["left 30", "forward 60", "right 30"]),
+    ("flip", &["flip f"]),
+    ("land", &["land"]),
+    ("spare-1", &[]),
+    ("spare-2", &[]),
+    ("spare-3", &[]),
+];
+
+/// Commands a mission may not contain: they would cut the video, the link or the motors.
+fn allowed_in_mission(cmd: &Command) -> bool {
+    !matches!(
+        cmd,
+        Command::Command
+            | Command::StreamOn
+            | Command::StreamOff
+            | Command::Emergency
+            | Command::Rc { .. }
+            | Command::Wifi { .. }
+            | Command::Ap { .. }
+            | Command::Mon
+            | Command::Moff
+            | Command::MDirection(_)
+    )
+}
+
+fn parse_command(name: &str, text: &str) -> Result<Command, MissionError> {
+    let bad = |message: String| MissionError::BadCommand {
+        name: name.to_string(),
+        text: text.to_string(),
+        message,
+    };
+    let cmd: Command = text.parse().map_err(|e| bad(format!("{e}")))?;
+    cmd.validate().map_err(|e| bad(format!("{e}")))?;
+    if !allowed_in_mission(&cmd) {
+        return Err(bad(
+            "not allowed in a mission (only flight, speed and read commands are)".into(),
+        ));
+    }
+    Ok(cmd)
+}
+
+impl Mission {
+    /// The built-in default: the original demonstration (take off, forward 60 cm, go over, turn
+    /// 180°, go around, flip forward, land) on the built-in pattern set.
+    pub fn builtin() -> Mission {
+        let set = PatternSet::builtin();
+        assert_eq!(set.len(), BUILTIN.len(), "built-in set and mission agree");
+        let patterns: Vec<NamedPattern> = set
+            .patterns
+            .into_iter()
+            .zip(BUILTIN)
+            .map(|(p, (name, _))| NamedPattern {
+                name: name.to_string(),
+                grid: p.grid,
+            })
+            .collect();
+        let bindings = BUILTIN
+            .iter()
+            .map(|(name, cmds)| Binding {
+                name: name.to_string(),
+                commands: cmds
+                    .iter()
+                    .map(|t| parse_command(name, t).expect("built-in mission is valid"))
+                    .collect(),
+            })
+            .collect();
+        Mission {
+            name: "default".into(),
+            vote: VoteConfig::default(),
+            patterns: PatternSet::new(set.size, patterns).expect("built-in names are unique"),
+            bindings,
+        }
+    }
+
+    /// Loads a mission file; a relative `patterns` path is taken from the mission's folder.
+    pub fn load(path: &Path) -> Result<Mission, MissionError> {
+        let text = std::fs::read_to_string(path).map_err(|source| MissionError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Mission::parse(&text, dir).map_err(|e| match e {
+            MissionError::Toml { message, .. } => MissionError::Toml {
+                path: path.display().to_string(),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// Parses mission TOML; `dir` resolves a relative pattern file.
+    pub fn parse(text: &str, dir: &Path) -> Result<Mission, MissionError> {
+        let file: FileMission = toml::from_str(text).map_err(|e| MissionError::Toml {
+            path: "(text)".into(),
+            message: e.to_string(),
+        })?;
+        let vote = file.vote.unwrap_or_default();
+        vote.validate().map_err(MissionError::BadVote)?;
+        let from_file = match &file.patterns {
+            Some(p) => Some(PatternSet::load(&dir.join(p))?),
+            None => None,
+        };
+        let size = match (&from_file, &file.size) {
+            (Some(set), _) => set.size,
+            (None, Some(s)) => s
+                .parse::<GridSize>()
+                .map_err(|e| MissionError::BadPattern {
+                    name: "(size)".into(),
+                    message: e.to_string(),
+                })?,
+            (None, None) => GridSize::DEFAULT,
+        };
+        let mut patterns = Vec::new();
+        let mut bindings = Vec::new();
+        for b in &file.pattern {
+            let grid = match (&b.bits, &from_file) {
+                (Some(bits), _) => {
+                    BitGrid::parse(size, bits).map_err(|e| MissionError::BadPattern {
+                        name: b.name.clone(),
+                        message: e.to_string(),
+                    })?
+                }
+                (None, Some(set)) => match set.index_of(&b.name) {
+                    Some(i) => set.patterns[i].grid.clone(),
+                    None => {
+                        return Err(MissionError::UnknownPattern {
+                            name: b.name.clone(),
+                            known: set
+                                .patterns
+                                .iter()
+                                .map(|p| p.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                        })
+                    }
+                },
+                (None, None) => {
+                    return Err(MissionError::NoBits {
+                        name: b.name.clone(),
+                    })
+                }
+            };
+            let commands = b
+                .commands
+                .iter()
+                .map(|t| parse_command(&b.name, t))
+                .collect::<Result<Vec<_>, _>>()?;
+            patterns.push(NamedPattern {
+                name: b.name.clone(),
+                grid,
+            });
+            bindings.push(Binding {
+                name: b.name.clone(),
+                commands,
+            });
+        }
+        // The file's other patterns are still recognised, so seeing one is never mistaken for
+        // another; they fly nothing.
+        if let Some(set) = from_file {
+            for p in set.patterns {
+                if !bindings.iter().any(|b| b.name == p.name) {
+                    bindings.push(Binding {
+                        name: p.name.clone(),
+                        commands: Vec::new(),
+                    });
+                    patterns.push(p);
+                }
+            }
+        }
+        if patterns.is_empty() {
+            return Err(MissionError::Empty);
+        }
+        let patterns = PatternSet::new(size, patterns)?;
+        Ok(Mission {
+            name: file.name.unwrap_or_else(|| "mission".into()),
+            vote,
+            patterns,
+            bindings,
+        })
+    }
+
+    /// The mission as a self-contained TOML file (bits inline).
+    pub fn to_toml_string(&self) -> String {
+        let file = FileMission {
+            name: Some(self.name.clone()),
+            patterns: None,
+            size: Some(self.patterns.size.to_string()),
+            vote: Some(self.vote),
+            pattern: self
+                .patterns
+                .patterns
+                .iter()
+                .zip(&self.bindings)
+                .map(|(p, b)| FileBinding {
+                    name: p.name.clone(),
+                    bits: Some(rows_of(&p.grid)),
+                    commands: b.commands.iter().map(|c| c.to_string()).collect(),
+                })
+                .collect(),
+        };
+        toml::to_string(&file).expect("missions serialise")
+    }
+
+    /// The mission as JSON: `{"name", "vote", "patterns": [{"name", "bits", "rows", "cols", "commands"}]}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let patterns: Vec<serde_json::Value> = self
+            .patterns
+            .patterns
+            .iter()
+            .zip(&self.bindings)
+            .map(|(p, b)| {
+                serde_json::json!({
+                    "name": p.name,
+                    "bits": p.grid.to_bit_string(),
+                    "rows": p.grid.rows(),
+                    "cols": p.grid.cols(),
+                    "commands": b.commands.iter().map(|c| c.to_string()).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        serde_json::json!({
+            "name": self.name,
+            "vote": {"need": self.vote.need, "window": self.vote.window},
+            "patterns": patterns,
+        })
+    }
+
+    /// Commands bound to pattern `index` (empty for unbound patterns and out-of-range indices).
+    pub fn commands(&self, index: usize) -> &[Command] {
+        self.bindings
+            .get(index)
+            .map(|b| b.commands.as_slice())
+            .unwrap_or(&[])
+    }
+}
+
+fn rows_of(grid: &BitGrid) -> String {
+    let s = grid.to_bit_string();
+    (0..grid.rows())
+        .map(|r| &s[r * grid.cols()..(r + 1) * grid.cols()])
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_mirrors_the_original_demonstration() {
+        let m = Mission::builtin();
+        assert_eq!(m.patterns.len(), 10);
+        let texts: Vec<Vec<String>> = m
+            .bindings
+            .iter()
+            .map(|b| b.commands.iter().map(|c| c.to_string()).collect())
+            .collect();
+        assert_eq!(texts[0], ["takeoff"]);
+        assert_eq!(texts[2], ["up 30", "forward 60", "down 30"]);
+        assert_eq!(texts[3], ["cw 180"]);
+        assert_eq!(texts[6], ["land"]);
+        assert!(texts[7..].iter().all(|t| t.is_empty()));
+        // Same grids as the built-in pattern set, in order.
+        let set = PatternSet::builtin();
+        for (a, b) in m.patterns.patterns.iter().zip(&set.patterns) {
+            assert_eq!(a.grid, b.grid);
+        }
+    }
+
+    #[test]
+    fn toml_round_trips() {
+        let m = Mission::builtin();
+        let text = m.to_toml_string();
+        let back = Mission::parse(&text, Path::new(".")).unwrap();
+        assert_eq!(back, m);
+    }
+
+    #[test]
+    fn json_lists_patterns_in_mission_order() {
+        let j = Mission::builtin().to_json();
+        let pats = j["patterns"].as_array().unwrap();
+        assert_eq!(pats.len(), 10);
+        assert_eq!(pats[0]["name"], "takeoff");
+        assert_eq!(pats[0]["commands"][0], "takeoff");
+        assert_eq!(pats[0]["rows"], 10);
+        assert_eq!(pats[0]["bits"].as_str().unwrap().len(), 100);
+    }
+
+    fn one(bits_and_cmds: &str) -> Result<Mission, MissionError> {
+        Mission::parse(bits_and_cmds, Path::new("."))
+    }
+
+    const BITS: &str = "1001100011 0100111110 0000111011 1010110010 0001010110 1110000100 0011110111 0100110100 0111001100 0011010110";
+
+    #[test]
+    fn bad_commands_name_the_pattern_and_the_text() {
+        let text = format!(
+            "[[pattern]]\nname = \"go\"\nbits = \"{BITS}\"\ncommands = [\"forward 900\"]\n"
+        );
+        let e = one(&text).unwrap_err().to_string();
+        assert!(e.contains("'go'") && e.contains("forward 900"), "{e}");
+        let text =
+            format!("[[pattern]]\nname = \"x\"\nbits = \"{BITS}\"\ncommands = [\"emergency\"]\n");
+        assert!(matches!(one(&text), Err(MissionError::BadCommand { .. })));
+        let text =
+            format!("[[pattern]]\nname = \"x\"\nbits = \"{BITS}\"\ncommands = [\"dance\"]\n");
+        assert!(matches!(one(&text), Err(MissionError::BadCommand { .. })));
+    }
+
+    #[test]
+    fn toml_mistakes_report_line_and_column() {
+        let e = one("[[pattern]\nname = 1").unwrap_err().to_string();
+        assert!(e.contains("line 1"), "{e}");
+        let e = one("[[pattern]]\nname = \"a\"\nbitz = \"0\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bitz"), "{e}");
+    }
+
+    #[test]
+    fn missing_bits_and_unknown_names_are_reported() {
+        assert!(matches!(
+            one("[[pattern]]\nname = \"a\"\ncommands = [\"takeoff\"]\n"),
+            Err(MissionError::NoBits { .. })
+        ));
+        let dir = std::env::temp_dir().join(format!("hopdrone-mission-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        PatternSet::builtin().save(&dir.join("p.toml")).unwrap();
+        let m = Mission::parse(
+            "patterns = \"p.toml\"\n[[pattern]]\nname = \"p3\"\ncommands = [\"takeoff\"]\n",
+            &dir,
+        )
+        .unwrap();
+        // The named pattern comes first, the file's nine others follow, bound to nothing.
+        assert_eq!(m.patterns.len(), 10);
+        assert_eq!(m.patterns.patterns[0].name, "p3");
+        assert_eq!(m.commands(0).len(), 1);
+        assert!(m.commands(1).is_empty());
+        let e = Mission::parse(
+            "patterns = \"p.toml\"\n[[pattern]]\nname = \"nope\"\n",
+            &dir,
+        )
+        .unwrap_err();
+        assert!(matches!(e, MissionError::UnknownPattern { .. }), "{e}");
+        assert!(e.to_string().contains("p0"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn bad_vote_is_refused() {
+        let text =
+            format!("[vote]\nneed = 6\nwindow = 5\n[[pattern]]\nname = \"a\"\nbits = \"{BITS}\"\n");
+        assert!(matches!(one(&text), Err(MissionError::BadVote(_))));
+    }
+}
