@@ -1,2 +1,354 @@
 //! Marker detection: grayscale frame → quads → homography → decoded cell bits.
 //! Knows nothing of video or drones.
+//!
+//! The pipeline, one module per stage (each timed, all parameters in [`DetectorConfig`]):
+//! 1. [`decimate`]: shrink the frame for the quad search (decoding stays at full resolution);
+//! 2. [`threshold`]: adaptive threshold from integral images, with a minimum local contrast;
+//! 3. [`contours`]: border following with hierarchy (children = white regions inside);
+//! 4. [`quad`]: quad candidates (split, Douglas–Peucker, convexity, size, shape, children);
+//! 5. [`refine`]: sub-pixel corners from line fits to each side's edge on the full image;
+//! 6. [`homography`]: DLT in f64 from the four corners;
+//! 7. [`decode`]: patch means at cell centres, midpoint threshold, dark-border and quiet-zone
+//!    checks, margin;
+//! 8. [`merge`]: one detection per marker.
+//!
+//! Coordinates follow one convention everywhere: pixel (x, y) covers [x, x+1) × [y, y+1), its
+//! centre is (x + 0.5, y + 0.5). Corners are the outer corners of the black border.
+
+pub mod config;
+pub mod contours;
+pub mod debug;
+pub mod decimate;
+pub mod decode;
+pub mod homography;
+pub mod merge;
+pub mod quad;
+pub mod refine;
+pub mod sample;
+pub mod threshold;
+
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use glam::Vec2;
+use image::GrayImage;
+
+pub use config::DetectorConfig;
+pub use decode::Reject;
+pub use homography::Homography;
+
+use crate::grid::{BitGrid, GridSize};
+
+/// One marker found in a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Detection {
+    /// Outer corners of the black border, clockwise in the image, starting from the corner the
+    /// bits were read from (the one nearest the image's top-left; the printed orientation is
+    /// unknown here, see [`Detection::rotated_to_print`]).
+    pub corners: [Vec2; 4],
+    /// Data cells read row-major from `corners[0]` (rows along corner 0 → 3).
+    pub bits: BitGrid,
+    pub rows: usize,
+    pub cols: usize,
+    /// Certainty of the least certain cell: its distance from the black/white threshold over half
+    /// the contrast (0 = a coin toss, 1 = every cell at the extreme).
+    pub margin: f32,
+    /// Brightest minus darkest cell mean as a fraction of full scale.
+    pub contrast: f32,
+}
+
+impl Detection {
+    /// Builds a detection (rows and cols from the grid).
+    pub fn new(corners: [Vec2; 4], bits: BitGrid, margin: f32, contrast: f32) -> Self {
+        Detection {
+            corners,
+            rows: bits.rows(),
+            cols: bits.cols(),
+            bits,
+            margin,
+            contrast,
+        }
+    }
+
+    /// The same detection seen from the printed orientation once recognition has found that the
+    /// observed bits are `pattern.rotated(k)`: corners start from the printed top-left (observed
+    /// corner `k`) and the bits are the printed pattern.
+    pub fn rotated_to_print(&self, k: u8) -> Detection {
+        let k = (k % 4) as usize;
+        Detection::new(
+            reorder_corners(self.corners, k as u8),
+            self.bits.rotated(-(k as i32)),
+            self.margin,
+            self.contrast,
+        )
+    }
+}
+
+/// Corners starting from observed corner `k` (the printed top-left for rotation `k`).
+pub fn reorder_corners(c: [Vec2; 4], k: u8) -> [Vec2; 4] {
+    let k = (k % 4) as usize;
+    [c[k], c[(k + 1) % 4], c[(k + 2) % 4], c[(k + 3) % 4]]
+}
+
+/// Time spent in each stage of one detection call.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct StageTimes {
+    pub decimate: Duration,
+    pub threshold: Duration,
+    pub contours: Duration,
+    pub quads: Duration,
+    pub refine: Duration,
+    pub decode: Duration,
+    pub merge: Duration,
+    pub total: Duration,
+    /// Quad candidates tried.
+    pub candidates: usize,
+}
+
+/// Intermediate results of one frame, for `--debug-dir` and the documentation's pictures.
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    /// Decimation factor used.
+    pub decimate: u32,
+    /// The search image (decimated gray).
+    pub search: GrayImage,
+    /// Binary image (foreground 255).
+    pub binary: GrayImage,
+    /// Every contour traced, at search resolution.
+    pub contours: Vec<Vec<(i32, i32)>>,
+    /// Every candidate at full resolution with its refined corners and the outcome.
+    pub candidates: Vec<Candidate>,
+}
+
+/// One quad candidate and what became of it.
+#[derive(Debug, Clone)]
+pub struct Candidate {
+    pub rough: [Vec2; 4],
+    pub refined: [Vec2; 4],
+    pub outcome: Result<Detection, Reject>,
+}
+
+/// Reusable buffers so that a detector in a video loop does not allocate whole frames.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    decimated: GrayImage,
+    integral: threshold::Integral,
+    binary: GrayImage,
+    decode: decode::DecodeScratch,
+}
+
+/// The detector: a configuration and reusable buffers (`Sync`; concurrent calls on one detector
+/// fall back to fresh buffers rather than wait).
+#[derive(Debug, Default)]
+pub struct Detector {
+    cfg: DetectorConfig,
+    scratch: Mutex<Scratch>,
+}
+
+impl Clone for Detector {
+    fn clone(&self) -> Self {
+        Detector::new(self.cfg.clone())
+    }
+}
+
+impl Detector {
+    pub fn new(cfg: DetectorConfig) -> Self {
+        Detector {
+            cfg,
+            scratch: Mutex::new(Scratch::default()),
+        }
+    }
+
+    pub fn config(&self) -> &DetectorConfig {
+        &self.cfg
+    }
+
+    /// Every marker of the configured grid size in the frame.
+    pub fn detect(&self, img: &GrayImage) -> Vec<Detection> {
+        self.detect_timed(img).0
+    }
+
+    /// [`detect`](Self::detect) plus the time spent in each stage.
+    pub fn detect_timed(&self, img: &GrayImage) -> (Vec<Detection>, StageTimes) {
+        match self.scratch.try_lock() {
+            Ok(mut s) => self.run(img, &mut s, None),
+            Err(_) => self.run(img, &mut Scratch::default(), None),
+        }
+    }
+
+    /// Detection with every intermediate result kept (slower; for debugging and pictures).
+    pub fn detect_traced(&self, img: &GrayImage) -> (Vec<Detection>, StageTimes, Trace) {
+        let mut t = Trace::default();
+        let (d, times) = self.run(img, &mut Scratch::default(), Some(&mut t));
+        (d, times, t)
+    }
+
+    fn run(
+        &self,
+        img: &GrayImage,
+        s: &mut Scratch,
+        mut trace: Option<&mut Trace>,
+    ) -> (Vec<Detection>, StageTimes) {
+        let cfg = &self.cfg;
+        let mut times = StageTimes::default();
+        let t_all = Instant::now();
+        let (w, h) = img.dimensions();
+        if w < 8 || h < 8 {
+            times.total = t_all.elapsed();
+            return (Vec::new(), times);
+        }
+
+        // 1. Decimate.
+        let t = Instant::now();
+        let d = cfg.effective_decimate(w, h);
+        if d > 1 {
+            decimate::decimate_into(img, d, &mut s.decimated);
+        }
+        let search: &GrayImage = if d > 1 { &s.decimated } else { img };
+        times.decimate = t.elapsed();
+
+        // 2. Threshold (and the optional Canny step).
+        let t = Instant::now();
+        let win =
+            threshold::window_size(search.width(), search.height(), cfg.threshold_window_frac);
+        threshold::adaptive_threshold_into(
+            search,
+            win,
+            cfg.threshold_offset,
+            cfg.threshold_min_std,
+            &mut s.integral,
+            &mut s.binary,
+        );
+        if cfg.canny {
+            s.binary = contours::canny_edges(&s.binary);
+        }
+        times.threshold = t.elapsed();
+
+        // 3. Contours.
+        let t = Instant::now();
+        let set = contours::find_contours(&s.binary);
+        times.contours = t.elapsed();
+
+        // 4. Quads.
+        let t = Instant::now();
+        let df = d as f32;
+        let lim = quad::QuadLimits {
+            min_side: cfg.min_side_frac * w.max(h) as f32 / df,
+            max_area: cfg.max_area_frac * (w as f32 / df) * (h as f32 / df),
+            max_side_ratio: cfg.max_side_ratio,
+            min_children: cfg.min_children,
+            epsilon_frac: cfg.polygon_epsilon_frac,
+            child_depth: if cfg.canny { 2 } else { 1 },
+        };
+        let quads = quad::quad_candidates(&set, &lim);
+        times.quads = t.elapsed();
+        times.candidates = quads.len();
+        if let Some(tr) = trace.as_deref_mut() {
+            tr.decimate = d;
+            tr.search = search.clone();
+            tr.binary = s.binary.clone();
+            tr.contours = set
+                .contours
+                .iter()
+                .map(|c| c.points.iter().map(|p| (p.x, p.y)).collect())
+                .collect();
+        }
+
+        // 5–7. Refine, homography, decode: every candidate.
+        let grid = cfg.grid;
+        let max_cells = (grid.rows.max(grid.cols) + 2) as f32;
+        let prm = decode::DecodeParams {
+            patch_half_cells: cfg.patch_half_cells,
+            patch_samples: cfg.patch_samples,
+            min_contrast: cfg.min_contrast,
+            min_margin: cfg.min_margin,
+            require_quiet_zone: cfg.require_quiet_zone,
+        };
+        let mut found = Vec::new();
+        for q in &quads {
+            let t = Instant::now();
+            let rough = q.corners.map(|p| p * df);
+            let side = (0..4)
+                .map(|i| rough[i].distance(rough[(i + 1) % 4]))
+                .sum::<f32>()
+                / 4.0;
+            let cell = side / max_cells;
+            let mut refined = rough;
+            let passes = [
+                (cfg.refine_search_cells * cell).max(df + 1.0),
+                (0.3 * cell).clamp(1.0, 3.0),
+            ];
+            for search_px in passes {
+                let rp = refine::RefineParams {
+                    search: search_px,
+                    samples: cfg.refine_samples,
+                    min_inliers: cfg.refine_min_inliers,
+                };
+                refined = refine::refine_corners(img, &refined, &rp);
+            }
+            times.refine += t.elapsed();
+
+            let t = Instant::now();
+            let outcome = read_quad(img, &refined, grid, &prm, &mut s.decode);
+            times.decode += t.elapsed();
+            if let Ok(det) = &outcome {
+                found.push(det.clone());
+            }
+            if let Some(tr) = trace.as_deref_mut() {
+                tr.candidates.push(Candidate {
+                    rough,
+                    refined,
+                    outcome,
+                });
+            }
+        }
+
+        // 8. Merge.
+        let t = Instant::now();
+        let out = merge::merge_detections(found, cfg.merge_frac);
+        times.merge = t.elapsed();
+        times.total = t_all.elapsed();
+        (out, times)
+    }
+}
+
+/// Decodes a refined clockwise quad, trying both orientations of a non-square grid, and starts
+/// the result from the corner nearest the image's top-left.
+pub fn read_quad(
+    img: &GrayImage,
+    q: &[Vec2; 4],
+    grid: GridSize,
+    prm: &decode::DecodeParams,
+    s: &mut decode::DecodeScratch,
+) -> Result<Detection, Reject> {
+    if q.iter().any(|p| !p.is_finite()) || !quad::is_convex(q) {
+        return Err(Reject::Degenerate);
+    }
+    let orientations: &[GridSize] = if grid.rows == grid.cols {
+        &[grid][..]
+    } else {
+        &[grid, grid.transposed()][..]
+    };
+    let mut best: Result<decode::Decoded, Reject> = Err(Reject::Degenerate);
+    for &g in orientations {
+        let Some(h) = Homography::from_rect_to_quad((g.cols + 2) as f64, (g.rows + 2) as f64, q)
+        else {
+            continue;
+        };
+        let r = decode::decode(img, &h, g, prm, s);
+        best = match (best, r) {
+            (Ok(a), Ok(b)) => Ok(if b.margin > a.margin { b } else { a }),
+            (Ok(a), Err(_)) => Ok(a),
+            (Err(_), r) => r,
+        };
+    }
+    let dec = best?;
+    let det = Detection::new(*q, dec.bits, dec.margin, dec.contrast);
+    let k = (0..4)
+        .min_by(|&i, &j| (q[i].x + q[i].y).total_cmp(&(q[j].x + q[j].y)))
+        .unwrap_or(0);
+    Ok(det.rotated_to_print(k as u8))
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,149 @@
+//! Every parameter of the detector in one place, with the defaults the tests were run with.
+//!
+//! Sizes are fractions of the image (or of the marker's cell) rather than pixels, so that one
+//! configuration serves a 320×240 thumbnail and a 960×720 Tello frame alike.
+
+use crate::grid::GridSize;
+
+/// All detector parameters. `Default` is the configuration every test and benchmark uses.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct DetectorConfig {
+    /// Data cells of the markers to read (the black border is not counted). Default 10×10.
+    pub grid: GridSize,
+
+    /// Stage 1. Quad search runs on an image shrunk by this integer factor (box average);
+    /// decoding and corner refinement always use the full image. `1` disables it.
+    /// Default `2` (4× fewer pixels to threshold and trace; markers down to ~48 px still found).
+    /// Images smaller than `decimate_min_side` pixels are never decimated.
+    pub decimate: u32,
+    /// Images whose shorter side is below this are searched at full resolution. Default 240.
+    pub decimate_min_side: u32,
+
+    /// Stage 2. Side of the adaptive-threshold window as a fraction of the shorter image side
+    /// (at the search resolution), rounded to an odd number of pixels, at least 3. Default 0.04
+    /// (29 px of a 720-line frame).
+    pub threshold_window_frac: f32,
+    /// A pixel is foreground (dark) when it is this many grey levels below its local mean.
+    /// Default 5.
+    pub threshold_offset: f32,
+    /// Minimum local contrast: pixels whose window standard deviation is below this (grey levels)
+    /// are never foreground, so flat noisy areas do not break into speckles. Default 5.
+    pub threshold_min_std: f32,
+    /// Run the paper's Canny step on the binary image before tracing contours (for comparison
+    /// only: it is slower and not needed). Default `false`.
+    pub canny: bool,
+
+    /// Stage 4. Douglas–Peucker tolerance as a fraction of the contour's perimeter. Default 0.03.
+    pub polygon_epsilon_frac: f32,
+    /// Smallest accepted quad side as a fraction of the longer image side. Default 0.02
+    /// (19 px of a 960-wide frame; a 12×12-cell marker needs ≥ 4 px per cell to decode anyway).
+    pub min_side_frac: f32,
+    /// Largest accepted quad area as a fraction of the image area. Default 0.95.
+    pub max_area_frac: f32,
+    /// Largest accepted ratio of the longest to the shortest quad side. Default 4
+    /// (a square marker tilted by 70° or a 4×16 marker seen head-on).
+    pub max_side_ratio: f32,
+    /// Minimum number of hole contours (white regions) directly inside a candidate. Default 1.
+    pub min_children: usize,
+
+    /// Stage 5. Edge points are searched along each side's normal up to this fraction of a cell
+    /// on either side of the first estimate. Default 0.6.
+    pub refine_search_cells: f32,
+    /// Edge points sampled per side (spread over its middle 80 %). Default 24.
+    pub refine_samples: usize,
+    /// Minimum fraction of a side's samples that must show an edge for the refinement to be
+    /// used (otherwise the unrefined corners stay). Default 0.5.
+    pub refine_min_inliers: f32,
+
+    /// Stage 7. Half-width of the averaged patch at each cell centre, as a fraction of the cell.
+    /// Default 0.25 (the middle half of each cell, away from blurred edges).
+    pub patch_half_cells: f32,
+    /// Sample points per patch side (the patch mean uses `n×n` bilinear samples). Default 3.
+    pub patch_samples: usize,
+    /// Minimum difference between the brightest and darkest cell means, in grey levels.
+    /// Default 20.
+    pub min_contrast: f32,
+    /// Minimum worst-cell margin (distance of the least certain cell from the threshold, as a
+    /// fraction of half the contrast) for a detection to be reported. Default 0.25.
+    pub min_margin: f32,
+    /// Require a white quiet zone just outside the black border (the marker format has ≥ 1 cell).
+    /// It stops dark rectangles such as a television from being read. Default `true`.
+    pub require_quiet_zone: bool,
+
+    /// Stage 8. Two detections are one marker when their corners are closer on average than this
+    /// fraction of the smaller marker's mean side. Default 0.25.
+    pub merge_frac: f32,
+}
+
+impl Default for DetectorConfig {
+    fn default() -> Self {
+        DetectorConfig {
+            grid: GridSize::DEFAULT,
+            decimate: 2,
+            decimate_min_side: 240,
+            threshold_window_frac: 0.04,
+            threshold_offset: 5.0,
+            threshold_min_std: 5.0,
+            canny: false,
+            polygon_epsilon_frac: 0.03,
+            min_side_frac: 0.02,
+            max_area_frac: 0.95,
+            max_side_ratio: 4.0,
+            min_children: 1,
+            refine_search_cells: 0.6,
+            refine_samples: 24,
+            refine_min_inliers: 0.5,
+            patch_half_cells: 0.25,
+            patch_samples: 3,
+            min_contrast: 20.0,
+            min_margin: 0.25,
+            require_quiet_zone: true,
+            merge_frac: 0.25,
+        }
+    }
+}
+
+impl DetectorConfig {
+    /// The default configuration for another grid size.
+    pub fn for_grid(grid: GridSize) -> Self {
+        DetectorConfig {
+            grid,
+            ..Default::default()
+        }
+    }
+
+    /// The decimation factor actually used for an image of this size.
+    pub fn effective_decimate(&self, width: u32, height: u32) -> u32 {
+        let d = self.decimate.max(1);
+        if d == 1 || width.min(height) < self.decimate_min_side || width.min(height) / d < 8 {
+            1
+        } else {
+            d
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_images_are_not_decimated() {
+        let c = DetectorConfig::default();
+        assert_eq!(c.effective_decimate(960, 720), 2);
+        assert_eq!(c.effective_decimate(200, 150), 1);
+        let one = DetectorConfig {
+            decimate: 0,
+            ..Default::default()
+        };
+        assert_eq!(one.effective_decimate(960, 720), 1);
+    }
+
+    #[test]
+    fn config_round_trips_through_toml_with_defaults_filled() {
+        let c: DetectorConfig = toml::from_str("decimate = 1\n").unwrap();
+        assert_eq!(c.decimate, 1);
+        assert_eq!(c.min_margin, DetectorConfig::default().min_margin);
+    }
+}

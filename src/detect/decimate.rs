@@ -1,0 +1,78 @@
+//! Stage 1: shrink the frame for the quad search (AprilTag's `quad_decimate`).
+//!
+//! The search only needs to find roughly where the quads are; a `d×d` box average keeps edges of
+//! markers with ≥ 2 px per cell and cuts the pixels to threshold and trace by `d²`. Corners are
+//! then refined and cells decoded on the full image.
+
+use image::GrayImage;
+
+/// Writes the `factor×factor` box average of `src` into `dst` (resized as needed; trailing rows and
+/// columns that do not fill a whole box are dropped). `factor ≤ 1` copies.
+pub fn decimate_into(src: &GrayImage, factor: u32, dst: &mut GrayImage) {
+    let f = factor.max(1);
+    let (w, h) = (src.width() / f, src.height() / f);
+    if dst.dimensions() != (w, h) {
+        *dst = GrayImage::new(w, h);
+    }
+    if f == 1 {
+        dst.copy_from_slice(src.as_raw());
+        return;
+    }
+    let sw = src.width() as usize;
+    let s = src.as_raw();
+    let (wu, fu) = (w as usize, f as usize);
+    let area = (fu * fu) as u32;
+    let half = area / 2;
+    let d = &mut **dst;
+    let mut acc = vec![0u32; wu];
+    for y in 0..h as usize {
+        acc.iter_mut().for_each(|a| *a = 0);
+        for dy in 0..fu {
+            let row = &s[(y * fu + dy) * sw..][..wu * fu];
+            if fu == 2 {
+                for (a, p) in acc.iter_mut().zip(row.chunks_exact(2)) {
+                    *a += p[0] as u32 + p[1] as u32;
+                }
+            } else {
+                for (a, p) in acc.iter_mut().zip(row.chunks_exact(fu)) {
+                    *a += p.iter().map(|&v| v as u32).sum::<u32>();
+                }
+            }
+        }
+        for (o, a) in d[y * wu..][..wu].iter_mut().zip(&acc) {
+            *o = ((a + half) / area) as u8;
+        }
+    }
+}
+
+/// Allocating convenience over [`decimate_into`].
+pub fn decimate(src: &GrayImage, factor: u32) -> GrayImage {
+    let mut out = GrayImage::new(0, 0);
+    decimate_into(src, factor, &mut out);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_average_of_two_by_two() {
+        let src = GrayImage::from_raw(4, 2, vec![0, 255, 10, 10, 255, 0, 20, 20]).unwrap();
+        let d = decimate(&src, 2);
+        assert_eq!(d.dimensions(), (2, 1));
+        assert_eq!(d.as_raw(), &vec![128, 15]);
+    }
+
+    #[test]
+    fn factor_three_drops_partial_boxes_and_tiny_images_survive() {
+        let src = GrayImage::from_fn(7, 5, |x, y| image::Luma([(x * 10 + y) as u8]));
+        let d = decimate(&src, 3);
+        assert_eq!(d.dimensions(), (2, 1));
+        // Mean of x in 0..3 (×10) and y in 0..3 = 10 + 1.
+        assert_eq!(d.get_pixel(0, 0).0[0], 11);
+        assert_eq!(decimate(&GrayImage::new(1, 1), 2).dimensions(), (0, 0));
+        assert_eq!(decimate(&GrayImage::new(0, 0), 1).dimensions(), (0, 0));
+        assert_eq!(decimate(&src, 1), src);
+    }
+}

@@ -1,0 +1,298 @@
+//! Stage 4: quad candidates from outer borders.
+//!
+//! Douglas–Peucker on a closed contour starts from an arbitrary point, which can leave a corner
+//! several pixels off; splitting the contour at two of its corners first (the point farthest from
+//! any point of a convex shape is a vertex, and so is the point farthest from that one) makes both
+//! halves open chains whose ends are true corners. Each half must then reduce to at most two
+//! segments, the four vertices must form a convex, clockwise quad of plausible size and shape, and
+//! the region must hold white children. Every quad passing these tests is a candidate.
+
+use glam::Vec2;
+use imageproc::point::Point;
+
+use super::contours::ContourSet;
+
+/// A quad candidate at the resolution of the search image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quad {
+    /// Corners clockwise in the image (y down), in continuous pixel coordinates (pixel (x, y)
+    /// covers [x, x+1) × [y, y+1)).
+    pub corners: [Vec2; 4],
+    /// Index of the contour in its [`ContourSet`].
+    pub contour: usize,
+    /// Number of white regions directly inside.
+    pub children: usize,
+}
+
+/// Limits a quad must meet, in pixels of the search image.
+#[derive(Debug, Clone, Copy)]
+pub struct QuadLimits {
+    pub min_side: f32,
+    pub max_area: f32,
+    pub max_side_ratio: f32,
+    pub min_children: usize,
+    pub epsilon_frac: f32,
+    /// Child depth to count (1 normally, 2 on Canny edges).
+    pub child_depth: usize,
+}
+
+/// Twice the signed area; positive for a polygon that runs clockwise on screen (y down).
+pub fn signed_area2(p: &[Vec2]) -> f32 {
+    let n = p.len();
+    (0..n).map(|i| p[i].perp_dot(p[(i + 1) % n])).sum()
+}
+
+/// True if the four corners form a strictly convex quad in either direction.
+pub fn is_convex(c: &[Vec2; 4]) -> bool {
+    let mut sign = 0.0f32;
+    for i in 0..4 {
+        let a = c[(i + 1) % 4] - c[i];
+        let b = c[(i + 2) % 4] - c[(i + 1) % 4];
+        let z = a.perp_dot(b);
+        if z == 0.0 || !z.is_finite() {
+            return false;
+        }
+        if sign == 0.0 {
+            sign = z.signum();
+        } else if z.signum() != sign {
+            return false;
+        }
+    }
+    true
+}
+
+fn farthest_from(points: &[Point<i32>], from: Point<i32>) -> usize {
+    let mut best = (0usize, -1i64);
+    for (i, p) in points.iter().enumerate() {
+        let (dx, dy) = ((p.x - from.x) as i64, (p.y - from.y) as i64);
+        let d = dx * dx + dy * dy;
+        if d > best.1 {
+            best = (i, d);
+        }
+    }
+    best.0
+}
+
+/// Fits a quad to a closed contour, or `None` when it is not one.
+pub fn fit_quad(points: &[Point<i32>], epsilon: f64) -> Option<[Vec2; 4]> {
+    if points.len() < 8 || epsilon.is_nan() {
+        return None;
+    }
+    let eps = epsilon.max(0.5);
+    let a = farthest_from(points, points[0]);
+    let b = farthest_from(points, points[a]);
+    if a == b {
+        return None;
+    }
+    let n = points.len();
+    // Chain a → b and b → a (wrapping), both including their end points.
+    let chain = |from: usize, to: usize| -> Vec<Point<i32>> {
+        let len = (to + n - from) % n + 1;
+        (0..len).map(|k| points[(from + k) % n]).collect()
+    };
+    let c1 = chain(a, b);
+    let c2 = chain(b, a);
+    if c1.len() < 2 || c2.len() < 2 {
+        return None;
+    }
+    let p1 = imageproc::geometry::approximate_polygon_dp(&c1, eps, false);
+    let p2 = imageproc::geometry::approximate_polygon_dp(&c2, eps, false);
+    let mut verts: Vec<Vec2> = Vec::with_capacity(4);
+    for p in p1[..p1.len() - 1].iter().chain(&p2[..p2.len() - 1]) {
+        verts.push(Vec2::new(p.x as f32 + 0.5, p.y as f32 + 0.5));
+    }
+    if verts.len() != 4 {
+        return None;
+    }
+    let mut q = [verts[0], verts[1], verts[2], verts[3]];
+    if signed_area2(&q) < 0.0 {
+        q.reverse();
+    }
+    Some(q)
+}
+
+/// Checks size, shape and convexity of a clockwise quad.
+pub fn plausible(q: &[Vec2; 4], lim: &QuadLimits) -> bool {
+    if !is_convex(q) {
+        return false;
+    }
+    let sides: Vec<f32> = (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).collect();
+    let min = sides.iter().copied().fold(f32::INFINITY, f32::min);
+    let max = sides.iter().copied().fold(0.0, f32::max);
+    let area = signed_area2(q) / 2.0;
+    min >= lim.min_side && max <= lim.max_side_ratio * min && area <= lim.max_area && area > 0.0
+}
+
+/// Every quad candidate among the outer borders of `set`.
+pub fn quad_candidates(set: &ContourSet, lim: &QuadLimits) -> Vec<Quad> {
+    let mut out = Vec::new();
+    for i in set.outer() {
+        let pts = &set.contours[i].points;
+        // An 8-connected border of a quad with sides ≥ min_side has at least ~2.8·min_side points.
+        if (pts.len() as f32) < 2.8 * lim.min_side {
+            continue;
+        }
+        let children = set.descendants_at(i, lim.child_depth);
+        if children < lim.min_children {
+            continue;
+        }
+        let eps = lim.epsilon_frac as f64 * pts.len() as f64;
+        if let Some(corners) = fit_quad(pts, eps) {
+            if plausible(&corners, lim) {
+                out.push(Quad {
+                    corners,
+                    contour: i,
+                    children,
+                });
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::detect::contours::find_contours;
+    use image::GrayImage;
+
+    fn limits() -> QuadLimits {
+        QuadLimits {
+            min_side: 10.0,
+            max_area: 1e9,
+            max_side_ratio: 4.0,
+            min_children: 1,
+            epsilon_frac: 0.03,
+            child_depth: 1,
+        }
+    }
+
+    /// Binary image of a filled convex polygon ring (foreground between outer and inner polygon).
+    fn ring(corners: [Vec2; 4], w: u32, h: u32) -> GrayImage {
+        let centre = corners.iter().copied().sum::<Vec2>() / 4.0;
+        let inner: Vec<Vec2> = corners
+            .iter()
+            .map(|&c| centre + (c - centre) * 0.6)
+            .collect();
+        let inside = |p: Vec2, poly: &[Vec2]| {
+            let s = (0..4).map(|i| (poly[(i + 1) % 4] - poly[i]).perp_dot(p - poly[i]));
+            let v: Vec<f32> = s.collect();
+            v.iter().all(|&z| z >= 0.0) || v.iter().all(|&z| z <= 0.0)
+        };
+        GrayImage::from_fn(w, h, |x, y| {
+            let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+            image::Luma([if inside(p, &corners) && !inside(p, &inner) {
+                255
+            } else {
+                0
+            }])
+        })
+    }
+
+    #[test]
+    fn rotated_and_skewed_quads_are_found_with_corners_near_truth() {
+        let cases = [
+            [
+                Vec2::new(20.0, 20.0),
+                Vec2::new(80.0, 20.0),
+                Vec2::new(80.0, 80.0),
+                Vec2::new(20.0, 80.0),
+            ],
+            [
+                Vec2::new(50.0, 10.0),
+                Vec2::new(90.0, 50.0),
+                Vec2::new(50.0, 90.0),
+                Vec2::new(10.0, 50.0),
+            ],
+            [
+                Vec2::new(15.0, 30.0),
+                Vec2::new(85.0, 12.0),
+                Vec2::new(70.0, 88.0),
+                Vec2::new(30.0, 70.0),
+            ],
+        ];
+        for truth in cases {
+            let set = find_contours(&ring(truth, 100, 100));
+            let quads = quad_candidates(&set, &limits());
+            assert_eq!(quads.len(), 1, "{truth:?}");
+            let q = &quads[0];
+            assert!(signed_area2(&q.corners) > 0.0, "clockwise");
+            for t in truth {
+                let d = q
+                    .corners
+                    .iter()
+                    .map(|c| c.distance(t))
+                    .fold(f32::INFINITY, f32::min);
+                assert!(d < 2.0, "corner {t} off by {d}: {:?}", q.corners);
+            }
+        }
+    }
+
+    #[test]
+    fn shapes_that_are_not_quads_are_rejected() {
+        // A disc ring (not four corners) and a triangle.
+        let disc = GrayImage::from_fn(100, 100, |x, y| {
+            let r = ((x as f32 - 50.0).powi(2) + (y as f32 - 50.0).powi(2)).sqrt();
+            image::Luma([if (20.0..40.0).contains(&r) { 255 } else { 0 }])
+        });
+        assert!(quad_candidates(&find_contours(&disc), &limits()).is_empty());
+        let tri = ring(
+            [
+                Vec2::new(20.0, 80.0),
+                Vec2::new(50.0, 10.0),
+                Vec2::new(50.0, 10.5),
+                Vec2::new(80.0, 80.0),
+            ],
+            100,
+            100,
+        );
+        assert!(quad_candidates(&find_contours(&tri), &limits()).is_empty());
+        // A filled quad without any white child.
+        let solid = GrayImage::from_fn(100, 100, |x, y| {
+            image::Luma([if (20..80).contains(&x) && (20..80).contains(&y) {
+                255
+            } else {
+                0
+            }])
+        });
+        assert!(quad_candidates(&find_contours(&solid), &limits()).is_empty());
+        // Too small and too elongated.
+        let small = ring(
+            [
+                Vec2::new(20.0, 20.0),
+                Vec2::new(27.0, 20.0),
+                Vec2::new(27.0, 27.0),
+                Vec2::new(20.0, 27.0),
+            ],
+            50,
+            50,
+        );
+        assert!(quad_candidates(&find_contours(&small), &limits()).is_empty());
+        let thin = ring(
+            [
+                Vec2::new(5.0, 20.0),
+                Vec2::new(95.0, 20.0),
+                Vec2::new(95.0, 40.0),
+                Vec2::new(5.0, 40.0),
+            ],
+            100,
+            60,
+        );
+        assert!(quad_candidates(&find_contours(&thin), &limits()).is_empty());
+    }
+
+    #[test]
+    fn convexity() {
+        let sq = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
+        assert!(is_convex(&sq));
+        let dart = [
+            Vec2::ZERO,
+            Vec2::new(2.0, 0.0),
+            Vec2::new(0.5, 0.5),
+            Vec2::new(0.0, 2.0),
+        ];
+        assert!(!is_convex(&dart));
+        assert!(!is_convex(&[Vec2::ZERO; 4]));
+        assert!(fit_quad(&[], 1.0).is_none());
+    }
+}

@@ -1,0 +1,281 @@
+//! Stage 5: sub-pixel corners from line fits to each side's edge.
+//!
+//! Contour pixels sit half a pixel inside the dark region (and `d` pixels off after decimation),
+//! and a corner is where blur and aliasing are worst. A side's middle, though, is a long straight
+//! dark-to-light edge: the gradient peak along its normal is found at many points on the full
+//! image, a line is fitted through them (total least squares, one pass of outlier removal), and
+//! neighbouring lines are intersected.
+
+use glam::Vec2;
+use image::GrayImage;
+
+use super::sample::bilinear;
+
+/// How to search for the edge of each side.
+#[derive(Debug, Clone, Copy)]
+pub struct RefineParams {
+    /// Search half-range along the normal, in pixels.
+    pub search: f32,
+    /// Edge samples per side.
+    pub samples: usize,
+    /// Minimum fraction of samples that must find an edge.
+    pub min_inliers: f32,
+}
+
+/// A line through `point` along unit `dir`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Line {
+    pub point: Vec2,
+    pub dir: Vec2,
+}
+
+impl Line {
+    /// Intersection with another line, `None` when (nearly) parallel.
+    pub fn intersect(&self, o: &Line) -> Option<Vec2> {
+        let den = self.dir.perp_dot(o.dir);
+        if den.abs() < 1e-4 {
+            return None;
+        }
+        let t = (o.point - self.point).perp_dot(o.dir) / den;
+        Some(self.point + self.dir * t)
+    }
+}
+
+/// Total-least-squares line through points; `None` for fewer than two distinct points.
+pub fn fit_line(pts: &[Vec2]) -> Option<Line> {
+    if pts.len() < 2 {
+        return None;
+    }
+    let c = pts.iter().copied().sum::<Vec2>() / pts.len() as f32;
+    let (mut sxx, mut sxy, mut syy) = (0.0f32, 0.0f32, 0.0f32);
+    for p in pts {
+        let d = *p - c;
+        sxx += d.x * d.x;
+        sxy += d.x * d.y;
+        syy += d.y * d.y;
+    }
+    if sxx + syy <= 1e-9 {
+        return None;
+    }
+    // Principal axis angle of the scatter matrix.
+    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    Some(Line {
+        point: c,
+        dir: Vec2::new(theta.cos(), theta.sin()),
+    })
+}
+
+/// Position (in pixels along `normal` from `p`) of the strongest dark-to-light step within
+/// `±search`, with a parabolic sub-sample fit; `None` when there is no clear rising edge.
+pub fn edge_along_normal(img: &GrayImage, p: Vec2, normal: Vec2, search: f32) -> Option<f32> {
+    const STEP: f32 = 0.5;
+    let n = ((search / STEP).ceil() as i32).clamp(1, 200);
+    // Profile at s = k·STEP for k in −n−1 ..= n+1.
+    let mut prof = [0f32; 403];
+    let len = (2 * n + 3) as usize;
+    for (i, v) in prof[..len].iter_mut().enumerate() {
+        let s = (i as i32 - n - 1) as f32 * STEP;
+        let q = p + normal * s;
+        *v = bilinear(img, q.x, q.y);
+    }
+    let (lo, hi) = prof[..len]
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    if hi - lo < 8.0 {
+        return None;
+    }
+    // Derivative at interior samples 1..len-1.
+    let deriv = |i: usize| prof[i + 1] - prof[i - 1];
+    let mut best = (0usize, 0f32);
+    for i in 1..len - 1 {
+        let d = deriv(i);
+        if d > best.1 {
+            best = (i, d);
+        }
+    }
+    let (i, d) = best;
+    // Need a real step: at least a quarter of the profile's range per pixel.
+    if i == 0 || d < 0.25 * (hi - lo) {
+        return None;
+    }
+    let mut off = 0.0;
+    if i >= 2 && i + 2 < len {
+        let (a, c) = (deriv(i - 1), deriv(i + 1));
+        let den = a - 2.0 * d + c;
+        if den < 0.0 {
+            off = (0.5 * (a - c) / den).clamp(-0.5, 0.5);
+        }
+    }
+    Some((i as f32 - n as f32 - 1.0 + off) * STEP)
+}
+
+/// Edge points of the side from `a` to `b` of a clockwise quad (dark inside, light outside).
+pub fn side_edge_points(
+    img: &GrayImage,
+    a: Vec2,
+    b: Vec2,
+    prm: &RefineParams,
+    out: &mut Vec<Vec2>,
+) {
+    out.clear();
+    let t = (b - a).normalize_or_zero();
+    if t == Vec2::ZERO {
+        return;
+    }
+    let outward = Vec2::new(t.y, -t.x);
+    let n = prm.samples.max(2);
+    for k in 0..n {
+        let f = 0.1 + 0.8 * (k as f32 + 0.5) / n as f32;
+        let p = a.lerp(b, f);
+        if let Some(s) = edge_along_normal(img, p, outward, prm.search) {
+            out.push(p + outward * s);
+        }
+    }
+}
+
+fn fit_robust(pts: &mut Vec<Vec2>) -> Option<Line> {
+    let l = fit_line(pts)?;
+    let normal = l.dir.perp();
+    let mut res: Vec<f32> = pts
+        .iter()
+        .map(|p| (*p - l.point).dot(normal).abs())
+        .collect();
+    let mut sorted = res.clone();
+    sorted.sort_by(|a, b| a.total_cmp(b));
+    let med = sorted[sorted.len() / 2];
+    let cut = (3.0 * med).max(0.5);
+    let mut i = 0;
+    pts.retain(|_| {
+        let keep = res[i] <= cut;
+        i += 1;
+        keep
+    });
+    res.clear();
+    fit_line(pts)
+}
+
+/// Refines the corners of a clockwise quad on the full-resolution image. Sides whose edge cannot
+/// be found keep the line through their first-estimate corners.
+pub fn refine_corners(img: &GrayImage, q: &[Vec2; 4], prm: &RefineParams) -> [Vec2; 4] {
+    let mut pts = Vec::with_capacity(prm.samples);
+    let mut lines = [Line {
+        point: Vec2::ZERO,
+        dir: Vec2::X,
+    }; 4];
+    for i in 0..4 {
+        let (a, b) = (q[i], q[(i + 1) % 4]);
+        side_edge_points(img, a, b, prm, &mut pts);
+        let need = ((prm.samples as f32 * prm.min_inliers).ceil() as usize).max(2);
+        let fitted = if pts.len() >= need {
+            fit_robust(&mut pts).filter(|_| pts.len() >= need)
+        } else {
+            None
+        };
+        lines[i] = fitted.unwrap_or(Line {
+            point: a,
+            dir: (b - a).normalize_or(Vec2::X),
+        });
+    }
+    let mut out = *q;
+    for i in 0..4 {
+        // Corner i is where side i−1 ends and side i starts.
+        if let Some(p) = lines[(i + 3) % 4].intersect(&lines[i]) {
+            if p.distance(q[i]) <= 3.0 * prm.search + 2.0 {
+                out[i] = p;
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A dark square with exact anti-aliased edges (area coverage by supersampling).
+    fn square(c: [Vec2; 4], w: u32, h: u32) -> GrayImage {
+        GrayImage::from_fn(w, h, |x, y| {
+            let mut inside = 0;
+            for sy in 0..8 {
+                for sx in 0..8 {
+                    let p = Vec2::new(
+                        x as f32 + (sx as f32 + 0.5) / 8.0,
+                        y as f32 + (sy as f32 + 0.5) / 8.0,
+                    );
+                    if (0..4).all(|i| (c[(i + 1) % 4] - c[i]).perp_dot(p - c[i]) >= 0.0) {
+                        inside += 1;
+                    }
+                }
+            }
+            image::Luma([(230.0 - 200.0 * inside as f32 / 64.0).round() as u8])
+        })
+    }
+
+    #[test]
+    fn rough_corners_become_sub_pixel() {
+        let truth = [
+            Vec2::new(20.3, 15.7),
+            Vec2::new(70.6, 22.2),
+            Vec2::new(64.1, 72.9),
+            Vec2::new(14.8, 66.4),
+        ];
+        let img = square(truth, 90, 90);
+        let rough = [
+            truth[0] + Vec2::new(1.5, 1.2),
+            truth[1] + Vec2::new(-1.4, 1.6),
+            truth[2] + Vec2::new(-1.0, -1.7),
+            truth[3] + Vec2::new(1.8, -0.9),
+        ];
+        let prm = RefineParams {
+            search: 3.0,
+            samples: 24,
+            min_inliers: 0.5,
+        };
+        let r = refine_corners(&img, &rough, &prm);
+        for i in 0..4 {
+            assert!(
+                r[i].distance(truth[i]) < 0.15,
+                "corner {i}: {} vs {}",
+                r[i],
+                truth[i]
+            );
+        }
+    }
+
+    #[test]
+    fn flat_image_keeps_the_first_estimate() {
+        let img = GrayImage::from_pixel(50, 50, image::Luma([128]));
+        let q = [
+            Vec2::new(10.0, 10.0),
+            Vec2::new(40.0, 10.0),
+            Vec2::new(40.0, 40.0),
+            Vec2::new(10.0, 40.0),
+        ];
+        let prm = RefineParams {
+            search: 3.0,
+            samples: 16,
+            min_inliers: 0.5,
+        };
+        let r = refine_corners(&img, &q, &prm);
+        for i in 0..4 {
+            assert!(r[i].distance(q[i]) < 1e-3);
+        }
+    }
+
+    #[test]
+    fn line_fit_and_intersection() {
+        let pts: Vec<Vec2> = (0..10)
+            .map(|i| Vec2::new(i as f32, 2.0 * i as f32 + 1.0))
+            .collect();
+        let l = fit_line(&pts).unwrap();
+        assert!((l.dir.y / l.dir.x - 2.0).abs() < 1e-4);
+        let h = Line {
+            point: Vec2::new(0.0, 5.0),
+            dir: Vec2::X,
+        };
+        let p = l.intersect(&h).unwrap();
+        assert!(p.distance(Vec2::new(2.0, 5.0)) < 1e-4);
+        assert!(h.intersect(&h).is_none());
+        assert!(fit_line(&[Vec2::ONE, Vec2::ONE]).is_none());
+    }
+}
