@@ -1,2 +1,22 @@
 //! Drawing markers and camera scenes with exact ground truth: the tests' fixtures, the printable
 //! markers and the simulator's camera.
+//!
+//! - [`marker`]: flat marker images with exact cells, and printable SVG.
+//! - [`scene`]: markers seen through a pinhole camera, with backgrounds, lighting, blur and noise,
+//!   and the exact image position of each marker's corners.
+//!
+//! Pixel convention: pixel `(x, y)` covers `[x, x+1) × [y, y+1)`; its centre is `(x+0.5, y+0.5)`.
+
+pub mod background;
+pub mod effects;
+pub mod marker;
+mod raster;
+pub mod scene;
+
+pub use background::Background;
+pub use effects::Lighting;
+pub use marker::{marker_image, marker_svg};
+pub use raster::{apply_homography, homography_from_points};
+pub use scene::{
+    render, Camera, CameraPose, MarkerPlacement, MarkerTruth, Pose, RenderedScene, Scene,
+};

@@ -1,0 +1,255 @@
+//! The rasteriser: planar grids of cells drawn through a homography with exact interiors and
+//! anti-aliased edges, and the 4-point homography solver.
+//!
+//! Pixel convention (the whole crate's): pixel `(x, y)` covers `[x, x+1) × [y, y+1)`, its centre
+//! is `(x + 0.5, y + 0.5)`. A pixel whose footprint lies inside one region of constant colour gets
+//! that colour exactly; a pixel on an edge is the mean of `n × n` sub-samples placed at the
+//! sub-cell centres, so its value is the covered fraction to within `1/n²`.
+
+use glam::{DMat3, DVec2, DVec3};
+
+/// A planar rectangle divided into `cols × rows` cells of constant colour, as seen through a
+/// homography from plane coordinates to homogeneous image coordinates.
+pub(crate) struct Layer<'a> {
+    /// Inverse of the plane→image homography, scaled so that the third coordinate is positive for
+    /// image points whose ray meets the plane in front of the camera.
+    pub hinv: DMat3,
+    /// Plane→image homography with the same sign convention (used for the bounding box).
+    pub h: DMat3,
+    /// Plane coordinates of the top-left corner of cell (0, 0).
+    pub origin: DVec2,
+    /// Size of one cell in plane units (x, y).
+    pub cell: DVec2,
+    pub cols: usize,
+    pub rows: usize,
+    /// Row-major cell colours; `NaN` = transparent (nothing drawn there).
+    pub colours: &'a [f32],
+}
+
+impl Layer<'_> {
+    #[inline]
+    fn colour(&self, c: i64, r: i64) -> f32 {
+        if c < 0 || r < 0 || c >= self.cols as i64 || r >= self.rows as i64 {
+            f32::NAN
+        } else {
+            self.colours[r as usize * self.cols + c as usize]
+        }
+    }
+
+    /// Fractional cell coordinates of image point `(x, y)`, or `None` when its ray misses the
+    /// plane in front of the camera.
+    #[inline]
+    fn cell_coords(&self, x: f64, y: f64) -> Option<(f64, f64)> {
+        let p = self.hinv * DVec3::new(x, y, 1.0);
+        if p.z <= 1e-12 {
+            return None;
+        }
+        Some((
+            (p.x / p.z - self.origin.x) / self.cell.x,
+            (p.y / p.z - self.origin.y) / self.cell.y,
+        ))
+    }
+
+    /// Draws the layer over `buf` (row-major, `width × height`), blending edge pixels with what is
+    /// already there. `aa` is the number of sub-samples per axis on edges (at least 1).
+    pub fn draw(&self, buf: &mut [f32], width: usize, height: usize, aa: u32) {
+        let Some((x0, y0, x1, y1)) = self.pixel_bounds(width, height) else {
+            return;
+        };
+        let aa = aa.max(1) as usize;
+        let n = x1 - x0 + 1; // pixel corners per row
+        let mut top: Vec<Option<(f64, f64)>> = vec![None; n];
+        let mut bottom: Vec<Option<(f64, f64)>> = vec![None; n];
+        let fill_row = |row: &mut Vec<Option<(f64, f64)>>, y: usize| {
+            for (i, slot) in row.iter_mut().enumerate() {
+                *slot = self.cell_coords((x0 + i) as f64, y as f64);
+            }
+        };
+        fill_row(&mut top, y0);
+        for y in y0..y1 {
+            fill_row(&mut bottom, y + 1);
+            let line = &mut buf[y * width..(y + 1) * width];
+            for x in x0..x1 {
+                let i = x - x0;
+                let corners = [top[i], top[i + 1], bottom[i], bottom[i + 1]];
+                match self.uniform(&corners) {
+                    Some(v) if v.is_nan() => {}
+                    Some(v) => line[x] = v,
+                    None => line[x] = self.supersample(x, y, aa, line[x]),
+                }
+            }
+            std::mem::swap(&mut top, &mut bottom);
+        }
+    }
+
+    /// The colour of a pixel whose four corners map to `corners`, when the whole footprint has one
+    /// colour (NaN for transparent); `None` when it must be sub-sampled.
+    ///
+    /// Exact, not a heuristic: when all four corners lie in front of the camera, the footprint's
+    /// preimage is the convex quadrilateral of the mapped corners, which lies inside the
+    /// rectangle of cells spanned by them; if all those cells share a colour, so does the pixel.
+    #[inline]
+    fn uniform(&self, corners: &[Option<(f64, f64)>; 4]) -> Option<f32> {
+        let mut cmin = i64::MAX;
+        let mut cmax = i64::MIN;
+        let mut rmin = i64::MAX;
+        let mut rmax = i64::MIN;
+        for c in corners {
+            let (u, v) = (*c)?;
+            if !(u.is_finite() && v.is_finite()) || u.abs() > 1e9 || v.abs() > 1e9 {
+                return None;
+            }
+            let (cu, cv) = (u.floor() as i64, v.floor() as i64);
+            cmin = cmin.min(cu);
+            cmax = cmax.max(cu);
+            rmin = rmin.min(cv);
+            rmax = rmax.max(cv);
+        }
+        // Entirely outside the layer: transparent without looking at cells.
+        if cmax < 0 || rmax < 0 || cmin >= self.cols as i64 || rmin >= self.rows as i64 {
+            return Some(f32::NAN);
+        }
+        if cmax - cmin > 2 || rmax - rmin > 2 {
+            return None;
+        }
+        let first = self.colour(cmin, rmin);
+        for r in rmin..=rmax {
+            for c in cmin..=cmax {
+                let v = self.colour(c, r);
+                if !(v == first || (v.is_nan() && first.is_nan())) {
+                    return None;
+                }
+            }
+        }
+        Some(first)
+    }
+
+    fn supersample(&self, x: usize, y: usize, aa: usize, under: f32) -> f32 {
+        let step = 1.0 / aa as f64;
+        let mut sum = 0.0f32;
+        for j in 0..aa {
+            let sy = y as f64 + (j as f64 + 0.5) * step;
+            for i in 0..aa {
+                let sx = x as f64 + (i as f64 + 0.5) * step;
+                let v = match self.cell_coords(sx, sy) {
+                    Some((u, v)) if u.abs() < 1e9 && v.abs() < 1e9 => {
+                        self.colour(u.floor() as i64, v.floor() as i64)
+                    }
+                    _ => f32::NAN,
+                };
+                sum += if v.is_nan() { under } else { v };
+            }
+        }
+        sum / (aa * aa) as f32
+    }
+
+    /// Pixel range `[x0, x1) × [y0, y1)` that can be touched, clipped to the image.
+    fn pixel_bounds(&self, width: usize, height: usize) -> Option<(usize, usize, usize, usize)> {
+        let w = self.cols as f64 * self.cell.x;
+        let h = self.rows as f64 * self.cell.y;
+        let o = self.origin;
+        let pts = [
+            o,
+            o + DVec2::new(w, 0.0),
+            o + DVec2::new(w, h),
+            o + DVec2::new(0.0, h),
+        ];
+        let proj: Vec<DVec3> = pts.iter().map(|p| self.h * p.extend(1.0)).collect();
+        let in_front = proj.iter().filter(|p| p.z > 1e-12).count();
+        if in_front == 0 {
+            return None;
+        }
+        let (mut x0, mut y0, mut x1, mut y1) = (0.0, 0.0, width as f64, height as f64);
+        if in_front == 4 {
+            let xs = proj.iter().map(|p| p.x / p.z);
+            let ys = proj.iter().map(|p| p.y / p.z);
+            x0 = xs.clone().fold(f64::INFINITY, f64::min).floor().max(0.0);
+            x1 = xs
+                .fold(f64::NEG_INFINITY, f64::max)
+                .ceil()
+                .min(width as f64);
+            y0 = ys.clone().fold(f64::INFINITY, f64::min).floor().max(0.0);
+            y1 = ys
+                .fold(f64::NEG_INFINITY, f64::max)
+                .ceil()
+                .min(height as f64);
+        }
+        // Partly behind the camera: the projection is unbounded, so scan the whole image and
+        // let the per-sample test decide.
+        if !(x0 < x1 && y0 < y1) {
+            return None;
+        }
+        Some((x0 as usize, y0 as usize, x1 as usize, y1 as usize))
+    }
+}
+
+/// The homography mapping each `src[i]` to `dst[i]` (DLT with `h33 = 1`, solved in f64), or `None`
+/// when the points are degenerate (three on a line).
+pub fn homography_from_points(src: [DVec2; 4], dst: [DVec2; 4]) -> Option<DMat3> {
+    let mut a = [[0.0f64; 9]; 8];
+    for i in 0..4 {
+        let (x, y) = (src[i].x, src[i].y);
+        let (u, v) = (dst[i].x, dst[i].y);
+        a[2 * i] = [x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y, u];
+        a[2 * i + 1] = [0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y, v];
+    }
+    // Gaussian elimination with partial pivoting on the 8×8 system (last column = right side).
+    for col in 0..8 {
+        let piv = (col..8).max_by(|&p, &q| a[p][col].abs().total_cmp(&a[q][col].abs()))?;
+        if a[piv][col].abs() < 1e-12 {
+            return None;
+        }
+        a.swap(col, piv);
+        for row in 0..8 {
+            if row != col {
+                let f = a[row][col] / a[col][col];
+                if f != 0.0 {
+                    for k in col..9 {
+                        a[row][k] -= f * a[col][k];
+                    }
+                }
+            }
+        }
+    }
+    let h: Vec<f64> = (0..8).map(|i| a[i][8] / a[i][i]).collect();
+    let m = DMat3::from_cols(
+        DVec3::new(h[0], h[3], h[6]),
+        DVec3::new(h[1], h[4], h[7]),
+        DVec3::new(h[2], h[5], 1.0),
+    );
+    m.determinant().is_finite().then_some(m)
+}
+
+/// Applies a homography to a point (with the perspective divide that `DMat3::transform_point2`
+/// does not do).
+pub fn apply_homography(h: &DMat3, p: DVec2) -> DVec2 {
+    let q = *h * p.extend(1.0);
+    DVec2::new(q.x / q.z, q.y / q.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn homography_maps_the_four_points() {
+        let src = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ];
+        let dst = [
+            DVec2::new(100.0, 120.0),
+            DVec2::new(310.0, 90.0),
+            DVec2::new(330.0, 400.0),
+            DVec2::new(80.0, 350.0),
+        ];
+        let h = homography_from_points(src, dst).unwrap();
+        for i in 0..4 {
+            assert!((apply_homography(&h, src[i]) - dst[i]).length() < 1e-9);
+        }
+        let line = [DVec2::ZERO, DVec2::X, DVec2::X * 2.0, DVec2::Y];
+        assert!(homography_from_points(line, dst).is_none());
+    }
+}
