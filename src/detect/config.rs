@@ -70,6 +70,9 @@ pub struct DetectorConfig {
     /// Require a white quiet zone just outside the black border (the marker format has ≥ 1 cell).
     /// It stops dark rectangles such as a television from being read. Default `true`.
     pub require_quiet_zone: bool,
+    /// The rarer colour among the data cells must have at least this many cells: a plain dark
+    /// rectangle (all black) or a picture frame (all white) is not a marker. Default 1.
+    pub min_minority_cells: usize,
 
     /// Stage 8. Two detections are one marker when their corners are closer on average than this
     /// fraction of the smaller marker's mean side. Default 0.25.
@@ -99,6 +102,7 @@ impl Default for DetectorConfig {
             min_contrast: 20.0,
             min_margin: 0.25,
             require_quiet_zone: true,
+            min_minority_cells: 1,
             merge_frac: 0.25,
         }
     }

@@ -21,6 +21,7 @@ pub struct DecodeParams {
     pub min_contrast: f32,
     pub min_margin: f32,
     pub require_quiet_zone: bool,
+    pub min_minority_cells: usize,
 }
 
 /// Why a candidate was not taken for a marker.
@@ -36,6 +37,8 @@ pub enum Reject {
     QuietZoneNotLight,
     /// Some cell too close to the threshold to trust.
     LowMargin,
+    /// Data cells all (or all but a few) of one colour: a plain dark or framed rectangle.
+    Uniform,
 }
 
 /// A successful reading.
@@ -74,16 +77,70 @@ pub fn patch_mean(img: &GrayImage, h: &Homography, u: f32, v: f32, half: f32, n:
     s / (n * n) as f32
 }
 
-/// Reusable buffers for [`decode`].
+/// Reusable buffers for [`decode`]: cell means with their marker coordinates.
 #[derive(Debug, Default, Clone)]
 pub struct DecodeScratch {
-    data: Vec<f32>,
-    border: Vec<f32>,
-    quiet: Vec<f32>,
+    data: Vec<(f32, f32, f32)>,
+    border: Vec<(f32, f32, f32)>,
+    quiet: Vec<(f32, f32, f32)>,
+}
+
+/// A grey level varying linearly over the marker plane, `a + b·u + c·v`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plane {
+    pub a: f32,
+    pub b: f32,
+    pub c: f32,
+}
+
+impl Plane {
+    pub fn at(&self, u: f32, v: f32) -> f32 {
+        self.a + self.b * u + self.c * v
+    }
+
+    /// Least-squares plane through `(u, v, level)` samples; a constant (their mean) when the
+    /// samples do not span the plane.
+    pub fn fit(pts: &[(f32, f32, f32)]) -> Plane {
+        let n = pts.len().max(1) as f64;
+        let mean = pts.iter().map(|p| p.2 as f64).sum::<f64>() / n;
+        let (mu, mv) = (
+            pts.iter().map(|p| p.0 as f64).sum::<f64>() / n,
+            pts.iter().map(|p| p.1 as f64).sum::<f64>() / n,
+        );
+        let (mut suu, mut suv, mut svv, mut su, mut sv) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for &(u, v, m) in pts {
+            let (du, dv, dm) = (u as f64 - mu, v as f64 - mv, m as f64 - mean);
+            suu += du * du;
+            suv += du * dv;
+            svv += dv * dv;
+            su += du * dm;
+            sv += dv * dm;
+        }
+        let det = suu * svv - suv * suv;
+        if pts.len() < 3 || det.abs() < 1e-9 {
+            return Plane {
+                a: mean as f32,
+                b: 0.0,
+                c: 0.0,
+            };
+        }
+        let b = (su * svv - sv * suv) / det;
+        let c = (sv * suu - su * suv) / det;
+        Plane {
+            a: (mean - b * mu - c * mv) as f32,
+            b: b as f32,
+            c: c as f32,
+        }
+    }
 }
 
 /// Reads a `size` grid from a homography that maps `[0, cols+2] × [0, rows+2]` (border included)
 /// onto the quad.
+///
+/// The black/white split is the midpoint of the darkest and brightest cells. With the quiet zone
+/// required (the default) it is made local: the dark level is a plane fitted to the border cells
+/// and the light level a plane fitted to the quiet-zone cells, so a shadow across the marker does
+/// not move the split; without it, the global midpoint of the darkest and brightest cell is used.
 pub fn decode(
     img: &GrayImage,
     h: &Homography,
@@ -91,77 +148,87 @@ pub fn decode(
     prm: &DecodeParams,
     s: &mut DecodeScratch,
 ) -> Result<Decoded, Reject> {
-    let (rows, cols) = (size.rows, size.cols);
+    let (rows, cols) = (size.rows as i32, size.cols as i32);
     let (w, hgt) = (cols + 2, rows + 2);
-    let cell = |c: usize, r: usize| {
-        patch_mean(
-            img,
-            h,
-            c as f32 + 0.5,
-            r as f32 + 0.5,
-            prm.patch_half_cells,
-            prm.patch_samples,
-        )
-    };
     s.data.clear();
     s.border.clear();
     s.quiet.clear();
-    for r in 0..hgt {
-        for c in 0..w {
-            let m = cell(c, r);
-            if r == 0 || c == 0 || r == hgt - 1 || c == w - 1 {
-                s.border.push(m);
+    let lo_r = if prm.require_quiet_zone { -1 } else { 0 };
+    for r in lo_r..hgt - lo_r {
+        for c in lo_r..w - lo_r {
+            let (u, v) = (c as f32 + 0.5, r as f32 + 0.5);
+            let m = patch_mean(img, h, u, v, prm.patch_half_cells, prm.patch_samples);
+            let e = (u, v, m);
+            if r < 0 || c < 0 || r >= hgt || c >= w {
+                s.quiet.push(e);
+            } else if r == 0 || c == 0 || r == hgt - 1 || c == w - 1 {
+                s.border.push(e);
             } else {
-                s.data.push(m);
+                s.data.push(e);
             }
         }
     }
-    if prm.require_quiet_zone {
-        // The ring of cells just outside the border, centres at −0.5 and w + 0.5.
-        let (wi, hi) = (w as i32, hgt as i32);
-        for r in -1..=hi {
-            for c in -1..=wi {
-                if r == -1 || c == -1 || r == hi || c == wi {
-                    s.quiet.push(patch_mean(
-                        img,
-                        h,
-                        c as f32 + 0.5,
-                        r as f32 + 0.5,
-                        prm.patch_half_cells,
-                        prm.patch_samples,
-                    ));
-                }
-            }
-        }
-    }
-    let min = |v: &[f32]| v.iter().copied().fold(f32::INFINITY, f32::min);
-    let max = |v: &[f32]| v.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-    let lo = min(&s.data).min(min(&s.border));
-    let hi = max(&s.data).max(max(&s.quiet));
-    let contrast = hi - lo;
+    let min = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::INFINITY, f32::min);
+    let max = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::NEG_INFINITY, f32::max);
+    let (dark, light) = if prm.require_quiet_zone {
+        (Plane::fit(&s.border), Plane::fit(&s.quiet))
+    } else {
+        let lo = min(&s.data).min(min(&s.border));
+        let hi = max(&s.data);
+        (
+            Plane {
+                a: lo,
+                b: 0.0,
+                c: 0.0,
+            },
+            Plane {
+                a: hi,
+                b: 0.0,
+                c: 0.0,
+            },
+        )
+    };
+    let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
+    let contrast = light.at(cu, cv) - dark.at(cu, cv);
     if !(contrast >= prm.min_contrast.max(1e-3)) {
         return Err(Reject::LowContrast);
     }
-    let thr = 0.5 * (lo + hi);
-    let half = 0.5 * contrast;
-    if s.border.iter().any(|&m| m >= thr) {
-        return Err(Reject::BorderNotDark);
+    // Signed certainty of one cell: +1 at the light level, −1 at the dark level.
+    let score = |&(u, v, m): &(f32, f32, f32)| {
+        let (d, l) = (dark.at(u, v), light.at(u, v));
+        let half = (0.5 * (l - d)).max(0.25 * contrast);
+        (m - 0.5 * (d + l)) / half
+    };
+    let mut margin = 1.0f32;
+    for e in &s.border {
+        let z = score(e);
+        if z >= 0.0 {
+            return Err(Reject::BorderNotDark);
+        }
+        margin = margin.min(-z);
     }
-    if s.quiet.iter().any(|&m| m <= thr) {
-        return Err(Reject::QuietZoneNotLight);
+    for e in &s.quiet {
+        let z = score(e);
+        if z <= 0.0 {
+            return Err(Reject::QuietZoneNotLight);
+        }
+        margin = margin.min(z);
     }
-    let margin = s
-        .data
-        .iter()
-        .chain(&s.border)
-        .chain(&s.quiet)
-        .map(|&m| (m - thr).abs() / half)
-        .fold(1.0f32, f32::min);
+    let mut bits = Vec::with_capacity(s.data.len());
+    for e in &s.data {
+        let z = score(e);
+        margin = margin.min(z.abs());
+        bits.push(z > 0.0);
+    }
     if margin < prm.min_margin {
         return Err(Reject::LowMargin);
     }
-    let bits = BitGrid::new(size, s.data.iter().map(|&m| m > thr).collect())
-        .expect("data vector has rows×cols cells");
+    let white = bits.iter().filter(|&&b| b).count();
+    if white.min(bits.len() - white) < prm.min_minority_cells {
+        return Err(Reject::Uniform);
+    }
+    let bits = BitGrid::new(size, bits).expect("data vector has rows×cols cells");
+    let thr = 0.5 * (dark.at(cu, cv) + light.at(cu, cv));
     Ok(Decoded {
         bits,
         margin,
@@ -182,6 +249,7 @@ mod tests {
             min_contrast: 20.0,
             min_margin: 0.25,
             require_quiet_zone: true,
+            min_minority_cells: 1,
         }
     }
 
@@ -256,9 +324,10 @@ mod tests {
             q[3] + Vec2::new(-6.0, 6.0),
         ];
         let h = Homography::from_rect_to_quad(12.0, 12.0, &out).unwrap();
-        assert_eq!(
-            decode(&img, &h, g.size(), &params(), &mut DecodeScratch::default()),
-            Err(Reject::BorderNotDark)
+        let r = decode(&img, &h, g.size(), &params(), &mut DecodeScratch::default());
+        assert!(
+            matches!(r, Err(Reject::BorderNotDark | Reject::LowContrast)),
+            "{r:?}"
         );
         // The same marker pasted on black (no quiet zone).
         let mut dark = img.clone();
@@ -275,7 +344,10 @@ mod tests {
             &params(),
             &mut DecodeScratch::default(),
         );
-        assert_eq!(r, Err(Reject::QuietZoneNotLight));
+        assert!(
+            matches!(r, Err(Reject::QuietZoneNotLight | Reject::LowContrast)),
+            "{r:?}"
+        );
         let no_quiet = DecodeParams {
             require_quiet_zone: false,
             ..params()
@@ -310,5 +382,65 @@ mod tests {
         let s = Vec2::new(4.0, 4.0);
         let h = Homography::from_rect_to_quad(12.0, 12.0, &q.map(|p| p + s)).unwrap();
         assert!(decode(&img, &h, g.size(), &params(), &mut DecodeScratch::default()).is_err());
+    }
+
+    #[test]
+    fn shadow_across_the_marker_is_followed_by_the_fitted_levels() {
+        let g = sample_grid(10, 10);
+        let (img, q) = marker(&g, 8, 0, 255);
+        // Gain from 20 % at the left to 100 % at the right: a white cell on the left is darker
+        // than the global midpoint of the darkest and brightest cells.
+        let w = img.width() as f32;
+        let shaded = GrayImage::from_fn(img.width(), img.height(), |x, y| {
+            let gain = 0.2 + 0.8 * x as f32 / w;
+            image::Luma([(img.get_pixel(x, y).0[0] as f32 * gain) as u8])
+        });
+        let h = Homography::from_rect_to_quad(12.0, 12.0, &q).unwrap();
+        let d = decode(
+            &shaded,
+            &h,
+            g.size(),
+            &params(),
+            &mut DecodeScratch::default(),
+        )
+        .unwrap();
+        assert_eq!(d.bits, g);
+        let global = DecodeParams {
+            require_quiet_zone: false,
+            ..params()
+        };
+        let r = decode(
+            &shaded,
+            &h,
+            g.size(),
+            &global,
+            &mut DecodeScratch::default(),
+        );
+        assert!(
+            r.map(|d| d.bits != g).unwrap_or(true),
+            "the global midpoint should fail here"
+        );
+    }
+
+    #[test]
+    fn plain_dark_rectangle_is_not_a_marker() {
+        let g = BitGrid::filled(GridSize::DEFAULT, false);
+        let (img, q) = marker(&g, 6, 20, 230);
+        let h = Homography::from_rect_to_quad(12.0, 12.0, &q).unwrap();
+        let r = decode(&img, &h, g.size(), &params(), &mut DecodeScratch::default());
+        assert_eq!(r, Err(Reject::Uniform));
+    }
+
+    #[test]
+    fn plane_fit_recovers_a_gradient() {
+        let pts: Vec<(f32, f32, f32)> = (0..20)
+            .map(|i| {
+                let (u, v) = ((i % 5) as f32, (i / 5) as f32);
+                (u, v, 10.0 + 2.0 * u - 3.0 * v)
+            })
+            .collect();
+        let p = Plane::fit(&pts);
+        assert!((p.at(7.0, 2.0) - (10.0 + 14.0 - 6.0)).abs() < 1e-3);
+        assert_eq!(Plane::fit(&[(1.0, 1.0, 5.0)]).at(9.0, 9.0), 5.0);
     }
 }

@@ -263,6 +263,7 @@ impl Detector {
             min_contrast: cfg.min_contrast,
             min_margin: cfg.min_margin,
             require_quiet_zone: cfg.require_quiet_zone,
+            min_minority_cells: cfg.min_minority_cells,
         };
         let mut found = Vec::new();
         for q in &quads {

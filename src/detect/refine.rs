@@ -98,15 +98,23 @@ pub fn edge_along_normal(img: &GrayImage, p: Vec2, normal: Vec2, search: f32) ->
     if i == 0 || d < 0.25 * (hi - lo) {
         return None;
     }
-    let mut off = 0.0;
-    if i >= 2 && i + 2 < len {
-        let (a, c) = (deriv(i - 1), deriv(i + 1));
-        let den = a - 2.0 * d + c;
-        if den < 0.0 {
-            off = (0.5 * (a - c) / den).clamp(-0.5, 0.5);
-        }
+    // Sub-pixel: integrate the "darkness" between the levels a little way either side of the
+    // steepest step. A box-filtered (anti-aliased) step integrates to exactly its position, and a
+    // symmetric blur does not move it.
+    let m = 4usize;
+    let a = i.saturating_sub(m);
+    let b = (i + m).min(len - 1);
+    let (pa, pb) = (prof[a], prof[b]);
+    if pb - pa < 0.25 * (hi - lo) {
+        return None;
     }
-    Some((i as f32 - n as f32 - 1.0 + off) * STEP)
+    let mut dark = 0.0;
+    for j in a..b {
+        let v = 0.5 * (prof[j] + prof[j + 1]);
+        dark += ((pb - v) / (pb - pa)).clamp(0.0, 1.0);
+    }
+    let pos = a as f32 + dark;
+    Some((pos - n as f32 - 1.0) * STEP)
 }
 
 /// Edge points of the side from `a` to `b` of a clockwise quad (dark inside, light outside).

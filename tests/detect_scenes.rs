@@ -1,0 +1,246 @@
+//! The detector on rendered scenes: accuracy and the envelope of issue 2 ("Tests").
+//! Every scene is deterministic (fixed seeds); each test asserts exact bits, corner accuracy
+//! and that nothing but the markers is reported.
+mod common_detect;
+use common_detect::*;
+
+use glam::Vec2;
+use hopdrone::detect::{Detector, DetectorConfig};
+use hopdrone::render::background::Background;
+use hopdrone::render::effects::Lighting;
+use hopdrone::render::scene::{MarkerPlacement, Scene};
+use hopdrone::GridSize;
+
+const CENTRE: Vec2 = Vec2::new(470.3, 351.7);
+
+#[test]
+fn clean_scenes_read_exactly_with_corners_within_half_a_pixel() {
+    let det = detector();
+    let mut worst = 0.0f32;
+    for (i, (side, roll, centre)) in [
+        (400.0, 0.0, CENTRE),
+        (250.0, 10.0, Vec2::new(300.0, 250.0)),
+        (160.0, 33.0, Vec2::new(700.5, 500.2)),
+        (100.0, 71.0, Vec2::new(150.0, 600.0)),
+        (64.0, 128.0, Vec2::new(820.0, 120.0)),
+        (48.0, 200.0, Vec2::new(480.0, 360.0)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let g = random_grid(GridSize::DEFAULT, i as u64);
+        let r = facing(g, side, centre, roll).render();
+        worst = worst.max(assert_all_found(
+            &format!("side {side} roll {roll}"),
+            &det,
+            &r,
+            0.5,
+        ));
+    }
+    println!("worst corner error {worst:.3} px");
+}
+
+#[test]
+fn noise_8_and_blur_1_read_exactly_within_two_pixels_from_80_px() {
+    let det = detector();
+    for (i, side) in [80.0, 100.0, 140.0, 200.0, 300.0, 400.0]
+        .into_iter()
+        .enumerate()
+    {
+        for seed in 0..3u64 {
+            let g = random_grid(GridSize::DEFAULT, 10 + i as u64 * 3 + seed);
+            let roll = (i as f32 * 23.0 + seed as f32 * 41.0) % 360.0;
+            let r = facing(g, side, CENTRE + Vec2::new(seed as f32 * 40.0, 0.0), roll)
+                .noise(8.0)
+                .blur(1.0)
+                .seed(seed)
+                .render();
+            assert_all_found(&format!("side {side} seed {seed}"), &det, &r, 2.0);
+        }
+    }
+}
+
+#[test]
+fn every_15_degrees_of_in_plane_rotation() {
+    let det = detector();
+    let g = random_grid(GridSize::DEFAULT, 7);
+    for step in 0..24 {
+        let roll = step as f32 * 15.0;
+        let r = facing(g.clone(), 150.0, CENTRE, roll)
+            .noise(3.0)
+            .seed(step)
+            .render();
+        assert_all_found(&format!("roll {roll}"), &det, &r, 1.0);
+    }
+}
+
+#[test]
+fn out_of_plane_tilt_up_to_60_degrees() {
+    let det = detector();
+    let g = random_grid(GridSize::DEFAULT, 8);
+    for (yaw, pitch) in [
+        (0.0, 0.0),
+        (30.0, 0.0),
+        (45.0, 0.0),
+        (60.0, 0.0),
+        (0.0, 60.0),
+        (-60.0, 0.0),
+        (0.0, -45.0),
+        (40.0, 40.0),
+        (-30.0, 50.0),
+    ] {
+        for roll in [0.0, 30.0] {
+            let m = MarkerPlacement::at_distance(g.clone(), 0.2, 0.9).angles(yaw, pitch, roll);
+            let r = Scene::new().marker(m).noise(2.0).seed(1).render();
+            assert_all_found(
+                &format!("yaw {yaw} pitch {pitch} roll {roll}"),
+                &det,
+                &r,
+                1.0,
+            );
+        }
+    }
+}
+
+#[test]
+fn marker_side_from_400_down_to_48_px_with_mild_noise() {
+    let det = detector();
+    for (i, side) in [400.0, 300.0, 200.0, 150.0, 100.0, 80.0, 64.0, 56.0, 48.0]
+        .into_iter()
+        .enumerate()
+    {
+        let g = random_grid(GridSize::DEFAULT, 20 + i as u64);
+        let r = facing(g, side, CENTRE, 5.0 + 17.0 * i as f32)
+            .noise(3.0)
+            .seed(i as u64)
+            .render();
+        assert_all_found(&format!("side {side}"), &det, &r, 1.0);
+    }
+}
+
+#[test]
+fn dark_bright_and_gradient_lighting() {
+    let det = detector();
+    let g = random_grid(GridSize::DEFAULT, 30);
+    for (name, light) in [
+        ("dark", Lighting::dark()),
+        ("bright", Lighting::bright()),
+        ("gradient", Lighting::strong_gradient()),
+        (
+            "vertical gradient",
+            Lighting::default().with_gradient(0.0, 0.9 / 360.0),
+        ),
+    ] {
+        for (side, centre) in [
+            (200.0, CENTRE),
+            (100.0, Vec2::new(150.0, 200.0)),
+            (120.0, Vec2::new(800.0, 560.0)),
+        ] {
+            let r = facing(g.clone(), side, centre, 20.0)
+                .lighting(light)
+                .noise(2.0)
+                .seed(3)
+                .render();
+            assert_all_found(&format!("{name} side {side} at {centre}"), &det, &r, 1.0);
+        }
+    }
+}
+
+#[test]
+fn all_four_backgrounds_including_white_sheet_and_tv() {
+    let det = detector();
+    for (bi, bg) in [
+        Background::Flat(90),
+        Background::clutter(),
+        Background::paper_on_table(),
+        Background::TvDistractor,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for seed in 0..4u64 {
+            let g = random_grid(GridSize::DEFAULT, 40 + seed);
+            let centre = Vec2::new(250.0 + 150.0 * seed as f32, 250.0 + 60.0 * seed as f32);
+            let r = facing(g, 110.0 + 30.0 * seed as f32, centre, 25.0 * seed as f32)
+                .background(bg.clone())
+                .noise(3.0)
+                .seed(100 * bi as u64 + seed)
+                .render();
+            assert_all_found(&format!("{} seed {seed}", bg.name()), &det, &r, 1.0);
+        }
+    }
+}
+
+#[test]
+fn several_markers_in_one_frame_are_all_found() {
+    let det = detector();
+    let places = [
+        (Vec2::new(150.0, 150.0), 160.0, 0.0),
+        (Vec2::new(480.0, 160.0), 120.0, 30.0),
+        (Vec2::new(800.0, 170.0), 180.0, -20.0),
+        (Vec2::new(200.0, 520.0), 90.0, 45.0),
+        (Vec2::new(520.0, 540.0), 200.0, 80.0),
+        (Vec2::new(830.0, 560.0), 64.0, 10.0),
+    ];
+    let mut scene = Scene::new()
+        .background(Background::clutter())
+        .noise(3.0)
+        .seed(5);
+    for (i, (c, side, roll)) in places.into_iter().enumerate() {
+        scene = scene.marker(MarkerPlacement::facing(
+            random_grid(GridSize::DEFAULT, 50 + i as u64),
+            side,
+            c,
+            roll,
+        ));
+    }
+    let r = scene.render();
+    assert_eq!(r.markers.iter().filter(|t| t.visible).count(), 6);
+    assert_all_found("six markers", &det, &r, 1.0);
+}
+
+#[test]
+fn every_grid_size_from_4x4_to_16x16_and_non_square() {
+    for (rows, cols) in [
+        (4, 4),
+        (6, 6),
+        (8, 8),
+        (12, 12),
+        (16, 16),
+        (5, 9),
+        (12, 7),
+        (4, 16),
+    ] {
+        let size = GridSize::new(rows, cols).unwrap();
+        let det = Detector::new(DetectorConfig::for_grid(size));
+        for (i, roll) in [0.0f32, 37.0, 90.0, 200.0].into_iter().enumerate() {
+            let g = random_grid(size, (rows * 100 + cols + i) as u64);
+            // At least ~6 px per cell across the larger side.
+            let side = (cols.max(rows) as f32 + 2.0) * 9.0;
+            let r = facing(g, side, CENTRE, roll)
+                .noise(2.0)
+                .seed(i as u64)
+                .render();
+            assert_all_found(&format!("{rows}x{cols} roll {roll}"), &det, &r, 1.0);
+        }
+    }
+}
+
+#[test]
+fn one_cell_quiet_zone_is_enough() {
+    let det = detector();
+    for (i, bg) in [Background::Flat(40), Background::clutter()]
+        .into_iter()
+        .enumerate()
+    {
+        let g = random_grid(GridSize::DEFAULT, 60 + i as u64);
+        let m = MarkerPlacement::facing(g, 150.0, CENTRE, 12.0).quiet(1);
+        let r = Scene::new()
+            .marker(m)
+            .background(bg)
+            .noise(3.0)
+            .seed(i as u64)
+            .render();
+        assert_all_found(&format!("quiet 1 on {}", r.markers.len()), &det, &r, 1.0);
+    }
+}
