@@ -1,8 +1,230 @@
+//! `hopdrone detect PATH...`: find markers in image files and folders of images.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context;
+use hopdrone::detect::{debug, Detection, Detector, DetectorConfig};
+use hopdrone::GridSize;
+use image::GrayImage;
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Image files (PNG, JPEG) or folders of them (read in name order).
+    #[arg(required = true, value_name = "PATH")]
+    pub paths: Vec<PathBuf>,
+    /// Data cells of the markers to read, ROWSxCOLS (the black border not counted).
+    #[arg(long, default_value = "10x10")]
+    pub grid: GridSize,
+    /// One JSON object per frame on stdout instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the stage images of every frame (PNG) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub debug_dir: Option<PathBuf>,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("'hopdrone detect' is not built yet")
+/// File extensions taken from folders.
+const IMAGE_EXTS: [&str; 3] = ["png", "jpg", "jpeg"];
+
+fn is_image_name(p: &Path) -> bool {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| IMAGE_EXTS.contains(&e.to_ascii_lowercase().as_str()))
+}
+
+/// Expands folders into their image files, sorted by name; files are kept as given.
+/// A folder that cannot be listed is an error entry for that folder.
+pub fn expand_paths(paths: &[PathBuf]) -> Vec<Result<PathBuf, (PathBuf, anyhow::Error)>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            match std::fs::read_dir(p) {
+                Ok(rd) => {
+                    let mut files: Vec<PathBuf> = rd
+                        .filter_map(|e| e.ok().map(|e| e.path()))
+                        .filter(|f| f.is_file() && is_image_name(f))
+                        .collect();
+                    files.sort();
+                    out.extend(files.into_iter().map(Ok));
+                }
+                Err(e) => out.push(Err((
+                    p.clone(),
+                    anyhow::Error::new(e).context("cannot list folder"),
+                ))),
+            }
+        } else {
+            out.push(Ok(p.clone()));
+        }
+    }
+    out
+}
+
+/// A sequence of grey frames from one input. The only place that knows input formats, so that
+/// the video module's `.h264` source can be plugged in here.
+pub type Frames = Box<dyn Iterator<Item = anyhow::Result<GrayImage>>>;
+
+/// Opens one input as frames (an image file is a single frame).
+pub fn open_frames(path: &Path) -> anyhow::Result<Frames> {
+    let img = image::open(path)
+        .with_context(|| {
+            format!(
+                "cannot read '{}' as an image: give a PNG or JPEG file, or a folder of them",
+                path.display()
+            )
+        })?
+        .into_luma8();
+    Ok(Box::new(std::iter::once(Ok(img))))
+}
+
+#[derive(serde::Serialize)]
+struct JsonDetection {
+    corners: [[f32; 2]; 4],
+    bits: String,
+    rows: usize,
+    cols: usize,
+    margin: f32,
+}
+
+#[derive(serde::Serialize)]
+struct JsonFrame<'a> {
+    source: &'a str,
+    frame: usize,
+    width: u32,
+    height: u32,
+    detections: Vec<JsonDetection>,
+    detect_ms: f64,
+}
+
+fn json_detection(d: &Detection) -> JsonDetection {
+    JsonDetection {
+        corners: d.corners.map(|c| [c.x, c.y]),
+        bits: d.bits.to_bit_string(),
+        rows: d.rows,
+        cols: d.cols,
+        margin: d.margin,
+    }
+}
+
+/// One JSON line for a frame (the stable wire format of `hopdrone detect --json`).
+pub fn frame_json(
+    source: &str,
+    frame: usize,
+    img: &GrayImage,
+    dets: &[Detection],
+    detect_ms: f64,
+) -> String {
+    let f = JsonFrame {
+        source,
+        frame,
+        width: img.width(),
+        height: img.height(),
+        detections: dets.iter().map(json_detection).collect(),
+        detect_ms: (detect_ms * 1000.0).round() / 1000.0,
+    };
+    serde_json::to_string(&f).expect("plain data serialises")
+}
+
+fn write_debug(
+    dir: &Path,
+    path: &Path,
+    frame: usize,
+    det: &Detector,
+    img: &GrayImage,
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create debug folder '{}'", dir.display()))?;
+    let (dets, _, trace) = det.detect_traced(img);
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("frame");
+    for (name, pic) in debug::stage_images(img, &trace, &dets, det.config().grid) {
+        let out = dir.join(format!("{stem}-{frame:04}-{name}.png"));
+        pic.save(&out)
+            .with_context(|| format!("cannot write '{}'", out.display()))?;
+    }
+    Ok(())
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let det = Detector::new(DetectorConfig::for_grid(args.grid));
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let mut failed = 0usize;
+    let mut report = |path: &Path, e: anyhow::Error| {
+        eprintln!("error: {}: {e:#}", path.display());
+        failed += 1;
+    };
+    for item in expand_paths(&args.paths) {
+        let path = match item {
+            Ok(p) => p,
+            Err((p, e)) => {
+                report(&p, e);
+                continue;
+            }
+        };
+        let frames = match open_frames(&path) {
+            Ok(f) => f,
+            Err(e) => {
+                report(&path, e);
+                continue;
+            }
+        };
+        let source = path.display().to_string();
+        for (index, frame) in frames.enumerate() {
+            let img = match frame {
+                Ok(img) => img,
+                Err(e) => {
+                    report(&path, e.context(format!("frame {index}")));
+                    continue;
+                }
+            };
+            let t = Instant::now();
+            let dets = det.detect(&img);
+            let ms = t.elapsed().as_secs_f64() * 1e3;
+            if args.json {
+                writeln!(out, "{}", frame_json(&source, index, &img, &dets, ms))?;
+            } else {
+                writeln!(
+                    out,
+                    "{source} [frame {index}] {}x{}: {} marker{} in {ms:.2} ms",
+                    img.width(),
+                    img.height(),
+                    dets.len(),
+                    if dets.len() == 1 { "" } else { "s" }
+                )?;
+                for (i, d) in dets.iter().enumerate() {
+                    let c: Vec<String> = d
+                        .corners
+                        .iter()
+                        .map(|p| format!("({:.1}, {:.1})", p.x, p.y))
+                        .collect();
+                    writeln!(
+                        out,
+                        "  #{i} {}x{} margin {:.2} corners {} bits {}",
+                        d.rows,
+                        d.cols,
+                        d.margin,
+                        c.join(" "),
+                        d.bits.to_bit_string()
+                    )?;
+                }
+            }
+            if let Some(dir) = &args.debug_dir {
+                if let Err(e) = write_debug(dir, &path, index, &det, &img) {
+                    report(&path, e);
+                }
+            }
+        }
+    }
+    out.flush()?;
+    if failed > 0 {
+        eprintln!(
+            "{failed} input{} failed",
+            if failed == 1 { "" } else { "s" }
+        );
+        Ok(ExitCode::from(super::EXIT_FAILURE))
+    } else {
+        Ok(ExitCode::SUCCESS)
+    }
 }

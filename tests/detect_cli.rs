@@ -1,0 +1,143 @@
+//! `hopdrone detect` end to end: JSON format, folders in name order, bad files, debug images.
+mod common_detect;
+use common_detect::*;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use glam::Vec2;
+use hopdrone::GridSize;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hopdrone-detect-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn hopdrone() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+}
+
+#[test]
+fn json_lines_for_a_folder_in_name_order_and_bad_files_reported() {
+    let dir = temp_dir("json");
+    let g = random_grid(GridSize::DEFAULT, 77);
+    let r = facing(g.clone(), 180.0, Vec2::new(480.0, 360.0), 0.0).render();
+    r.image.save(dir.join("b-marker.png")).unwrap();
+    let empty = hopdrone::render::scene::Scene::new().render();
+    empty.image.save(dir.join("a-empty.png")).unwrap();
+    std::fs::write(dir.join("notes.txt"), "not an image").unwrap();
+    let bad = dir.join("broken.png");
+    std::fs::write(&bad, b"\x89PNG garbage").unwrap();
+
+    let out = hopdrone()
+        .arg("detect")
+        .arg("--json")
+        .arg(&dir)
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a failed file makes the exit code non-zero"
+    );
+    assert!(
+        stderr.contains("broken.png"),
+        "error names the file: {stderr}"
+    );
+    let lines: Vec<serde_json::Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // broken.png appears twice (inside the folder and named), both fail; the txt file is skipped.
+    assert_eq!(lines.len(), 2, "{stdout}");
+    assert!(lines[0]["source"]
+        .as_str()
+        .unwrap()
+        .ends_with("a-empty.png"));
+    assert_eq!(lines[0]["detections"].as_array().unwrap().len(), 0);
+    let f = &lines[1];
+    assert!(f["source"].as_str().unwrap().ends_with("b-marker.png"));
+    assert_eq!(f["frame"], 0);
+    assert_eq!(
+        (f["width"].as_u64(), f["height"].as_u64()),
+        (Some(960), Some(720))
+    );
+    assert!(f["detect_ms"].as_f64().unwrap() > 0.0);
+    let d = &f["detections"][0];
+    assert_eq!(d["bits"].as_str().unwrap(), g.to_bit_string());
+    assert_eq!(
+        (d["rows"].as_u64(), d["cols"].as_u64()),
+        (Some(10), Some(10))
+    );
+    assert!(d["margin"].as_f64().unwrap() > 0.5);
+    let c0 = &d["corners"][0];
+    let t0 = r.markers[0].corners[0];
+    assert!((c0[0].as_f64().unwrap() - t0.x as f64).abs() < 0.5);
+    assert!((c0[1].as_f64().unwrap() - t0.y as f64).abs() < 0.5);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn human_summary_grid_option_and_debug_images() {
+    let dir = temp_dir("debug");
+    let size = GridSize::new(6, 6).unwrap();
+    let g = random_grid(size, 5);
+    let r = facing(g.clone(), 150.0, Vec2::new(400.0, 300.0), 20.0).render();
+    let img = dir.join("six.png");
+    r.image.save(&img).unwrap();
+    let dbg = dir.join("stages");
+    let out = hopdrone()
+        .args(["detect", "--grid", "6x6", "--debug-dir"])
+        .arg(&dbg)
+        .arg(&img)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("1 marker in"), "{stdout}");
+    assert!(stdout.contains("6x6"));
+    let mut names: Vec<String> = std::fs::read_dir(&dbg)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    for stage in [
+        "1-gray",
+        "2-search",
+        "3-threshold",
+        "4-contours",
+        "5-candidates",
+        "6-rectified-0",
+        "7-grid-0",
+    ] {
+        assert!(
+            names.iter().any(|n| n == &format!("six-0000-{stage}.png")),
+            "{stage} missing in {names:?}"
+        );
+    }
+    // Without the right grid, nothing is read.
+    let out = hopdrone()
+        .args(["detect", "--json"])
+        .arg(&img)
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["detections"].as_array().unwrap().len(), 0);
+    // A missing file is named.
+    let out = hopdrone()
+        .args(["detect", "/nonexistent/x.png"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.png"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
