@@ -1,1 +1,66 @@
-//! Video ingest: Annex-B H.264 from UDP datagrams or files, reassembled and decoded to grayscale frames.
+//! Video ingest: Annex-B H.264 from UDP datagrams or files, reassembled and decoded to grayscale
+//! frames, always handing the consumer the newest one.
+//!
+//! The stages, each usable alone: [`nal::NalSplitter`] (bytes → NAL units),
+//! [`assemble::FrameAssembler`] (datagrams → access units, Tello 1460-byte rule with a
+//! start-code fallback), [`decode::Decoder`] (openh264 → `GrayImage` luma, with loss recovery),
+//! [`latest::Latest`] (newest-frame slot), and [`source`] (UDP, `.h264` file and image sources
+//! behind [`source::FrameSource`]). [`encode`] is the other direction, for the simulator and tests.
+
+pub mod assemble;
+pub mod decode;
+pub mod encode;
+pub mod latest;
+pub mod nal;
+pub mod source;
+pub mod sps;
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::Duration;
+
+pub use assemble::{AccessUnit, FrameAssembler};
+pub use decode::{Decoder, DecoderStats};
+pub use encode::{packetize, Encoder, EncoderSettings};
+pub use latest::Latest;
+pub use source::{Frame, FrameSource, H264FileSource, ImageSource, UdpConfig, UdpSource};
+
+/// Everything that can go wrong between the wire (or the disk) and a frame.
+#[derive(Debug, thiserror::Error)]
+pub enum VideoError {
+    #[error(
+        "the stream uses the H.264 {name} profile (profile_idc {profile_idc}), which openh264 \
+         cannot decode; re-encode it as Baseline or Main without B-frames \
+         (e.g. ffmpeg -c:v libx264 -profile:v main -bf 0)"
+    )]
+    UnsupportedProfile { profile_idc: u8, name: &'static str },
+    #[error("malformed sequence parameter set ({0}); the stream is corrupt or not H.264")]
+    MalformedSps(String),
+    #[error("{0}")]
+    Codec(String),
+    #[error("could not read {path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("could not bind the video port {addr}: {source}; is another program (or hopdrone) using it?")]
+    Bind {
+        addr: SocketAddr,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("could not read image {path}: {source}; PNG and JPEG are supported")]
+    Image {
+        path: PathBuf,
+        #[source]
+        source: image::ImageError,
+    },
+    #[error("no PNG or JPEG images in folder {0}")]
+    NoImages(PathBuf),
+    #[error(
+        "no video frame on {addr} for {waited:?}; was `streamon` sent, and is this computer on \
+         the drone's Wi-Fi?"
+    )]
+    NoVideo { addr: SocketAddr, waited: Duration },
+}

@@ -1,0 +1,215 @@
+//! openh264 encoding of grayscale frames, and Tello-style packetizing: what the simulator
+//! streams and what the tests decode.
+//!
+//! A gray frame goes in as the Y plane with constant 128 chroma (no colour), so encoding needs
+//! no conversion; the chroma buffers are allocated once.
+
+use image::GrayImage;
+use openh264::encoder::{
+    BitRate, EncoderConfig as H264Config, FrameRate, FrameType, IntraFramePeriod, Profile,
+    RateControlMode, UsageType,
+};
+use openh264::formats::YUVSource;
+
+use super::nal::{nal_type, split_all, Nal};
+use super::VideoError;
+
+/// Encoder settings; the defaults resemble the Tello's stream.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EncoderSettings {
+    /// Target bit rate in bits per second (the Tello streams about 4 Mbit/s).
+    pub bitrate_bps: u32,
+    /// Frame rate the rate control plans for.
+    pub fps: f32,
+    /// An IDR picture every this many frames (0: only the first). Short intervals recover
+    /// from loss sooner at the cost of bits.
+    pub idr_interval: u32,
+}
+
+impl Default for EncoderSettings {
+    fn default() -> Self {
+        EncoderSettings {
+            bitrate_bps: 4_000_000,
+            fps: 30.0,
+            idr_interval: 30,
+        }
+    }
+}
+
+/// One encoded picture.
+#[derive(Debug, Clone)]
+pub struct EncodedFrame {
+    /// Annex-B bytes: SPS and PPS first when `is_idr`, then the slices.
+    pub data: Vec<u8>,
+    pub is_idr: bool,
+}
+
+/// Encodes gray frames to a Baseline H.264 stream in which every IDR is preceded by its SPS
+/// and PPS, so a receiver can join at any key frame (as with the Tello).
+pub struct Encoder {
+    inner: openh264::encoder::Encoder,
+    source: GraySource,
+    params: Vec<u8>,
+    settings: EncoderSettings,
+    frames: u64,
+}
+
+impl std::fmt::Debug for Encoder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Encoder")
+            .field("settings", &self.settings)
+            .field("frames", &self.frames)
+            .finish()
+    }
+}
+
+impl Encoder {
+    /// An encoder for frames of `width`×`height` (both even, as 4:2:0 requires).
+    pub fn new(width: u32, height: u32, settings: EncoderSettings) -> Result<Self, VideoError> {
+        if width == 0 || height == 0 || width % 2 == 1 || height % 2 == 1 {
+            return Err(VideoError::Codec(format!(
+                "cannot encode {width}x{height}: width and height must be even and non-zero"
+            )));
+        }
+        let config = H264Config::new()
+            .bitrate(BitRate::from_bps(settings.bitrate_bps))
+            .max_frame_rate(FrameRate::from_hz(settings.fps))
+            .rate_control_mode(RateControlMode::Bitrate)
+            .usage_type(UsageType::CameraVideoRealTime)
+            .profile(Profile::Baseline)
+            .skip_frames(false)
+            .scene_change_detect(false)
+            .num_threads(1)
+            .intra_frame_period(IntraFramePeriod::from_num_frames(settings.idr_interval));
+        let inner = openh264::encoder::Encoder::with_api_config(
+            openh264::OpenH264API::from_source(),
+            config,
+        )
+        .map_err(|e| VideoError::Codec(format!("could not create the openh264 encoder: {e}")))?;
+        Ok(Encoder {
+            inner,
+            source: GraySource::new(width as usize, height as usize),
+            params: Vec::new(),
+            settings,
+            frames: 0,
+        })
+    }
+
+    pub fn settings(&self) -> EncoderSettings {
+        self.settings
+    }
+
+    /// Makes the next frame an IDR (for a receiver that just joined).
+    pub fn force_idr(&mut self) {
+        self.inner.force_intra_frame();
+    }
+
+    /// Encodes one frame, which must have the size given to [`Encoder::new`].
+    pub fn encode(&mut self, frame: &GrayImage) -> Result<EncodedFrame, VideoError> {
+        let (w, h) = (self.source.width, self.source.height);
+        if frame.width() as usize != w || frame.height() as usize != h {
+            return Err(VideoError::Codec(format!(
+                "frame is {}x{}, the encoder was made for {w}x{h}",
+                frame.width(),
+                frame.height()
+            )));
+        }
+        self.source.y.copy_from_slice(frame.as_raw());
+        let bs = self
+            .inner
+            .encode(&self.source)
+            .map_err(|e| VideoError::Codec(format!("openh264 failed to encode a frame: {e}")))?;
+        let is_idr = matches!(bs.frame_type(), FrameType::IDR);
+        let raw = bs.to_vec();
+        self.frames += 1;
+        let nals = split_all(&raw);
+        let has_params = nals.iter().any(|n| n.nal_type() == nal_type::SPS);
+        if has_params {
+            self.params.clear();
+            for n in nals.iter().filter(|n| !n.is_vcl()) {
+                self.params.extend_from_slice(n.annex_b());
+            }
+        }
+        let data = if is_idr && !has_params && !self.params.is_empty() {
+            let mut d = self.params.clone();
+            d.extend_from_slice(&raw);
+            d
+        } else {
+            raw
+        };
+        Ok(EncodedFrame { data, is_idr })
+    }
+}
+
+/// The gray frame as Y, with neutral chroma.
+struct GraySource {
+    width: usize,
+    height: usize,
+    y: Vec<u8>,
+    uv: Vec<u8>,
+}
+
+impl GraySource {
+    fn new(width: usize, height: usize) -> Self {
+        GraySource {
+            width,
+            height,
+            y: vec![0; width * height],
+            uv: vec![128; (width / 2) * (height / 2)],
+        }
+    }
+}
+
+impl YUVSource for GraySource {
+    fn dimensions(&self) -> (usize, usize) {
+        (self.width, self.height)
+    }
+    fn strides(&self) -> (usize, usize, usize) {
+        (self.width, self.width / 2, self.width / 2)
+    }
+    fn y(&self) -> &[u8] {
+        &self.y
+    }
+    fn u(&self) -> &[u8] {
+        &self.uv
+    }
+    fn v(&self) -> &[u8] {
+        &self.uv
+    }
+}
+
+/// Splits an access unit into datagrams the way the Tello does: parameter sets each in their
+/// own datagram, then the picture in datagrams of `max` bytes, the last one always shorter than
+/// `max` (a frame whose size is an exact multiple gets a 1-byte tail) so the receiver's frame
+/// rule holds.
+pub fn packetize(access_unit: &[u8], max: usize) -> Vec<Vec<u8>> {
+    let max = max.max(2);
+    let nals = split_all(access_unit);
+    let mut out = Vec::new();
+    let mut rest: Vec<u8> = Vec::with_capacity(access_unit.len());
+    let mut leading = true;
+    for n in &nals {
+        if leading && !n.is_vcl() && n.annex_b().len() < max {
+            out.push(n.annex_b().to_vec());
+        } else {
+            leading = false;
+            rest.extend_from_slice(n.annex_b());
+        }
+    }
+    if rest.is_empty() {
+        return out;
+    }
+    let mut chunks: Vec<Vec<u8>> = rest.chunks(max).map(<[u8]>::to_vec).collect();
+    if rest.len() % max == 0 {
+        let last = chunks.last_mut().expect("rest is not empty");
+        let tail = last.split_off(max - 1);
+        chunks.push(tail);
+    }
+    out.extend(chunks);
+    out
+}
+
+/// The NAL units of an encoded frame (convenience for tests and tools).
+pub fn nal_units(frame: &EncodedFrame) -> Vec<Nal> {
+    split_all(&frame.data)
+}

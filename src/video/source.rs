@@ -1,0 +1,437 @@
+//! Where frames come from, behind one trait: the drone's UDP stream, an `.h264` file, or image
+//! files and folders. Consumers (detector, pilot, CLI) do not care which.
+
+use std::fs::File;
+use std::io::Read;
+use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use image::GrayImage;
+
+use super::assemble::{AssemblerStats, FrameAssembler, TELLO_DATAGRAM};
+use super::decode::{Decoder, DecoderStats};
+use super::latest::{Latest, LatestStats, WaitError};
+use super::VideoError;
+
+/// One grayscale frame.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    /// Position in the source: picture number in a stream (dropped pictures count too, so the
+    /// numbers match the file), file number in a folder.
+    pub index: u64,
+    pub image: GrayImage,
+    /// When the last datagram of the frame arrived (for files: when it was read); the pilot
+    /// measures frame-to-command latency from here.
+    pub arrived: Instant,
+}
+
+/// Counters of a source, for logs and the end-of-run report.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SourceStats {
+    pub decoder: DecoderStats,
+    pub assembler: AssemblerStats,
+    /// Frames decoded but replaced by a newer one before the consumer took them.
+    pub skipped: u64,
+}
+
+/// A source of grayscale frames.
+pub trait FrameSource {
+    /// The next frame; `Ok(None)` when a finite source is exhausted (or a live one has stopped).
+    /// An `Err` concerns one frame or a wait; calling again continues with the next.
+    fn next_frame(&mut self) -> Result<Option<Frame>, VideoError>;
+
+    /// Counters so far.
+    fn stats(&self) -> SourceStats;
+
+    /// What this source reads, for messages.
+    fn describe(&self) -> String;
+}
+
+/// Opens a path as a source: `.h264`/`.264`/`.h26l` files as video, folders and other files
+/// as images.
+pub fn open_path(path: &Path) -> Result<Box<dyn FrameSource + Send>, VideoError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("h264" | "264" | "h26l") if !path.is_dir() => {
+            Ok(Box::new(H264FileSource::open(path)?))
+        }
+        _ => Ok(Box::new(ImageSource::open(path)?)),
+    }
+}
+
+/// An Annex-B `.h264` file, decoded picture by picture.
+pub struct H264FileSource {
+    path: PathBuf,
+    file: Option<File>,
+    assembler: FrameAssembler,
+    decoder: Decoder,
+    chunk: Vec<u8>,
+    pictures: u64,
+    done: bool,
+}
+
+impl H264FileSource {
+    pub fn open(path: &Path) -> Result<Self, VideoError> {
+        let file = File::open(path).map_err(|source| VideoError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Ok(H264FileSource {
+            path: path.to_path_buf(),
+            file: Some(file),
+            assembler: FrameAssembler::stream(),
+            decoder: Decoder::new()?,
+            chunk: vec![0; 64 * 1024],
+            pictures: 0,
+            done: false,
+        })
+    }
+}
+
+impl FrameSource for H264FileSource {
+    fn next_frame(&mut self) -> Result<Option<Frame>, VideoError> {
+        loop {
+            if self.done {
+                return Ok(None);
+            }
+            if let Some(unit) = self.assembler.pop() {
+                let index = self.pictures;
+                if unit.has_picture() {
+                    self.pictures += 1;
+                }
+                match self.decoder.decode_unit(&unit) {
+                    Ok(Some(image)) => {
+                        return Ok(Some(Frame {
+                            index,
+                            image,
+                            arrived: Instant::now(),
+                        }))
+                    }
+                    Ok(None) => continue,
+                    Err(e) => {
+                        // An unsupported profile will not get better further on.
+                        self.done = true;
+                        return Err(e);
+                    }
+                }
+            }
+            match self.file.as_mut() {
+                None => {
+                    self.done = true;
+                }
+                Some(f) => match f.read(&mut self.chunk) {
+                    Ok(0) => {
+                        self.file = None;
+                        self.assembler.finish(Instant::now());
+                    }
+                    Ok(n) => self.assembler.push_bytes(&self.chunk[..n], Instant::now()),
+                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                    Err(source) => {
+                        self.done = true;
+                        return Err(VideoError::Io {
+                            path: self.path.clone(),
+                            source,
+                        });
+                    }
+                },
+            }
+        }
+    }
+
+    fn stats(&self) -> SourceStats {
+        SourceStats {
+            decoder: self.decoder.stats().clone(),
+            assembler: self.assembler.stats(),
+            skipped: 0,
+        }
+    }
+
+    fn describe(&self) -> String {
+        format!("H.264 file {}", self.path.display())
+    }
+}
+
+/// One image file, or every PNG/JPEG in a folder in name order.
+#[derive(Debug)]
+pub struct ImageSource {
+    what: PathBuf,
+    files: Vec<PathBuf>,
+    next: usize,
+}
+
+impl ImageSource {
+    pub fn open(path: &Path) -> Result<Self, VideoError> {
+        let io = |source| VideoError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let meta = std::fs::metadata(path).map_err(io)?;
+        let files = if meta.is_dir() {
+            let mut files = Vec::new();
+            for entry in std::fs::read_dir(path).map_err(io)? {
+                let p = entry.map_err(io)?.path();
+                if p.is_file() && is_image(&p) {
+                    files.push(p);
+                }
+            }
+            files.sort();
+            if files.is_empty() {
+                return Err(VideoError::NoImages(path.to_path_buf()));
+            }
+            files
+        } else {
+            vec![path.to_path_buf()]
+        };
+        Ok(ImageSource {
+            what: path.to_path_buf(),
+            files,
+            next: 0,
+        })
+    }
+
+    /// The files this source will read, in order.
+    pub fn files(&self) -> &[PathBuf] {
+        &self.files
+    }
+}
+
+fn is_image(p: &Path) -> bool {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "png" | "jpg" | "jpeg"))
+}
+
+impl FrameSource for ImageSource {
+    fn next_frame(&mut self) -> Result<Option<Frame>, VideoError> {
+        let Some(path) = self.files.get(self.next).cloned() else {
+            return Ok(None);
+        };
+        let index = self.next as u64;
+        self.next += 1;
+        let img = image::open(&path).map_err(|source| VideoError::Image {
+            path: path.clone(),
+            source,
+        })?;
+        Ok(Some(Frame {
+            index,
+            image: img.into_luma8(),
+            arrived: Instant::now(),
+        }))
+    }
+
+    fn stats(&self) -> SourceStats {
+        SourceStats::default()
+    }
+
+    fn describe(&self) -> String {
+        format!("images {}", self.what.display())
+    }
+}
+
+/// Settings of the UDP video source.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UdpConfig {
+    /// Where to listen; the Tello sends to port 11111 of the host.
+    pub bind: SocketAddr,
+    /// Full datagram size of the sender (a shorter datagram ends a frame).
+    pub datagram_size: usize,
+    /// Accept datagrams only from this address (the drone), when set.
+    pub only_from: Option<IpAddr>,
+    /// How long [`FrameSource::next_frame`] waits before reporting that no video arrives.
+    pub frame_timeout: Duration,
+}
+
+impl Default for UdpConfig {
+    fn default() -> Self {
+        UdpConfig {
+            bind: SocketAddr::new(IpAddr::V4(Ipv4Addr::UNSPECIFIED), 11111),
+            datagram_size: TELLO_DATAGRAM,
+            only_from: None,
+            frame_timeout: Duration::from_secs(2),
+        }
+    }
+}
+
+/// Bytes read per datagram: more than the Tello's 1460, so an oversized one is noticed.
+pub const RECV_BUFFER: usize = 2048;
+
+struct Shared {
+    stats: Mutex<SourceStats>,
+    error: Mutex<Option<VideoError>>,
+}
+
+/// The live UDP stream: a thread receives, assembles and decodes, keeping only the newest
+/// frame; [`FrameSource::next_frame`] takes it.
+pub struct UdpSource {
+    config: UdpConfig,
+    local: SocketAddr,
+    latest: Arc<Latest<Frame>>,
+    shared: Arc<Shared>,
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl UdpSource {
+    /// Binds the socket and starts the decoder thread.
+    pub fn bind(config: UdpConfig) -> Result<Self, VideoError> {
+        let bind_err = |source| VideoError::Bind {
+            addr: config.bind,
+            source,
+        };
+        let socket = UdpSocket::bind(config.bind).map_err(bind_err)?;
+        socket
+            .set_read_timeout(Some(Duration::from_millis(50)))
+            .map_err(bind_err)?;
+        let local = socket.local_addr().map_err(bind_err)?;
+        let decoder = Decoder::new()?;
+        let latest = Arc::new(Latest::new());
+        let shared = Arc::new(Shared {
+            stats: Mutex::new(SourceStats::default()),
+            error: Mutex::new(None),
+        });
+        let stop = Arc::new(AtomicBool::new(false));
+        let thread = {
+            let (latest, shared, stop) = (latest.clone(), shared.clone(), stop.clone());
+            let cfg = config.clone();
+            std::thread::Builder::new()
+                .name("video-udp".into())
+                .spawn(move || receive_loop(socket, cfg, decoder, &latest, &shared, &stop))
+                .map_err(|e| VideoError::Codec(format!("could not start the video thread: {e}")))?
+        };
+        Ok(UdpSource {
+            config,
+            local,
+            latest,
+            shared,
+            stop,
+            thread: Some(thread),
+        })
+    }
+
+    /// The address actually bound (useful with port 0).
+    pub fn local_addr(&self) -> SocketAddr {
+        self.local
+    }
+
+    /// The newest-frame slot, for a consumer that wants to poll it directly.
+    pub fn latest(&self) -> Arc<Latest<Frame>> {
+        self.latest.clone()
+    }
+
+    /// Slot counters (published, taken, skipped).
+    pub fn slot_stats(&self) -> LatestStats {
+        self.latest.stats()
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+fn receive_loop(
+    socket: UdpSocket,
+    cfg: UdpConfig,
+    mut decoder: Decoder,
+    latest: &Latest<Frame>,
+    shared: &Shared,
+    stop: &AtomicBool,
+) {
+    let mut assembler = FrameAssembler::with_datagram_size(cfg.datagram_size);
+    let mut buf = [0u8; RECV_BUFFER];
+    let mut pictures = 0u64;
+    while !stop.load(Ordering::Relaxed) {
+        let (n, from) = match socket.recv_from(&mut buf) {
+            Ok(x) => x,
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock
+                        | std::io::ErrorKind::TimedOut
+                        | std::io::ErrorKind::Interrupted
+                ) =>
+            {
+                continue
+            }
+            Err(e) => {
+                tracing::warn!("video socket error: {e}");
+                // ICMP-induced errors on some systems are transient; do not spin.
+                std::thread::sleep(Duration::from_millis(10));
+                continue;
+            }
+        };
+        if cfg.only_from.is_some_and(|ip| ip != from.ip()) {
+            tracing::debug!("ignored a video datagram from {from}");
+            continue;
+        }
+        assembler.push_datagram(&buf[..n], Instant::now());
+        while let Some(unit) = assembler.pop() {
+            let index = pictures;
+            if unit.has_picture() {
+                pictures += 1;
+            }
+            match decoder.decode_unit(&unit) {
+                Ok(Some(image)) => latest.publish(Frame {
+                    index,
+                    image,
+                    arrived: unit.arrived,
+                }),
+                Ok(None) => {}
+                Err(e) => {
+                    tracing::warn!("video: {e}");
+                    *lock(&shared.error) = Some(e);
+                }
+            }
+        }
+        let mut s = lock(&shared.stats);
+        s.decoder.clone_from(decoder.stats());
+        s.assembler = assembler.stats();
+    }
+    latest.close();
+}
+
+impl FrameSource for UdpSource {
+    fn next_frame(&mut self) -> Result<Option<Frame>, VideoError> {
+        if let Some(e) = lock(&self.shared.error).take() {
+            return Err(e);
+        }
+        match self.latest.wait(self.config.frame_timeout) {
+            Ok(f) => Ok(Some(f)),
+            Err(WaitError::Closed) => Ok(None),
+            Err(WaitError::Timeout) => {
+                if let Some(e) = lock(&self.shared.error).take() {
+                    return Err(e);
+                }
+                Err(VideoError::NoVideo {
+                    addr: self.local,
+                    waited: self.config.frame_timeout,
+                })
+            }
+        }
+    }
+
+    fn stats(&self) -> SourceStats {
+        let mut s = lock(&self.shared.stats).clone();
+        s.skipped = self.latest.stats().skipped;
+        s
+    }
+
+    fn describe(&self) -> String {
+        format!("UDP video on {}", self.local)
+    }
+}
+
+impl Drop for UdpSource {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
