@@ -246,24 +246,20 @@ impl NalSplitter {
             }
             i += 1;
         }
-        // Keep at most two unscanned-context bytes in junk mode; bound the unit size otherwise.
-        if !self.in_nal || self.discarding {
-            let keep = self.buf.len().min(2);
+        // Outside a unit only a trailing run of zeros can matter (the start of a start code
+        // split across pushes); inside an overflowing unit the same holds.
+        if !self.in_nal || self.discarding || self.buf.len() > self.max_nal {
+            if self.in_nal && !self.discarding {
+                self.stats.oversized += 1;
+                self.discarding = true;
+            }
+            let zeros = self.buf.iter().rev().take_while(|&&b| b == 0).count();
+            let keep = zeros.min(3);
+            self.stats.junk_bytes += (self.buf.len() - zeros) as u64;
             let cut = self.buf.len() - keep;
-            self.stats.junk_bytes += cut as u64;
             self.buf.drain(..cut);
-            self.scanned = self.buf.len();
-        } else if self.buf.len() > self.max_nal {
-            self.stats.oversized += 1;
-            self.discarding = true;
-            let keep = 2;
-            let cut = self.buf.len() - keep;
-            self.stats.junk_bytes += cut as u64;
-            self.buf.drain(..cut);
-            self.scanned = self.buf.len();
-        } else {
-            self.scanned = self.buf.len();
         }
+        self.scanned = self.buf.len();
     }
 
     /// Emits `buf[..end]` as a unit (trailing zeros removed) unless it is empty or discarded.

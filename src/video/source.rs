@@ -376,7 +376,10 @@ fn receive_loop(
             if unit.has_picture() {
                 pictures += 1;
             }
-            match decoder.decode_unit(&unit) {
+            let result = decoder.decode_unit(&unit);
+            // Counters first, so a consumer that just got the frame sees them up to date.
+            update_stats(shared, &decoder, &assembler);
+            match result {
                 Ok(Some(image)) => latest.publish(Frame {
                     index,
                     image,
@@ -389,11 +392,15 @@ fn receive_loop(
                 }
             }
         }
-        let mut s = lock(&shared.stats);
-        s.decoder.clone_from(decoder.stats());
-        s.assembler = assembler.stats();
+        update_stats(shared, &decoder, &assembler);
     }
     latest.close();
+}
+
+fn update_stats(shared: &Shared, decoder: &Decoder, assembler: &FrameAssembler) {
+    let mut s = lock(&shared.stats);
+    s.decoder.clone_from(decoder.stats());
+    s.assembler = assembler.stats();
 }
 
 impl FrameSource for UdpSource {

@@ -1,0 +1,661 @@
+//! Video pipeline tests on real encoded streams: openh264-encoded marker sequences (made here)
+//! and the x264 clips in testdata/. Network traffic stays on 127.0.0.1.
+
+use std::net::UdpSocket;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+use hopdrone::video::assemble::{Boundary, FrameAssembler};
+use hopdrone::video::decode::Decoder;
+use hopdrone::video::encode::{packetize, Encoder, EncoderSettings};
+use hopdrone::video::nal::NalSplitter;
+use hopdrone::video::source::{FrameSource, H264FileSource, ImageSource, UdpConfig, UdpSource};
+use hopdrone::video::VideoError;
+use hopdrone::{BitGrid, GridSize};
+use image::{GrayImage, Luma};
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+// ---------------------------------------------------------------------------------------------
+// Fixtures: marker frames drawn with exact cells, so the cells can be read back after coding.
+
+/// A marker placed in a synthetic frame.
+#[derive(Clone)]
+struct Placed {
+    grid: BitGrid,
+    /// Top-left of the black border, pixels.
+    x: u32,
+    y: u32,
+    cell: u32,
+}
+
+fn grid(seed: u64) -> BitGrid {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let size = GridSize::DEFAULT;
+    let bits = (0..size.cells()).map(|_| rng.random_bool(0.5)).collect();
+    BitGrid::new(size, bits).unwrap()
+}
+
+/// Frame `t` of a sequence: a lit gradient background, a marker that moves and one that stays.
+fn scene(w: u32, h: u32, t: u32) -> (GrayImage, Vec<Placed>) {
+    let cell = (w / 48).max(4);
+    let side = cell * 12;
+    // The moving marker stays in the left half, the fixed one sits top right: never overlapping.
+    let moving = Placed {
+        grid: grid(1),
+        x: cell + (w / 10 + 7 * t) % (w / 2 - side - 2 * cell),
+        y: cell + (h / 8 + 3 * t) % (h - side - 2 * cell),
+        cell,
+    };
+    let fixed = Placed {
+        grid: grid(2),
+        x: w - side - 2 * cell,
+        y: 2 * cell,
+        cell,
+    };
+    let mut img = GrayImage::from_fn(w, h, |x, y| {
+        Luma([(70 + (x * 90) / w + (y * 40) / h) as u8])
+    });
+    for m in [&moving, &fixed] {
+        draw(&mut img, m);
+    }
+    (img, vec![moving, fixed])
+}
+
+fn draw(img: &mut GrayImage, m: &Placed) {
+    // One white quiet cell around the border, as on paper.
+    let q = m.cell;
+    let side = m.cell * 12;
+    for y in m.y.saturating_sub(q)..(m.y + side + q).min(img.height()) {
+        for x in m.x.saturating_sub(q)..(m.x + side + q).min(img.width()) {
+            img.put_pixel(x, y, Luma([235]));
+        }
+    }
+    for r in 0..12 {
+        for c in 0..12 {
+            let white = (1..11).contains(&r) && (1..11).contains(&c) && m.grid.get(r - 1, c - 1);
+            let v = if white { 235 } else { 20 };
+            for dy in 0..m.cell {
+                for dx in 0..m.cell {
+                    img.put_pixel(
+                        m.x + c as u32 * m.cell + dx,
+                        m.y + r as u32 * m.cell + dy,
+                        Luma([v]),
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Reads the data cells at their centres (split at mid-grey): the marker survived coding if
+/// this gives back its grid.
+fn read_cells(img: &GrayImage, m: &Placed) -> BitGrid {
+    let size = m.grid.size();
+    let bits = (0..size.rows)
+        .flat_map(|r| (0..size.cols).map(move |c| (r, c)))
+        .map(|(r, c)| {
+            let x = m.x + (c as u32 + 1) * m.cell + m.cell / 2;
+            let y = m.y + (r as u32 + 1) * m.cell + m.cell / 2;
+            img.get_pixel(x, y)[0] > 128
+        })
+        .collect();
+    BitGrid::new(size, bits).unwrap()
+}
+
+fn mae(a: &GrayImage, b: &GrayImage) -> f64 {
+    assert_eq!(a.dimensions(), b.dimensions());
+    let s: u64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(&p, &q)| (p as i32 - q as i32).unsigned_abs() as u64)
+        .sum();
+    s as f64 / a.as_raw().len() as f64
+}
+
+/// Asserts that a decoded frame shows the source frame's markers, cell for cell.
+fn assert_markers_read(decoded: &GrayImage, markers: &[Placed], what: &str) {
+    for (i, m) in markers.iter().enumerate() {
+        assert_eq!(
+            read_cells(decoded, m),
+            m.grid,
+            "{what}: marker {i} cells differ"
+        );
+    }
+}
+
+struct Sequence {
+    frames: Vec<(GrayImage, Vec<Placed>)>,
+    /// Encoded access units, one per frame.
+    units: Vec<Vec<u8>>,
+    idr: Vec<bool>,
+}
+
+/// A 960×720 marker sequence at Tello-like settings, encoded once for all tests.
+fn tello_sequence() -> &'static Sequence {
+    static SEQ: OnceLock<Sequence> = OnceLock::new();
+    SEQ.get_or_init(|| encode_sequence(960, 720, 60, 10))
+}
+
+fn encode_sequence(w: u32, h: u32, n: u32, idr_interval: u32) -> Sequence {
+    let settings = EncoderSettings {
+        idr_interval,
+        ..EncoderSettings::default()
+    };
+    let mut enc = Encoder::new(w, h, settings).unwrap();
+    let mut seq = Sequence {
+        frames: Vec::new(),
+        units: Vec::new(),
+        idr: Vec::new(),
+    };
+    for t in 0..n {
+        let (img, markers) = scene(w, h, t);
+        let f = enc.encode(&img).unwrap();
+        seq.units.push(f.data);
+        seq.idr.push(f.is_idr);
+        seq.frames.push((img, markers));
+    }
+    seq
+}
+
+// ---------------------------------------------------------------------------------------------
+// Encoder and decoder.
+
+#[test]
+fn every_idr_carries_its_parameter_sets_and_every_frame_decodes_faithfully() {
+    let seq = tello_sequence();
+    assert_eq!(
+        seq.idr.iter().filter(|&&i| i).count(),
+        6,
+        "IDR every 10 frames"
+    );
+    let mut dec = Decoder::new().unwrap();
+    for (i, unit) in seq.units.iter().enumerate() {
+        let nals = hopdrone::video::nal::split_all(unit);
+        let types: Vec<u8> = nals.iter().map(|n| n.nal_type()).collect();
+        if seq.idr[i] {
+            assert_eq!(
+                &types[..2],
+                &[7, 8],
+                "frame {i}: SPS and PPS before the IDR"
+            );
+        }
+        let img = dec
+            .decode(unit)
+            .unwrap()
+            .unwrap_or_else(|| panic!("frame {i} did not decode: {:?}", dec.stats()));
+        let (src, markers) = &seq.frames[i];
+        assert!(
+            mae(&img, src) < 3.0,
+            "frame {i}: mean abs error {}",
+            mae(&img, src)
+        );
+        assert_markers_read(&img, markers, &format!("frame {i}"));
+    }
+    assert_eq!(dec.stats().decoded, 60);
+    assert_eq!(dec.stats().failed, 0);
+    let bytes: usize = seq.units.iter().map(Vec::len).sum();
+    let mbps = bytes as f64 * 8.0 * 30.0 / 60.0 / 1e6;
+    assert!(
+        (1.0..8.0).contains(&mbps),
+        "stream at {mbps:.2} Mbit/s, asked for 4"
+    );
+}
+
+#[test]
+fn decoding_starts_at_the_first_idr() {
+    let seq = tello_sequence();
+    let mut dec = Decoder::new().unwrap();
+    // Join mid-stream, like a receiver after `streamon`: frames 3..10 are P frames.
+    let mut first = None;
+    for (i, unit) in seq.units.iter().enumerate().skip(3) {
+        if let Some(img) = dec.decode(unit).unwrap() {
+            first.get_or_insert((i, img));
+        }
+    }
+    let (i, img) = first.expect("decoding started");
+    assert_eq!(i, 10, "first decoded frame is the first IDR seen");
+    assert_markers_read(&img, &seq.frames[10].1, "frame 10");
+    assert_eq!(dec.stats().dropped, 7, "frames 3..10 dropped, not fed");
+    assert_eq!(dec.stats().failed, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loopback UDP.
+
+fn loopback_source() -> UdpSource {
+    UdpSource::bind(UdpConfig {
+        bind: "127.0.0.1:0".parse().unwrap(),
+        frame_timeout: Duration::from_secs(3),
+        ..UdpConfig::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn a_tello_like_stream_over_loopback_udp_decodes_to_every_frame() {
+    let seq = tello_sequence();
+    let mut source = loopback_source();
+    let to = source.local_addr();
+    assert!(to.ip().is_loopback());
+    let tx = UdpSocket::bind("127.0.0.1:0").unwrap();
+    for (i, unit) in seq.units.iter().enumerate().take(30) {
+        let sent = Instant::now();
+        let datagrams = packetize(unit, 1460);
+        assert!(datagrams.iter().all(|d| d.len() <= 1460));
+        assert!(
+            datagrams.last().unwrap().len() < 1460,
+            "a short datagram ends the frame"
+        );
+        for d in &datagrams {
+            tx.send_to(d, to).unwrap();
+        }
+        // Lockstep: take each frame before sending the next, so none is skipped.
+        let frame = source
+            .next_frame()
+            .unwrap_or_else(|e| panic!("frame {i}: {e}; stats {:?}", source.stats()))
+            .expect("source is live");
+        assert_eq!(frame.index, i as u64);
+        assert!(frame.arrived >= sent && frame.arrived <= Instant::now());
+        let (src, markers) = &seq.frames[i];
+        assert!(mae(&frame.image, src) < 3.0);
+        assert_markers_read(&frame.image, markers, &format!("UDP frame {i}"));
+    }
+    let stats = source.stats();
+    assert_eq!(stats.decoder.decoded, 30);
+    assert_eq!(stats.skipped, 0);
+    assert_eq!(
+        stats.assembler.by_start_code, 0,
+        "every frame closed by its short datagram"
+    );
+}
+
+#[test]
+fn a_slow_consumer_gets_the_newest_frame_and_the_rest_are_counted_skipped() {
+    let seq = tello_sequence();
+    let mut source = loopback_source();
+    let to = source.local_addr();
+    let tx = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let n = 20;
+    for unit in seq.units.iter().take(n) {
+        for d in packetize(unit, 1460) {
+            tx.send_to(&d, to).unwrap();
+        }
+        // Pace the sender a little so the receive buffer never overflows.
+        std::thread::sleep(Duration::from_millis(3));
+    }
+    // Wait until the decoder thread has worked through everything sent.
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while source.slot_stats().published < n as u64 && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let frame = source.next_frame().unwrap().unwrap();
+    assert_eq!(
+        frame.index,
+        n as u64 - 1,
+        "the consumer sees the newest frame"
+    );
+    assert_markers_read(&frame.image, &seq.frames[n - 1].1, "newest frame");
+    let slot = source.slot_stats();
+    assert_eq!(slot.published, n as u64);
+    assert_eq!(slot.taken, 1);
+    assert_eq!(slot.skipped, n as u64 - 1);
+    assert_eq!(source.stats().skipped, n as u64 - 1);
+    // Nothing was queued: the next call waits for new video and says so.
+    match source.next_frame() {
+        Err(VideoError::NoVideo { .. }) => {}
+        other => panic!("expected NoVideo, got {other:?}"),
+    }
+}
+
+#[test]
+fn udp_source_ignores_other_senders_when_told_the_drone_address() {
+    let seq = tello_sequence();
+    let mut source = UdpSource::bind(UdpConfig {
+        bind: "127.0.0.1:0".parse().unwrap(),
+        only_from: Some("127.0.0.2".parse().unwrap()),
+        frame_timeout: Duration::from_millis(300),
+        ..UdpConfig::default()
+    })
+    .unwrap();
+    let tx = UdpSocket::bind("127.0.0.1:0").unwrap();
+    for d in packetize(&seq.units[0], 1460) {
+        tx.send_to(&d, source.local_addr()).unwrap();
+    }
+    assert!(matches!(
+        source.next_frame(),
+        Err(VideoError::NoVideo { .. })
+    ));
+    assert!(source.stats().assembler.datagrams == 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loss.
+
+#[test]
+fn with_five_percent_of_datagrams_lost_decoding_recovers_at_each_intact_idr() {
+    let seq = tello_sequence();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut asm = FrameAssembler::tello();
+    let mut dec = Decoder::new().unwrap();
+    let mut decoded: Vec<GrayImage> = Vec::new();
+    // Which frames arrived whole.
+    let mut intact = Vec::new();
+    let (mut sent, mut lost) = (0, 0);
+    let t = Instant::now();
+    for unit in &seq.units {
+        let mut whole = true;
+        for d in packetize(unit, 1460) {
+            sent += 1;
+            if rng.random_bool(0.05) {
+                lost += 1;
+                whole = false;
+                continue;
+            }
+            asm.push_datagram(&d, t);
+            while let Some(au) = asm.pop() {
+                if let Some(img) = dec.decode_unit(&au).unwrap() {
+                    decoded.push(img);
+                }
+            }
+        }
+        intact.push(whole);
+    }
+    asm.finish(t);
+    while let Some(au) = asm.pop() {
+        if let Some(img) = dec.decode_unit(&au).unwrap() {
+            decoded.push(img);
+        }
+    }
+    assert!(
+        lost > 0 && (lost as f64 / sent as f64) < 0.1,
+        "{lost} of {sent} lost"
+    );
+
+    // Identify each decoded frame by the source frame it is closest to (the marker moves).
+    let ids: Vec<usize> = decoded
+        .iter()
+        .map(|img| {
+            (0..seq.frames.len())
+                .min_by(|&a, &b| mae(img, &seq.frames[a].0).total_cmp(&mae(img, &seq.frames[b].0)))
+                .unwrap()
+        })
+        .collect();
+    // Every frame handed out is clean: its markers read exactly.
+    for (img, &id) in decoded.iter().zip(&ids) {
+        assert_markers_read(img, &seq.frames[id].1, &format!("decoded frame {id}"));
+    }
+    // Each intact IDR, and every intact frame after it up to the next loss, is decoded.
+    let mut expected = Vec::new();
+    let mut chain = false;
+    for i in 0..seq.units.len() {
+        chain = intact[i] && (seq.idr[i] || chain);
+        if chain {
+            expected.push(i);
+        }
+    }
+    let intact_idrs_after_loss = (0..seq.units.len())
+        .filter(|&i| seq.idr[i] && intact[i] && intact[..i].contains(&false))
+        .count();
+    assert!(
+        intact_idrs_after_loss >= 2,
+        "the seed must exercise recovery (intact {intact:?})"
+    );
+    for i in &expected {
+        assert!(
+            ids.contains(i),
+            "frame {i} (intact, after an intact IDR) not decoded"
+        );
+    }
+    let s = dec.stats();
+    assert!(s.failed + s.dropped > 0, "losses were noticed: {s:?}");
+    assert!(s.recoveries >= 1, "{s:?}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Splitter and assembler: property tests on real streams.
+
+/// A small openh264 stream and its NAL units as openh264 itself reports them (the oracle).
+struct SmallStream {
+    bytes: Vec<u8>,
+    nals: Vec<Vec<u8>>,
+    /// NAL payloads grouped by frame.
+    frames: Vec<Vec<Vec<u8>>>,
+}
+
+fn small_stream() -> &'static SmallStream {
+    static S: OnceLock<SmallStream> = OnceLock::new();
+    S.get_or_init(|| {
+        use openh264::encoder::{EncoderConfig, IntraFramePeriod};
+        use openh264::formats::YUVBuffer;
+        let (w, h) = (320u32, 240u32);
+        let cfg = EncoderConfig::new()
+            .skip_frames(false)
+            .intra_frame_period(IntraFramePeriod::from_num_frames(4));
+        let mut enc =
+            openh264::encoder::Encoder::with_api_config(openh264::OpenH264API::from_source(), cfg)
+                .unwrap();
+        let mut s = SmallStream {
+            bytes: Vec::new(),
+            nals: Vec::new(),
+            frames: Vec::new(),
+        };
+        for t in 0..10 {
+            let (img, _) = scene(w, h, t * 3);
+            let mut yuv = img.into_raw();
+            yuv.resize((w * h * 3 / 2) as usize, 128);
+            let bs = enc
+                .encode(&YUVBuffer::from_vec(yuv, w as usize, h as usize))
+                .unwrap();
+            let mut frame = Vec::new();
+            for l in 0..bs.num_layers() {
+                let layer = bs.layer(l).unwrap();
+                for n in 0..layer.nal_count() {
+                    let nal = layer.nal_unit(n).unwrap();
+                    s.bytes.extend_from_slice(nal);
+                    let sc = if nal.starts_with(&[0, 0, 0, 1]) { 4 } else { 3 };
+                    frame.push(nal[sc..].to_vec());
+                }
+            }
+            s.nals.extend(frame.iter().cloned());
+            s.frames.push(frame);
+        }
+        s
+    })
+}
+
+fn chunk_at<'a>(data: &'a [u8], cuts: &[usize]) -> Vec<&'a [u8]> {
+    let mut cuts: Vec<usize> = cuts.iter().map(|c| c % (data.len() + 1)).collect();
+    cuts.sort_unstable();
+    let mut out = Vec::new();
+    let mut prev = 0;
+    for c in cuts {
+        out.push(&data[prev..c]);
+        prev = c;
+    }
+    out.push(&data[prev..]);
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn any_chunking_gives_exactly_the_original_nal_units(cuts in prop::collection::vec(any::<usize>(), 0..200)) {
+        let s = small_stream();
+        let mut sp = NalSplitter::new();
+        let mut got = Vec::new();
+        for c in chunk_at(&s.bytes, &cuts) {
+            sp.push(c);
+            while let Some(n) = sp.pop() { got.push(n.payload().to_vec()); }
+        }
+        sp.finish();
+        while let Some(n) = sp.pop() { got.push(n.payload().to_vec()); }
+        prop_assert_eq!(got, s.nals.clone());
+        prop_assert_eq!(sp.stats().junk_bytes, 0);
+    }
+
+    #[test]
+    fn any_chunking_of_a_byte_stream_gives_exactly_the_original_frames(cuts in prop::collection::vec(any::<usize>(), 0..100)) {
+        let s = small_stream();
+        let t = Instant::now();
+        let mut a = FrameAssembler::stream();
+        for c in chunk_at(&s.bytes, &cuts) { a.push_bytes(c, t); }
+        a.finish(t);
+        let got: Vec<Vec<Vec<u8>>> = a.drain().map(|u| u.nals.iter().map(|n| n.payload().to_vec()).collect()).collect();
+        prop_assert_eq!(got, s.frames.clone());
+    }
+
+    #[test]
+    fn full_size_datagrams_fall_back_on_start_codes(size in 16usize..1500) {
+        // Every datagram exactly full: the short-datagram rule never fires.
+        let s = small_stream();
+        let t = Instant::now();
+        let mut a = FrameAssembler::with_datagram_size(size);
+        let whole = s.bytes.len() / size * size;
+        for c in s.bytes[..whole].chunks(size) { a.push_datagram(c, t); }
+        a.push_bytes(&s.bytes[whole..], t);
+        a.finish(t);
+        let units: Vec<_> = a.drain().collect();
+        prop_assert!(units[..units.len() - 1].iter().all(|u| u.boundary == Boundary::StartCode));
+        let got: Vec<Vec<Vec<u8>>> = units.iter().map(|u| u.nals.iter().map(|n| n.payload().to_vec()).collect()).collect();
+        prop_assert_eq!(got, s.frames.clone());
+    }
+
+    #[test]
+    fn random_bytes_never_panic(data in prop::collection::vec(any::<u8>(), 0..4000), cuts in prop::collection::vec(any::<usize>(), 0..40), size in 1usize..1500) {
+        let t = Instant::now();
+        let mut a = FrameAssembler::with_datagram_size(size);
+        let mut dec = Decoder::new().unwrap();
+        for c in chunk_at(&data, &cuts) {
+            a.push_datagram(c, t);
+            for u in a.drain().collect::<Vec<_>>() { let _ = dec.decode_unit(&u); }
+        }
+        a.finish(t);
+        for u in a.drain().collect::<Vec<_>>() { let _ = dec.decode_unit(&u); }
+        let _ = dec.decode(&data);
+    }
+
+    #[test]
+    fn corrupted_and_truncated_real_streams_never_panic(seed in any::<u64>(), cut in any::<usize>()) {
+        // Flip bytes inside a valid stream: the hardest input for the C++ decoder.
+        let s = small_stream();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut data = s.bytes.clone();
+        for _ in 0..rng.random_range(1..20) {
+            let i = rng.random_range(0..data.len());
+            data[i] = rng.random();
+        }
+        data.truncate(cut % (data.len() + 1));
+        let t = Instant::now();
+        let mut a = FrameAssembler::stream();
+        let mut dec = Decoder::new().unwrap();
+        a.push_bytes(&data, t);
+        a.finish(t);
+        for u in a.drain().collect::<Vec<_>>() { let _ = dec.decode_unit(&u); }
+        prop_assert!(dec.stats().units_in > 0 || data.len() < 8);
+    }
+}
+
+#[test]
+fn single_byte_feeds_give_the_same_units() {
+    let s = small_stream();
+    let mut sp = NalSplitter::new();
+    let mut got = Vec::new();
+    for b in &s.bytes {
+        sp.push(std::slice::from_ref(b));
+        while let Some(n) = sp.pop() {
+            got.push(n.payload().to_vec());
+        }
+    }
+    sp.finish();
+    while let Some(n) = sp.pop() {
+        got.push(n.payload().to_vec());
+    }
+    assert_eq!(got, s.nals);
+    // The assembler fed one byte per datagram closes on every byte (each is "short"), which
+    // breaks units apart; it must still never panic and must decode nothing wrong.
+    let t = Instant::now();
+    let mut a = FrameAssembler::tello();
+    let mut dec = Decoder::new().unwrap();
+    for b in &s.bytes {
+        a.push_datagram(std::slice::from_ref(b), t);
+        for u in a.drain().collect::<Vec<_>>() {
+            let _ = dec.decode_unit(&u);
+        }
+    }
+    assert_eq!(dec.stats().decoded, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files: testdata clips from x264, .h264 files, images.
+
+fn testdata(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("testdata")
+        .join(name)
+}
+
+#[test]
+fn an_h264_file_source_decodes_every_frame_with_its_index() {
+    let seq = tello_sequence();
+    let dir = std::env::temp_dir().join(format!("hopdrone-video-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("seq.h264");
+    // Start mid-stream with junk, like a capture that began late.
+    let mut bytes = vec![0x12, 0x34, 0, 0];
+    for u in &seq.units[..20] {
+        bytes.extend_from_slice(u);
+    }
+    std::fs::write(&path, &bytes).unwrap();
+    let mut src = H264FileSource::open(&path).unwrap();
+    let mut n = 0;
+    while let Some(f) = src.next_frame().unwrap() {
+        assert_eq!(f.index, n);
+        assert_markers_read(
+            &f.image,
+            &seq.frames[n as usize].1,
+            &format!("file frame {n}"),
+        );
+        n += 1;
+    }
+    assert_eq!(n, 20);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn image_sources_read_files_and_folders_and_name_bad_files() {
+    let dir = std::env::temp_dir().join(format!("hopdrone-images-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, _) = scene(192, 144, 0);
+    let (b, _) = scene(192, 144, 5);
+    a.save(dir.join("0001.png")).unwrap();
+    b.save(dir.join("0002.png")).unwrap();
+    std::fs::write(dir.join("0003.png"), b"not a png").unwrap();
+    std::fs::write(dir.join("notes.txt"), b"ignored").unwrap();
+    let mut src = ImageSource::open(&dir).unwrap();
+    assert_eq!(src.files().len(), 3);
+    assert_eq!(src.next_frame().unwrap().unwrap().image, a);
+    let f = src.next_frame().unwrap().unwrap();
+    assert_eq!((f.index, &f.image), (1, &b));
+    let e = src.next_frame().unwrap_err();
+    assert!(e.to_string().contains("0003.png"), "{e}");
+    assert!(src.next_frame().unwrap().is_none());
+    let single = ImageSource::open(&dir.join("0001.png")).unwrap();
+    assert_eq!(single.files().len(), 1);
+    std::fs::remove_file(dir.join("0001.png")).unwrap();
+    std::fs::remove_file(dir.join("0002.png")).unwrap();
+    std::fs::remove_file(dir.join("0003.png")).unwrap();
+    assert!(matches!(
+        ImageSource::open(&dir),
+        Err(VideoError::NoImages(_))
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(matches!(
+        H264FileSource::open(&dir.join("missing.h264")),
+        Err(VideoError::Io { .. })
+    ));
+}
