@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
+use hopdrone::detect::{Detector, DetectorConfig};
+use hopdrone::render::marker::marker_image;
 use hopdrone::video::assemble::{Boundary, FrameAssembler};
 use hopdrone::video::decode::Decoder;
 use hopdrone::video::encode::{packetize, Encoder, EncoderSettings};
@@ -64,30 +66,15 @@ fn scene(w: u32, h: u32, t: u32) -> (GrayImage, Vec<Placed>) {
     (img, vec![moving, fixed])
 }
 
+/// Pastes the render module's exact marker image (one white quiet cell around the border).
 fn draw(img: &mut GrayImage, m: &Placed) {
-    // One white quiet cell around the border, as on paper.
-    let q = m.cell;
-    let side = m.cell * 12;
-    for y in m.y.saturating_sub(q)..(m.y + side + q).min(img.height()) {
-        for x in m.x.saturating_sub(q)..(m.x + side + q).min(img.width()) {
-            img.put_pixel(x, y, Luma([235]));
-        }
-    }
-    for r in 0..12 {
-        for c in 0..12 {
-            let white = (1..11).contains(&r) && (1..11).contains(&c) && m.grid.get(r - 1, c - 1);
-            let v = if white { 235 } else { 20 };
-            for dy in 0..m.cell {
-                for dx in 0..m.cell {
-                    img.put_pixel(
-                        m.x + c as u32 * m.cell + dx,
-                        m.y + r as u32 * m.cell + dy,
-                        Luma([v]),
-                    );
-                }
-            }
-        }
-    }
+    let marker = marker_image(&m.grid, m.cell, 1);
+    image::imageops::replace(
+        img,
+        &marker,
+        m.x as i64 - m.cell as i64,
+        m.y as i64 - m.cell as i64,
+    );
 }
 
 /// Reads the data cells at their centres (split at mid-grey): the marker survived coding if
@@ -114,6 +101,34 @@ fn mae(a: &GrayImage, b: &GrayImage) -> f64 {
         .map(|(&p, &q)| (p as i32 - q as i32).unsigned_abs() as u64)
         .sum();
     s as f64 / a.as_raw().len() as f64
+}
+
+/// Asserts that the detector finds every marker of the source frame in a decoded frame, with its
+/// bits (in some rotation) and its outer corners within 2 pixels.
+fn assert_detected(detector: &Detector, decoded: &GrayImage, markers: &[Placed], what: &str) {
+    let found = detector.detect(decoded);
+    for (i, m) in markers.iter().enumerate() {
+        let side = (m.cell * 12) as f32;
+        let centre = glam::Vec2::new(m.x as f32 + side / 2.0, m.y as f32 + side / 2.0);
+        let hit = found.iter().find(|d| {
+            let c = d.corners.iter().copied().sum::<glam::Vec2>() / 4.0;
+            c.distance(centre) < 2.0
+        });
+        let d = hit
+            .unwrap_or_else(|| panic!("{what}: marker {i} not detected ({} found)", found.len()));
+        assert!(
+            (0..4).any(|k| d.bits == m.grid.rotated(k)),
+            "{what}: marker {i} detected with wrong bits"
+        );
+        for c in d.corners {
+            let near = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side)]
+                .iter()
+                .any(|&(dx, dy)| {
+                    c.distance(glam::Vec2::new(m.x as f32 + dx, m.y as f32 + dy)) < 2.0
+                });
+            assert!(near, "{what}: marker {i} corner {c} off");
+        }
+    }
 }
 
 /// Asserts that a decoded frame shows the source frame's markers, cell for cell.
@@ -199,9 +214,10 @@ fn every_idr_carries_its_parameter_sets_and_every_frame_decodes_faithfully() {
     assert_eq!(dec.stats().failed, 0);
     let bytes: usize = seq.units.iter().map(Vec::len).sum();
     let mbps = bytes as f64 * 8.0 * 30.0 / 60.0 / 1e6;
+    // A flat scene needs far fewer bits than the target; the rate control must never overshoot.
     assert!(
-        (1.0..8.0).contains(&mbps),
-        "stream at {mbps:.2} Mbit/s, asked for 4"
+        mbps < 6.0,
+        "stream at {mbps:.2} Mbit/s, asked for at most 4"
     );
 }
 
@@ -242,6 +258,7 @@ fn a_tello_like_stream_over_loopback_udp_decodes_to_every_frame() {
     let to = source.local_addr();
     assert!(to.ip().is_loopback());
     let tx = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let detector = Detector::new(DetectorConfig::default());
     for (i, unit) in seq.units.iter().enumerate().take(30) {
         let sent = Instant::now();
         let datagrams = packetize(unit, 1460);
@@ -263,6 +280,7 @@ fn a_tello_like_stream_over_loopback_udp_decodes_to_every_frame() {
         let (src, markers) = &seq.frames[i];
         assert!(mae(&frame.image, src) < 3.0);
         assert_markers_read(&frame.image, markers, &format!("UDP frame {i}"));
+        assert_detected(&detector, &frame.image, markers, &format!("UDP frame {i}"));
     }
     let stats = source.stats();
     assert_eq!(stats.decoder.decoded, 30);
