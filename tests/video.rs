@@ -677,3 +677,175 @@ fn image_sources_read_files_and_folders_and_name_bad_files() {
         Err(VideoError::Io { .. })
     ));
 }
+
+// ---------------------------------------------------------------------------------------------
+// The x264 clips in testdata/ (see testdata/README.md for how they were made).
+
+/// Frames of the testdata clips: `CLIP_FRAMES` rendered 960×720 scenes with two markers that
+/// move and turn over a cluttered wall.
+const CLIP_FRAMES: u32 = 24;
+
+fn clip_scene(t: u32) -> hopdrone::render::scene::Scene {
+    use hopdrone::render::background::Background;
+    use hopdrone::render::scene::{MarkerPlacement, Scene};
+    let f = t as f32 / CLIP_FRAMES as f32;
+    Scene::new()
+        .background(Background::Clutter { shapes: 25 })
+        .marker(MarkerPlacement::facing(
+            grid(11),
+            230.0,
+            glam::Vec2::new(240.0 + 160.0 * f, 340.0 + 60.0 * f),
+            40.0 * f,
+        ))
+        .marker(MarkerPlacement::facing(
+            grid(12),
+            150.0,
+            glam::Vec2::new(790.0, 200.0 + 40.0 * f),
+            -15.0 + 10.0 * f,
+        ))
+        .blur(0.6)
+        .seed(7)
+}
+
+/// Writes the clip frames as PNGs (to `$HOPDRONE_CLIP_FRAMES`, default `target/clip-frames`)
+/// and their ground truth to `testdata/clips-truth.json`. Run by hand when remaking the clips:
+/// `cargo test --release --test video -- --ignored write_clip_frames`.
+#[test]
+#[ignore = "generates testdata; run by hand"]
+fn write_clip_frames() {
+    let dir = std::env::var_os("HOPDRONE_CLIP_FRAMES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/clip-frames"));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut truth = Vec::new();
+    for t in 0..CLIP_FRAMES {
+        let r = clip_scene(t).render();
+        r.image.save(dir.join(format!("{t:03}.png"))).unwrap();
+        let markers: Vec<serde_json::Value> = r
+            .markers
+            .iter()
+            .map(|m| {
+                assert!(m.visible);
+                serde_json::json!({
+                    "bits": m.grid.to_bit_string(),
+                    "corners": m.corners.iter().map(|c| [c.x, c.y]).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        truth.push(serde_json::json!({ "frame": t, "markers": markers }));
+    }
+    // One frame per line: small, and diffs stay readable.
+    let lines: Vec<String> = truth.iter().map(|f| f.to_string()).collect();
+    let json = format!(
+        "{{\"size\": [960, 720], \"frames\": [\n{}\n]}}\n",
+        lines.join(",\n")
+    );
+    std::fs::write(testdata("clips-truth.json"), json).unwrap();
+}
+
+struct TruthMarker {
+    grid: BitGrid,
+    corners: [glam::Vec2; 4],
+}
+
+fn clip_truth() -> Vec<Vec<TruthMarker>> {
+    let text = std::fs::read_to_string(testdata("clips-truth.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            f["markers"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|m| {
+                    let grid =
+                        BitGrid::parse(GridSize::DEFAULT, m["bits"].as_str().unwrap()).unwrap();
+                    let c: Vec<glam::Vec2> = m["corners"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|p| {
+                            glam::Vec2::new(
+                                p[0].as_f64().unwrap() as f32,
+                                p[1].as_f64().unwrap() as f32,
+                            )
+                        })
+                        .collect();
+                    TruthMarker {
+                        grid,
+                        corners: [c[0], c[1], c[2], c[3]],
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn check_clip(name: &str) {
+    let truth = clip_truth();
+    assert_eq!(truth.len(), CLIP_FRAMES as usize);
+    let detector = Detector::new(DetectorConfig::default());
+    let mut src = H264FileSource::open(&testdata(name)).unwrap();
+    let mut n = 0usize;
+    while let Some(f) = src.next_frame().unwrap_or_else(|e| panic!("{name}: {e}")) {
+        assert_eq!(f.index as usize, n, "{name}: no frame lost");
+        assert_eq!(f.image.dimensions(), (960, 720));
+        let found = detector.detect(&f.image);
+        for (i, m) in truth[n].iter().enumerate() {
+            let hit = found.iter().any(|d| {
+                (0..4).any(|k| {
+                    // Detected bits are `printed.rotated(k)` with corners starting at printed corner k.
+                    d.bits == m.grid.rotated(k)
+                        && (0..4)
+                            .all(|j| d.corners[j].distance(m.corners[(j + k as usize) % 4]) < 2.5)
+                })
+            });
+            assert!(
+                hit,
+                "{name} frame {n}: marker {i} not detected where rendered ({} found)",
+                found.len()
+            );
+        }
+        n += 1;
+    }
+    assert_eq!(n, CLIP_FRAMES as usize, "{name}: every frame decoded");
+    let s = src.stats();
+    assert_eq!(
+        (s.decoder.failed, s.decoder.dropped),
+        (0, 0),
+        "{name}: {s:?}"
+    );
+}
+
+#[test]
+fn x264_baseline_clip_decodes_every_frame_and_its_markers_are_detected() {
+    check_clip("markers-baseline.h264");
+}
+
+#[test]
+fn x264_main_clip_decodes_every_frame_and_its_markers_are_detected() {
+    check_clip("markers-main.h264");
+}
+
+#[test]
+fn x264_high_profile_clip_gives_a_clear_unsupported_profile_error() {
+    let mut src = H264FileSource::open(&testdata("markers-high.h264")).unwrap();
+    match src.next_frame() {
+        Err(
+            e @ VideoError::UnsupportedProfile {
+                profile_idc: 100, ..
+            },
+        ) => {
+            let msg = e.to_string();
+            assert!(msg.contains("High") && msg.contains("Baseline"), "{msg}");
+        }
+        other => panic!("expected an unsupported-profile error, got {other:?}"),
+    }
+    assert!(
+        src.next_frame().unwrap().is_none(),
+        "the source stops after the error"
+    );
+}
