@@ -1,0 +1,162 @@
+//! Video decode benchmark: a 960×720 stream at a Tello-like 4 Mbit/s, decoded with openh264.
+//! Prints the median milliseconds per frame and the cost of datagram assembly and NAL
+//! splitting as a share of decode time (target: under 2 %).
+//!
+//! `cargo bench --bench video` (add `-- --quick` for a short run). Whether openh264 was built
+//! with nasm (its SIMD code) changes decode time about 2.5×; the report says which.
+
+use std::time::Instant;
+
+use hopdrone::render::background::Background;
+use hopdrone::render::scene::{MarkerPlacement, Scene};
+use hopdrone::video::assemble::FrameAssembler;
+use hopdrone::video::decode::Decoder;
+use hopdrone::video::encode::{packetize, Encoder, EncoderSettings};
+use hopdrone::{BitGrid, GridSize};
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}
+
+/// Whether openh264's build script compiled its assembly, from its build log under target/.
+fn nasm_at_build() -> String {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let mut verdicts = Vec::new();
+    for profile in ["release", "debug"] {
+        let Ok(dirs) = std::fs::read_dir(target.join(profile).join("build")) else {
+            continue;
+        };
+        for d in dirs.flatten() {
+            if !d
+                .file_name()
+                .to_string_lossy()
+                .starts_with("openh264-sys2-")
+            {
+                continue;
+            }
+            if let Ok(out) = std::fs::read_to_string(d.path().join("output")) {
+                let v = if out.contains("not using any assembly") {
+                    "no"
+                } else {
+                    "yes"
+                };
+                verdicts.push(format!("{profile}: {v}"));
+            }
+        }
+    }
+    verdicts.sort();
+    verdicts.dedup();
+    if verdicts.is_empty() {
+        "unknown (no openh264 build log found)".into()
+    } else {
+        verdicts.join(", ")
+    }
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let (n_frames, passes) = if quick { (30, 2) } else { (90, 5) };
+    let (w, h) = (960u32, 720u32);
+
+    // A textured, noisy scene (sensor noise changes every frame) so the rate control really
+    // spends the 4 Mbit/s, as the Tello's camera does.
+    let grid = |seed: u64| {
+        let bits = (0..100).map(|i| (i * 7 + seed * 13) % 5 < 2).collect();
+        BitGrid::new(GridSize::DEFAULT, bits).unwrap()
+    };
+    let mut enc = Encoder::new(w, h, EncoderSettings::default()).expect("encoder");
+    let mut units = Vec::new();
+    let t0 = Instant::now();
+    for t in 0..n_frames {
+        let f = t as f32 / n_frames as f32;
+        let img = Scene::new()
+            .background(Background::clutter())
+            .marker(MarkerPlacement::facing(
+                grid(1),
+                220.0,
+                glam::Vec2::new(300.0 + 300.0 * f, 360.0),
+                30.0 * f,
+            ))
+            .marker(MarkerPlacement::facing(
+                grid(2),
+                140.0,
+                glam::Vec2::new(800.0, 200.0),
+                0.0,
+            ))
+            .noise(3.0)
+            .seed(t as u64)
+            .render()
+            .image;
+        units.push(enc.encode(&img).expect("encode").data);
+    }
+    let bytes: usize = units.iter().map(Vec::len).sum();
+    let mbps = bytes as f64 * 8.0 * 30.0 / n_frames as f64 / 1e6;
+    eprintln!(
+        "prepared {n_frames} frames in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let datagrams: Vec<Vec<Vec<u8>>> = units.iter().map(|u| packetize(u, 1460)).collect();
+
+    // Decode: per-frame times over several passes, each from a fresh decoder.
+    let mut per_frame = Vec::new();
+    for _ in 0..passes {
+        let mut dec = Decoder::new().expect("decoder");
+        for u in &units {
+            let t = Instant::now();
+            let img = dec.decode(u).expect("decode");
+            per_frame.push(t.elapsed().as_secs_f64() * 1e3);
+            assert!(img.is_some(), "every frame decodes: {:?}", dec.stats());
+        }
+    }
+    let decode_ms = median(&mut per_frame);
+
+    // Assembly and splitting of the same stream, as datagrams.
+    let mut asm_ms = Vec::new();
+    let mut units_out = 0;
+    for _ in 0..passes * 4 {
+        let mut a = FrameAssembler::tello();
+        let now = Instant::now();
+        let t = Instant::now();
+        for frame in &datagrams {
+            for d in frame {
+                a.push_datagram(d, now);
+                while let Some(u) = a.pop() {
+                    units_out += u.nals.len();
+                }
+            }
+        }
+        asm_ms.push(t.elapsed().as_secs_f64() * 1e3 / n_frames as f64);
+    }
+    std::hint::black_box(units_out);
+    let assemble_ms = median(&mut asm_ms);
+    let ratio = assemble_ms / decode_ms * 100.0;
+
+    println!("video decode benchmark: {w}x{h}, {n_frames} frames, {mbps:.2} Mbit/s at 30 fps, IDR every 30");
+    println!("  decode (openh264 -> GrayImage luma): median {decode_ms:.2} ms/frame over {passes} passes");
+    println!(
+        "  assemble + split (1460-byte datagrams -> access units): median {:.1} us/frame",
+        assemble_ms * 1e3
+    );
+    println!(
+        "  assemble + split / decode = {ratio:.2} % (target < 2 %): {}",
+        if ratio < 2.0 { "ok" } else { "OVER" }
+    );
+    println!("  openh264 built with nasm (SIMD): {}", nasm_at_build());
+    println!(
+        "  nasm on PATH now: {}",
+        if which("nasm") { "yes" } else { "no" }
+    );
+}
+
+fn which(cmd: &str) -> bool {
+    std::env::var_os("PATH")
+        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(cmd).is_file()))
+}
