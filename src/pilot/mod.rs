@@ -7,3 +7,8 @@ pub use vote::{VoteConfig, Voter};
 pub mod mission;
 
 pub use mission::{Binding, Mission, MissionError};
+pub mod flight;
+pub mod perceive;
+
+pub use flight::{fly, Event, FlightConfig, FlightError, FlightReport, Outcome};
+pub use perceive::{FrameOutcome, Perception, Sighting};

@@ -1,0 +1,115 @@
+//! One frame's worth of seeing: detect markers, recognise each, and vote.
+//!
+//! Kept apart from the flight loop so that it can be tested on rendered frames alone, with no
+//! drone and no network.
+
+use std::time::{Duration, Instant};
+
+use image::GrayImage;
+
+use super::mission::Mission;
+use super::vote::Voter;
+use crate::detect::{Detection, Detector, DetectorConfig};
+use crate::hopfield::{Recognition, Recognizer, RecognizerConfig, Scratch};
+
+/// A marker seen in a frame and what recognition made of it.
+#[derive(Debug, Clone)]
+pub struct Sighting {
+    /// Corners in the printed orientation when recognised, as detected otherwise.
+    pub detection: Detection,
+    pub recognition: Recognition,
+}
+
+/// What one frame gave.
+#[derive(Debug, Clone)]
+pub struct FrameOutcome {
+    pub sightings: Vec<Sighting>,
+    /// The pattern whose vote is complete and which is armed, if any. The caller decides whether
+    /// it may fire now (the flight loop does not fire while a command sequence runs) and calls
+    /// [`Perception::fired`] when it does.
+    pub candidate: Option<usize>,
+    /// Time spent detecting and recognising.
+    pub detect: Duration,
+    pub recognize: Duration,
+}
+
+/// Detector + recognizer + vote for one mission.
+pub struct Perception {
+    detector: Detector,
+    recognizer: Recognizer,
+    voter: Voter,
+    scratch: Scratch,
+    seen: Vec<usize>,
+}
+
+impl Perception {
+    /// Builds the stages for `mission` with default detector and recognizer settings.
+    pub fn new(mission: &Mission) -> Result<Self, crate::hopfield::HopfieldError> {
+        Self::with_configs(
+            mission,
+            DetectorConfig::for_grid(mission.patterns.size),
+            RecognizerConfig::default(),
+        )
+    }
+
+    pub fn with_configs(
+        mission: &Mission,
+        detector: DetectorConfig,
+        recognizer: RecognizerConfig,
+    ) -> Result<Self, crate::hopfield::HopfieldError> {
+        Ok(Perception {
+            detector: Detector::new(detector),
+            recognizer: Recognizer::new(mission.patterns.clone(), recognizer)?,
+            voter: Voter::new(mission.vote),
+            scratch: Scratch::default(),
+            seen: Vec::new(),
+        })
+    }
+
+    pub fn recognizer(&self) -> &Recognizer {
+        &self.recognizer
+    }
+
+    /// Detects, recognises and votes on one frame.
+    pub fn observe(&mut self, image: &GrayImage) -> FrameOutcome {
+        let t0 = Instant::now();
+        let detections = self.detector.detect(image);
+        let t1 = Instant::now();
+        self.seen.clear();
+        let sightings: Vec<Sighting> = detections
+            .into_iter()
+            .map(|d| {
+                let recognition = self.recognizer.recognize_with(&d.bits, &mut self.scratch);
+                let detection = match recognition.known() {
+                    Some((index, rotation)) => {
+                        self.seen.push(index);
+                        d.rotated_to_print(rotation)
+                    }
+                    None => d,
+                };
+                Sighting {
+                    detection,
+                    recognition,
+                }
+            })
+            .collect();
+        let t2 = Instant::now();
+        self.voter.push_frame(&self.seen);
+        FrameOutcome {
+            sightings,
+            candidate: self.voter.candidate(),
+            detect: t1 - t0,
+            recognize: t2 - t1,
+        }
+    }
+
+    /// Marks `pattern` as fired: it fires again only after leaving the view.
+    pub fn fired(&mut self, pattern: usize) {
+        self.voter.fired(pattern);
+    }
+
+    /// Votes for `pattern` in the current window.
+    pub fn votes(&self, pattern: usize) -> usize {
+        self.voter.votes(pattern)
+    }
+}
