@@ -1,8 +1,327 @@
+//! `hopdrone render …`: printable markers and camera scenes.
+
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use anyhow::{bail, Context};
+use glam::Vec2;
+use hopdrone::render::{
+    marker::{marker_svg, png_with_resolution, printable_marker},
+    Background, Camera, Lighting, MarkerPlacement, Scene,
+};
+use hopdrone::{BitGrid, GridSize};
+use rand::{Rng, SeedableRng};
+
 #[derive(clap::Subcommand, Debug)]
-pub enum Command {}
+pub enum Command {
+    /// Write a printable marker: PNG at its physical size, or SVG in millimetres.
+    Marker(MarkerArgs),
+    /// Render a camera frame with one marker and print its ground-truth corners as JSON.
+    Scene(SceneArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct MarkerArgs {
+    /// The data cells, row-major from the printed top-left, 1 = white (spaces and _ ignored).
+    #[arg(long)]
+    bits: String,
+    /// Data cells as ROWSxCOLS (the black border is extra).
+    #[arg(long, default_value = "10x10")]
+    grid: GridSize,
+    /// Outer edge of the black border on paper, millimetres.
+    #[arg(long, default_value_t = 150.0)]
+    size_mm: f64,
+    /// Print resolution for PNG (adjusted slightly so that cells are whole pixels).
+    #[arg(long, default_value_t = 300.0)]
+    dpi: f64,
+    /// White quiet zone around the border, in cells.
+    #[arg(long, default_value_t = 2)]
+    quiet_cells: u32,
+    /// Output file: .png or .svg.
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BackgroundKind {
+    Flat,
+    Clutter,
+    Paper,
+    Tv,
+}
+
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LightingKind {
+    /// As rendered: black ink 0, white paper 255.
+    Normal,
+    /// White reads 60 at most.
+    Dark,
+    /// Black reads 200 at least.
+    Bright,
+    /// A shadow from 10 % to 190 % across the frame.
+    Gradient,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SceneArgs {
+    /// The marker's data cells (default: random from --seed).
+    #[arg(long)]
+    bits: Option<String>,
+    /// Data cells as ROWSxCOLS.
+    #[arg(long, default_value = "10x10")]
+    grid: GridSize,
+    /// Outer edge of the black border, metres.
+    #[arg(long, default_value_t = 0.2)]
+    marker_size: f64,
+    /// Distance from the camera to the marker's centre along the optical axis, metres.
+    #[arg(long, default_value_t = 1.0, conflicts_with = "side_px")]
+    distance: f64,
+    /// Turn about the vertical axis, degrees (positive: right edge away).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    yaw: f64,
+    /// Tilt about the horizontal axis, degrees (positive: top edge away).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pitch: f64,
+    /// In-plane rotation, degrees clockwise in the image.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    roll: f64,
+    /// Offset of the marker's centre from the optical axis, metres, as X,Y (x right, y down).
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+    offset: Option<(f64, f64)>,
+    /// Instead of a distance: head-on, the border this many pixels wide (centred at --center).
+    #[arg(long)]
+    side_px: Option<f64>,
+    /// Image position of the marker's centre with --side-px, as X,Y pixels.
+    #[arg(long, value_parser = parse_pair, requires = "side_px")]
+    center: Option<(f64, f64)>,
+    /// White quiet zone around the border, in cells.
+    #[arg(long, default_value_t = 2)]
+    quiet_cells: u32,
+    #[arg(long, value_enum, default_value_t = BackgroundKind::Flat)]
+    background: BackgroundKind,
+    /// Luma of the flat background.
+    #[arg(long, default_value_t = 128)]
+    flat_luma: u8,
+    /// Lighting preset; --gain/--light-offset override it.
+    #[arg(long, value_enum, default_value_t = LightingKind::Normal)]
+    lighting: LightingKind,
+    /// Multiplies the rendered luma.
+    #[arg(long)]
+    gain: Option<f32>,
+    /// Added to the luma after the gain.
+    #[arg(long, allow_hyphen_values = true)]
+    light_offset: Option<f32>,
+    /// Gaussian noise, luma units.
+    #[arg(long, default_value_t = 0.0)]
+    noise: f32,
+    /// Gaussian blur, pixels.
+    #[arg(long, default_value_t = 0.0)]
+    blur: f32,
+    /// Drives the background, the noise and the random bits.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Frame size as WxH (the focal length scales with the width).
+    #[arg(long, default_value = "960x720", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Output image (.png).
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+fn parse_pair(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("'{s}' is not a pair: write X,Y, for example 0.1,-0.05"))?;
+    let p = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("'{t}' is not a number"))
+    };
+    Ok((p(a)?, p(b)?))
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("'{s}' is not a frame size: write WxH, for example 960x720");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(format!(
+            "frame size {w}x{h} must be 16 to 8192 pixels a side"
+        ));
+    }
+    Ok((w, h))
+}
 
 pub fn run(command: Command) -> anyhow::Result<ExitCode> {
-    match command {}
+    match command {
+        Command::Marker(a) => run_marker(a),
+        Command::Scene(a) => run_scene(a),
+    }
+}
+
+fn parse_bits(grid: GridSize, bits: &str) -> anyhow::Result<BitGrid> {
+    BitGrid::parse(grid, bits).with_context(|| {
+        format!(
+            "--bits does not fit --grid {grid}: give {} characters of 0 and 1",
+            grid.cells()
+        )
+    })
+}
+
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
+fn run_marker(a: MarkerArgs) -> anyhow::Result<ExitCode> {
+    let grid = parse_bits(a.grid, &a.bits)?;
+    match extension(&a.output).as_str() {
+        "svg" => {
+            if !(a.size_mm.is_finite() && a.size_mm > 0.0) {
+                bail!(
+                    "--size-mm must be a positive number of millimetres (got {})",
+                    a.size_mm
+                );
+            }
+            std::fs::write(&a.output, marker_svg(&grid, a.size_mm, a.quiet_cells))
+                .with_context(|| format!("cannot write {}", a.output.display()))?;
+            println!(
+                "wrote {}: {} marker, border {} mm, quiet zone {} cells",
+                a.output.display(),
+                a.grid,
+                a.size_mm,
+                a.quiet_cells
+            );
+        }
+        "png" => {
+            let p = printable_marker(&grid, a.size_mm, a.dpi, a.quiet_cells)?;
+            let bytes = png_with_resolution(&p.image, p.pixels_per_metre)
+                .context("cannot encode the PNG")?;
+            std::fs::write(&a.output, bytes)
+                .with_context(|| format!("cannot write {}", a.output.display()))?;
+            println!(
+                "wrote {}: {}x{} px, {} px per cell; prints with a {} mm border at {:.1} dpi \
+                 (recorded in the file; print at actual size)",
+                a.output.display(),
+                p.image.width(),
+                p.image.height(),
+                p.px_per_cell,
+                a.size_mm,
+                p.dpi()
+            );
+        }
+        other => bail!(
+            "cannot tell the format of {} (extension '{other}'): name it .png or .svg",
+            a.output.display()
+        ),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_scene(a: SceneArgs) -> anyhow::Result<ExitCode> {
+    let grid = match &a.bits {
+        Some(b) => parse_bits(a.grid, b)?,
+        None => {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(a.seed);
+            let bits = (0..a.grid.cells()).map(|_| rng.random_bool(0.5)).collect();
+            BitGrid::new(a.grid, bits)?
+        }
+    };
+    if !(a.marker_size.is_finite() && a.marker_size > 0.0) {
+        bail!(
+            "--marker-size must be a positive number of metres (got {})",
+            a.marker_size
+        );
+    }
+    if !a.distance.is_finite() || a.distance <= 0.0 {
+        bail!(
+            "--distance must be a positive number of metres (got {})",
+            a.distance
+        );
+    }
+    for (name, v) in [("--noise", a.noise), ("--blur", a.blur)] {
+        if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
+            bail!("{name} must be between 0 and 100 (got {v})");
+        }
+    }
+    if extension(&a.output) != "png" {
+        bail!("scene output {} must be a .png file", a.output.display());
+    }
+    let camera = Camera::tello_scaled(a.size.0, a.size.1);
+    let marker = match a.side_px {
+        Some(side) => {
+            if !(side.is_finite() && side > 0.0) {
+                bail!("--side-px must be a positive number of pixels (got {side})");
+            }
+            let (cx, cy) = a.center.unwrap_or((camera.cx, camera.cy));
+            MarkerPlacement::facing(grid, side as f32, Vec2::new(cx as f32, cy as f32), 0.0)
+                .angles(0.0, 0.0, a.roll)
+        }
+        None => {
+            let (ox, oy) = a.offset.unwrap_or((0.0, 0.0));
+            MarkerPlacement::at_distance(grid, a.marker_size, a.distance)
+                .angles(a.yaw, a.pitch, a.roll)
+                .offset(ox, oy)
+        }
+    }
+    .size(a.marker_size)
+    .quiet(a.quiet_cells);
+    let background = match a.background {
+        BackgroundKind::Flat => Background::Flat(a.flat_luma),
+        BackgroundKind::Clutter => Background::clutter(),
+        BackgroundKind::Paper => Background::paper_on_table(),
+        BackgroundKind::Tv => Background::TvDistractor,
+    };
+    let mut lighting = match a.lighting {
+        LightingKind::Normal => Lighting::default(),
+        LightingKind::Dark => Lighting::dark(),
+        LightingKind::Bright => Lighting::bright(),
+        LightingKind::Gradient => Lighting::strong_gradient(),
+    };
+    if let Some(g) = a.gain {
+        lighting.gain = g;
+    }
+    if let Some(o) = a.light_offset {
+        lighting.offset = o;
+    }
+    let scene = Scene::new()
+        .camera(camera)
+        .marker(marker)
+        .background(background)
+        .lighting(lighting)
+        .noise(a.noise)
+        .blur(a.blur)
+        .seed(a.seed);
+    let out = scene.render();
+    out.image
+        .save(&a.output)
+        .with_context(|| format!("cannot write {}", a.output.display()))?;
+    let t = &out.markers[0];
+    let truth = serde_json::json!({
+        "output": a.output.display().to_string(),
+        "width": camera.width,
+        "height": camera.height,
+        "markers": [{
+            "bits": t.grid.to_bit_string(),
+            "rows": t.grid.rows(),
+            "cols": t.grid.cols(),
+            "corners": t.corners.iter().map(|c| [c.x, c.y]).collect::<Vec<_>>(),
+            "visible": t.visible,
+            "side_px": t.side_px,
+            "px_per_cell": t.px_per_cell,
+        }],
+    });
+    println!("{truth}");
+    if !t.visible {
+        eprintln!(
+            "warning: the marker is not fully visible (in front: {}, facing: {}, in frame: {})",
+            t.in_front, t.facing, t.in_frame
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

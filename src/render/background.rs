@@ -139,7 +139,11 @@ impl Background {
             }
             Background::Image(img) => {
                 let (bw, bh) = (img.width() as usize, img.height() as usize);
-                if bw > 0 && bh > 0 {
+                if bw == width && bh == height {
+                    for (d, s) in buf.iter_mut().zip(img.as_raw()) {
+                        *d = *s as f32;
+                    }
+                } else if bw > 0 && bh > 0 {
                     for y in 0..height {
                         let sy = y * bh / height.max(1);
                         for x in 0..width {
@@ -214,73 +218,195 @@ enum Shape {
 }
 
 impl Shape {
-    /// Signed distance in pixels (negative inside).
-    fn distance(&self, p: [f32; 2]) -> f32 {
+    /// The shape in its local frame: centre, axis (cos, sin), and what the row spans need.
+    fn local(&self) -> Local {
         match *self {
             Shape::Rect { c, half, angle } => {
                 let (s, co) = angle.sin_cos();
-                let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
-                let (lx, ly) = (co * dx + s * dy, -s * dx + co * dy);
-                let qx = lx.abs() - half[0];
-                let qy = ly.abs() - half[1];
-                let outside = (qx.max(0.0).powi(2) + qy.max(0.0).powi(2)).sqrt();
-                outside + qx.max(qy).min(0.0)
+                Local {
+                    c,
+                    co,
+                    s,
+                    kind: LocalKind::Rect(half),
+                }
             }
             Shape::Line { a, b, half_width } => {
-                let (px, py) = (p[0] - a[0], p[1] - a[1]);
-                let (bx, by) = (b[0] - a[0], b[1] - a[1]);
-                let t = ((px * bx + py * by) / (bx * bx + by * by).max(1e-6)).clamp(0.0, 1.0);
-                ((px - t * bx).powi(2) + (py - t * by).powi(2)).sqrt() - half_width
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let len = (dx * dx + dy * dy).sqrt().max(1e-6);
+                Local {
+                    c: [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0],
+                    co: dx / len,
+                    s: dy / len,
+                    kind: LocalKind::Capsule {
+                        half_len: len / 2.0,
+                        half_width,
+                    },
+                }
             }
             Shape::Ellipse { c, r, angle } => {
                 let (s, co) = angle.sin_cos();
-                let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
-                let (lx, ly) = (co * dx + s * dy, -s * dx + co * dy);
+                Local {
+                    c,
+                    co,
+                    s,
+                    kind: LocalKind::Ellipse(r),
+                }
+            }
+        }
+    }
+
+    /// Draws the shape with a one-pixel anti-aliased rim: coverage `clamp(0.5 − d)` from the
+    /// signed distance `d` at each pixel centre. Per row, only the rim is evaluated; the inside
+    /// is filled directly.
+    fn draw(&self, buf: &mut [f32], width: usize, height: usize, luma: f32) {
+        let l = self.local();
+        let reach = l.reach() + 1.0;
+        let y0 = ((l.c[1] - reach).floor().max(0.0) as usize).min(height);
+        let y1 = ((l.c[1] + reach).ceil().max(0.0) as usize).min(height);
+        for y in y0..y1 {
+            let dy = y as f32 + 0.5 - l.c[1];
+            let Some((lo, hi)) = l.span(dy, 0.5) else {
+                continue;
+            };
+            let inner = l.span(dy, -0.5);
+            // Pixel x has its centre at x + 0.5: it is in [c + lo, c + hi] when x is in this range.
+            let px = |v: f32| v + l.c[0] - 0.5;
+            let xa = px(lo).ceil().clamp(0.0, width as f32) as usize;
+            let xb = (px(hi).floor() + 1.0).clamp(0.0, width as f32) as usize;
+            let (ia, ib) = match inner {
+                Some((a, b)) => (
+                    px(a).ceil().clamp(0.0, width as f32) as usize,
+                    (px(b).floor() + 1.0).clamp(0.0, width as f32) as usize,
+                ),
+                None => (xb, xb),
+            };
+            let row = &mut buf[y * width..(y + 1) * width];
+            for (x, v) in row.iter_mut().enumerate().take(xb).skip(xa) {
+                let cov = if x >= ia && x < ib {
+                    1.0
+                } else {
+                    (0.5 - l.distance(x as f32 + 0.5 - l.c[0], dy)).clamp(0.0, 1.0)
+                };
+                *v += (luma - *v) * cov;
+            }
+        }
+    }
+}
+
+/// A shape in its own frame: local x along `(co, s)`.
+struct Local {
+    c: [f32; 2],
+    co: f32,
+    s: f32,
+    kind: LocalKind,
+}
+
+enum LocalKind {
+    Rect([f32; 2]),
+    Capsule { half_len: f32, half_width: f32 },
+    Ellipse([f32; 2]),
+}
+
+impl Local {
+    fn to_local(&self, dx: f32, dy: f32) -> (f32, f32) {
+        (self.co * dx + self.s * dy, -self.s * dx + self.co * dy)
+    }
+
+    /// Signed distance in pixels (negative inside) of the offset `(dx, dy)` from the centre.
+    fn distance(&self, dx: f32, dy: f32) -> f32 {
+        let (lx, ly) = self.to_local(dx, dy);
+        match self.kind {
+            LocalKind::Rect(half) => box_distance(lx, ly, half),
+            LocalKind::Capsule {
+                half_len,
+                half_width,
+            } => {
+                let t = lx.clamp(-half_len, half_len);
+                ((lx - t).powi(2) + ly * ly).sqrt() - half_width
+            }
+            LocalKind::Ellipse(r) => {
                 let k = ((lx / r[0]).powi(2) + (ly / r[1]).powi(2)).sqrt();
                 (k - 1.0) * r[0].min(r[1])
             }
         }
     }
 
-    /// Bounding box `(x0, y0, x1, y1)` in pixel coordinates, one pixel of rim included.
-    fn bounds(&self) -> [f32; 4] {
-        match *self {
-            Shape::Rect { c, half, .. } => {
-                let r = (half[0] * half[0] + half[1] * half[1]).sqrt() + 1.0;
-                [c[0] - r, c[1] - r, c[0] + r, c[1] + r]
+    /// Largest distance from the centre to any point of the shape.
+    fn reach(&self) -> f32 {
+        match self.kind {
+            LocalKind::Rect(h) => (h[0] * h[0] + h[1] * h[1]).sqrt(),
+            LocalKind::Capsule {
+                half_len,
+                half_width,
+            } => half_len + half_width,
+            LocalKind::Ellipse(r) => r[0].max(r[1]),
+        }
+    }
+
+    /// The `dx` interval of row offset `dy` where the signed distance is at most `grow`
+    /// (conservatively for `grow > 0`, strictly inside for `grow < 0`), or `None` if empty.
+    fn span(&self, dy: f32, grow: f32) -> Option<(f32, f32)> {
+        match self.kind {
+            LocalKind::Rect(h) => self.box_span(dy, h[0] + grow, h[1] + grow),
+            // The capsule lies inside its bounding box and contains the box without the caps.
+            LocalKind::Capsule {
+                half_len,
+                half_width,
+            } => {
+                if grow > 0.0 {
+                    self.box_span(dy, half_len + half_width + grow, half_width + grow)
+                } else {
+                    self.box_span(dy, half_len, half_width + grow)
+                }
             }
-            Shape::Line { a, b, half_width } => {
-                let r = half_width + 1.0;
-                [
-                    a[0].min(b[0]) - r,
-                    a[1].min(b[1]) - r,
-                    a[0].max(b[0]) + r,
-                    a[1].max(b[1]) + r,
-                ]
-            }
-            Shape::Ellipse { c, r, .. } => {
-                let m = r[0].max(r[1]) + 1.0;
-                [c[0] - m, c[1] - m, c[0] + m, c[1] + m]
+            LocalKind::Ellipse(r) => {
+                // distance ≤ grow ⇔ k ≤ 1 + grow / min(r): a quadratic in dx.
+                let kk = 1.0 + grow / r[0].min(r[1]);
+                if kk <= 0.0 {
+                    return None;
+                }
+                let (p1, q1) = (self.co / r[0], self.s * dy / r[0]);
+                let (p2, q2) = (-self.s / r[1], self.co * dy / r[1]);
+                let a = p1 * p1 + p2 * p2;
+                let b = 2.0 * (p1 * q1 + p2 * q2);
+                let c = q1 * q1 + q2 * q2 - kk * kk;
+                let disc = b * b - 4.0 * a * c;
+                if disc < 0.0 || a <= 0.0 {
+                    return None;
+                }
+                let sq = disc.sqrt();
+                Some(((-b - sq) / (2.0 * a), (-b + sq) / (2.0 * a)))
             }
         }
     }
 
-    fn draw(&self, buf: &mut [f32], width: usize, height: usize, luma: f32) {
-        let [x0, y0, x1, y1] = self.bounds();
-        let cl = |v: f32, hi: usize| (v.max(0.0) as usize).min(hi);
-        let (x0, x1) = (cl(x0.floor(), width), cl(x1.ceil(), width));
-        let (y0, y1) = (cl(y0.floor(), height), cl(y1.ceil(), height));
-        for y in y0..y1 {
-            for x in x0..x1 {
-                let d = self.distance([x as f32 + 0.5, y as f32 + 0.5]);
-                let cov = (0.5 - d).clamp(0.0, 1.0);
-                if cov > 0.0 {
-                    let v = &mut buf[y * width + x];
-                    *v += (luma - *v) * cov;
-                }
-            }
+    /// `dx` where `|lx| ≤ hx` and `|ly| ≤ hy` on row offset `dy`.
+    fn box_span(&self, dy: f32, hx: f32, hy: f32) -> Option<(f32, f32)> {
+        if hx <= 0.0 || hy <= 0.0 {
+            return None;
         }
+        // lx = co·dx + s·dy, ly = −s·dx + co·dy.
+        let a = slab(self.co, self.s * dy, hx)?;
+        let b = slab(-self.s, self.co * dy, hy)?;
+        let (lo, hi) = (a.0.max(b.0), a.1.min(b.1));
+        (lo <= hi).then_some((lo, hi))
     }
+}
+
+/// `dx` where `|k·dx + m| ≤ h`.
+fn slab(k: f32, m: f32, h: f32) -> Option<(f32, f32)> {
+    if k.abs() < 1e-9 {
+        return (m.abs() <= h).then_some((f32::NEG_INFINITY, f32::INFINITY));
+    }
+    let (a, b) = ((-h - m) / k, (h - m) / k);
+    Some((a.min(b), a.max(b)))
+}
+
+fn box_distance(lx: f32, ly: f32, half: [f32; 2]) -> f32 {
+    let qx = lx.abs() - half[0];
+    let qy = ly.abs() - half[1];
+    let outside = (qx.max(0.0).powi(2) + qy.max(0.0).powi(2)).sqrt();
+    outside + qx.max(qy).min(0.0)
 }
 
 #[cfg(test)]
@@ -307,6 +433,55 @@ mod tests {
         for i in 0..4 {
             for j in i + 1..4 {
                 assert_ne!(renders[i], renders[j]);
+            }
+        }
+    }
+
+    /// The row spans must agree with evaluating the signed distance at every pixel.
+    #[test]
+    fn span_drawing_matches_brute_force_coverage() {
+        let shapes = [
+            Shape::Rect {
+                c: [40.3, 30.7],
+                half: [20.0, 7.5],
+                angle: 0.6,
+            },
+            Shape::Rect {
+                c: [10.0, 10.0],
+                half: [15.0, 4.0],
+                angle: 0.0,
+            },
+            Shape::Line {
+                a: [5.0, 50.0],
+                b: [70.0, 12.0],
+                half_width: 2.5,
+            },
+            Shape::Line {
+                a: [30.0, 5.0],
+                b: [30.0, 55.0],
+                half_width: 0.7,
+            },
+            Shape::Ellipse {
+                c: [50.0, 35.0],
+                r: [18.0, 9.0],
+                angle: 2.1,
+            },
+        ];
+        let (w, h) = (80, 60);
+        for s in shapes {
+            let mut fast = vec![0.0f32; w * h];
+            s.draw(&mut fast, w, h, 200.0);
+            let l = s.local();
+            for y in 0..h {
+                for x in 0..w {
+                    let d = l.distance(x as f32 + 0.5 - l.c[0], y as f32 + 0.5 - l.c[1]);
+                    let want = 200.0 * (0.5 - d).clamp(0.0, 1.0);
+                    let got = fast[y * w + x];
+                    assert!(
+                        (got - want).abs() < 1e-3,
+                        "{s:?} at ({x}, {y}): {got} vs {want}"
+                    );
+                }
             }
         }
     }

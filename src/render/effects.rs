@@ -140,16 +140,12 @@ pub fn add_noise(buf: &mut [f32], sigma: f32, seed: u64) {
     }
 }
 
-/// Rounds and clamps to 8 bits.
+/// Rounds and clamps to 8 bits (NaN becomes 0).
 pub fn quantize(buf: &[f32]) -> Vec<u8> {
+    // `as u8` saturates and maps NaN to 0; adding 0.5 then truncating rounds half up without the
+    // libm `round` call baseline x86-64 makes.
     buf.iter()
-        .map(|&v| {
-            if v.is_nan() {
-                0
-            } else {
-                v.round().clamp(0.0, 255.0) as u8
-            }
-        })
+        .map(|&v| (v.max(0.0).min(255.0) + 0.5) as i32 as u8)
         .collect()
 }
 

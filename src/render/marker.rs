@@ -176,3 +176,172 @@ mod tests {
         assert_eq!(drawn, black);
     }
 }
+
+/// A printable raster marker: the image and the resolution at which it prints at its true size.
+#[derive(Debug, Clone)]
+pub struct PrintableMarker {
+    pub image: GrayImage,
+    pub px_per_cell: u32,
+    /// Pixels per metre that make the border exactly the requested size on paper.
+    pub pixels_per_metre: u32,
+}
+
+impl PrintableMarker {
+    /// The resolution actually used, in dots per inch.
+    pub fn dpi(&self) -> f64 {
+        self.pixels_per_metre as f64 * 0.0254
+    }
+}
+
+/// Why a printable marker cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PrintError {
+    #[error("marker size must be a positive number of millimetres (got {0})")]
+    BadSize(f64),
+    #[error("resolution must be a positive number of dots per inch (got {0})")]
+    BadDpi(f64),
+    #[error("at {dpi} dpi a {size_mm} mm marker has less than one pixel per cell: raise --dpi or --size-mm")]
+    TooSmall { size_mm: f64, dpi: f64 },
+    #[error("a {side} px image is too large to write (limit {limit} px a side): lower --dpi or --size-mm")]
+    TooLarge { side: u64, limit: u64 },
+}
+
+/// Largest raster side we agree to allocate (a 1 m marker at 600 dpi is 23 622 px).
+pub const MAX_PRINT_SIDE_PX: u64 = 30_000;
+
+/// A marker image whose border is `size_mm` wide when printed at about `dpi`.
+///
+/// Cells stay whole pixels (so the print has no resampling seams): the pixels per cell are
+/// `round(size_mm / 25.4 · dpi / (cols + 2))`, and the resolution recorded in the file is adjusted
+/// from `dpi` to make the printed border exactly `size_mm` (for 150 mm at 300 dpi: 148 px per
+/// cell, 300.7 dpi).
+pub fn printable_marker(
+    grid: &BitGrid,
+    size_mm: f64,
+    dpi: f64,
+    quiet_cells: u32,
+) -> Result<PrintableMarker, PrintError> {
+    if !(size_mm.is_finite() && size_mm > 0.0) {
+        return Err(PrintError::BadSize(size_mm));
+    }
+    if !(dpi.is_finite() && dpi > 0.0) {
+        return Err(PrintError::BadDpi(dpi));
+    }
+    let border_cells = grid.cols() as f64 + 2.0;
+    let ppc = (size_mm / 25.4 * dpi / border_cells).round();
+    if ppc < 1.0 {
+        return Err(PrintError::TooSmall { size_mm, dpi });
+    }
+    let (w, h) = layout_cells(grid, quiet_cells);
+    let side = (w.max(h) as f64 * ppc) as u64;
+    if side > MAX_PRINT_SIDE_PX {
+        return Err(PrintError::TooLarge {
+            side,
+            limit: MAX_PRINT_SIDE_PX,
+        });
+    }
+    let ppc = ppc as u32;
+    let pixels_per_metre = (ppc as f64 * border_cells / (size_mm / 1000.0)).round() as u32;
+    Ok(PrintableMarker {
+        image: marker_image(grid, ppc, quiet_cells),
+        px_per_cell: ppc,
+        pixels_per_metre,
+    })
+}
+
+/// Encodes a grayscale image as PNG with a `pHYs` chunk (pixels per metre), so printing at
+/// "actual size" gives the intended physical size. The `image` crate's encoder cannot write
+/// `pHYs`, so the chunk is inserted after `IHDR` by hand.
+pub fn png_with_resolution(
+    img: &GrayImage,
+    pixels_per_metre: u32,
+) -> Result<Vec<u8>, image::ImageError> {
+    use image::ImageEncoder;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png).write_image(
+        img.as_raw(),
+        img.width(),
+        img.height(),
+        image::ExtendedColorType::L8,
+    )?;
+    // Signature (8) + IHDR chunk (4 length + 4 type + 13 data + 4 CRC).
+    const AFTER_IHDR: usize = 8 + 25;
+    let mut chunk = Vec::with_capacity(21);
+    chunk.extend_from_slice(&9u32.to_be_bytes());
+    chunk.extend_from_slice(b"pHYs");
+    chunk.extend_from_slice(&pixels_per_metre.to_be_bytes());
+    chunk.extend_from_slice(&pixels_per_metre.to_be_bytes());
+    chunk.push(1); // unit: metre
+    let crc = crc32(&chunk[4..]);
+    chunk.extend_from_slice(&crc.to_be_bytes());
+    png.splice(AFTER_IHDR..AFTER_IHDR, chunk);
+    Ok(png)
+}
+
+/// CRC-32 (ISO 3309, as PNG uses), bitwise: only a few bytes per file go through it.
+fn crc32(data: &[u8]) -> u32 {
+    let mut crc = 0xffff_ffffu32;
+    for &b in data {
+        crc ^= b as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xedb8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+#[cfg(test)]
+mod print_tests {
+    use super::*;
+    use crate::grid::GridSize;
+
+    #[test]
+    fn crc_matches_the_standard_check_value() {
+        assert_eq!(crc32(b"123456789"), 0xcbf4_3926);
+    }
+
+    #[test]
+    fn printable_marker_prints_at_the_requested_size() {
+        let g = BitGrid::filled(GridSize::DEFAULT, true);
+        let p = printable_marker(&g, 150.0, 300.0, 2).unwrap();
+        assert_eq!(p.px_per_cell, 148);
+        assert_eq!(p.image.width(), 148 * 16);
+        // The border (12 cells) at the recorded resolution is 150 mm to within a micrometre.
+        let border_mm = 12.0 * 148.0 / p.pixels_per_metre as f64 * 1000.0;
+        assert!((border_mm - 150.0).abs() < 0.01, "{border_mm}");
+        assert!((p.dpi() - 300.0).abs() < 2.0);
+        assert!(matches!(
+            printable_marker(&g, 1.0, 72.0, 2),
+            Err(PrintError::TooSmall { .. })
+        ));
+        assert!(matches!(
+            printable_marker(&g, -1.0, 72.0, 2),
+            Err(PrintError::BadSize(_))
+        ));
+        assert!(matches!(
+            printable_marker(&g, 150.0, f64::NAN, 2),
+            Err(PrintError::BadDpi(_))
+        ));
+        assert!(matches!(
+            printable_marker(&g, 5000.0, 1200.0, 2),
+            Err(PrintError::TooLarge { .. })
+        ));
+    }
+
+    #[test]
+    fn png_carries_phys_and_decodes_to_the_same_pixels() {
+        let g = BitGrid::parse(GridSize::new(4, 4).unwrap(), "1010010110100101").unwrap();
+        let img = marker_image(&g, 3, 1);
+        let bytes = png_with_resolution(&img, 11811).unwrap();
+        let at = bytes.windows(4).position(|w| w == b"pHYs").unwrap();
+        assert_eq!(at, 8 + 25 + 4);
+        assert_eq!(&bytes[at + 4..at + 8], &11811u32.to_be_bytes());
+        assert_eq!(bytes[at + 12], 1);
+        let back = image::load_from_memory(&bytes).unwrap().to_luma8();
+        assert_eq!(back, img);
+    }
+}

@@ -58,11 +58,24 @@ impl Layer<'_> {
         };
         let aa = aa.max(1) as usize;
         let n = x1 - x0 + 1; // pixel corners per row
-        let mut top: Vec<Option<(f64, f64)>> = vec![None; n];
-        let mut bottom: Vec<Option<(f64, f64)>> = vec![None; n];
-        let fill_row = |row: &mut Vec<Option<(f64, f64)>>, y: usize| {
-            for (i, slot) in row.iter_mut().enumerate() {
-                *slot = self.cell_coords((x0 + i) as f64, y as f64);
+                             // Cell index of each pixel corner of the current top and bottom corner rows.
+        let mut top = vec![INVALID; n];
+        let mut bottom = vec![INVALID; n];
+        let (dx, inv_cx, inv_cy) = (self.hinv.x_axis, 1.0 / self.cell.x, 1.0 / self.cell.y);
+        let fill_row = |row: &mut [(i32, i32)], y: usize| {
+            // Walk the row incrementally: one homography column added per pixel corner.
+            let mut p = self.hinv * DVec3::new(x0 as f64, y as f64, 1.0);
+            for slot in row.iter_mut() {
+                *slot = INVALID;
+                if p.z > 1e-12 {
+                    let r = 1.0 / p.z;
+                    let u = (p.x * r - self.origin.x) * inv_cx;
+                    let v = (p.y * r - self.origin.y) * inv_cy;
+                    if u.abs() < 1e9 && v.abs() < 1e9 {
+                        *slot = (fast_floor(u) as i32, fast_floor(v) as i32);
+                    }
+                }
+                p += dx;
             }
         };
         fill_row(&mut top, y0);
@@ -72,7 +85,16 @@ impl Layer<'_> {
             for x in x0..x1 {
                 let i = x - x0;
                 let corners = [top[i], top[i + 1], bottom[i], bottom[i + 1]];
-                match self.uniform(&corners) {
+                let v = if corners[1] == corners[0]
+                    && corners[2] == corners[0]
+                    && corners[3] == corners[0]
+                    && corners[0] != INVALID
+                {
+                    Some(self.colour(corners[0].0 as i64, corners[0].1 as i64))
+                } else {
+                    self.uniform(&corners)
+                };
+                match v {
                     Some(v) if v.is_nan() => {}
                     Some(v) => line[x] = v,
                     None => line[x] = self.supersample(x, y, aa, line[x]),
@@ -82,29 +104,21 @@ impl Layer<'_> {
         }
     }
 
-    /// The colour of a pixel whose four corners map to `corners`, when the whole footprint has one
-    /// colour (NaN for transparent); `None` when it must be sub-sampled.
+    /// The colour of a pixel whose four corners lie in cells `corners`, when the whole footprint
+    /// has one colour (NaN for transparent); `None` when it must be sub-sampled.
     ///
     /// Exact, not a heuristic: when all four corners lie in front of the camera, the footprint's
     /// preimage is the convex quadrilateral of the mapped corners, which lies inside the
     /// rectangle of cells spanned by them; if all those cells share a colour, so does the pixel.
     #[inline]
-    fn uniform(&self, corners: &[Option<(f64, f64)>; 4]) -> Option<f32> {
-        let mut cmin = i64::MAX;
-        let mut cmax = i64::MIN;
-        let mut rmin = i64::MAX;
-        let mut rmax = i64::MIN;
-        for c in corners {
-            let (u, v) = (*c)?;
-            if !(u.is_finite() && v.is_finite()) || u.abs() > 1e9 || v.abs() > 1e9 {
-                return None;
-            }
-            let (cu, cv) = (u.floor() as i64, v.floor() as i64);
-            cmin = cmin.min(cu);
-            cmax = cmax.max(cu);
-            rmin = rmin.min(cv);
-            rmax = rmax.max(cv);
+    fn uniform(&self, corners: &[(i32, i32); 4]) -> Option<f32> {
+        if corners.contains(&INVALID) {
+            return None;
         }
+        let cmin = corners.iter().map(|c| c.0).min()? as i64;
+        let cmax = corners.iter().map(|c| c.0).max()? as i64;
+        let rmin = corners.iter().map(|c| c.1).min()? as i64;
+        let rmax = corners.iter().map(|c| c.1).max()? as i64;
         // Entirely outside the layer: transparent without looking at cells.
         if cmax < 0 || rmax < 0 || cmin >= self.cols as i64 || rmin >= self.rows as i64 {
             return Some(f32::NAN);
@@ -133,7 +147,7 @@ impl Layer<'_> {
                 let sx = x as f64 + (i as f64 + 0.5) * step;
                 let v = match self.cell_coords(sx, sy) {
                     Some((u, v)) if u.abs() < 1e9 && v.abs() < 1e9 => {
-                        self.colour(u.floor() as i64, v.floor() as i64)
+                        self.colour(fast_floor(u), fast_floor(v))
                     }
                     _ => f32::NAN,
                 };
@@ -180,6 +194,21 @@ impl Layer<'_> {
             return None;
         }
         Some((x0 as usize, y0 as usize, x1 as usize, y1 as usize))
+    }
+}
+
+/// Marks a pixel corner whose ray misses the plane.
+const INVALID: (i32, i32) = (i32::MIN, i32::MIN);
+
+/// `floor` without the libm call that baseline x86-64 (no SSE4.1) makes for `f64::floor`;
+/// callers keep `|v| < 1e9`.
+#[inline]
+pub(crate) fn fast_floor(v: f64) -> i64 {
+    let i = v as i64;
+    if (i as f64) > v {
+        i - 1
+    } else {
+        i
     }
 }
 
