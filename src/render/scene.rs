@@ -960,4 +960,63 @@ mod tests {
             .render();
         assert_eq!(tiny.image.dimensions(), (8, 6));
     }
+
+    #[test]
+    fn paper_sheet_surrounds_the_marker_on_a_darker_table() {
+        let g = grid();
+        let out = Scene::new()
+            .background(Background::paper_on_table())
+            .marker(MarkerPlacement::facing(
+                g,
+                120.0,
+                Vec2::new(480.0, 360.0),
+                0.0,
+            ))
+            .render();
+        // Quiet zone spans 80 px each side of the border's 60 px half side; the sheet is 10 %
+        // wider than the quiet zone (176 px) and √2 taller (249 px).
+        let px = |x, y| out.image.get_pixel(x, y)[0];
+        assert_eq!(px(480 - 85, 360), 255, "sheet left of the quiet zone");
+        assert_eq!(px(480, 360 - 120), 255, "sheet above the quiet zone");
+        assert!(px(480 - 95, 360) < 100, "table beyond the sheet's side");
+        assert!(px(480, 360 - 130) < 100, "table beyond the sheet's top");
+        assert!(px(20, 20) < 100);
+    }
+
+    #[test]
+    fn nearer_markers_cover_farther_ones() {
+        let white = BitGrid::filled(GridSize::DEFAULT, true);
+        let black = BitGrid::filled(GridSize::DEFAULT, false);
+        // Listed near first: drawing order must follow depth, not the list.
+        let out = Scene::new()
+            .marker(MarkerPlacement::at_distance(white, 0.2, 1.0).quiet(0))
+            .marker(MarkerPlacement::at_distance(black, 0.6, 2.0).quiet(0))
+            .render();
+        let c = out.image.get_pixel(480, 360)[0];
+        assert_eq!(c, 255, "the near white marker's centre shows");
+        assert_eq!(
+            out.image.get_pixel(480 + 120, 360)[0],
+            0,
+            "the far black one around it"
+        );
+    }
+
+    #[test]
+    fn lighting_extremes_bound_the_luma() {
+        let base = Scene::new()
+            .background(Background::clutter())
+            .marker(MarkerPlacement::at_distance(grid(), 0.2, 1.0))
+            .noise(0.0);
+        let dark = base.clone().lighting(Lighting::dark()).render().image;
+        assert!(dark.pixels().all(|p| p[0] <= 60));
+        assert!(dark.pixels().any(|p| p[0] >= 59));
+        let bright = base.clone().lighting(Lighting::bright()).render().image;
+        assert!(bright.pixels().all(|p| p[0] >= 200));
+        let grad = base.lighting(Lighting::strong_gradient()).render();
+        let t = &grad.markers[0];
+        // The marker's white cells are dimmer on its left than on its right.
+        let (l, r) = (t.border_point(0.02, 0.5), t.border_point(0.98, 0.5));
+        let quiet = |p: Vec2, dx: f32| grad.image.get_pixel((p.x + dx) as u32, p.y as u32)[0];
+        assert!(quiet(l, -5.0) + 20 < quiet(r, 5.0));
+    }
 }

@@ -1,0 +1,159 @@
+//! `hopdrone render …` end to end: files written, sizes right, bad input refused with a clear error.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hopdrone-render-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn bits100() -> String {
+    (0..100)
+        .map(|i| if (i * 7 + i / 10) % 3 == 0 { '0' } else { '1' })
+        .collect()
+}
+
+#[test]
+fn marker_png_has_physical_size_and_exact_cells() {
+    let out = tmp("m.png");
+    let o = bin()
+        .args(["render", "marker", "--bits", &bits100(), "--grid", "10x10"])
+        .args([
+            "--size-mm",
+            "60",
+            "--dpi",
+            "200",
+            "--quiet-cells",
+            "1",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // 60 mm at 200 dpi = 472.4 px over 12 cells → 39 px per cell; 14 cells with the quiet zone.
+    let img = image::open(&out).unwrap().to_luma8();
+    assert_eq!(img.dimensions(), (14 * 39, 14 * 39));
+    let bytes = std::fs::read(&out).unwrap();
+    let at = bytes
+        .windows(4)
+        .position(|w| w == b"pHYs")
+        .expect("pHYs chunk");
+    let ppm = u32::from_be_bytes(bytes[at + 4..at + 8].try_into().unwrap());
+    let border_mm = 12.0 * 39.0 / ppm as f64 * 1000.0;
+    assert!((border_mm - 60.0).abs() < 0.01, "{border_mm}");
+    let grid = hopdrone::BitGrid::parse(hopdrone::GridSize::DEFAULT, &bits100()).unwrap();
+    assert_eq!(img, hopdrone::render::marker_image(&grid, 39, 1));
+}
+
+#[test]
+fn marker_svg_is_in_millimetres() {
+    let out = tmp("m.svg");
+    let o = bin()
+        .args([
+            "render",
+            "marker",
+            "--bits",
+            &bits100(),
+            "--size-mm",
+            "120",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    // 120 mm over 12 border cells = 10 mm a cell; 16 cells with the default 2-cell quiet zone.
+    assert!(svg.contains(r#"width="160.0000mm""#), "{svg}");
+}
+
+#[test]
+fn bad_bits_grid_and_format_are_refused_clearly() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["--bits", "0101"], "needs 100 bits, got 4"),
+        (
+            &["--bits", "0101", "--grid", "3x3"],
+            "each side must be 4 to 16",
+        ),
+        (
+            &["--bits", "0101", "--grid", "tenxten"],
+            "is not a grid size",
+        ),
+        (
+            &["--bits", "0101 0101 0101 010", "--grid", "4x4"],
+            "needs 16 bits, got 15",
+        ),
+    ];
+    for (args, want) in cases {
+        let o = bin()
+            .args(["render", "marker"])
+            .args(args)
+            .arg("-o")
+            .arg(tmp("bad.png"))
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    let o = bin()
+        .args(["render", "marker", "--bits", &"2".repeat(100), "-o"])
+        .arg(tmp("bad.png"))
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("only '0' and '1'"));
+    let o = bin()
+        .args(["render", "marker", "--bits", &bits100(), "-o"])
+        .arg(tmp("m.gif"))
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains(".png or .svg"));
+}
+
+#[test]
+fn scene_writes_a_frame_and_its_truth() {
+    let out = tmp("frame.png");
+    let o = bin()
+        .args([
+            "render",
+            "scene",
+            "--distance",
+            "1.5",
+            "--yaw",
+            "-30",
+            "--roll",
+            "12",
+        ])
+        .args([
+            "--background",
+            "tv",
+            "--noise",
+            "3",
+            "--blur",
+            "0.7",
+            "--seed",
+            "4",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&out).unwrap().to_luma8();
+    assert_eq!(img.dimensions(), (960, 720));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let m = &v["markers"][0];
+    assert_eq!(m["visible"], true);
+    assert_eq!(m["corners"].as_array().unwrap().len(), 4);
+    let side = m["side_px"].as_f64().unwrap();
+    // 0.2 m at 1.5 m: 123 px head-on, a little less turned by 30°.
+    assert!(side > 100.0 && side < 123.0, "{side}");
+}
