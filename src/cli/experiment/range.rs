@@ -1,8 +1,221 @@
+//! `hopdrone experiment range`: detection against distance, light or angle.
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-#[derive(clap::Args, Debug)]
-pub struct Args {}
+use anyhow::{bail, Context};
+use hopdrone::detect::DetectorConfig;
+use hopdrone::experiment::range::{self, RangeConfig, Sweep};
+use hopdrone::GridSize;
+use indicatif::{ProgressBar, ProgressStyle};
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("this experiment is not built yet")
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepArg {
+    Distance,
+    Light,
+    Angle,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// What to vary.
+    #[arg(long, value_enum, default_value_t = SweepArg::Distance)]
+    sweep: SweepArg,
+    /// Printed marker size (outer edge of the black border), metres.
+    #[arg(long, default_value_t = 0.2)]
+    marker_size: f64,
+    /// Data cells as ROWSxCOLS.
+    #[arg(long, default_value = "10x10")]
+    grid: GridSize,
+    /// Frames per sweep point and background.
+    #[arg(long, default_value_t = 6)]
+    frames: usize,
+    /// Distance sweep step, metres (from 0.3 m to --max-distance).
+    #[arg(long, default_value_t = 0.1)]
+    step: f64,
+    /// Distance sweep end, metres.
+    #[arg(long, default_value_t = 6.0)]
+    max_distance: f64,
+    /// Distance for the light and angle sweeps, metres.
+    #[arg(long, default_value_t = 1.5)]
+    distance: f64,
+    /// Largest noise σ drawn per frame (luma units).
+    #[arg(long, default_value_t = 4.0)]
+    max_noise: f32,
+    /// Largest blur σ drawn per frame (pixels).
+    #[arg(long, default_value_t = 1.0)]
+    max_blur: f32,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the table here (one row per sweep point and background).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the rate chart here (SVG); false detections go to <stem>-false.svg beside it.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    if !(a.marker_size.is_finite() && a.marker_size > 0.0 && a.marker_size <= 5.0) {
+        bail!(
+            "--marker-size must be between 0 and 5 metres (got {})",
+            a.marker_size
+        );
+    }
+    if a.frames == 0 || a.frames > 10_000 {
+        bail!("--frames must be 1 to 10000 (got {})", a.frames);
+    }
+    if !(a.step.is_finite() && a.step >= 0.01) {
+        bail!("--step must be at least 0.01 m (got {})", a.step);
+    }
+    if !(a.max_distance.is_finite() && (0.3..=100.0).contains(&a.max_distance)) {
+        bail!(
+            "--max-distance must be 0.3 to 100 m (got {})",
+            a.max_distance
+        );
+    }
+    if !(a.distance.is_finite() && a.distance > 0.05 && a.distance <= 100.0) {
+        bail!("--distance must be 0.05 to 100 m (got {})", a.distance);
+    }
+    for (n, v) in [("--max-noise", a.max_noise), ("--max-blur", a.max_blur)] {
+        if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
+            bail!("{n} must be 0 to 100 (got {v})");
+        }
+    }
+    let sweep = match a.sweep {
+        SweepArg::Distance => Sweep::Distance,
+        SweepArg::Light => Sweep::Light,
+        SweepArg::Angle => Sweep::Angle,
+    };
+    let cfg = RangeConfig {
+        sweep,
+        marker_size_m: a.marker_size,
+        grid: a.grid,
+        frames_per_step: a.frames,
+        distance_range: (0.3, a.max_distance, a.step),
+        fixed_distance_m: a.distance,
+        max_noise: a.max_noise,
+        max_blur: a.max_blur,
+        seed: a.seed,
+        ..RangeConfig::default()
+    };
+    let total = (cfg.points().len() * cfg.frames_per_step) as u64;
+    let bar = ProgressBar::new(total).with_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(format!("range ({})", sweep.name()));
+    let det = DetectorConfig::for_grid(a.grid);
+    let started = std::time::Instant::now();
+    let results = range::run(&cfg, &det, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let csv = range::to_csv(sweep, &results);
+    if let Some(path) = &a.csv {
+        std::fs::write(path, &csv).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if let Some(path) = &a.plot {
+        let params: Vec<&str> = {
+            let mut v: Vec<&str> = Vec::new();
+            for r in &results {
+                if !v.contains(&r.point.param) {
+                    v.push(r.point.param);
+                }
+            }
+            v
+        };
+        let stem = path.with_extension("");
+        for (i, param) in params.iter().enumerate() {
+            // One chart per swept parameter (the angle sweep has two).
+            let suffix = if i == 0 {
+                String::new()
+            } else {
+                format!("-{param}")
+            };
+            let rate_path = PathBuf::from(format!("{}{suffix}.svg", stem.display()));
+            let false_path = PathBuf::from(format!("{}{suffix}-false.svg", stem.display()));
+            let x_label = x_label(param);
+            range::line_chart(
+                &rate_path,
+                &format!(
+                    "Detection of a {:.0} cm {} marker ({} frames per point)",
+                    a.marker_size * 100.0,
+                    a.grid,
+                    a.frames
+                ),
+                x_label,
+                "rate (solid: detected, dashed: exact bits)",
+                (0.0, 1.02),
+                &range::rate_lines(&results, param),
+            )?;
+            let fl = range::false_lines(&results, param);
+            let ymax = fl
+                .iter()
+                .flat_map(|l| l.points.iter().map(|p| p.1))
+                .fold(0.0f64, f64::max)
+                .max(1.0);
+            range::line_chart(
+                &false_path,
+                "False detections per frame",
+                x_label,
+                "false detections per frame",
+                (0.0, ymax * 1.05),
+                &fl,
+            )?;
+            eprintln!("wrote {} and {}", rate_path.display(), false_path.display());
+        }
+    }
+    print_summary(&results);
+    eprintln!(
+        "{} frames in {:.1} s",
+        total,
+        started.elapsed().as_secs_f64()
+    );
+    if a.csv.is_none() {
+        print!("{csv}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn x_label(param: &str) -> &'static str {
+    match param {
+        "distance_m" => "distance (m)",
+        "exposure" => "exposure (-1 very dark, 0 normal, +1 washed out)",
+        "roll_deg" => "in-plane rotation (degrees)",
+        _ => "out-of-plane tilt (degrees)",
+    }
+}
+
+/// Per background and parameter: the range of x where detection stays at 100 %, total false
+/// detections.
+fn print_summary(results: &[range::StepResult]) {
+    let mut keys: Vec<(&str, &str)> = Vec::new();
+    for r in results {
+        if !keys.contains(&(r.point.param, r.background)) {
+            keys.push((r.point.param, r.background));
+        }
+    }
+    for (param, bg) in keys {
+        let rows: Vec<&range::StepResult> = results
+            .iter()
+            .filter(|r| r.point.param == param && r.background == bg)
+            .collect();
+        let frames: usize = rows.iter().map(|r| r.in_frame).sum();
+        let exact: usize = rows.iter().map(|r| r.exact).sum();
+        let detected: usize = rows.iter().map(|r| r.detected).sum();
+        let false_det: usize = rows.iter().map(|r| r.false_detections).sum();
+        let full: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.in_frame > 0 && r.exact == r.in_frame)
+            .map(|r| r.point.x)
+            .collect();
+        let span = match (full.first(), full.last()) {
+            (Some(a), Some(b)) => format!("all exact for {param} {a:.2}..{b:.2}"),
+            _ => "never all exact".to_string(),
+        };
+        eprintln!(
+            "{bg:>8} {param}: detected {detected}/{frames}, exact {exact}/{frames}, \
+             false detections {false_det}; {span}"
+        );
+    }
 }
