@@ -9,6 +9,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::Context;
+use hopdrone::pilot::Mission;
 use hopdrone::tello::sim::record::EventKind;
 use hopdrone::tello::sim::{Scenario, SimConfig, Simulator};
 
@@ -23,6 +24,10 @@ pub struct Args {
     /// Scenario file (TOML); the built-in course when omitted.
     #[arg(long)]
     pub scenario: Option<PathBuf>,
+    /// Mission whose patterns give the bits of markers named without bits (the built-in
+    /// mission when omitted).
+    #[arg(long)]
+    pub mission: Option<PathBuf>,
     /// Command port.
     #[arg(long, default_value_t = 8889)]
     pub port: u16,
@@ -50,10 +55,29 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let scenario = match &args.scenario {
+    let mut scenario = match &args.scenario {
         Some(p) => Scenario::load(p)?,
         None => Scenario::builtin(),
     };
+    let mission = match &args.mission {
+        Some(p) => Mission::load(p)?,
+        None => Mission::builtin(),
+    };
+    let missing = scenario.resolve_patterns(|name| {
+        mission
+            .patterns
+            .patterns
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| p.grid.clone())
+    });
+    if !missing.is_empty() {
+        eprintln!(
+            "warning: no pattern named {} in mission '{}': those markers get stand-in bits",
+            missing.join(", "),
+            mission.name
+        );
+    }
     if args.show_scenario {
         print!("{}", scenario.to_toml_string());
         return Ok(ExitCode::SUCCESS);
@@ -65,7 +89,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         video_port: args.video_port,
         time_scale: args.time_scale,
         fps: args.fps,
-        video: None,
+        video: Some(hopdrone::tello::sim::video::RenderedVideo::new(
+            Default::default(),
+        )),
         ..SimConfig::default()
     };
     let sim = Simulator::start(cfg, scenario)?;

@@ -16,6 +16,7 @@
 pub mod pose;
 pub mod record;
 pub mod scenario;
+pub mod video;
 
 use std::net::{IpAddr, SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -156,6 +157,18 @@ impl CameraFeed {
         w.pose_at(w.clock.now()).wrapped()
     }
 
+    /// The pose, and for each scenario marker whether its card is up now.
+    pub fn view(&self) -> (Pose, Vec<bool>) {
+        let w = lock(&self.world);
+        let shown = w
+            .scenario
+            .markers
+            .iter()
+            .map(|m| m.shown(&w.completed))
+            .collect();
+        (w.pose_at(w.clock.now()).wrapped(), shown)
+    }
+
     /// Simulated seconds since the start.
     pub fn sim_time(&self) -> f64 {
         lock(&self.world).clock.now()
@@ -249,6 +262,8 @@ struct World {
     motor_time: f64,
     streaming: bool,
     record: Record,
+    /// Movements completed so far (for markers shown in turn).
+    completed: Vec<Command>,
     pending: Vec<Pending>,
     rng: ChaCha8Rng,
 }
@@ -376,6 +391,11 @@ impl World {
             pose,
             completed,
         });
+        if completed {
+            if let Ok(c) = parse_unchecked(&m.text) {
+                self.completed.push(c);
+            }
+        }
         match m.kind {
             MotionKind::Takeoff => {
                 self.flying = true;
@@ -762,6 +782,7 @@ impl Simulator {
             motor_time: 0.0,
             streaming: false,
             record: Record::default(),
+            completed: Vec::new(),
             pending: Vec::new(),
             rng: ChaCha8Rng::seed_from_u64(scenario.seed),
         }));

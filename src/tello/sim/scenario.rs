@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::pose::Pose;
 use crate::grid::{BitGrid, GridSize};
+use crate::tello::command::{parse_unchecked, Command};
 
 /// A scenario could not be read or makes no sense.
 #[derive(Debug, thiserror::Error)]
@@ -60,6 +61,13 @@ pub struct MarkerSpec {
     /// White quiet zone around the border, in cells.
     #[serde(default = "default_quiet")]
     pub quiet_cells: u32,
+    /// The card is put up only once the drone has completed this command (wire text, e.g.
+    /// `"forward 60"`): markers shown in turn, one step at a time. Always there when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub show_after: Option<String>,
+    /// The card is taken away once the drone has completed this command.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hide_after: Option<String>,
 }
 
 fn default_quiet() -> u32 {
@@ -67,6 +75,16 @@ fn default_quiet() -> u32 {
 }
 
 impl MarkerSpec {
+    /// Whether the card is up, given the commands the drone has completed so far.
+    pub fn shown(&self, completed: &[Command]) -> bool {
+        let done = |t: &Option<String>| {
+            t.as_deref()
+                .and_then(|t| parse_unchecked(t).ok())
+                .is_some_and(|c| completed.contains(&c))
+        };
+        (self.show_after.is_none() || done(&self.show_after)) && !done(&self.hide_after)
+    }
+
     /// The marker's bits, if given or resolved.
     pub fn grid(&self) -> Result<Option<BitGrid>, ScenarioError> {
         let Some(bits) = &self.bits else {
@@ -196,15 +214,18 @@ impl Default for FaultSpec {
 pub struct CameraSpec {
     /// Gaussian noise σ (0..255 units).
     pub noise_sigma: f64,
-    /// Blur σ (pixels).
+    /// Blur σ (pixels); 0 by default because it costs about as much as the rest of a frame.
     pub blur_sigma: f64,
 }
 
 impl Default for CameraSpec {
     fn default() -> Self {
         CameraSpec {
-            noise_sigma: 2.0,
-            blur_sigma: 0.6,
+            // Sensor noise makes frames dearer to encode; 1 level is enough to keep the
+            // detector honest.
+            noise_sigma: 1.0,
+            // Blur costs about as much as the rest of a frame; the encoder softens edges anyway.
+            blur_sigma: 0.0,
         }
     }
 }
@@ -229,8 +250,16 @@ impl Default for Scenario {
     }
 }
 
-fn marker(name: &str, position: [f64; 3], yaw_deg: f64) -> MarkerSpec {
+fn marker(
+    name: &str,
+    position: [f64; 3],
+    yaw_deg: f64,
+    show_after: Option<&str>,
+    hide_after: Option<&str>,
+) -> MarkerSpec {
     MarkerSpec {
+        show_after: show_after.map(str::to_string),
+        hide_after: hide_after.map(str::to_string),
         name: name.to_string(),
         bits: None,
         rows: None,
@@ -246,33 +275,66 @@ fn marker(name: &str, position: [f64; 3], yaw_deg: f64) -> MarkerSpec {
 
 impl Scenario {
     /// The built-in course for the default mission (take off, forward 60, go over, turn 180°,
-    /// go around, flip, land). The drone starts at the origin facing +y; each marker stands
-    /// where the camera looks straight at it before the step it triggers, 1 m ahead at flight
-    /// height, facing the drone. Marker bits are looked up by name
-    /// ([`Scenario::resolve_patterns`]) from the mission's pattern set.
+    /// go around, flip, land). The drone starts at the origin facing +y. Each marker is a card
+    /// 1 m ahead of the camera at the pose where its step starts, facing the drone, put up once
+    /// the step before it is done and taken away once its own step is done, so exactly one
+    /// unfired marker is in view at a time and the order cannot be mixed up. Marker bits are
+    /// looked up by name ([`Scenario::resolve_patterns`]) from the mission's pattern set.
     pub fn builtin() -> Scenario {
-        let h = DroneSpec::default().takeoff_height_m;
+        let drone = DroneSpec::default();
+        // The camera is 5 cm above the drone's reference point.
+        let eye = drone.takeoff_height_m + 0.05;
         Scenario {
             seed: 1,
-            drone: DroneSpec::default(),
+            drone,
             lighting: LightingSpec::default(),
             background: BackgroundSpec::Flat,
             camera: CameraSpec::default(),
             faults: FaultSpec::default(),
             markers: vec![
-                // Seen from the ground at the start.
-                marker("takeoff", [0.0, 1.0, 0.25], 180.0),
-                // Seen after takeoff (0, 0, 0.8): above the takeoff marker.
-                marker("forward", [0.0, 1.2, h + 0.15], 180.0),
-                // After forward 60 (0, 0.6, 0.8), off to the right so the marker before leaves.
-                marker("go_over", [0.25, 1.6, h], 180.0),
-                // After go over (0, 1.2, 0.8), facing +y.
-                marker("turn", [-0.25, 2.2, h], 180.0),
-                // After cw 180 (0, 1.2, 0.8), facing −y.
-                marker("go_around", [0.0, 0.2, h], 0.0),
-                // After go around (0, 0.6, 0.8), facing −y.
-                marker("flip", [0.3, -0.4, h], 0.0),
-                marker("land", [-0.3, -0.4, h], 0.0),
+                // On the ground at the start, facing +y.
+                marker("takeoff", [0.0, 1.0, 0.2], 180.0, None, Some("takeoff")),
+                // Airborne at (0, 0, 0.8).
+                marker(
+                    "forward",
+                    [0.0, 1.0, eye],
+                    180.0,
+                    Some("takeoff"),
+                    Some("forward 60"),
+                ),
+                // At (0, 0.6, 0.8).
+                marker(
+                    "go-over",
+                    [0.0, 1.6, eye],
+                    180.0,
+                    Some("forward 60"),
+                    Some("down 30"),
+                ),
+                // At (0, 1.2, 0.8).
+                marker(
+                    "turn",
+                    [0.0, 2.2, eye],
+                    180.0,
+                    Some("down 30"),
+                    Some("cw 180"),
+                ),
+                // At (0, 1.2, 0.8) facing −y.
+                marker(
+                    "go-around",
+                    [0.0, 0.2, eye],
+                    0.0,
+                    Some("cw 180"),
+                    Some("right 30"),
+                ),
+                // At (0, 0.6, 0.8) facing −y.
+                marker(
+                    "flip",
+                    [0.0, -0.4, eye],
+                    0.0,
+                    Some("right 30"),
+                    Some("flip f"),
+                ),
+                marker("land", [0.0, -0.4, eye], 0.0, Some("flip f"), None),
             ],
         }
     }
@@ -353,6 +415,13 @@ impl Scenario {
                 return merr("position and angles must be finite numbers");
             }
             m.grid()?;
+            for t in [&m.show_after, &m.hide_after].into_iter().flatten() {
+                if let Err(e) = parse_unchecked(t) {
+                    return merr(&format!(
+                        "show_after/hide_after '{t}' is not an SDK command: {e}"
+                    ));
+                }
+            }
         }
         Ok(())
     }
@@ -406,6 +475,7 @@ mod tests {
             size_m = 0.3
             position = [0, 2, 1]
             yaw_deg = 180
+            show_after = "takeoff"
             "#,
         )
         .unwrap();
@@ -417,6 +487,61 @@ mod tests {
         let g = s.markers[0].grid().unwrap().unwrap();
         assert_eq!((g.rows(), g.cols()), (4, 4));
         assert!(g.get(0, 0) && !g.get(0, 1));
+        let m = &s.markers[0];
+        assert!(!m.shown(&[]));
+        assert!(m.shown(&[Command::Takeoff]));
+    }
+
+    #[test]
+    fn the_builtin_course_shows_one_card_at_a_time() {
+        let s = Scenario::builtin();
+        let steps = [
+            "takeoff",
+            "forward 60",
+            "up 30",
+            "forward 60",
+            "down 30",
+            "cw 180",
+            "left 30",
+            "forward 60",
+            "right 30",
+            "flip f",
+            "land",
+        ];
+        let mut done: Vec<Command> = Vec::new();
+        let shown = |done: &[Command]| -> Vec<String> {
+            s.markers
+                .iter()
+                .filter(|m| m.shown(done))
+                .map(|m| m.name.clone())
+                .collect()
+        };
+        let mut seen = vec![shown(&done)];
+        for t in steps {
+            done.push(t.parse().unwrap());
+            seen.push(shown(&done));
+        }
+        for v in &seen {
+            assert!(v.len() <= 1, "{seen:?}");
+        }
+        let order: Vec<String> = seen.into_iter().flatten().fold(Vec::new(), |mut acc, n| {
+            if acc.last() != Some(&n) {
+                acc.push(n);
+            }
+            acc
+        });
+        assert_eq!(
+            order,
+            [
+                "takeoff",
+                "forward",
+                "go-over",
+                "turn",
+                "go-around",
+                "flip",
+                "land"
+            ]
+        );
     }
 
     #[test]

@@ -1,0 +1,429 @@
+//! The simulator's camera: renders what the drone sees from its pose (`render`), encodes it
+//! (`video::encode`, SPS/PPS before every IDR, an IDR at least once a second) and sends it in
+//! Tello-style datagrams (at most 1460 bytes, the last of each frame shorter) to the client's
+//! video port, on its own thread.
+//!
+//! Frames are produced at `fps` per wall-clock second whatever the time scale: the CPU, not the
+//! simulated clock, is the limit.
+
+use std::net::{SocketAddr, UdpSocket};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use glam::DVec3;
+use image::GrayImage;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::pose::Pose;
+use super::scenario::{BackgroundSpec, Scenario};
+use super::{VideoBackend, VideoContext, VideoStream};
+use crate::grid::BitGrid;
+use crate::render::scene::{Camera, CameraPose, MarkerPlacement, Scene};
+use crate::render::{Background, Lighting};
+use crate::video::encode::{packetize, Encoder, EncoderSettings};
+
+/// The Tello's datagram size.
+pub const MAX_DATAGRAM: usize = 1460;
+
+/// How the camera stream is made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VideoSettings {
+    pub width: u32,
+    pub height: u32,
+    /// Target bit rate (the Tello streams about 4 Mbit/s).
+    pub bitrate_bps: u32,
+    /// Camera height above the drone's reference point (m).
+    pub camera_height_m: f64,
+}
+
+impl Default for VideoSettings {
+    fn default() -> Self {
+        VideoSettings {
+            width: 960,
+            height: 720,
+            bitrate_bps: 4_000_000,
+            camera_height_m: 0.05,
+        }
+    }
+}
+
+/// Counters shared with whoever started the stream.
+#[derive(Debug, Default)]
+pub struct VideoCounters {
+    pub frames: AtomicU64,
+    pub idr_frames: AtomicU64,
+    pub datagrams: AtomicU64,
+    pub lost: AtomicU64,
+    /// Wall-clock microseconds spent rendering plus encoding, summed.
+    pub work_us: AtomicU64,
+}
+
+/// The real camera: render + encode + packetize. Use as `SimConfig::video`.
+#[derive(Debug, Default)]
+pub struct RenderedVideo {
+    pub settings: VideoSettings,
+    pub counters: Arc<VideoCounters>,
+}
+
+impl RenderedVideo {
+    pub fn new(settings: VideoSettings) -> Arc<RenderedVideo> {
+        Arc::new(RenderedVideo {
+            settings,
+            counters: Arc::default(),
+        })
+    }
+}
+
+struct Running {
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl VideoStream for Running {}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::SeqCst);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+impl VideoBackend for RenderedVideo {
+    fn start(&self, ctx: VideoContext) -> Result<Box<dyn VideoStream>, String> {
+        let s = self.settings;
+        let fps = ctx.fps.max(1);
+        let mut encoder = Encoder::new(
+            s.width,
+            s.height,
+            EncoderSettings {
+                bitrate_bps: s.bitrate_bps,
+                fps: fps as f32,
+                // At least one IDR a second.
+                idr_interval: fps,
+            },
+        )
+        .map_err(|e| e.to_string())?;
+        let socket = UdpSocket::bind(SocketAddr::new(ctx.bind, 0))
+            .map_err(|e| format!("cannot open the video socket on {}: {e}", ctx.bind))?;
+        let world = WorldView::new(&ctx.scenario, s);
+        let stop = Arc::new(AtomicBool::new(false));
+        let st = stop.clone();
+        let counters = self.counters.clone();
+        let thread = std::thread::Builder::new()
+            .name("sim-video".into())
+            .spawn(move || {
+                let period = Duration::from_secs_f64(1.0 / fps as f64);
+                let faults = ctx.scenario.faults.clone();
+                let mut rng = ChaCha8Rng::seed_from_u64(ctx.scenario.seed.wrapping_add(2));
+                let mut next = Instant::now();
+                let mut index: u64 = 0;
+                let mut held: Option<Vec<u8>> = None;
+                let latency = Duration::from_millis(faults.latency_ms);
+                while !st.load(Ordering::SeqCst) {
+                    let now = Instant::now();
+                    if now < next {
+                        std::thread::sleep((next - now).min(Duration::from_millis(20)));
+                        continue;
+                    }
+                    next += period;
+                    if next < now {
+                        // Behind (slow CPU): drop frames rather than queue them.
+                        next = now + period;
+                    }
+                    let t0 = Instant::now();
+                    let (pose, shown) = ctx.feed.view();
+                    let image = world.frame_shown(&pose, index, &shown);
+                    let encoded = match encoder.encode(&image) {
+                        Ok(e) => e,
+                        Err(e) => {
+                            tracing::warn!("sim video: {e}");
+                            continue;
+                        }
+                    };
+                    counters
+                        .work_us
+                        .fetch_add(t0.elapsed().as_micros() as u64, Ordering::Relaxed);
+                    counters.frames.fetch_add(1, Ordering::Relaxed);
+                    if encoded.is_idr {
+                        counters.idr_frames.fetch_add(1, Ordering::Relaxed);
+                    }
+                    index += 1;
+                    if !latency.is_zero() {
+                        std::thread::sleep(latency.min(period));
+                    }
+                    for d in packetize(&encoded.data, MAX_DATAGRAM) {
+                        if faults.loss > 0.0 && rng.random::<f64>() < faults.loss {
+                            counters.lost.fetch_add(1, Ordering::Relaxed);
+                            continue;
+                        }
+                        if faults.reorder > 0.0
+                            && held.is_none()
+                            && rng.random::<f64>() < faults.reorder
+                        {
+                            held = Some(d);
+                            continue;
+                        }
+                        send(&socket, &d, ctx.dest, &counters);
+                        if let Some(h) = held.take() {
+                            send(&socket, &h, ctx.dest, &counters);
+                        }
+                    }
+                }
+            })
+            .map_err(|e| e.to_string())?;
+        Ok(Box::new(Running {
+            stop,
+            thread: Some(thread),
+        }))
+    }
+}
+
+fn send(socket: &UdpSocket, d: &[u8], to: SocketAddr, counters: &VideoCounters) {
+    match socket.send_to(d, to) {
+        Ok(_) => {
+            counters.datagrams.fetch_add(1, Ordering::Relaxed);
+        }
+        Err(e) => tracing::debug!("sim video to {to}: {e}"),
+    }
+}
+
+/// A stand-in for markers whose bits were never resolved: drawn from the name, so that
+/// something is visible (it will not be recognised as any stored pattern by accident of design
+/// only, so resolve the names for a real run).
+fn bits_from_name(name: &str) -> BitGrid {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in name.bytes() {
+        h = (h ^ b as u64).wrapping_mul(0x1000_0000_01b3);
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(h);
+    let size = crate::grid::GridSize::DEFAULT;
+    let bits = (0..size.cells()).map(|_| rng.random::<bool>()).collect();
+    BitGrid::new(size, bits).unwrap_or_else(|_| BitGrid::filled(size, true))
+}
+
+/// The scenario turned into render inputs once; each frame only moves the camera.
+pub struct WorldView {
+    camera: Camera,
+    markers: Vec<MarkerPlacement>,
+    background: Background,
+    lighting: Lighting,
+    /// Gaussian noise, drawn once and added at a different offset each frame: render's own
+    /// per-pixel noise costs more than the rest of the frame.
+    noise: Option<Vec<i8>>,
+    blur: f32,
+    seed: u64,
+    /// Whether the background is drawn from the seed each frame (so the noise seed must stay).
+    fixed_seed: bool,
+    camera_height_m: f64,
+}
+
+impl WorldView {
+    pub fn new(scenario: &Scenario, settings: VideoSettings) -> WorldView {
+        let camera = if settings.width == 960 && settings.height == 720 {
+            Camera::tello()
+        } else {
+            Camera::tello_scaled(settings.width, settings.height)
+        };
+        let markers = scenario
+            .markers
+            .iter()
+            .map(|m| {
+                let grid = match m.grid() {
+                    Ok(Some(g)) => g,
+                    _ => {
+                        tracing::warn!(
+                            "sim: marker '{}' has no bits (resolve it from the pattern set); drawing a stand-in",
+                            m.name
+                        );
+                        bits_from_name(&m.name)
+                    }
+                };
+                // Scenario yaw: the compass direction the face looks toward. Render: yaw
+                // (counter-clockwise from +x) of a camera that sees it head-on.
+                let render_yaw = -90.0 - m.yaw_deg;
+                MarkerPlacement::in_world(
+                    grid,
+                    m.size_m,
+                    DVec3::new(m.position[0], m.position[1], m.position[2]),
+                    render_yaw,
+                )
+                .angles(render_yaw, -m.pitch_deg, m.roll_deg)
+                .quiet(m.quiet_cells)
+            })
+            .collect();
+        let w = camera.width as usize;
+        let h = camera.height as usize;
+        let (background, fixed_seed) = match scenario.background {
+            BackgroundSpec::Flat => (Background::Flat(150), false),
+            BackgroundSpec::PaperOnTable => (Background::paper_on_table(), true),
+            // Drawn once: the same room behind every frame, while the noise changes.
+            BackgroundSpec::Clutter => (
+                prerender(&Background::clutter(), w, h, scenario.seed),
+                false,
+            ),
+            BackgroundSpec::TvDistractor => (
+                prerender(&Background::TvDistractor, w, h, scenario.seed),
+                false,
+            ),
+        };
+        let l = &scenario.lighting;
+        WorldView {
+            camera,
+            markers,
+            background,
+            lighting: Lighting {
+                gain: l.gain as f32,
+                offset: l.offset as f32,
+                gradient: [l.gradient[0] as f32, l.gradient[1] as f32],
+            },
+            noise: noise_table(scenario.camera.noise_sigma, w * h, scenario.seed),
+            blur: scenario.camera.blur_sigma as f32,
+            seed: scenario.seed,
+            fixed_seed,
+            camera_height_m: settings.camera_height_m,
+        }
+    }
+
+    /// The camera's pose in render's world convention for a drone pose.
+    pub fn camera_pose(&self, pose: &Pose) -> CameraPose {
+        CameraPose::new(
+            DVec3::new(pose.x, pose.y, pose.z + self.camera_height_m),
+            90.0 - pose.yaw_deg,
+        )
+    }
+
+    /// The scene seen from `pose` with every marker up (frame `index` varies the noise).
+    pub fn scene(&self, pose: &Pose, index: u64) -> Scene {
+        self.scene_shown(pose, index, &[])
+    }
+
+    /// The scene with only the markers whose `shown` entry is true (all when `shown` is empty).
+    pub fn scene_shown(&self, pose: &Pose, index: u64, shown: &[bool]) -> Scene {
+        let seed = if self.fixed_seed {
+            self.seed
+        } else {
+            self.seed.wrapping_add(index)
+        };
+        let mut scene = Scene::new()
+            .camera(self.camera)
+            .camera_pose(self.camera_pose(pose))
+            .background(self.background.clone())
+            .lighting(self.lighting)
+            .blur(self.blur)
+            .seed(seed);
+        for (i, m) in self.markers.iter().enumerate() {
+            if shown.get(i).copied().unwrap_or(true) {
+                scene = scene.marker(m.clone());
+            }
+        }
+        scene
+    }
+
+    pub fn frame(&self, pose: &Pose, index: u64) -> GrayImage {
+        self.frame_shown(pose, index, &[])
+    }
+
+    /// A frame with only the markers whose `shown` entry is true, noise added.
+    pub fn frame_shown(&self, pose: &Pose, index: u64, shown: &[bool]) -> GrayImage {
+        let mut img = self.scene_shown(pose, index, shown).render().image;
+        if let Some(table) = &self.noise {
+            let n = img.as_raw().len();
+            let spare = table.len().saturating_sub(n);
+            let start = if spare > 0 {
+                (index.wrapping_mul(7919) as usize) % spare
+            } else {
+                0
+            };
+            for (p, e) in img.iter_mut().zip(&table[start..]) {
+                *p = (*p as i16 + *e as i16).clamp(0, 255) as u8;
+            }
+        }
+        img
+    }
+}
+
+const NOISE_SPARE: usize = 1 << 16;
+
+fn noise_table(sigma: f64, pixels: usize, seed: u64) -> Option<Vec<i8>> {
+    if !(sigma.is_finite() && sigma > 0.0) {
+        return None;
+    }
+    let normal = rand_distr::Normal::new(0.0, sigma).ok()?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6e6f_6973_6500);
+    Some(
+        (0..pixels + NOISE_SPARE)
+            .map(|_| {
+                let v: f64 = rng.sample(normal);
+                v.round().clamp(-127.0, 127.0) as i8
+            })
+            .collect(),
+    )
+}
+
+fn prerender(bg: &Background, w: usize, h: usize, seed: u64) -> Background {
+    let buf = bg.render(w, h, seed);
+    let raw: Vec<u8> = buf
+        .iter()
+        .map(|v| v.round().clamp(0.0, 255.0) as u8)
+        .collect();
+    match GrayImage::from_raw(w as u32, h as u32, raw) {
+        Some(img) => Background::Image(Arc::new(img)),
+        None => bg.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tello::sim::scenario::MarkerSpec;
+
+    #[test]
+    fn a_marker_ahead_is_in_the_middle_of_the_view() {
+        let mut sc = Scenario::builtin();
+        sc.markers = vec![MarkerSpec {
+            name: "m".into(),
+            bits: Some("1".repeat(50) + &"0".repeat(50)),
+            rows: None,
+            cols: None,
+            size_m: 0.2,
+            position: [0.0, 1.0, 0.85],
+            yaw_deg: 180.0,
+            pitch_deg: 0.0,
+            roll_deg: 0.0,
+            quiet_cells: 2,
+            show_after: None,
+            hide_after: None,
+        }];
+        let v = WorldView::new(&sc, VideoSettings::default());
+        // Drone at 0.8 m + 5 cm camera, facing +y (yaw 0): the marker is straight ahead.
+        let truths = v.scene(&Pose::new(0.0, 0.0, 0.8, 0.0), 0).truths();
+        let t = &truths[0];
+        assert!(t.visible, "{t:?}");
+        let cx: f32 = t.corners.iter().map(|c| c.x).sum::<f32>() / 4.0;
+        let cy: f32 = t.corners.iter().map(|c| c.y).sum::<f32>() / 4.0;
+        assert!(
+            (cx - 480.0).abs() < 2.0 && (cy - 360.0).abs() < 2.0,
+            "{cx} {cy}"
+        );
+        // Upright and readable: corner 0 (printed top-left) is at the image top-left.
+        assert!(
+            t.corners[0].x < cx && t.corners[0].y < cy,
+            "{:?}",
+            t.corners
+        );
+        // 0.2 m at 1 m: about 184 px.
+        assert!((t.side_px - 184.0).abs() < 5.0, "{}", t.side_px);
+        // Turned 90° clockwise (yaw 90, facing +x), the marker is out of view.
+        let away = v.scene(&Pose::new(0.0, 0.0, 0.8, 90.0), 0).truths();
+        assert!(!away[0].visible);
+        // A marker ahead to the right (+x) of a drone facing +y appears right of centre.
+        let right = v.scene(&Pose::new(-0.2, 0.0, 0.8, 0.0), 0).truths();
+        let rx: f32 = right[0].corners.iter().map(|c| c.x).sum::<f32>() / 4.0;
+        assert!(rx > 600.0, "{rx}");
+    }
+}

@@ -1,0 +1,231 @@
+//! The simulator's camera stream over loopback: rendered, encoded, packetized like a Tello,
+//! decoded and detected on the receiving side (127.0.0.1 only).
+
+use std::net::UdpSocket;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use hopdrone::detect::{Detector, DetectorConfig};
+use hopdrone::grid::{BitGrid, GridSize};
+use hopdrone::tello::client::{Client, ClientConfig};
+use hopdrone::tello::sim::scenario::MarkerSpec;
+use hopdrone::tello::sim::video::{RenderedVideo, VideoSettings, MAX_DATAGRAM};
+use hopdrone::tello::sim::{Scenario, SimConfig, Simulator};
+use hopdrone::video::nal::split_all;
+use hopdrone::video::{Decoder, FrameAssembler};
+
+fn pattern() -> BitGrid {
+    // A fixed, asymmetric pattern (no rotation of it equals another).
+    let mut bits = Vec::new();
+    let mut x: u32 = 12345;
+    for _ in 0..100 {
+        x = x.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        bits.push((x >> 16) & 1 == 1);
+    }
+    BitGrid::new(GridSize::DEFAULT, bits).unwrap()
+}
+
+/// Receives datagrams until `frames` pictures have been assembled or `timeout` passes.
+fn receive(sock: &UdpSocket, frames: usize, timeout: Duration) -> (Vec<Vec<u8>>, Vec<Vec<u8>>) {
+    let mut datagrams = Vec::new();
+    let mut units = Vec::new();
+    let mut asm = FrameAssembler::tello();
+    let mut buf = [0u8; 2048];
+    let deadline = Instant::now() + timeout;
+    while units.len() < frames && Instant::now() < deadline {
+        if let Ok((n, _)) = sock.recv_from(&mut buf) {
+            datagrams.push(buf[..n].to_vec());
+            asm.push_datagram(&buf[..n], Instant::now());
+            while let Some(u) = asm.pop() {
+                if u.has_picture() {
+                    units.push(u.to_annex_b());
+                }
+            }
+        }
+    }
+    (datagrams, units)
+}
+
+#[test]
+fn streamon_sends_decodable_h264_of_the_camera_view() {
+    let video_rx = UdpSocket::bind("127.0.0.1:0").unwrap();
+    video_rx
+        .set_read_timeout(Some(Duration::from_millis(100)))
+        .unwrap();
+    let grid = pattern();
+    let mut sc = Scenario::builtin();
+    sc.camera.noise_sigma = 1.0;
+    sc.markers = vec![MarkerSpec {
+        name: "ahead".into(),
+        bits: Some(grid.to_bit_string()),
+        rows: Some(10),
+        cols: Some(10),
+        size_m: 0.2,
+        position: [0.0, 1.2, 0.85],
+        yaw_deg: 180.0,
+        pitch_deg: 0.0,
+        roll_deg: 0.0,
+        quiet_cells: 2,
+        show_after: None,
+        hide_after: None,
+    }];
+    let backend = RenderedVideo::new(VideoSettings::default());
+    let mut cfg = SimConfig::for_tests(4.0, 9);
+    cfg.video_port = video_rx.local_addr().unwrap().port();
+    cfg.fps = 10;
+    cfg.video = Some(backend.clone());
+    let sim = Simulator::start(cfg, sc).unwrap();
+    let client = Client::connect(ClientConfig {
+        drone: sim.command_addr(),
+        bind: "127.0.0.1:0".parse().unwrap(),
+        takeoff_land_timeout: Duration::from_secs(5),
+        keepalive: None,
+        ..ClientConfig::default()
+    })
+    .unwrap();
+    client.enter_sdk_mode().unwrap();
+    client.takeoff().unwrap();
+    client.send_text("streamon").unwrap();
+
+    // 25 frames at 10 fps: IDRs at frames 0, 10 and 20.
+    let (datagrams, units) = receive(&video_rx, 25, Duration::from_secs(10));
+    assert!(units.len() >= 25, "only {} frames arrived", units.len());
+    assert!(datagrams.iter().all(|d| d.len() <= MAX_DATAGRAM));
+    assert!(
+        datagrams.iter().any(|d| d.len() == MAX_DATAGRAM),
+        "frames span datagrams"
+    );
+    // Each frame ends with a datagram shorter than 1460 bytes: the assembler's rule found
+    // exactly as many pictures as the short datagrams that carry slices.
+    let idrs: Vec<usize> = units
+        .iter()
+        .enumerate()
+        .filter(|(_, u)| split_all(u).iter().any(|n| n.nal_type() == 5))
+        .map(|(i, _)| i)
+        .collect();
+    assert!(idrs.len() >= 3, "IDR frames at {idrs:?}");
+    assert!(
+        idrs.windows(2).all(|w| w[1] - w[0] <= 10),
+        "an IDR at least every second: {idrs:?}"
+    );
+    for &i in &idrs {
+        let types: Vec<u8> = split_all(&units[i]).iter().map(|n| n.nal_type()).collect();
+        let sps = types.iter().position(|&t| t == 7);
+        let pps = types.iter().position(|&t| t == 8);
+        let idr = types.iter().position(|&t| t == 5);
+        assert!(
+            sps.is_some() && pps.is_some() && sps < idr && pps < idr,
+            "SPS/PPS before the IDR: {types:?}"
+        );
+    }
+
+    // Decode every frame; the marker ahead is detected with its bits.
+    let mut dec = Decoder::new().unwrap();
+    let det = Detector::new(DetectorConfig::default());
+    let mut decoded = 0;
+    let mut found = 0;
+    let mut side = 0.0f32;
+    for u in &units {
+        if let Ok(Some(img)) = dec.decode(u) {
+            assert_eq!((img.width(), img.height()), (960, 720));
+            decoded += 1;
+            if let Some(d) = det.detect(&img).iter().find(|d| d.bits == grid) {
+                found += 1;
+                side = (d.corners[1] - d.corners[0]).length();
+            }
+        }
+    }
+    assert_eq!(decoded, units.len(), "every frame decodes");
+    assert!(
+        found >= units.len() * 9 / 10,
+        "marker read in {found} of {decoded} frames"
+    );
+    // 0.2 m at 1.2 m: about 921 · 0.2 / 1.2 ≈ 154 px.
+    assert!((side - 154.0).abs() < 10.0, "side {side}");
+
+    // Flying closer makes the marker bigger in the stream.
+    client.send_text("forward 60").unwrap();
+    // Frames keep queueing in the socket meanwhile; decode them all in order and keep the last.
+    let (_, more) = receive(&video_rx, 12, Duration::from_secs(6));
+    let mut near_side = 0.0f32;
+    for u in &more {
+        if let Ok(Some(img)) = dec.decode(u) {
+            if let Some(d) = det.detect(&img).iter().find(|d| d.bits == grid) {
+                near_side = (d.corners[1] - d.corners[0]).length();
+            }
+        }
+    }
+    // At 0.6 m: about 307 px.
+    assert!((near_side - 307.0).abs() < 20.0, "near side {near_side}");
+
+    let c = &backend.counters;
+    let frames = c.frames.load(Ordering::Relaxed).max(1);
+    eprintln!(
+        "sim video: {} frames, {} IDR, {:.1} ms render+encode per frame",
+        frames,
+        c.idr_frames.load(Ordering::Relaxed),
+        c.work_us.load(Ordering::Relaxed) as f64 / frames as f64 / 1000.0
+    );
+
+    // streamoff stops the stream.
+    client.send_text("streamoff").unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    while video_rx.recv_from(&mut [0u8; 2048]).is_ok() {}
+    let (after, _) = receive(&video_rx, 1, Duration::from_millis(400));
+    assert!(
+        after.is_empty(),
+        "{} datagrams after streamoff",
+        after.len()
+    );
+    client.land().unwrap();
+}
+
+#[test]
+fn the_builtin_course_shows_the_right_marker_before_each_step() {
+    let mut sc = Scenario::builtin();
+    let grid = pattern();
+    assert!(sc.resolve_patterns(|_| Some(grid.clone())).is_empty());
+    let view = hopdrone::tello::sim::video::WorldView::new(&sc, VideoSettings::default());
+    let sim = Simulator::start(SimConfig::for_tests(50.0, 9), sc.clone()).unwrap();
+    let client = Client::connect(ClientConfig {
+        drone: sim.command_addr(),
+        bind: "127.0.0.1:0".parse().unwrap(),
+        keepalive: None,
+        ..ClientConfig::default()
+    })
+    .unwrap();
+    client.enter_sdk_mode().unwrap();
+    // (marker expected in view, the commands it triggers): the built-in mission.
+    let steps: [(&str, &[&str]); 7] = [
+        ("takeoff", &["takeoff"]),
+        ("forward", &["forward 60"]),
+        ("go-over", &["up 30", "forward 60", "down 30"]),
+        ("turn", &["cw 180"]),
+        ("go-around", &["left 30", "forward 60", "right 30"]),
+        ("flip", &["flip f"]),
+        ("land", &["land"]),
+    ];
+    for (name, commands) in steps {
+        let (pose, shown) = sim.camera_feed().view();
+        // Geometry of every marker; `shown` says which cards are up.
+        let truths = view.scene(&pose, 0).truths();
+        let visible: Vec<&str> = sc
+            .markers
+            .iter()
+            .zip(&shown)
+            .zip(&truths)
+            .filter(|((_, s), t)| **s && t.visible)
+            .map(|((m, _), _)| m.name.as_str())
+            .collect();
+        assert_eq!(visible, [name], "before '{name}' at {pose:?}");
+        let i = sc.markers.iter().position(|m| m.name == name).unwrap();
+        let t = &truths[i];
+        let cx: f32 = t.corners.iter().map(|c| c.x).sum::<f32>() / 4.0;
+        assert!((cx - 480.0).abs() < 60.0, "'{name}' off-centre: {cx}");
+        assert!(t.side_px > 120.0, "'{name}' too small: {}", t.side_px);
+        for c in commands {
+            client.send_text(c).unwrap();
+        }
+    }
+    assert!(!sim.status().flying);
+}
