@@ -24,7 +24,7 @@ impl Drop for Sim {
 }
 
 fn start_sim(port: u16, state_port: u16) -> Sim {
-    let child = Command::new(BIN)
+    let sim = Sim(Command::new(BIN)
         .args([
             "sim",
             "--bind",
@@ -43,7 +43,7 @@ fn start_sim(port: u16, state_port: u16) -> Sim {
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
-        .unwrap();
+        .unwrap());
     // Wait until it answers.
     let probe = UdpSocket::bind("127.0.0.1:0").unwrap();
     probe
@@ -52,7 +52,7 @@ fn start_sim(port: u16, state_port: u16) -> Sim {
     for _ in 0..100 {
         let _ = probe.send_to(b"command", ("127.0.0.1", port));
         if probe.recv_from(&mut [0u8; 64]).is_ok() {
-            return Sim(child);
+            return sim;
         }
     }
     panic!("simulator did not start");
