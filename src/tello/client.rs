@@ -289,6 +289,10 @@ impl Client {
     /// reply). Out-of-range commands are refused before anything is sent.
     pub fn send(&self, cmd: &Command) -> Result<Reply, TelloError> {
         cmd.validate()?;
+        if matches!(cmd, Command::Emergency) {
+            // Never queued behind the command in flight.
+            return self.emergency().map(|r| r.unwrap_or(Reply::Ok));
+        }
         let inner = &self.inner;
         if matches!(cmd, Command::Takeoff) || is_flight_motion(cmd) {
             if let Some(percent) = self.battery_below_limit() {

@@ -562,6 +562,12 @@ mod tests {
     }
 
     #[test]
+    fn a_missing_file_is_named() {
+        let e = Scenario::load(Path::new("/nonexistent/course.toml")).unwrap_err();
+        assert!(e.to_string().contains("/nonexistent/course.toml"), "{e}");
+    }
+
+    #[test]
     fn patterns_are_resolved_by_name() {
         let mut s = Scenario::builtin();
         let g = BitGrid::filled(GridSize::DEFAULT, true);
