@@ -390,6 +390,36 @@ fn land_safely_abandons_a_movement_in_flight() {
 }
 
 #[test]
+fn a_command_waiting_its_turn_is_dropped_by_a_safety_landing() {
+    // forward 500 never finishes; a second command waits behind it; then the safety landing.
+    let peer = Peer::start(Box::new(|text, from, s| {
+        if text != "forward 500" {
+            s.send_to(b"ok", from).unwrap();
+        }
+    }));
+    let mut cfg = config(peer.addr);
+    cfg.assumed_speed_cm_s = 10;
+    let c = Client::connect(cfg).unwrap();
+    c.takeoff().unwrap();
+    let (c1, c2) = (c.clone(), c.clone());
+    let mover = thread::spawn(move || c1.send(&cmd("forward 500")));
+    thread::sleep(Duration::from_millis(100));
+    let waiting = thread::spawn(move || c2.send(&cmd("cw 90")));
+    thread::sleep(Duration::from_millis(100));
+    c.land_safely().unwrap();
+    assert!(matches!(
+        mover.join().unwrap(),
+        Err(TelloError::Aborted { .. })
+    ));
+    assert!(matches!(
+        waiting.join().unwrap(),
+        Err(TelloError::Aborted { .. })
+    ));
+    thread::sleep(Duration::from_millis(50));
+    assert_eq!(peer.received(), ["takeoff", "forward 500", "stop", "land"]);
+}
+
+#[test]
 fn land_safely_retries_land() {
     let mut lands = 0;
     let peer = Peer::start(Box::new(move |text, from, s| {

@@ -223,6 +223,9 @@ struct Inner {
     battery: AtomicI32,
     last_activity: Mutex<Instant>,
     abort: AtomicBool,
+    /// Bumped by every safety landing and emergency: a command that was waiting for its turn
+    /// when one began is dropped instead of being sent after it.
+    epoch: AtomicU64,
     stop: AtomicBool,
     sent: AtomicU64,
     foreign: AtomicU64,
@@ -258,6 +261,7 @@ impl Client {
             battery: AtomicI32::new(-1),
             last_activity: Mutex::new(Instant::now()),
             abort: AtomicBool::new(false),
+            epoch: AtomicU64::new(0),
             stop: AtomicBool::new(false),
             sent: AtomicU64::new(0),
             foreign: AtomicU64::new(0),
@@ -306,7 +310,13 @@ impl Client {
                 return Err(TelloError::LowBattery { percent, threshold });
             }
         }
+        let epoch = inner.epoch.load(Ordering::SeqCst);
         let mut io = inner.lock_io();
+        if inner.epoch.load(Ordering::SeqCst) != epoch {
+            return Err(TelloError::Aborted {
+                command: cmd.to_string(),
+            });
+        }
         let result = inner.transact(&mut io, cmd, false);
         drop(io);
         if let (Command::Read(Query::Battery), Ok(reply)) = (cmd, &result) {
@@ -366,6 +376,7 @@ impl Client {
     /// not need a reply; a reply that comes within a second is returned.
     pub fn emergency(&self) -> Result<Option<Reply>, TelloError> {
         let inner = &self.inner;
+        inner.epoch.fetch_add(1, Ordering::SeqCst);
         inner.abort.store(true, Ordering::SeqCst);
         let text = Command::Emergency.to_string();
         // Send first, without the lock: the in-flight command may be a long movement.
@@ -401,6 +412,7 @@ impl Client {
             return Ok(());
         }
         tracing::warn!("landing (safety path)");
+        inner.epoch.fetch_add(1, Ordering::SeqCst);
         inner.abort.store(true, Ordering::SeqCst);
         let mut io = inner.lock_io();
         inner.abort.store(false, Ordering::SeqCst);
