@@ -1,8 +1,333 @@
+//! `hopdrone fly`: fly a Tello (or a simulator) with a mission. `demo` reuses all of this.
+
+use std::io::Write;
+use std::net::{IpAddr, SocketAddr};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use anyhow::Context;
+use hopdrone::hopfield::Recognition;
+use hopdrone::pilot::flight::median_p95;
+use hopdrone::pilot::{
+    fly, Event, FlightConfig, FlightReport, FrameOutcome, Mission, Observer, Outcome,
+};
+use hopdrone::tello::{Client, ClientConfig, StateListener, StateListenerConfig};
+use hopdrone::video::source::{Frame, FrameSource, UdpConfig, UdpSource};
+use image::{Rgb, RgbImage};
 
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+#[command(
+    after_help = "Before flying a real Tello: join its Wi-Fi, check it with \
+'hopdrone tello command battery?', print the mission's markers with 'hopdrone render sheet', \
+and keep the area clear. Ctrl-C lands the drone."
+)]
+pub struct Args {
+    /// The drone: IP or IP:PORT (port 8889 when omitted); 127.0.0.1 flies a local simulator.
+    #[arg(long, default_value = "192.168.10.1")]
+    pub drone: String,
+    /// Mission file (TOML); the built-in default when omitted (see 'hopdrone mission show').
+    #[arg(long)]
+    pub mission: Option<PathBuf>,
+    /// Local address for the state and video ports.
+    #[arg(long, default_value = "0.0.0.0")]
+    pub listen: IpAddr,
+    /// Local UDP port the drone sends telemetry to.
+    #[arg(long, default_value_t = 8890)]
+    pub state_port: u16,
+    /// Local UDP port the drone sends video to.
+    #[arg(long, default_value_t = 11111)]
+    pub video_port: u16,
+    /// Land when the battery falls below this (%); take-off is refused below it.
+    #[arg(long, default_value_t = 15)]
+    pub min_battery: u8,
+    /// Write annotated camera frames and the transcript to this folder.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("'hopdrone fly' is not built yet")
+/// Everything a flight needs besides the mission.
+pub struct Setup {
+    pub drone: SocketAddr,
+    pub listen: IpAddr,
+    pub state_port: u16,
+    pub video_port: u16,
+    pub min_battery: u8,
+    pub client: ClientConfig,
+    pub flight: FlightConfig,
+    pub record: Option<PathBuf>,
+}
+
+impl Setup {
+    pub fn new(drone: SocketAddr) -> Setup {
+        Setup {
+            drone,
+            listen: IpAddr::from([0, 0, 0, 0]),
+            state_port: 8890,
+            video_port: 11111,
+            min_battery: 15,
+            client: ClientConfig::for_drone(drone),
+            flight: FlightConfig::default(),
+            record: None,
+        }
+    }
+}
+
+/// The local ports, bound before anything is sent so that the drone's first packets are caught.
+pub struct Link {
+    pub client: Client,
+    pub state: StateListener,
+    pub video: UdpSource,
+}
+
+impl Link {
+    pub fn open(setup: &Setup) -> anyhow::Result<Link> {
+        let state = StateListener::start(StateListenerConfig {
+            bind: SocketAddr::new(setup.listen, setup.state_port),
+            from_ip: Some(setup.drone.ip()),
+            ..Default::default()
+        })?;
+        let video = UdpSource::bind(UdpConfig {
+            bind: SocketAddr::new(setup.listen, setup.video_port),
+            only_from: Some(setup.drone.ip()),
+            ..Default::default()
+        })
+        .context("opening the video port (is another program using it? choose another with --video-port)")?;
+        let mut client_cfg = setup.client.clone();
+        client_cfg.drone = setup.drone;
+        client_cfg.low_battery_percent = setup.min_battery;
+        if setup.drone.ip().is_loopback() {
+            client_cfg.bind = SocketAddr::new(setup.drone.ip(), 0);
+        }
+        let client = Client::connect(client_cfg)?;
+        Ok(Link {
+            client,
+            state,
+            video,
+        })
+    }
+}
+
+/// Flies the mission over `link`, printing a live transcript (and recording if asked).
+pub fn run_flight(
+    mission: &Mission,
+    setup: &Setup,
+    link: &Link,
+    cancel: &AtomicBool,
+) -> anyhow::Result<FlightReport> {
+    let mut observer = Transcript::new(setup.record.as_deref())?;
+    let frames = link.video.latest();
+    let report = fly(
+        mission,
+        &frames,
+        &link.client,
+        &link.state,
+        cancel,
+        &setup.flight,
+        &mut observer,
+    )?;
+    print_summary(&report, link);
+    Ok(report)
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let drone = super::tello::parse_drone(&args.drone)?;
+    let mission = super::mission::load(args.mission.as_deref())?;
+    let mut setup = Setup::new(drone);
+    setup.listen = args.listen;
+    setup.state_port = args.state_port;
+    setup.video_port = args.video_port;
+    setup.min_battery = args.min_battery;
+    setup.record = args.record;
+    let cancel = hopdrone::pilot::flight::ctrl_c_flag().context("installing the Ctrl-C handler")?;
+    let link = Link::open(&setup)?;
+    println!(
+        "flying mission '{}' ({} patterns) with the drone at {drone}; Ctrl-C lands",
+        mission.name,
+        mission.patterns.len()
+    );
+    let report = run_flight(&mission, &setup, &link, &cancel)?;
+    Ok(if report.outcome == Outcome::Landed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(super::EXIT_FAILURE)
+    })
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.1} ms", d.as_secs_f64() * 1e3)
+}
+
+/// The run summary: what fired, how fast, how much memory.
+pub fn print_summary(report: &FlightReport, link: &Link) {
+    println!("--- summary ---");
+    println!("outcome: {:?}", report.outcome);
+    println!("frames processed: {}", report.frames);
+    let fired: Vec<String> = report
+        .fired
+        .iter()
+        .map(|(f, n)| format!("{n} (frame {f})"))
+        .collect();
+    println!(
+        "fired: {}",
+        if fired.is_empty() {
+            "nothing".into()
+        } else {
+            fired.join(", ")
+        }
+    );
+    if let Some((m, p)) = median_p95(&report.latencies) {
+        println!("frame-to-command latency: median {}, p95 {}", ms(m), ms(p));
+    }
+    if let Some((m, p)) = report.processing_summary() {
+        let share = m.as_secs_f64() / (1.0 / 30.0) * 100.0;
+        println!(
+            "processing per frame (detect + recognise): median {}, p95 {} ({share:.0} % of a 33 ms frame)",
+            ms(m),
+            ms(p)
+        );
+    }
+    let v = link.video.stats();
+    println!(
+        "video: {} decoded, {} failed, {} dropped, {} skipped (newer frame came first)",
+        v.decoder.decoded, v.decoder.failed, v.decoder.dropped, v.skipped
+    );
+    let c = link.client.stats();
+    println!(
+        "commands: {} sent, {} keep-alives, {} stale replies drained",
+        c.sent, c.keepalives, c.stale_replies
+    );
+    if let Some(rss) = report.peak_rss_bytes {
+        println!("peak memory: {:.1} MB", rss as f64 / 1e6);
+    }
+}
+
+/// Prints the live transcript; with a folder, also writes it there with annotated frames.
+pub struct Transcript {
+    dir: Option<PathBuf>,
+    log: Option<std::fs::File>,
+    saved: usize,
+}
+
+/// Frames written at most, so a long flight does not fill the disk.
+const MAX_RECORDED: usize = 600;
+
+impl Transcript {
+    pub fn new(dir: Option<&Path>) -> anyhow::Result<Transcript> {
+        let log = match dir {
+            Some(d) => {
+                std::fs::create_dir_all(d)
+                    .with_context(|| format!("creating the recording folder {}", d.display()))?;
+                Some(
+                    std::fs::File::create(d.join("transcript.txt"))
+                        .with_context(|| format!("writing into {}", d.display()))?,
+                )
+            }
+            None => None,
+        };
+        Ok(Transcript {
+            dir: dir.map(Path::to_path_buf),
+            log,
+            saved: 0,
+        })
+    }
+
+    fn line(&mut self, s: String) {
+        println!("{s}");
+        if let Some(f) = &mut self.log {
+            let _ = writeln!(f, "{s}");
+        }
+    }
+}
+
+impl Observer for Transcript {
+    fn event(&mut self, e: &Event) {
+        let line = match e {
+            Event::Recognized {
+                frame,
+                name,
+                rotation,
+                distance,
+                votes,
+            } => format!(
+                "frame {frame:>5}  saw '{name}' (rotation {}°, {distance} bits off, {votes} votes)",
+                *rotation as u32 * 90
+            ),
+            Event::Rejected { frame, reason } => {
+                format!("frame {frame:>5}  marker rejected: {reason}")
+            }
+            Event::Fired {
+                frame,
+                name,
+                commands,
+            } => format!("frame {frame:>5}  FIRE '{name}': {}", commands.join(", ")),
+            Event::Held { frame, name, why } => {
+                format!("frame {frame:>5}  hold '{name}': {why}")
+            }
+            Event::Sent { command } => format!("             -> {command}"),
+            Event::Replied {
+                command,
+                reply,
+                took,
+            } => format!(
+                "             <- {command}: {reply} ({:.1} s)",
+                took.as_secs_f64()
+            ),
+            Event::Landing { why } => format!("LANDING: {why}"),
+            Event::Finished { outcome } => format!("finished: {outcome}"),
+        };
+        // Sightings repeat every frame; keep the transcript readable.
+        if matches!(e, Event::Recognized { votes, .. } if *votes > 1) {
+            tracing::debug!("{line}");
+            return;
+        }
+        self.line(line);
+    }
+
+    fn frame(&mut self, frame: &Frame, outcome: &FrameOutcome) {
+        let Some(dir) = &self.dir else { return };
+        let interesting = !outcome.sightings.is_empty() || frame.index % 15 == 0;
+        if !interesting || self.saved >= MAX_RECORDED {
+            return;
+        }
+        let img = annotate(&frame.image, outcome);
+        let path = dir.join(format!("frame-{:06}.png", frame.index));
+        match img.save(&path) {
+            Ok(()) => self.saved += 1,
+            Err(e) => {
+                tracing::warn!("recording stopped: cannot write {}: {e}", path.display());
+                self.dir = None;
+            }
+        }
+    }
+}
+
+/// The frame in colour with each marker outlined: green when recognised (a dot on the printed
+/// top-left), red when rejected.
+pub fn annotate(gray: &image::GrayImage, outcome: &FrameOutcome) -> RgbImage {
+    let mut img = RgbImage::from_fn(gray.width(), gray.height(), |x, y| {
+        let v = gray.get_pixel(x, y).0[0];
+        Rgb([v, v, v])
+    });
+    for s in &outcome.sightings {
+        let colour = match s.recognition {
+            Recognition::Known { .. } => Rgb([0, 220, 0]),
+            Recognition::Unknown { .. } => Rgb([230, 0, 0]),
+        };
+        let c = s.detection.corners;
+        for i in 0..4 {
+            let (a, b) = (c[i], c[(i + 1) % 4]);
+            imageproc::drawing::draw_line_segment_mut(&mut img, (a.x, a.y), (b.x, b.y), colour);
+        }
+        if s.recognition.is_known() {
+            imageproc::drawing::draw_filled_circle_mut(
+                &mut img,
+                (c[0].x as i32, c[0].y as i32),
+                5,
+                colour,
+            );
+        }
+    }
+    img
 }

@@ -212,6 +212,19 @@ fn spawn_sequence(client: Client, commands: Vec<Command>, tx: mpsc::Sender<Exec>
     });
 }
 
+/// Watches a flight: a live transcript, a recording.
+pub trait Observer {
+    fn event(&mut self, event: &Event);
+    /// Every processed frame with what was seen in it (default: nothing).
+    fn frame(&mut self, _frame: &Frame, _outcome: &FrameOutcome) {}
+}
+
+impl<F: FnMut(&Event)> Observer for F {
+    fn event(&mut self, event: &Event) {
+        self(event)
+    }
+}
+
 /// Flies `mission`: reads frames from `frames`, telemetry from `state`, commands through
 /// `client`. Returns when the mission has landed, on cancel, or after a safety landing.
 pub fn fly(
@@ -221,7 +234,7 @@ pub fn fly(
     state: &StateListener,
     cancel: &AtomicBool,
     config: &FlightConfig,
-    on_event: &mut dyn FnMut(&Event),
+    observer: &mut dyn Observer,
 ) -> Result<FlightReport, FlightError> {
     let mut perception =
         Perception::new(mission).map_err(|e| FlightError::Perception(e.to_string()))?;
@@ -256,7 +269,7 @@ pub fn fly(
                     if let Some(arrived) = pending_latency.take() {
                         report.latencies.push(at.saturating_duration_since(arrived));
                     }
-                    on_event(&Event::Sent { command });
+                    observer.event(&Event::Sent { command });
                 }
                 Exec::Replied {
                     command,
@@ -267,7 +280,7 @@ pub fn fly(
                         Ok(r) => r.to_string(),
                         Err(e) => format!("failed: {e}"),
                     };
-                    on_event(&Event::Replied {
+                    observer.event(&Event::Replied {
                         command,
                         reply,
                         took,
@@ -334,7 +347,8 @@ pub fn fly(
         report.frames += 1;
         let out = perception.observe(&frame.image);
         report.processing.push(out.detect + out.recognize);
-        report_sightings(&out, frame.index, &perception, mission, on_event);
+        report_sightings(&out, frame.index, &perception, mission, observer);
+        observer.frame(&frame, &out);
         let Some(p) = out.candidate else { continue };
         if busy {
             continue;
@@ -343,7 +357,7 @@ pub fn fly(
         let commands = mission.commands(p);
         if let Some(why) = hold_reason(commands, client.is_airborne()) {
             // Not disarmed: it fires once it may (a move seen before take-off, say).
-            on_event(&Event::Held {
+            observer.event(&Event::Held {
                 frame: frame.index,
                 name: name.clone(),
                 why: why.into(),
@@ -352,7 +366,7 @@ pub fn fly(
         }
         perception.fired(p);
         report.fired.push((frame.index, name.clone()));
-        on_event(&Event::Fired {
+        observer.event(&Event::Fired {
             frame: frame.index,
             name: name.clone(),
             commands: commands.iter().map(|c| c.to_string()).collect(),
@@ -375,13 +389,13 @@ pub fn fly(
                 Outcome::Landed => unreachable!(),
             };
             tracing::warn!("landing: {why}");
-            on_event(&Event::Landing { why });
+            observer.event(&Event::Landing { why });
             if let Err(e) = client.land_safely() {
                 tracing::error!("safety landing failed: {e}");
             }
         }
     }
-    on_event(&Event::Finished {
+    observer.event(&Event::Finished {
         outcome: format!("{outcome:?}"),
     });
     report.outcome = outcome;
@@ -409,7 +423,7 @@ fn report_sightings(
     frame: u64,
     perception: &Perception,
     mission: &Mission,
-    on_event: &mut dyn FnMut(&Event),
+    observer: &mut dyn Observer,
 ) {
     for s in &out.sightings {
         match &s.recognition {
@@ -418,14 +432,14 @@ fn report_sightings(
                 rotation,
                 distance,
                 ..
-            } => on_event(&Event::Recognized {
+            } => observer.event(&Event::Recognized {
                 frame,
                 name: mission.patterns.patterns[*index].name.clone(),
                 rotation: *rotation,
                 distance: *distance,
                 votes: perception.votes(*index),
             }),
-            Recognition::Unknown { reason } => on_event(&Event::Rejected {
+            Recognition::Unknown { reason } => observer.event(&Event::Rejected {
                 frame,
                 reason: reason.to_string(),
             }),

@@ -10,5 +10,5 @@ pub use mission::{Binding, Mission, MissionError};
 pub mod flight;
 pub mod perceive;
 
-pub use flight::{fly, Event, FlightConfig, FlightError, FlightReport, Outcome};
+pub use flight::{fly, Event, FlightConfig, FlightError, FlightReport, Observer, Outcome};
 pub use perceive::{FrameOutcome, Perception, Sighting};
