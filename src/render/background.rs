@@ -62,6 +62,15 @@ impl Background {
         }
     }
 
+    /// This background rendered once, as an [`Background::Image`] that costs only a copy per
+    /// frame: for the simulator, which draws the same room 30 times a second.
+    pub fn prerendered(&self, width: u32, height: u32, seed: u64) -> Background {
+        let buf = self.render(width as usize, height as usize, seed);
+        let img = GrayImage::from_raw(width, height, super::effects::quantize(&buf))
+            .expect("width × height pixels");
+        Background::Image(Arc::new(img))
+    }
+
     /// Renders the background into a new row-major float buffer, deterministic from `seed`.
     pub fn render(&self, width: usize, height: usize, seed: u64) -> Vec<f32> {
         let mut buf = vec![0.0f32; width * height];
@@ -492,6 +501,17 @@ mod tests {
         let dark = b.iter().filter(|&&v| v < 40.0).count() as f32 / b.len() as f32;
         // 16:9 screen 40–55 % wide covers 12–23 % of a 4:3 frame, less the shapes on it.
         assert!(dark > 0.06 && dark < 0.3, "dark fraction {dark}");
+    }
+
+    #[test]
+    fn prerendered_matches_the_procedural_render() {
+        let bg = Background::clutter();
+        let pre = bg.prerendered(96, 72, 5);
+        let want: Vec<f32> = super::super::effects::quantize(&bg.render(96, 72, 5))
+            .into_iter()
+            .map(f32::from)
+            .collect();
+        assert_eq!(pre.render(96, 72, 999), want);
     }
 
     #[test]

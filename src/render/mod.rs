@@ -3,7 +3,23 @@
 //!
 //! - [`marker`]: flat marker images with exact cells, and printable SVG.
 //! - [`scene`]: markers seen through a pinhole camera, with backgrounds, lighting, blur and noise,
-//!   and the exact image position of each marker's corners.
+//!   and the exact image position of each marker's corners (the conventions are in its docs).
+//! - [`background`]: flat, clutter, a sheet of paper on a table, the television distractor, or
+//!   any image; [`effects`]: lighting, blur, noise, quantisation.
+//!
+//! ```
+//! use hopdrone::render::{Background, MarkerPlacement, Scene};
+//! use hopdrone::{BitGrid, GridSize};
+//! let grid = BitGrid::filled(GridSize::DEFAULT, true);
+//! let frame = Scene::new()
+//!     .marker(MarkerPlacement::at_distance(grid, 0.2, 1.5).angles(30.0, 0.0, 10.0))
+//!     .background(Background::clutter())
+//!     .noise(3.0)
+//!     .seed(7)
+//!     .render();
+//! assert!(frame.markers[0].visible);
+//! assert_eq!(frame.image.dimensions(), (960, 720));
+//! ```
 //!
 //! Pixel convention: pixel `(x, y)` covers `[x, x+1) × [y, y+1)`; its centre is `(x+0.5, y+0.5)`.
 
