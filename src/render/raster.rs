@@ -71,7 +71,10 @@ impl Layer<'_> {
                     let r = 1.0 / p.z;
                     let u = (p.x * r - self.origin.x) * inv_cx;
                     let v = (p.y * r - self.origin.y) * inv_cy;
-                    if u.abs() < 1e9 && v.abs() < 1e9 {
+                    // Clamping keeps far-away corners far outside the layer, which is all the
+                    // uniformity test needs to know about them.
+                    let (u, v) = (u.clamp(-1e9, 1e9), v.clamp(-1e9, 1e9));
+                    if u.is_finite() && v.is_finite() {
                         *slot = (fast_floor(u) as i32, fast_floor(v) as i32);
                     }
                 }
@@ -112,7 +115,12 @@ impl Layer<'_> {
     /// rectangle of cells spanned by them; if all those cells share a colour, so does the pixel.
     #[inline]
     fn uniform(&self, corners: &[(i32, i32); 4]) -> Option<f32> {
-        if corners.contains(&INVALID) {
+        let behind = corners.iter().filter(|&&c| c == INVALID).count();
+        if behind == 4 {
+            // The depth is affine over the pixel: behind at all four corners, behind everywhere.
+            return Some(f32::NAN);
+        }
+        if behind > 0 {
             return None;
         }
         let cmin = corners.iter().map(|c| c.0).min()? as i64;
@@ -197,7 +205,7 @@ impl Layer<'_> {
     }
 }
 
-/// Marks a pixel corner whose ray misses the plane.
+/// Marks a pixel corner whose ray misses the plane (behind the camera or parallel to it).
 const INVALID: (i32, i32) = (i32::MIN, i32::MIN);
 
 /// `floor` without the libm call that baseline x86-64 (no SSE4.1) makes for `f64::floor`;

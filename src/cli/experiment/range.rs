@@ -204,14 +204,21 @@ fn print_summary(results: &[range::StepResult]) {
         let exact: usize = rows.iter().map(|r| r.exact).sum();
         let detected: usize = rows.iter().map(|r| r.detected).sum();
         let false_det: usize = rows.iter().map(|r| r.false_detections).sum();
-        let full: Vec<f64> = rows
-            .iter()
-            .filter(|r| r.in_frame > 0 && r.exact == r.in_frame)
-            .map(|r| r.point.x)
-            .collect();
-        let span = match (full.first(), full.last()) {
-            (Some(a), Some(b)) => format!("all exact for {param} {a:.2}..{b:.2}"),
-            _ => "never all exact".to_string(),
+        // The unbroken run of sweep points, from the first one where the marker fits the frame,
+        // where every frame was read exactly.
+        let fits: Vec<&&range::StepResult> = rows.iter().filter(|r| r.in_frame > 0).collect();
+        let miss = fits.iter().position(|r| r.exact < r.in_frame);
+        let span = match (fits.first(), miss) {
+            (None, _) => "the marker never fits the frame".to_string(),
+            (Some(a), None) => format!("100 % exact at every {param} from {:.2}", a.point.x),
+            (Some(_), Some(0)) => format!("first miss at the first point ({:.2})", fits[0].point.x),
+            (Some(a), Some(m)) => format!(
+                "100 % exact for {param} {:.2}..{:.2}, first miss at {:.2} ({:.1} px per cell)",
+                a.point.x,
+                fits[m - 1].point.x,
+                fits[m].point.x,
+                fits[m].mean_px_per_cell()
+            ),
         };
         eprintln!(
             "{bg:>8} {param}: detected {detected}/{frames}, exact {exact}/{frames}, \
