@@ -483,7 +483,8 @@ pub fn false_lines(results: &[StepResult], param: &str) -> Vec<Line> {
         .collect()
 }
 
-/// A small SVG line chart (plotters). `y_range` fixes the vertical axis.
+/// A small SVG line chart (plotters). `y_range` fixes the vertical axis; the legend goes at the
+/// top right when `legend_top` (for lines that stay low), else at the bottom centre.
 pub fn line_chart(
     path: &Path,
     title: &str,
@@ -491,6 +492,7 @@ pub fn line_chart(
     y_label: &str,
     y_range: (f64, f64),
     lines: &[Line],
+    legend_top: bool,
 ) -> anyhow::Result<()> {
     use plotters::prelude::*;
     let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -559,7 +561,11 @@ pub fn line_chart(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
+        .position(if legend_top {
+            SeriesLabelPosition::UpperRight
+        } else {
+            SeriesLabelPosition::LowerMiddle
+        })
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
@@ -572,6 +578,28 @@ pub fn line_chart(
 mod tests {
     use super::*;
     use glam::Vec2;
+
+    #[test]
+    fn chart_is_written_as_svg_with_every_line() {
+        let path = std::env::temp_dir().join(format!("hopdrone-range-{}.svg", std::process::id()));
+        let lines = vec![
+            Line {
+                name: "flat: detected".into(),
+                points: vec![(0.3, 1.0), (6.0, 0.5)],
+                dashed: false,
+            },
+            Line {
+                name: "flat: exact bits".into(),
+                points: vec![(0.3, 1.0), (6.0, 0.4)],
+                dashed: true,
+            },
+        ];
+        line_chart(&path, "t", "x", "y", (0.0, 1.0), &lines, false).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("flat: exact bits"));
+        assert!(svg.matches("<polyline").count() >= 1);
+        let _ = std::fs::remove_file(path);
+    }
 
     #[test]
     fn exposure_spans_dark_to_washed_out() {

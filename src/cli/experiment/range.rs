@@ -147,6 +147,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                 "rate (solid: detected, dashed: exact bits)",
                 (0.0, 1.02),
                 &range::rate_lines(&results, param),
+                false,
             )?;
             let fl = range::false_lines(&results, param);
             let ymax = fl
@@ -161,6 +162,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                 "false detections per frame",
                 (0.0, ymax * 1.05),
                 &fl,
+                true,
             )?;
             eprintln!("wrote {} and {}", rate_path.display(), false_path.display());
         }
