@@ -244,3 +244,95 @@ fn one_cell_quiet_zone_is_enough() {
         assert_all_found(&format!("quiet 1 on {}", r.markers.len()), &det, &r, 1.0);
     }
 }
+
+/// Writes the benchmark's frames for looking at (`--ignored`).
+#[test]
+#[ignore]
+fn write_bench_frames() {
+    let g = random_grid(GridSize::DEFAULT, 1);
+    let one = Scene::new()
+        .marker(MarkerPlacement::facing(
+            g,
+            160.0,
+            Vec2::new(480.0, 360.0),
+            20.0,
+        ))
+        .background(Background::clutter())
+        .noise(3.0)
+        .seed(1)
+        .render();
+    let dir = std::env::var("OUT").unwrap_or("/tmp".into());
+    one.image.save(format!("{dir}/one.png")).unwrap();
+}
+
+#[test]
+fn canny_option_for_comparison_still_reads_markers() {
+    let det = Detector::new(DetectorConfig {
+        canny: true,
+        ..Default::default()
+    });
+    for (i, side) in [200.0, 120.0].into_iter().enumerate() {
+        let g = random_grid(GridSize::DEFAULT, 90 + i as u64);
+        let r = facing(g, side, CENTRE, 30.0)
+            .noise(2.0)
+            .seed(i as u64)
+            .render();
+        assert_all_found(&format!("canny side {side}"), &det, &r, 1.0);
+    }
+}
+
+#[test]
+fn full_resolution_search_reads_the_same() {
+    let det = Detector::new(DetectorConfig {
+        decimate: 1,
+        ..Default::default()
+    });
+    for (i, side) in [300.0, 100.0, 48.0].into_iter().enumerate() {
+        let g = random_grid(GridSize::DEFAULT, 95 + i as u64);
+        let r = facing(g, side, CENTRE, 40.0 * i as f32)
+            .noise(3.0)
+            .background(Background::clutter())
+            .seed(i as u64)
+            .render();
+        assert_all_found(&format!("decimate 1 side {side}"), &det, &r, 1.0);
+    }
+}
+
+/// The original system's two false positives are considered and rejected, for the right reason.
+#[test]
+fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
+    use hopdrone::detect::Reject;
+    let det = detector();
+    for (bg, seeds) in [
+        (Background::paper_on_table(), 0..6u64),
+        (Background::TvDistractor, 0..6u64),
+    ] {
+        let mut rejected = std::collections::HashMap::new();
+        for seed in seeds {
+            let g = random_grid(GridSize::DEFAULT, 200 + seed);
+            let r = facing(
+                g,
+                140.0,
+                Vec2::new(300.0 + 60.0 * seed as f32, 300.0),
+                10.0 * seed as f32,
+            )
+            .background(bg.clone())
+            .noise(2.0)
+            .seed(seed)
+            .render();
+            let (dets, _, trace) = det.detect_traced(&r.image);
+            assert_eq!(dets.len(), 1, "{} seed {seed}", bg.name());
+            assert!(compare(&dets[0], &r.markers[0]).is_some());
+            for c in &trace.candidates {
+                if let Err(e) = c.outcome {
+                    *rejected.entry(e).or_insert(0) += 1;
+                }
+            }
+        }
+        println!("{}: rejected {rejected:?}", bg.name());
+        let count = |r: Reject| rejected.get(&r).copied().unwrap_or(0);
+        let border = count(Reject::BorderNotDark) + count(Reject::QuietZoneNotLight);
+        // The sheet around (almost) every marker and the television in several frames.
+        assert!(border >= 3, "{}: {rejected:?}", bg.name());
+    }
+}

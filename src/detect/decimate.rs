@@ -21,22 +21,28 @@ pub fn decimate_into(src: &GrayImage, factor: u32, dst: &mut GrayImage) {
     let sw = src.width() as usize;
     let s = src.as_raw();
     let (wu, fu) = (w as usize, f as usize);
+    let d = &mut **dst;
+    if fu == 2 {
+        // The default: two rows at a time, a loop the compiler vectorises.
+        for y in 0..h as usize {
+            let r0 = &s[2 * y * sw..][..2 * wu];
+            let r1 = &s[(2 * y + 1) * sw..][..2 * wu];
+            let o = &mut d[y * wu..][..wu];
+            for ((o, a), b) in o.iter_mut().zip(r0.chunks_exact(2)).zip(r1.chunks_exact(2)) {
+                *o = ((a[0] as u16 + a[1] as u16 + b[0] as u16 + b[1] as u16 + 2) >> 2) as u8;
+            }
+        }
+        return;
+    }
     let area = (fu * fu) as u32;
     let half = area / 2;
-    let d = &mut **dst;
     let mut acc = vec![0u32; wu];
     for y in 0..h as usize {
         acc.iter_mut().for_each(|a| *a = 0);
         for dy in 0..fu {
             let row = &s[(y * fu + dy) * sw..][..wu * fu];
-            if fu == 2 {
-                for (a, p) in acc.iter_mut().zip(row.chunks_exact(2)) {
-                    *a += p[0] as u32 + p[1] as u32;
-                }
-            } else {
-                for (a, p) in acc.iter_mut().zip(row.chunks_exact(fu)) {
-                    *a += p.iter().map(|&v| v as u32).sum::<u32>();
-                }
+            for (a, p) in acc.iter_mut().zip(row.chunks_exact(fu)) {
+                *a += p.iter().map(|&v| v as u32).sum::<u32>();
             }
         }
         for (o, a) in d[y * wu..][..wu].iter_mut().zip(&acc) {

@@ -191,7 +191,12 @@ pub fn decode(
     let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
     let contrast = light.at(cu, cv) - dark.at(cu, cv);
     if !(contrast >= prm.min_contrast.max(1e-3)) {
-        return Err(Reject::LowContrast);
+        // A "border" as light as what surrounds it is the white-sheet case.
+        return Err(if contrast <= -prm.min_contrast {
+            Reject::BorderNotDark
+        } else {
+            Reject::LowContrast
+        });
     }
     // Signed certainty of one cell: +1 at the light level, −1 at the dark level.
     let score = |&(u, v, m): &(f32, f32, f32)| {

@@ -18,6 +18,9 @@ pub struct Integral {
     sum: Vec<u32>,
     /// Wraps for large images; box sums are still exact while a window holds < 2³² / 255² pixels.
     sq: Vec<u32>,
+    /// Per-row column sums (scratch).
+    cs: Vec<u32>,
+    cq: Vec<u32>,
 }
 
 impl Integral {
@@ -100,25 +103,69 @@ pub fn adaptive_threshold_into(
     let r = (window.max(3) / 2) as usize;
     let px = img.as_raw();
     let o = &mut **out;
-    let off = offset.max(0.0) as f64;
-    let min_var = (min_std.max(0.0) as f64).powi(2);
+    let off = offset.max(0.0);
+    let min_var = min_std.max(0.0).powi(2);
+    let stride = wu + 1;
+    let Integral {
+        sum, sq, cs, cq, ..
+    } = integral;
+    cs.resize(stride, 0);
+    cq.resize(stride, 0);
     for y in 1..hu - 1 {
         let y0 = y.saturating_sub(r);
         let y1 = (y + r + 1).min(hu);
-        for x in 1..wu - 1 {
-            let x0 = x.saturating_sub(r);
-            let x1 = (x + r + 1).min(wu);
-            let n = ((x1 - x0) * (y1 - y0)) as i64;
-            let p = px[y * wu + x] as i64;
-            let (s, q) = integral.box_sums(x0, y0, x1, y1);
-            let s = s as i64;
-            // p < mean - offset  ⇔  p·n + offset·n < s
-            if ((p * n) as f64 + off * n as f64) < s as f64 {
-                // var·n² = q·n − s²
-                let var_n2 = (q as i64) * n - s * s;
-                if var_n2 as f64 >= min_var * (n * n) as f64 {
-                    o[y * wu + x] = FOREGROUND;
-                }
+        // Column sums of the window's rows: box sums become differences of two entries.
+        for (((c, q), (t, b)), (tq, bq)) in cs
+            .iter_mut()
+            .zip(cq.iter_mut())
+            .zip(
+                sum[y0 * stride..][..stride]
+                    .iter()
+                    .zip(&sum[y1 * stride..][..stride]),
+            )
+            .zip(
+                sq[y0 * stride..][..stride]
+                    .iter()
+                    .zip(&sq[y1 * stride..][..stride]),
+            )
+        {
+            *c = b.wrapping_sub(*t);
+            *q = bq.wrapping_sub(*tq);
+        }
+        let row = &px[y * wu..][..wu];
+        let orow = &mut o[y * wu..][..wu];
+        let rows_n = (y1 - y0) as i32;
+        let judge = |x: usize, x0: usize, x1: usize| -> u8 {
+            let n = rows_n * (x1 - x0) as i32;
+            let s = cs[x1].wrapping_sub(cs[x0]) as i32;
+            let q = cq[x1].wrapping_sub(cq[x0]) as f32;
+            let p = row[x] as i32;
+            // p < mean − offset, and var·n² = q·n − s² ≥ min_std²·n².
+            let dark = ((p * n) as f32 + off * n as f32) < (s as f32);
+            let nf = n as f32;
+            let busy = q * nf - (s as f32) * (s as f32) >= min_var * nf * nf;
+            ((dark & busy) as u8).wrapping_neg()
+        };
+        // Columns whose window fits horizontally: one pixel count, a loop that vectorises.
+        let xa = (r + 1).min(wu - 1);
+        let xb = wu.saturating_sub(r + 1).max(xa);
+        for x in (1..xa).chain(xb..wu - 1) {
+            orow[x] = judge(x, x.saturating_sub(r), (x + r + 1).min(wu));
+        }
+        if xb > xa {
+            let n = (rows_n * (2 * r + 1) as i32) as f32;
+            let (off_n, var_n2) = (off * n, min_var * n * n);
+            let lo = &cs[xa - r..xb - r];
+            let hi = &cs[xa + r + 1..xb + r + 1];
+            let lq = &cq[xa - r..xb - r];
+            let hq = &cq[xa + r + 1..xb + r + 1];
+            for (i, o) in orow[xa..xb].iter_mut().enumerate() {
+                let s = hi[i].wrapping_sub(lo[i]) as i32 as f32;
+                let q = hq[i].wrapping_sub(lq[i]) as f32;
+                let p = row[xa + i] as f32;
+                let dark = p * n + off_n < s;
+                let busy = q * n - s * s >= var_n2;
+                *o = ((dark & busy) as u8).wrapping_neg();
             }
         }
     }
@@ -194,5 +241,36 @@ mod tests {
         }
         assert_eq!(window_size(960, 720, 0.04), 29);
         assert_eq!(window_size(10, 10, 0.04), 3);
+    }
+
+    #[test]
+    fn matches_a_direct_computation_everywhere_including_the_edges() {
+        let img = GrayImage::from_fn(37, 23, |x, y| {
+            let v = (x * 53 + y * 197 + (x * y) % 31) % 256;
+            image::Luma([v as u8])
+        });
+        for window in [3u32, 7, 15, 41] {
+            let b = adaptive_threshold(&img, window, 4.0, 20.0);
+            let r = (window / 2) as i64;
+            for y in 1..22i64 {
+                for x in 1..36i64 {
+                    let (mut n, mut s, mut q) = (0f64, 0f64, 0f64);
+                    for yy in (y - r).max(0)..(y + r + 1).min(23) {
+                        for xx in (x - r).max(0)..(x + r + 1).min(37) {
+                            let v = img.get_pixel(xx as u32, yy as u32).0[0] as f64;
+                            n += 1.0;
+                            s += v;
+                            q += v * v;
+                        }
+                    }
+                    let mean = s / n;
+                    let var = q / n - mean * mean;
+                    let p = img.get_pixel(x as u32, y as u32).0[0] as f64;
+                    let want = p < mean - 4.0 && var >= 400.0;
+                    let got = b.get_pixel(x as u32, y as u32).0[0] == FOREGROUND;
+                    assert_eq!(got, want, "window {window} at ({x}, {y})");
+                }
+            }
+        }
     }
 }
