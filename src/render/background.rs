@@ -29,7 +29,7 @@ pub enum Background {
     /// positive), plus mild clutter.
     TvDistractor,
     /// A given image (for example a photograph, or a background rendered once and reused by the
-    /// simulator); scaled to the frame by nearest neighbour when the size differs.
+    /// simulator); scaled to the frame bilinearly when the size differs.
     Image(Arc<GrayImage>),
 }
 
@@ -153,11 +153,23 @@ impl Background {
                         *d = *s as f32;
                     }
                 } else if bw > 0 && bh > 0 {
+                    // Bilinear, pixel centres aligned: output centre x + 0.5 maps to source
+                    // position (x + 0.5)·bw/width, whose pixel centres are at i + 0.5.
+                    let raw = img.as_raw();
+                    let at = |x: usize, y: usize| raw[y * bw + x] as f32;
+                    let axis = |i: usize, n: usize, src: usize| {
+                        let p = ((i as f64 + 0.5) * src as f64 / n as f64 - 0.5).max(0.0);
+                        let i0 = (p as usize).min(src - 1);
+                        let i1 = (i0 + 1).min(src - 1);
+                        (i0, i1, (p - i0 as f64).clamp(0.0, 1.0) as f32)
+                    };
+                    let xs: Vec<_> = (0..width).map(|x| axis(x, width, bw)).collect();
                     for y in 0..height {
-                        let sy = y * bh / height.max(1);
-                        for x in 0..width {
-                            let sx = x * bw / width.max(1);
-                            buf[y * width + x] = img.get_pixel(sx as u32, sy as u32)[0] as f32;
+                        let (y0, y1, fy) = axis(y, height, bh);
+                        for (x, &(x0, x1, fx)) in xs.iter().enumerate() {
+                            let top = at(x0, y0) + (at(x1, y0) - at(x0, y0)) * fx;
+                            let bot = at(x0, y1) + (at(x1, y1) - at(x0, y1)) * fx;
+                            buf[y * width + x] = top + (bot - top) * fy;
                         }
                     }
                 }
@@ -518,6 +530,9 @@ mod tests {
     fn image_background_is_scaled() {
         let img = GrayImage::from_fn(2, 2, |x, _| image::Luma([if x == 0 { 10 } else { 200 }]));
         let b = Background::Image(Arc::new(img)).render(4, 2, 0);
-        assert_eq!(b, vec![10.0, 10.0, 200.0, 200.0, 10.0, 10.0, 200.0, 200.0]);
+        // Output centres 0.5, 1.5, 2.5, 3.5 fall at source 0.25, 0.75, 1.25, 1.75: clamped at
+        // the edges, interpolated a quarter of the way in between.
+        let row = [10.0, 57.5, 152.5, 200.0];
+        assert_eq!(b, [row, row].concat());
     }
 }
