@@ -74,6 +74,9 @@ impl Background {
     /// Renders the background into a new row-major float buffer, deterministic from `seed`.
     pub fn render(&self, width: usize, height: usize, seed: u64) -> Vec<f32> {
         let mut buf = vec![0.0f32; width * height];
+        if buf.is_empty() {
+            return buf;
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6261_636b_6772_6e64);
         match self {
             Background::Flat(v) => buf.fill(*v as f32),
@@ -450,6 +453,9 @@ mod tests {
             renders.push(a);
         }
         assert!(renders[0].iter().all(|&v| v == 90.0));
+        for k in &kinds {
+            assert!(k.render(0, 5, 1).is_empty() && k.render(5, 0, 1).is_empty());
+        }
         assert_ne!(renders[1], Background::clutter().render(160, 120, 4));
         for i in 0..4 {
             for j in i + 1..4 {
