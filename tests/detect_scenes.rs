@@ -298,41 +298,63 @@ fn full_resolution_search_reads_the_same() {
     }
 }
 
-/// The original system's two false positives are considered and rejected, for the right reason.
+/// The original system's two false positives are considered and rejected, for the right reason:
+/// the white sheet around each marker (its "border" is white) and the television without a
+/// marker (its surroundings are not a white quiet zone, or its edge cells are not all dark).
 #[test]
 fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
     use hopdrone::detect::Reject;
+    use std::collections::HashMap;
     let det = detector();
-    for (bg, seeds) in [
-        (Background::paper_on_table(), 0..6u64),
-        (Background::TvDistractor, 0..6u64),
-    ] {
-        let mut rejected = std::collections::HashMap::new();
-        for seed in seeds {
-            let g = random_grid(GridSize::DEFAULT, 200 + seed);
-            let r = facing(
-                g,
-                140.0,
-                Vec2::new(300.0 + 60.0 * seed as f32, 300.0),
-                10.0 * seed as f32,
-            )
-            .background(bg.clone())
+    let tally = |trace: &hopdrone::detect::Trace, into: &mut HashMap<Reject, usize>| {
+        for c in &trace.candidates {
+            if let Err(e) = c.outcome {
+                *into.entry(e).or_insert(0) += 1;
+            }
+        }
+    };
+    let mut paper = HashMap::new();
+    for seed in 0..6u64 {
+        let g = random_grid(GridSize::DEFAULT, 200 + seed);
+        let r = facing(
+            g,
+            140.0,
+            Vec2::new(300.0 + 60.0 * seed as f32, 300.0),
+            10.0 * seed as f32,
+        )
+        .background(Background::paper_on_table())
+        .noise(2.0)
+        .seed(seed)
+        .render();
+        let (dets, _, trace) = det.detect_traced(&r.image);
+        assert_eq!(dets.len(), 1, "paper seed {seed}");
+        assert!(compare(&dets[0], &r.markers[0]).is_some());
+        tally(&trace, &mut paper);
+    }
+    let sheets = paper.get(&Reject::BorderNotDark).copied().unwrap_or(0);
+    assert!(
+        sheets >= 4,
+        "white sheets rejected for their light border: {paper:?}"
+    );
+
+    let mut tv = HashMap::new();
+    for seed in 0..10u64 {
+        let r = Scene::new()
+            .background(Background::TvDistractor)
             .noise(2.0)
             .seed(seed)
             .render();
-            let (dets, _, trace) = det.detect_traced(&r.image);
-            assert_eq!(dets.len(), 1, "{} seed {seed}", bg.name());
-            assert!(compare(&dets[0], &r.markers[0]).is_some());
-            for c in &trace.candidates {
-                if let Err(e) = c.outcome {
-                    *rejected.entry(e).or_insert(0) += 1;
-                }
-            }
-        }
-        println!("{}: rejected {rejected:?}", bg.name());
-        let count = |r: Reject| rejected.get(&r).copied().unwrap_or(0);
-        let border = count(Reject::BorderNotDark) + count(Reject::QuietZoneNotLight);
-        // The sheet around (almost) every marker and the television in several frames.
-        assert!(border >= 3, "{}: {rejected:?}", bg.name());
+        let (dets, _, trace) = det.detect_traced(&r.image);
+        assert!(dets.is_empty(), "tv seed {seed}");
+        tally(&trace, &mut tv);
     }
+    let count = |r: Reject| tv.get(&r).copied().unwrap_or(0);
+    let tvs = count(Reject::BorderNotDark)
+        + count(Reject::QuietZoneNotLight)
+        + count(Reject::LowContrast);
+    println!("paper {paper:?} tv {tv:?}");
+    assert!(
+        tvs >= 5,
+        "televisions rejected by the border checks: {tv:?}"
+    );
 }

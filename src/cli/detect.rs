@@ -147,6 +147,19 @@ fn write_debug(
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    match run_inner(args) {
+        // The reader went away (`hopdrone detect … | head`): stop quietly, like other filters.
+        Err(e)
+            if e.downcast_ref::<std::io::Error>().map(|e| e.kind())
+                == Some(std::io::ErrorKind::BrokenPipe) =>
+        {
+            Ok(ExitCode::SUCCESS)
+        }
+        r => r,
+    }
+}
+
+fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
     let det = Detector::new(DetectorConfig::for_grid(args.grid));
     let stdout = std::io::stdout();
     let mut out = stdout.lock();

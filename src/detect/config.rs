@@ -22,10 +22,11 @@ pub struct DetectorConfig {
 
     /// Stage 2. Side of the adaptive-threshold window as a fraction of the shorter image side
     /// (at the search resolution), rounded to an odd number of pixels, at least 3. Default 0.04
-    /// (29 px of a 720-line frame).
+    /// (15 px of the 360-line search image of a decimated 720-line frame, 29 px at full size).
     pub threshold_window_frac: f32,
     /// A pixel is foreground (dark) when it is this many grey levels below its local mean.
-    /// Default 5.
+    /// Default 10 (weak clutter edges make no foreground; even a dark frame's marker, white at 60,
+    /// is 25+ levels below its local mean near its edges).
     pub threshold_offset: f32,
     /// Minimum local contrast: pixels whose window standard deviation is below this (grey levels)
     /// are never foreground, so flat noisy areas do not break into speckles. Default 5.
@@ -86,7 +87,7 @@ impl Default for DetectorConfig {
             decimate: 2,
             decimate_min_side: 240,
             threshold_window_frac: 0.04,
-            threshold_offset: 5.0,
+            threshold_offset: 10.0,
             threshold_min_std: 5.0,
             canny: false,
             polygon_epsilon_frac: 0.03,

@@ -1,7 +1,7 @@
 //! Pictures of each stage (the paper's seven-panel strip), for `--debug-dir` and the docs.
 
 use glam::{DVec2, Vec2};
-use image::{GrayImage, Rgb, RgbImage};
+use image::{DynamicImage, GrayImage, Rgb, RgbImage};
 
 use super::homography::Homography;
 use super::sample::bilinear;
@@ -59,11 +59,12 @@ pub fn stage_images(
     trace: &Trace,
     dets: &[Detection],
     grid: GridSize,
-) -> Vec<(String, RgbImage)> {
-    let mut out = vec![
-        ("1-gray".to_string(), gray_to_rgb(img)),
-        ("2-search".to_string(), gray_to_rgb(&trace.search)),
-        ("3-threshold".to_string(), gray_to_rgb(&trace.binary)),
+) -> Vec<(String, DynamicImage)> {
+    // Grey stages stay grey (smaller files); drawn-on stages are colour.
+    let mut out: Vec<(String, DynamicImage)> = vec![
+        ("1-gray".to_string(), img.clone().into()),
+        ("2-search".to_string(), trace.search.clone().into()),
+        ("3-threshold".to_string(), trace.binary.clone().into()),
     ];
     let (sw, sh) = trace.binary.dimensions();
     let mut cont = RgbImage::new(sw, sh);
@@ -78,7 +79,7 @@ pub fn stage_images(
             put(&mut cont, x as i64, y as i64, col);
         }
     }
-    out.push(("4-contours".to_string(), cont));
+    out.push(("4-contours".to_string(), cont.into()));
     let mut cand = gray_to_rgb(img);
     for c in &trace.candidates {
         draw_quad(&mut cand, &c.rough, ORANGE);
@@ -88,10 +89,13 @@ pub fn stage_images(
     for d in dets {
         draw_dot(&mut cand, d.corners[0], 3, BLUE);
     }
-    out.push(("5-candidates".to_string(), cand));
+    out.push(("5-candidates".to_string(), cand.into()));
     for (n, d) in dets.iter().enumerate() {
-        out.push((format!("6-rectified-{n}"), rectified(img, d)));
-        out.push((format!("7-grid-{n}"), grid_picture(d, grid)));
+        out.push((format!("6-rectified-{n}"), rectified(img, d).into()));
+        out.push((
+            format!("7-grid-{n}"),
+            DynamicImage::ImageLuma8(grid_picture(d, grid)),
+        ));
     }
     out
 }
@@ -122,17 +126,16 @@ pub fn rectified(img: &GrayImage, d: &Detection) -> RgbImage {
 }
 
 /// The decoded bits drawn as a clean marker (border included), 16 px per cell.
-pub fn grid_picture(d: &Detection, _grid: GridSize) -> RgbImage {
+pub fn grid_picture(d: &Detection, _grid: GridSize) -> GrayImage {
     const PX: u32 = 16;
     let (w, h) = (d.cols as u32 + 2, d.rows as u32 + 2);
-    RgbImage::from_fn(w * PX, h * PX, |x, y| {
+    GrayImage::from_fn(w * PX, h * PX, |x, y| {
         let (c, r) = ((x / PX) as i64 - 1, (y / PX) as i64 - 1);
         let white = c >= 0
             && r >= 0
             && (c as usize) < d.cols
             && (r as usize) < d.rows
             && d.bits.get(r as usize, c as usize);
-        let v = if white { 255 } else { 0 };
-        Rgb([v, v, v])
+        image::Luma([if white { 255 } else { 0 }])
     })
 }

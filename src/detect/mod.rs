@@ -275,8 +275,12 @@ impl Detector {
                 / 4.0;
             let cell = side / max_cells;
             let mut refined = rough;
+            // First pass: far enough to cover the decimated contour's error, not much further
+            // (and never as far as the border's inner edge); second pass: close in.
             let passes = [
-                (cfg.refine_search_cells * cell).max(df + 1.0),
+                (cfg.refine_search_cells * cell)
+                    .min(2.0 * df + 2.0)
+                    .max(df + 1.0),
                 (0.3 * cell).clamp(1.0, 3.0),
             ];
             for search_px in passes {
