@@ -351,13 +351,14 @@ pub fn analyze(patterns: &[BitGrid]) -> DistanceReport {
     }
 }
 
-/// The default rejection radius for a code of minimum distance `d`: ⌈0.55·d⌉, just past the
-/// unique-decoding radius d/2. Read noise is random, not adversarial, so inputs a little beyond
-/// d/2 are still nearest to the right codeword; the rare input equally close to two codewords is
-/// rejected as ambiguous. For d = 48 and 40 codewords of 100 bits this accepts a uniformly random
-/// input with probability about 40·P(Bin(100, ½) ≤ 27) ≈ 10⁻⁴ (see `experiment false-accept`).
+/// The default rejection radius for a code of minimum distance `d`: ⌊d/2⌋ + 1, one past the
+/// unique-decoding radius. Read noise is random, not adversarial, so inputs a little beyond d/2
+/// are still nearest to the right codeword, and an input as close to another codeword is rejected
+/// as ambiguous anyway. For the built-in code (d = 48, 40 codewords of 100 bits) the radius is 25
+/// and a uniformly random input is accepted with probability about
+/// 40·P(Bin(100, ½) ≤ 25) ≈ 1.1·10⁻⁵ (measured by `hopdrone experiment false-accept`).
 pub fn default_radius(min_distance: usize) -> usize {
-    (min_distance * 11).div_ceil(20).max(1)
+    min_distance / 2 + 1
 }
 
 #[cfg(test)]

@@ -56,7 +56,8 @@ pub enum UnknownReason {
         distance: usize,
         radius: usize,
     },
-    /// Two different codewords are equally close within the radius.
+    /// Another codeword (another pattern, or the same one in another rotation) is at least as close
+    /// as the recalled one.
     Ambiguous {
         first: usize,
         second: usize,
@@ -151,7 +152,14 @@ thread_local! {
 }
 
 impl Recognizer {
+    /// Sets of up to 64 patterns (the per-call distance table lives on the stack).
     pub fn new(set: PatternSet, config: RecognizerConfig) -> Result<Self, HopfieldError> {
+        if set.len() > 64 {
+            return Err(HopfieldError::Unsupported(format!(
+                "the recognizer holds at most 64 patterns, the set has {}; split the set",
+                set.len()
+            )));
+        }
         let engine = Engine::new(config.engine, &set.bits())?;
         let min_distance = analyze(&set.grids()).min_distance;
         let radius = config
@@ -227,7 +235,9 @@ impl Recognizer {
         let input = grid.bits();
         let mut fitted = false;
         let mut best: Option<(usize, u8, usize, u32)> = None;
-        let mut tie_with: Option<usize> = None;
+        // dist[k][j]: Hamming distance between the input turned back by k and pattern j.
+        let mut dist = [[u16::MAX; 64]; 4];
+        let k_max = store.len().min(64);
         let mut too_far: Option<(usize, u8, usize)> = None;
         let mut spurious = false;
         let mut cand = [0u64; 4];
@@ -240,6 +250,9 @@ impl Recognizer {
             cand[..w].fill(0);
             for (p, &src) in plan.perm.iter().enumerate() {
                 cand[p >> 6] |= (input[src as usize] as u64) << (p & 63);
+            }
+            for (j, d) in dist[plan.rotation as usize][..k_max].iter_mut().enumerate() {
+                *d = bits::hamming(&cand[..w], store.pattern(j)) as u16;
             }
             let st =
                 self.engine
@@ -255,17 +268,8 @@ impl Recognizer {
                 }
                 continue;
             }
-            match best {
-                Some((bi, _, bd, _)) if distance == bd => {
-                    if bi != index {
-                        tie_with = Some(index);
-                    }
-                }
-                Some((_, _, bd, _)) if distance > bd => {}
-                _ => {
-                    best = Some((index, plan.rotation, distance, st.iterations));
-                    tie_with = None;
-                }
+            if best.is_none_or(|(_, _, bd, _)| distance < bd) {
+                best = Some((index, plan.rotation, distance, st.iterations));
             }
         }
         let reason = if !fitted {
@@ -274,7 +278,15 @@ impl Recognizer {
                 expected: self.set.size,
             }
         } else if let Some((index, rotation, distance, iterations)) = best {
-            match tie_with {
+            // Accept only the unique nearest codeword: any other pattern or rotation at most as
+            // close makes the answer (or the rotation, hence the corners) a guess.
+            let rival = (0..4u8)
+                .flat_map(|k| (0..k_max).map(move |j| (k, j)))
+                .find(|&(k, j)| {
+                    (k, j) != (rotation, index) && (dist[k as usize][j] as usize) <= distance
+                })
+                .map(|(_, j)| j);
+            match rival {
                 None => {
                     return Recognition::Known {
                         index,
