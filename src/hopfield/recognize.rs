@@ -195,6 +195,13 @@ impl Recognizer {
         })
     }
 
+    /// Tries only rotation 0, as the paper's system did (for comparisons; the flight path wants
+    /// all four).
+    pub fn upright_only(mut self) -> Self {
+        self.plans.retain(|p| p.rotation == 0);
+        self
+    }
+
     /// The built-in set with the default engine and radius.
     pub fn builtin() -> Self {
         Recognizer::new(PatternSet::builtin(), RecognizerConfig::default())

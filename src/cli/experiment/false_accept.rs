@@ -1,8 +1,98 @@
+//! `hopdrone experiment false-accept`: how often uniformly random inputs are accepted.
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-#[derive(clap::Args, Debug)]
-pub struct Args {}
+use anyhow::bail;
+use hopdrone::experiment::plot::{line_chart, Series};
+use hopdrone::experiment::recall::{false_accept, FalseAcceptConfig, FALSE_ACCEPT_HEADER};
+use hopdrone::hopfield::codebook::{analyze, default_radius};
+use hopdrone::hopfield::Method;
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("this experiment is not built yet")
+use super::noise as common;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Pattern file (TOML), or `builtin`.
+    #[arg(long, default_value = "builtin")]
+    patterns: String,
+    /// Uniformly random inputs per method.
+    #[arg(long, default_value_t = 1_000_000)]
+    inputs: u64,
+    /// Comma-separated engine:iterations list.
+    #[arg(
+        long,
+        default_value = "hebbian:1,hebbian:5,storkey:5,pinv:5,dense:1,nearest"
+    )]
+    methods: String,
+    /// Rejection radii to report (default: 0 to N/2, and N = no distance check).
+    #[arg(long, value_delimiter = ',')]
+    radii: Option<Vec<usize>>,
+    /// Try only the upright reading, as the paper's system did (default: all four rotations).
+    #[arg(long)]
+    upright: bool,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// CSV output (stdout when absent).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// SVG plot of the rate's upper 95 % bound (log10) against the radius.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    if a.inputs == 0 {
+        bail!("--inputs must be at least 1");
+    }
+    let set = super::noise::load_set(&a.patterns)?;
+    let n = set.size.cells();
+    let radii = a
+        .radii
+        .clone()
+        .unwrap_or_else(|| (0..=n / 2).chain(std::iter::once(n)).collect());
+    let cfg = FalseAcceptConfig {
+        set,
+        methods: Method::parse_list(&a.methods)?,
+        inputs: a.inputs,
+        seed: a.seed,
+        rotations: !a.upright,
+    };
+    let d = analyze(&cfg.set.grids()).min_distance;
+    eprintln!(
+        "{} patterns, minimum distance {d}, default radius {}",
+        cfg.set.len(),
+        default_radius(d)
+    );
+    let bar = common::bar(a.inputs.div_ceil(10_000), "blocks of 10 000 inputs");
+    let rows = false_accept(&cfg, &radii, &|k| bar.inc(k))?;
+    bar.finish_and_clear();
+    let lines: Vec<String> = rows.iter().map(|r| r.csv()).collect();
+    common::write_csv(a.csv.as_deref(), FALSE_ACCEPT_HEADER, &lines)?;
+    if let Some(plot) = &a.plot {
+        let series: Vec<Series> = cfg
+            .methods
+            .iter()
+            .map(|m| Series {
+                name: m.to_string(),
+                points: rows
+                    .iter()
+                    .filter(|r| r.method == m.to_string() && r.radius <= n / 2)
+                    .map(|r| (r.radius as f64, r.upper95.log10(), None))
+                    .collect(),
+            })
+            .collect();
+        line_chart(
+            plot,
+            &format!(
+                "False accepts of {} random inputs (upper 95 % bound)",
+                a.inputs
+            ),
+            "rejection radius (bits)",
+            "log10 false-accept rate",
+            &series,
+        )?;
+        eprintln!("wrote {}", plot.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }
