@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use hopdrone::detect::{Detector, DetectorConfig};
 use hopdrone::render::marker::marker_image;
 use hopdrone::video::assemble::{Boundary, FrameAssembler};
-use hopdrone::video::decode::Decoder;
+use hopdrone::video::decode::{Decoder, DecoderOptions};
 use hopdrone::video::encode::{packetize, Encoder, EncoderSettings};
 use hopdrone::video::nal::NalSplitter;
 use hopdrone::video::source::{FrameSource, H264FileSource, ImageSource, UdpConfig, UdpSource};
@@ -40,7 +40,8 @@ fn grid(seed: u64) -> BitGrid {
     BitGrid::new(size, bits).unwrap()
 }
 
-/// Frame `t` of a sequence: a lit gradient background, a marker that moves and one that stays.
+/// Frame `t` of a sequence: a lit gradient background, a marker that moves and one that stays,
+/// and fresh noise.
 fn scene(w: u32, h: u32, t: u32) -> (GrayImage, Vec<Placed>) {
     let cell = (w / 48).max(4);
     let side = cell * 12;
@@ -62,6 +63,12 @@ fn scene(w: u32, h: u32, t: u32) -> (GrayImage, Vec<Placed>) {
     });
     for m in [&moving, &fixed] {
         draw(&mut img, m);
+    }
+    // Sensor-like noise that changes every frame, so pictures cost Tello-like bits (several
+    // datagrams each) and losses land inside pictures.
+    let mut rng = ChaCha8Rng::seed_from_u64(1000 + t as u64);
+    for p in img.pixels_mut() {
+        p[0] = (p[0] as i32 + rng.random_range(-2..=2)).clamp(0, 255) as u8;
     }
     (img, vec![moving, fixed])
 }
@@ -101,6 +108,20 @@ fn mae(a: &GrayImage, b: &GrayImage) -> f64 {
         .map(|(&p, &q)| (p as i32 - q as i32).unsigned_abs() as u64)
         .sum();
     s as f64 / a.as_raw().len() as f64
+}
+
+/// [`mae`] on every 4th pixel of every 4th row: enough to tell frames of a sequence apart.
+fn coarse_mae(a: &GrayImage, b: &GrayImage) -> f64 {
+    let (w, h) = a.dimensions();
+    let mut s = 0u64;
+    let mut n = 0u64;
+    for y in (0..h).step_by(4) {
+        for x in (0..w).step_by(4) {
+            s += (a.get_pixel(x, y)[0] as i32 - b.get_pixel(x, y)[0] as i32).unsigned_abs() as u64;
+            n += 1;
+        }
+    }
+    s as f64 / n as f64
 }
 
 /// Asserts that the detector finds every marker of the source frame in a decoded frame, with its
@@ -152,7 +173,7 @@ struct Sequence {
 /// A 960×720 marker sequence at Tello-like settings, encoded once for all tests.
 fn tello_sequence() -> &'static Sequence {
     static SEQ: OnceLock<Sequence> = OnceLock::new();
-    SEQ.get_or_init(|| encode_sequence(960, 720, 60, 10))
+    SEQ.get_or_init(|| encode_sequence(960, 720, 60, 5))
 }
 
 fn encode_sequence(w: u32, h: u32, n: u32, idr_interval: u32) -> Sequence {
@@ -184,8 +205,8 @@ fn every_idr_carries_its_parameter_sets_and_every_frame_decodes_faithfully() {
     let seq = tello_sequence();
     assert_eq!(
         seq.idr.iter().filter(|&&i| i).count(),
-        6,
-        "IDR every 10 frames"
+        12,
+        "IDR every 5 frames"
     );
     let mut dec = Decoder::new().unwrap();
     for (i, unit) in seq.units.iter().enumerate() {
@@ -225,7 +246,7 @@ fn every_idr_carries_its_parameter_sets_and_every_frame_decodes_faithfully() {
 fn decoding_starts_at_the_first_idr() {
     let seq = tello_sequence();
     let mut dec = Decoder::new().unwrap();
-    // Join mid-stream, like a receiver after `streamon`: frames 3..10 are P frames.
+    // Join mid-stream, like a receiver after `streamon`: frames 3 and 4 are P frames.
     let mut first = None;
     for (i, unit) in seq.units.iter().enumerate().skip(3) {
         if let Some(img) = dec.decode(unit).unwrap() {
@@ -233,9 +254,9 @@ fn decoding_starts_at_the_first_idr() {
         }
     }
     let (i, img) = first.expect("decoding started");
-    assert_eq!(i, 10, "first decoded frame is the first IDR seen");
-    assert_markers_read(&img, &seq.frames[10].1, "frame 10");
-    assert_eq!(dec.stats().dropped, 7, "frames 3..10 dropped, not fed");
+    assert_eq!(i, 5, "first decoded frame is the first IDR seen");
+    assert_markers_read(&img, &seq.frames[5].1, "frame 5");
+    assert_eq!(dec.stats().dropped, 2, "frames 3 and 4 dropped, not fed");
     assert_eq!(dec.stats().failed, 0);
 }
 
@@ -356,7 +377,22 @@ fn udp_source_ignores_other_senders_when_told_the_drone_address() {
 #[test]
 fn with_five_percent_of_datagrams_lost_decoding_recovers_at_each_intact_idr() {
     let seq = tello_sequence();
-    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut intact_idrs_after_loss = 0;
+    for seed in 1..=3 {
+        intact_idrs_after_loss += lossy_run(seq, seed);
+    }
+    // With key frames of ~25 datagrams, only some survive 5 % loss whole; the seeds must give
+    // several that do, after a loss, for the test to mean anything.
+    assert!(
+        intact_idrs_after_loss >= 3,
+        "only {intact_idrs_after_loss} recoveries exercised"
+    );
+}
+
+/// Streams the sequence through the Tello assembler with 5 % of datagrams dropped (seeded),
+/// checks what was decoded, and returns how many intact IDRs followed a loss.
+fn lossy_run(seq: &Sequence, seed: u64) -> usize {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut asm = FrameAssembler::tello();
     let mut dec = Decoder::new().unwrap();
     let mut decoded: Vec<GrayImage> = Vec::new();
@@ -364,6 +400,13 @@ fn with_five_percent_of_datagrams_lost_decoding_recovers_at_each_intact_idr() {
     let mut intact = Vec::new();
     let (mut sent, mut lost) = (0, 0);
     let t = Instant::now();
+    let mut decode_ready = |asm: &mut FrameAssembler, dec: &mut Decoder| {
+        while let Some(au) = asm.pop() {
+            if let Some(img) = dec.decode_unit(&au).unwrap() {
+                decoded.push(img);
+            }
+        }
+    };
     for unit in &seq.units {
         let mut whole = true;
         for d in packetize(unit, 1460) {
@@ -374,23 +417,19 @@ fn with_five_percent_of_datagrams_lost_decoding_recovers_at_each_intact_idr() {
                 continue;
             }
             asm.push_datagram(&d, t);
-            while let Some(au) = asm.pop() {
-                if let Some(img) = dec.decode_unit(&au).unwrap() {
-                    decoded.push(img);
-                }
-            }
+            decode_ready(&mut asm, &mut dec);
         }
         intact.push(whole);
     }
     asm.finish(t);
-    while let Some(au) = asm.pop() {
-        if let Some(img) = dec.decode_unit(&au).unwrap() {
-            decoded.push(img);
-        }
-    }
+    decode_ready(&mut asm, &mut dec);
     assert!(
         lost > 0 && (lost as f64 / sent as f64) < 0.1,
-        "{lost} of {sent} lost"
+        "seed {seed}: {lost} of {sent} lost"
+    );
+    assert!(
+        sent > 5 * seq.units.len(),
+        "frames span several datagrams, as on a Tello"
     );
 
     // Identify each decoded frame by the source frame it is closest to (the marker moves).
@@ -398,39 +437,59 @@ fn with_five_percent_of_datagrams_lost_decoding_recovers_at_each_intact_idr() {
         .iter()
         .map(|img| {
             (0..seq.frames.len())
-                .min_by(|&a, &b| mae(img, &seq.frames[a].0).total_cmp(&mae(img, &seq.frames[b].0)))
+                .min_by(|&a, &b| {
+                    coarse_mae(img, &seq.frames[a].0).total_cmp(&coarse_mae(img, &seq.frames[b].0))
+                })
                 .unwrap()
         })
         .collect();
-    // Every frame handed out is clean: its markers read exactly.
-    for (img, &id) in decoded.iter().zip(&ids) {
-        assert_markers_read(img, &seq.frames[id].1, &format!("decoded frame {id}"));
-    }
-    // Each intact IDR, and every intact frame after it up to the next loss, is decoded.
-    let mut expected = Vec::new();
-    let mut chain = false;
+    // Each intact IDR, and every intact frame after it up to the next loss, is decoded, and
+    // decoded cleanly (its markers read exactly): that is the recovery.
+    let mut chain = vec![false; seq.units.len()];
     for i in 0..seq.units.len() {
-        chain = intact[i] && (seq.idr[i] || chain);
-        if chain {
-            expected.push(i);
-        }
+        chain[i] = intact[i] && (seq.idr[i] || (i > 0 && chain[i - 1]));
     }
+    for i in (0..seq.units.len()).filter(|&i| chain[i]) {
+        let k = ids.iter().position(|&id| id == i);
+        let k = k.unwrap_or_else(|| {
+            panic!("seed {seed}: frame {i} (intact, after an intact IDR) not decoded")
+        });
+        assert_markers_read(
+            &decoded[k],
+            &seq.frames[i].1,
+            &format!("seed {seed}: frame {i}"),
+        );
+    }
+    // Frames after a loss and before the next IDR may be damaged even when openh264 reports no
+    // error (H.264 has no checksum: a slice missing a datagram can still parse as a whole
+    // picture). Count them; the detector and the pilot's vote must absorb these.
+    let damaged = decoded
+        .iter()
+        .zip(&ids)
+        .filter(|(img, &id)| {
+            !chain[id]
+                && seq.frames[id]
+                    .1
+                    .iter()
+                    .any(|m| read_cells(img, m) != m.grid)
+        })
+        .count();
     let intact_idrs_after_loss = (0..seq.units.len())
         .filter(|&i| seq.idr[i] && intact[i] && intact[..i].contains(&false))
         .count();
-    assert!(
-        intact_idrs_after_loss >= 2,
-        "the seed must exercise recovery (intact {intact:?})"
-    );
-    for i in &expected {
-        assert!(
-            ids.contains(i),
-            "frame {i} (intact, after an intact IDR) not decoded"
-        );
-    }
     let s = dec.stats();
-    assert!(s.failed + s.dropped > 0, "losses were noticed: {s:?}");
-    assert!(s.recoveries >= 1, "{s:?}");
+    eprintln!(
+        "loss seed {seed}: {lost}/{sent} datagrams lost, {} frames decoded ({damaged} damaged, not reported by openh264), {intact_idrs_after_loss} intact IDRs after a loss, {s:?}",
+        decoded.len()
+    );
+    assert!(
+        s.failed + s.dropped > 0,
+        "seed {seed}: losses were noticed: {s:?}"
+    );
+    if intact_idrs_after_loss > 0 {
+        assert!(s.recoveries >= 1, "seed {seed}: {s:?}");
+    }
+    intact_idrs_after_loss
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -784,11 +843,11 @@ fn clip_truth() -> Vec<Vec<TruthMarker>> {
         .collect()
 }
 
-fn check_clip(name: &str) {
+fn check_clip(name: &str, options: DecoderOptions) {
     let truth = clip_truth();
     assert_eq!(truth.len(), CLIP_FRAMES as usize);
     let detector = Detector::new(DetectorConfig::default());
-    let mut src = H264FileSource::open(&testdata(name)).unwrap();
+    let mut src = H264FileSource::with_options(&testdata(name), options).unwrap();
     let mut n = 0usize;
     while let Some(f) = src.next_frame().unwrap_or_else(|e| panic!("{name}: {e}")) {
         assert_eq!(f.index as usize, n, "{name}: no frame lost");
@@ -822,12 +881,12 @@ fn check_clip(name: &str) {
 
 #[test]
 fn x264_baseline_clip_decodes_every_frame_and_its_markers_are_detected() {
-    check_clip("markers-baseline.h264");
+    check_clip("markers-baseline.h264", DecoderOptions::default());
 }
 
 #[test]
 fn x264_main_clip_decodes_every_frame_and_its_markers_are_detected() {
-    check_clip("markers-main.h264");
+    check_clip("markers-main.h264", DecoderOptions::default());
 }
 
 #[test]
@@ -848,4 +907,51 @@ fn x264_high_profile_clip_gives_a_clear_unsupported_profile_error() {
         src.next_frame().unwrap().is_none(),
         "the source stops after the error"
     );
+}
+
+#[test]
+fn x264_high_profile_clip_decodes_when_high_is_allowed() {
+    // openh264 0.9 handles 8-bit 4:2:0 High (8x8 transform) without B-frames: opt-in.
+    check_clip(
+        "markers-high.h264",
+        DecoderOptions {
+            allow_high_profile: true,
+        },
+    );
+}
+
+/// Soak test of the decoder on corrupted streams (many more cases than the property test; run
+/// by hand: `cargo test --release --test video -- --ignored corrupted_stream_soak`).
+#[test]
+#[ignore = "long soak; run by hand"]
+fn corrupted_stream_soak() {
+    let clips: Vec<Vec<u8>> = ["markers-baseline.h264", "markers-main.h264"]
+        .iter()
+        .map(|n| std::fs::read(testdata(n)).unwrap())
+        .chain(std::iter::once(small_stream().bytes.clone()))
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let t = Instant::now();
+    let mut decoded = 0;
+    for round in 0..3000 {
+        let mut data = clips[round % clips.len()].clone();
+        let flips = rng.random_range(1..50);
+        for _ in 0..flips {
+            let i = rng.random_range(0..data.len());
+            if rng.random_bool(0.5) {
+                data[i] = rng.random();
+            } else {
+                data[i] ^= 1 << rng.random_range(0..8);
+            }
+        }
+        let mut a = FrameAssembler::stream();
+        let mut dec = Decoder::new().unwrap();
+        a.push_bytes(&data, t);
+        a.finish(t);
+        for u in a.drain().collect::<Vec<_>>() {
+            let _ = dec.decode_unit(&u);
+        }
+        decoded += dec.stats().decoded;
+    }
+    eprintln!("soak: 3000 corrupted streams, {decoded} frames decoded, no crash");
 }

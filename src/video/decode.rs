@@ -7,8 +7,9 @@
 //! - decoding starts at the first IDR picture once an SPS and a PPS have been seen;
 //! - only well-formed NAL units of the types a Baseline/Main stream needs (slices, SPS, PPS) are
 //!   fed; SEI, delimiters and unknown types are dropped;
-//! - each SPS is parsed here first: unsupported profiles (High, …) give
-//!   [`VideoError::UnsupportedProfile`], malformed ones are dropped;
+//! - each SPS is parsed here first: unsupported profiles give [`VideoError::UnsupportedProfile`]
+//!   (High too, unless [`DecoderOptions::allow_high_profile`]: openh264 would decode it without
+//!   complaint, so the check has to be ours), malformed ones (absurd sizes, truncated) are dropped;
 //! - when a picture fails to decode (a lost datagram), later pictures are dropped until the next
 //!   IDR, so every frame handed out decoded cleanly.
 
@@ -18,6 +19,15 @@ use super::assemble::AccessUnit;
 use super::nal::{nal_type, split_all, Nal, START_CODE};
 use super::sps::{parse_sps, SpsInfo};
 use super::VideoError;
+
+/// Decoder choices.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DecoderOptions {
+    /// Also decode 8-bit 4:2:0 High-profile streams (default: refuse them with
+    /// [`VideoError::UnsupportedProfile`]). openh264 0.9 decoded the x264 High clip in testdata/
+    /// bit-exactly (same luma as ffmpeg); the Tello itself sends Main, so this is opt-in.
+    pub allow_high_profile: bool,
+}
 
 /// What happened to the pictures fed so far.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -48,6 +58,7 @@ pub struct Decoder {
     sps: Option<SpsInfo>,
     buf: Vec<u8>,
     stats: DecoderStats,
+    options: DecoderOptions,
 }
 
 impl std::fmt::Debug for Decoder {
@@ -61,8 +72,13 @@ impl std::fmt::Debug for Decoder {
 }
 
 impl Decoder {
-    /// A decoder waiting for its first IDR picture.
+    /// A decoder waiting for its first IDR picture (Baseline and Main profiles).
     pub fn new() -> Result<Self, VideoError> {
+        Self::with_options(DecoderOptions::default())
+    }
+
+    /// A decoder with explicit options.
+    pub fn with_options(options: DecoderOptions) -> Result<Self, VideoError> {
         let inner = openh264::decoder::Decoder::new().map_err(|e| {
             VideoError::Codec(format!("could not create the openh264 decoder: {e}"))
         })?;
@@ -75,6 +91,7 @@ impl Decoder {
             sps: None,
             buf: Vec::with_capacity(256 * 1024),
             stats: DecoderStats::default(),
+            options,
         })
     }
 
@@ -118,7 +135,7 @@ impl Decoder {
                 continue;
             }
             match nal.nal_type() {
-                nal_type::SPS => match parse_sps(p) {
+                nal_type::SPS => match parse_sps(p, self.options.allow_high_profile) {
                     Ok(info) => {
                         if self.sps.is_some_and(|s| {
                             (s.coded_width, s.coded_height) != (info.coded_width, info.coded_height)

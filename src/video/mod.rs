@@ -20,7 +20,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 pub use assemble::{AccessUnit, FrameAssembler};
-pub use decode::{Decoder, DecoderStats};
+pub use decode::{Decoder, DecoderOptions, DecoderStats};
 pub use encode::{packetize, Encoder, EncoderSettings};
 pub use latest::Latest;
 pub use source::{Frame, FrameSource, H264FileSource, ImageSource, UdpConfig, UdpSource};
@@ -29,9 +29,9 @@ pub use source::{Frame, FrameSource, H264FileSource, ImageSource, UdpConfig, Udp
 #[derive(Debug, thiserror::Error)]
 pub enum VideoError {
     #[error(
-        "the stream uses the H.264 {name} profile (profile_idc {profile_idc}), which openh264 \
-         cannot decode; re-encode it as Baseline or Main without B-frames \
-         (e.g. ffmpeg -c:v libx264 -profile:v main -bf 0)"
+        "the stream uses the H.264 {name} profile (profile_idc {profile_idc}), which is not \
+         supported; re-encode it as Baseline or Main without B-frames \
+         (e.g. ffmpeg -i IN -c:v libx264 -profile:v main -bf 0 -f h264 OUT.h264)"
     )]
     UnsupportedProfile { profile_idc: u8, name: &'static str },
     #[error("malformed sequence parameter set ({0}); the stream is corrupt or not H.264")]

@@ -1,19 +1,20 @@
 //! Where frames come from, behind one trait: the drone's UDP stream, an `.h264` file, or image
 //! files and folders. Consumers (detector, pilot, CLI) do not care which.
 
+use std::collections::VecDeque;
 use std::fs::File;
 use std::io::Read;
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{mpsc, Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use image::GrayImage;
 
-use super::assemble::{AssemblerStats, FrameAssembler, TELLO_DATAGRAM};
-use super::decode::{Decoder, DecoderStats};
+use super::assemble::{AccessUnit, AssemblerStats, FrameAssembler, TELLO_DATAGRAM};
+use super::decode::{Decoder, DecoderOptions, DecoderStats};
 use super::latest::{Latest, LatestStats, WaitError};
 use super::VideoError;
 
@@ -78,7 +79,13 @@ pub struct H264FileSource {
 }
 
 impl H264FileSource {
+    /// Opens a file for Baseline/Main decoding.
     pub fn open(path: &Path) -> Result<Self, VideoError> {
+        Self::with_options(path, DecoderOptions::default())
+    }
+
+    /// Opens a file with explicit decoder options.
+    pub fn with_options(path: &Path, options: DecoderOptions) -> Result<Self, VideoError> {
         let file = File::open(path).map_err(|source| VideoError::Io {
             path: path.to_path_buf(),
             source,
@@ -87,7 +94,7 @@ impl H264FileSource {
             path: path.to_path_buf(),
             file: Some(file),
             assembler: FrameAssembler::stream(),
-            decoder: Decoder::new()?,
+            decoder: Decoder::with_options(options)?,
             chunk: vec![0; 64 * 1024],
             pictures: 0,
             done: false,
@@ -246,6 +253,7 @@ pub struct UdpConfig {
     pub only_from: Option<IpAddr>,
     /// How long [`FrameSource::next_frame`] waits before reporting that no video arrives.
     pub frame_timeout: Duration,
+    pub decoder: DecoderOptions,
 }
 
 impl Default for UdpConfig {
@@ -255,6 +263,7 @@ impl Default for UdpConfig {
             datagram_size: TELLO_DATAGRAM,
             only_from: None,
             frame_timeout: Duration::from_secs(2),
+            decoder: DecoderOptions::default(),
         }
     }
 }
@@ -267,19 +276,24 @@ struct Shared {
     error: Mutex<Option<VideoError>>,
 }
 
-/// The live UDP stream: a thread receives, assembles and decodes, keeping only the newest
-/// frame; [`FrameSource::next_frame`] takes it.
+/// Access units waiting for the decoder beyond this (about 2 s of video) mean the CPU cannot
+/// keep up: the backlog is cut at its newest IDR so latency stays bounded.
+pub const MAX_BACKLOG: usize = 60;
+
+/// The live UDP stream. One thread receives and assembles (it never waits on the decoder, so a
+/// key-frame burst does not overflow the socket buffer), another decodes and keeps only the
+/// newest frame; [`FrameSource::next_frame`] takes it.
 pub struct UdpSource {
     config: UdpConfig,
     local: SocketAddr,
     latest: Arc<Latest<Frame>>,
     shared: Arc<Shared>,
     stop: Arc<AtomicBool>,
-    thread: Option<JoinHandle<()>>,
+    threads: Vec<JoinHandle<()>>,
 }
 
 impl UdpSource {
-    /// Binds the socket and starts the decoder thread.
+    /// Binds the socket and starts the receiver and decoder threads.
     pub fn bind(config: UdpConfig) -> Result<Self, VideoError> {
         let bind_err = |source| VideoError::Bind {
             addr: config.bind,
@@ -290,20 +304,28 @@ impl UdpSource {
             .set_read_timeout(Some(Duration::from_millis(50)))
             .map_err(bind_err)?;
         let local = socket.local_addr().map_err(bind_err)?;
-        let decoder = Decoder::new()?;
+        let decoder = Decoder::with_options(config.decoder)?;
         let latest = Arc::new(Latest::new());
         let shared = Arc::new(Shared {
             stats: Mutex::new(SourceStats::default()),
             error: Mutex::new(None),
         });
         let stop = Arc::new(AtomicBool::new(false));
-        let thread = {
-            let (latest, shared, stop) = (latest.clone(), shared.clone(), stop.clone());
-            let cfg = config.clone();
+        let (tx, rx) = mpsc::channel::<AccessUnit>();
+        let spawn_err = |e| VideoError::Codec(format!("could not start a video thread: {e}"));
+        let receiver = {
+            let (shared, stop, cfg) = (shared.clone(), stop.clone(), config.clone());
             std::thread::Builder::new()
-                .name("video-udp".into())
-                .spawn(move || receive_loop(socket, cfg, decoder, &latest, &shared, &stop))
-                .map_err(|e| VideoError::Codec(format!("could not start the video thread: {e}")))?
+                .name("video-recv".into())
+                .spawn(move || receive_loop(socket, &cfg, tx, &shared, &stop))
+                .map_err(spawn_err)?
+        };
+        let decoder_thread = {
+            let (latest, shared, stop) = (latest.clone(), shared.clone(), stop.clone());
+            std::thread::Builder::new()
+                .name("video-decode".into())
+                .spawn(move || decode_loop(rx, decoder, &latest, &shared, &stop))
+                .map_err(spawn_err)?
         };
         Ok(UdpSource {
             config,
@@ -311,7 +333,7 @@ impl UdpSource {
             latest,
             shared,
             stop,
-            thread: Some(thread),
+            threads: vec![receiver, decoder_thread],
         })
     }
 
@@ -337,15 +359,13 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 
 fn receive_loop(
     socket: UdpSocket,
-    cfg: UdpConfig,
-    mut decoder: Decoder,
-    latest: &Latest<Frame>,
+    cfg: &UdpConfig,
+    tx: mpsc::Sender<AccessUnit>,
     shared: &Shared,
     stop: &AtomicBool,
 ) {
     let mut assembler = FrameAssembler::with_datagram_size(cfg.datagram_size);
     let mut buf = [0u8; RECV_BUFFER];
-    let mut pictures = 0u64;
     while !stop.load(Ordering::Relaxed) {
         let (n, from) = match socket.recv_from(&mut buf) {
             Ok(x) => x,
@@ -371,36 +391,73 @@ fn receive_loop(
             continue;
         }
         assembler.push_datagram(&buf[..n], Instant::now());
-        while let Some(unit) = assembler.pop() {
-            let index = pictures;
-            if unit.has_picture() {
-                pictures += 1;
-            }
-            let result = decoder.decode_unit(&unit);
-            // Counters first, so a consumer that just got the frame sees them up to date.
-            update_stats(shared, &decoder, &assembler);
-            match result {
-                Ok(Some(image)) => latest.publish(Frame {
-                    index,
-                    image,
-                    arrived: unit.arrived,
-                }),
-                Ok(None) => {}
-                Err(e) => {
-                    tracing::warn!("video: {e}");
-                    *lock(&shared.error) = Some(e);
-                }
+        // Counters before the units leave, so a consumer holding a frame sees them current.
+        lock(&shared.stats).assembler = assembler.stats();
+        for unit in assembler.drain() {
+            if tx.send(unit).is_err() {
+                return;
             }
         }
-        update_stats(shared, &decoder, &assembler);
     }
-    latest.close();
 }
 
-fn update_stats(shared: &Shared, decoder: &Decoder, assembler: &FrameAssembler) {
-    let mut s = lock(&shared.stats);
-    s.decoder.clone_from(decoder.stats());
-    s.assembler = assembler.stats();
+fn decode_loop(
+    rx: mpsc::Receiver<AccessUnit>,
+    mut decoder: Decoder,
+    latest: &Latest<Frame>,
+    shared: &Shared,
+    stop: &AtomicBool,
+) {
+    let mut backlog: VecDeque<AccessUnit> = VecDeque::new();
+    let mut pictures = 0u64;
+    let mut cut = 0u64;
+    'run: while !stop.load(Ordering::Relaxed) {
+        if backlog.is_empty() {
+            match rx.recv_timeout(Duration::from_millis(50)) {
+                Ok(u) => backlog.push_back(u),
+                Err(mpsc::RecvTimeoutError::Timeout) => continue,
+                Err(mpsc::RecvTimeoutError::Disconnected) => break 'run,
+            }
+        }
+        backlog.extend(rx.try_iter());
+        if backlog.len() > MAX_BACKLOG {
+            if let Some(idr) = backlog.iter().rposition(AccessUnit::is_idr) {
+                for u in backlog.drain(..idr) {
+                    if u.has_picture() {
+                        pictures += 1;
+                        cut += 1;
+                    }
+                }
+                tracing::warn!("video decoding fell behind; jumped to the newest key frame");
+            }
+        }
+        let Some(unit) = backlog.pop_front() else {
+            continue;
+        };
+        let index = pictures;
+        if unit.has_picture() {
+            pictures += 1;
+        }
+        let result = decoder.decode_unit(&unit);
+        {
+            let mut s = lock(&shared.stats);
+            s.decoder.clone_from(decoder.stats());
+            s.decoder.dropped += cut;
+        }
+        match result {
+            Ok(Some(image)) => latest.publish(Frame {
+                index,
+                image,
+                arrived: unit.arrived,
+            }),
+            Ok(None) => {}
+            Err(e) => {
+                tracing::warn!("video: {e}");
+                *lock(&shared.error) = Some(e);
+            }
+        }
+    }
+    latest.close();
 }
 
 impl FrameSource for UdpSource {
@@ -437,7 +494,7 @@ impl FrameSource for UdpSource {
 impl Drop for UdpSource {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
-        if let Some(t) = self.thread.take() {
+        for t in self.threads.drain(..) {
             let _ = t.join();
         }
     }

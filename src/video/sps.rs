@@ -36,9 +36,11 @@ pub fn profile_name(profile_idc: u8) -> &'static str {
     }
 }
 
-/// Whether openh264 decodes this profile (Baseline and Main, without B-frames in practice).
-pub fn profile_supported(profile_idc: u8) -> bool {
-    matches!(profile_idc, 66 | 77)
+/// Whether openh264 decodes this profile: Baseline and Main always; 8-bit 4:2:0 High only
+/// when `allow_high` (openh264 0.9 decoded our x264 High clip bit-exactly, but the project's
+/// contract is Baseline/Main, so High is opt-in).
+pub fn profile_supported(profile_idc: u8, allow_high: bool) -> bool {
+    matches!(profile_idc, 66 | 77) || (allow_high && profile_idc == 100)
 }
 
 /// Removes emulation-prevention bytes (`00 00 03` → `00 00`), giving the raw bit payload.
@@ -101,8 +103,9 @@ impl<'a> BitReader<'a> {
     }
 }
 
-/// Parses an SPS payload (header byte first, start code removed).
-pub fn parse_sps(payload: &[u8]) -> Result<SpsInfo, VideoError> {
+/// Parses an SPS payload (header byte first, start code removed); High profile is refused
+/// unless `allow_high`.
+pub fn parse_sps(payload: &[u8], allow_high: bool) -> Result<SpsInfo, VideoError> {
     let malformed = |what: &str| VideoError::MalformedSps(what.to_string());
     if payload.len() < 4 {
         return Err(malformed("shorter than 4 bytes"));
@@ -113,7 +116,7 @@ pub fn parse_sps(payload: &[u8]) -> Result<SpsInfo, VideoError> {
     let profile_idc = payload[1];
     let constraint_flags = payload[2];
     let level_idc = payload[3];
-    if !profile_supported(profile_idc) {
+    if !profile_supported(profile_idc, allow_high) {
         return Err(VideoError::UnsupportedProfile {
             profile_idc,
             name: profile_name(profile_idc),
@@ -125,6 +128,26 @@ pub fn parse_sps(payload: &[u8]) -> Result<SpsInfo, VideoError> {
     let sps_id = r.ue().ok_or_else(short)?;
     if sps_id > 31 {
         return Err(malformed("seq_parameter_set_id above 31"));
+    }
+    if profile_idc == 100 {
+        // High: only what openh264 handles, 8-bit 4:2:0.
+        let chroma = r.ue().ok_or_else(short)?;
+        let depth_luma = r.ue().ok_or_else(short)?;
+        let depth_chroma = r.ue().ok_or_else(short)?;
+        if chroma != 1 || depth_luma != 0 || depth_chroma != 0 {
+            return Err(VideoError::UnsupportedProfile {
+                profile_idc,
+                name: "High (not 8-bit 4:2:0)",
+            });
+        }
+        r.bit().ok_or_else(short)?; // qpprime_y_zero_transform_bypass_flag
+        if r.bit().ok_or_else(short)? == 1 {
+            for i in 0..8 {
+                if r.bit().ok_or_else(short)? == 1 {
+                    skip_scaling_list(&mut r, if i < 6 { 16 } else { 64 }).ok_or_else(short)?;
+                }
+            }
+        }
     }
     let log2_max_frame_num_minus4 = r.ue().ok_or_else(short)?;
     if log2_max_frame_num_minus4 > 12 {
@@ -177,6 +200,21 @@ pub fn parse_sps(payload: &[u8]) -> Result<SpsInfo, VideoError> {
     })
 }
 
+/// H.264 7.3.2.1.1.1: reads past one scaling list.
+fn skip_scaling_list(r: &mut BitReader<'_>, size: usize) -> Option<()> {
+    let (mut last, mut next) = (8i64, 8i64);
+    for _ in 0..size {
+        if next != 0 {
+            let delta = r.se()?;
+            next = (last + delta + 256).rem_euclid(256);
+        }
+        if next != 0 {
+            last = next;
+        }
+    }
+    Some(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,7 +238,7 @@ mod tests {
 
     #[test]
     fn high_profile_is_refused_by_name() {
-        let e = parse_sps(&[0x67, 100, 0, 40, 0xac]).unwrap_err();
+        let e = parse_sps(&[0x67, 100, 0, 40, 0xac], false).unwrap_err();
         assert!(e.to_string().contains("High"), "{e}");
         assert!(matches!(
             e,
@@ -215,10 +253,10 @@ mod tests {
     fn truncated_sps_is_malformed_not_a_panic() {
         for n in 0..8 {
             let p = [0x67, 66, 0xc0, 30, 0xff, 0xff, 0xff, 0xff];
-            let _ = parse_sps(&p[..n]);
+            let _ = parse_sps(&p[..n], true);
         }
         assert!(matches!(
-            parse_sps(&[0x67, 66, 0xc0, 30]),
+            parse_sps(&[0x67, 66, 0xc0, 30], false),
             Err(VideoError::MalformedSps(_))
         ));
     }
