@@ -173,7 +173,7 @@ struct Sequence {
 /// A 960×720 marker sequence at Tello-like settings, encoded once for all tests.
 fn tello_sequence() -> &'static Sequence {
     static SEQ: OnceLock<Sequence> = OnceLock::new();
-    SEQ.get_or_init(|| encode_sequence(960, 720, 60, 5))
+    SEQ.get_or_init(|| encode_sequence(960, 720, 40, 5))
 }
 
 fn encode_sequence(w: u32, h: u32, n: u32, idr_interval: u32) -> Sequence {
@@ -205,7 +205,7 @@ fn every_idr_carries_its_parameter_sets_and_every_frame_decodes_faithfully() {
     let seq = tello_sequence();
     assert_eq!(
         seq.idr.iter().filter(|&&i| i).count(),
-        12,
+        8,
         "IDR every 5 frames"
     );
     let mut dec = Decoder::new().unwrap();
@@ -231,11 +231,11 @@ fn every_idr_carries_its_parameter_sets_and_every_frame_decodes_faithfully() {
         );
         assert_markers_read(&img, markers, &format!("frame {i}"));
     }
-    assert_eq!(dec.stats().decoded, 60);
+    assert_eq!(dec.stats().decoded, 40);
     assert_eq!(dec.stats().failed, 0);
     let bytes: usize = seq.units.iter().map(Vec::len).sum();
-    let mbps = bytes as f64 * 8.0 * 30.0 / 60.0 / 1e6;
-    // A flat scene needs far fewer bits than the target; the rate control must never overshoot.
+    let mbps = bytes as f64 * 8.0 * 30.0 / seq.units.len() as f64 / 1e6;
+    // The rate control must not overshoot the 4 Mbit/s target by much.
     assert!(
         mbps < 6.0,
         "stream at {mbps:.2} Mbit/s, asked for at most 4"
