@@ -955,3 +955,24 @@ fn corrupted_stream_soak() {
     }
     eprintln!("soak: 3000 corrupted streams, {decoded} frames decoded, no crash");
 }
+
+#[test]
+fn udp_source_reports_an_unsupported_profile_instead_of_silence() {
+    let data = std::fs::read(testdata("markers-high.h264")).unwrap();
+    let mut source = loopback_source();
+    let tx = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let mut asm = FrameAssembler::stream();
+    asm.push_bytes(&data, Instant::now());
+    asm.finish(Instant::now());
+    for unit in asm.drain().take(3).collect::<Vec<_>>() {
+        for d in packetize(&unit.to_annex_b(), 1460) {
+            tx.send_to(&d, source.local_addr()).unwrap();
+        }
+    }
+    match source.next_frame() {
+        Err(VideoError::UnsupportedProfile {
+            profile_idc: 100, ..
+        }) => {}
+        other => panic!("expected the High-profile error, got {other:?}"),
+    }
+}

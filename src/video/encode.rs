@@ -200,7 +200,7 @@ pub fn packetize(access_unit: &[u8], max: usize) -> Vec<Vec<u8>> {
         return out;
     }
     let mut chunks: Vec<Vec<u8>> = rest.chunks(max).map(<[u8]>::to_vec).collect();
-    if rest.len() % max == 0 {
+    if rest.len().is_multiple_of(max) {
         let last = chunks.last_mut().expect("rest is not empty");
         let tail = last.split_off(max - 1);
         chunks.push(tail);
@@ -212,4 +212,40 @@ pub fn packetize(access_unit: &[u8], max: usize) -> Vec<Vec<u8>> {
 /// The NAL units of an encoded frame (convenience for tests and tools).
 pub fn nal_units(frame: &EncodedFrame) -> Vec<Nal> {
     split_all(&frame.data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn nal(payload: &[u8]) -> Vec<u8> {
+        Nal::from_payload(payload).into_annex_b()
+    }
+
+    #[test]
+    fn parameter_sets_get_their_own_datagrams_and_the_last_datagram_is_short() {
+        let mut au = nal(&[0x67, 1, 2]);
+        au.extend(nal(&[0x68, 3]));
+        // A slice whose Annex-B form is exactly 2 × 10 bytes.
+        au.extend(nal(&[
+            0x65, 0x88, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14,
+        ]));
+        let d = packetize(&au, 10);
+        assert_eq!(d[0], nal(&[0x67, 1, 2]));
+        assert_eq!(d[1], nal(&[0x68, 3]));
+        let sizes: Vec<usize> = d[2..].iter().map(Vec::len).collect();
+        assert_eq!(sizes, vec![10, 9, 1], "exact multiple gets a short tail");
+        assert_eq!(d.concat(), au, "nothing lost or reordered");
+    }
+
+    #[test]
+    fn odd_or_mismatched_sizes_are_errors() {
+        assert!(Encoder::new(961, 720, EncoderSettings::default()).is_err());
+        let mut e = Encoder::new(64, 48, EncoderSettings::default()).unwrap();
+        assert!(e.encode(&GrayImage::new(32, 48)).is_err());
+        let f = e.encode(&GrayImage::new(64, 48)).unwrap();
+        assert!(f.is_idr);
+        let types: Vec<u8> = nal_units(&f).iter().map(Nal::nal_type).collect();
+        assert_eq!(&types[..2], &[7, 8]);
+    }
 }

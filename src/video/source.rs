@@ -462,20 +462,24 @@ fn decode_loop(
 
 impl FrameSource for UdpSource {
     fn next_frame(&mut self) -> Result<Option<Frame>, VideoError> {
-        if let Some(e) = lock(&self.shared.error).take() {
-            return Err(e);
-        }
-        match self.latest.wait(self.config.frame_timeout) {
-            Ok(f) => Ok(Some(f)),
-            Err(WaitError::Closed) => Ok(None),
-            Err(WaitError::Timeout) => {
-                if let Some(e) = lock(&self.shared.error).take() {
-                    return Err(e);
+        // Wait in short steps so a stream error (an unsupported profile) is reported at once
+        // rather than after the whole timeout.
+        let deadline = Instant::now() + self.config.frame_timeout;
+        loop {
+            if let Some(e) = lock(&self.shared.error).take() {
+                return Err(e);
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.latest.wait(left.min(Duration::from_millis(50))) {
+                Ok(f) => return Ok(Some(f)),
+                Err(WaitError::Closed) => return Ok(None),
+                Err(WaitError::Timeout) if left.is_zero() => {
+                    return Err(VideoError::NoVideo {
+                        addr: self.local,
+                        waited: self.config.frame_timeout,
+                    })
                 }
-                Err(VideoError::NoVideo {
-                    addr: self.local,
-                    waited: self.config.frame_timeout,
-                })
+                Err(WaitError::Timeout) => {}
             }
         }
     }
