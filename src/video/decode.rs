@@ -146,6 +146,11 @@ impl Decoder {
                         self.have_sps = true;
                     }
                     Err(e @ VideoError::UnsupportedProfile { .. }) => {
+                        // Nothing of this stream may reach openh264 until a supported SPS.
+                        self.have_sps = false;
+                        self.have_pps = false;
+                        self.sps = None;
+                        self.waiting_for_idr = true;
                         self.stats.ignored_nals += 1;
                         if nals.iter().any(Nal::is_vcl) {
                             self.stats.dropped += 1;
