@@ -104,6 +104,13 @@ impl Decoder {
         self.sps.as_ref()
     }
 
+    /// Drops pictures until the next IDR, for a caller that knows data was lost (for example
+    /// a backlog it had to throw away).
+    pub fn resync(&mut self) {
+        self.waiting_for_idr = true;
+        self.failed_since_idr = true;
+    }
+
     /// Whether pictures are being dropped until the next IDR.
     pub fn waiting_for_idr(&self) -> bool {
         self.waiting_for_idr

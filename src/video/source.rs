@@ -401,6 +401,22 @@ fn receive_loop(
     }
 }
 
+/// When more than `max` units wait, jumps to the newest IDR among them; with none and more
+/// than `4 × max` waiting, drops everything (the decoder must then resync at the next IDR).
+/// Returns the pictures skipped and whether a resync is needed.
+fn trim_backlog(backlog: &mut VecDeque<AccessUnit>, max: usize) -> (u64, bool) {
+    if backlog.len() <= max {
+        return (0, false);
+    }
+    let (end, resync) = match backlog.iter().rposition(AccessUnit::is_idr) {
+        Some(idr) => (idr, false),
+        None if backlog.len() > 4 * max => (backlog.len(), true),
+        None => (0, false),
+    };
+    let skipped = backlog.drain(..end).filter(AccessUnit::has_picture).count() as u64;
+    (skipped, resync)
+}
+
 fn decode_loop(
     rx: mpsc::Receiver<AccessUnit>,
     mut decoder: Decoder,
@@ -420,16 +436,14 @@ fn decode_loop(
             }
         }
         backlog.extend(rx.try_iter());
-        if backlog.len() > MAX_BACKLOG {
-            if let Some(idr) = backlog.iter().rposition(AccessUnit::is_idr) {
-                for u in backlog.drain(..idr) {
-                    if u.has_picture() {
-                        pictures += 1;
-                        cut += 1;
-                    }
-                }
-                tracing::warn!("video decoding fell behind; jumped to the newest key frame");
+        let (skipped, resync) = trim_backlog(&mut backlog, MAX_BACKLOG);
+        if skipped > 0 || resync {
+            pictures += skipped;
+            cut += skipped;
+            if resync {
+                decoder.resync();
             }
+            tracing::warn!("video decoding fell behind; skipped {skipped} pictures");
         }
         let Some(unit) = backlog.pop_front() else {
             continue;
@@ -501,5 +515,47 @@ impl Drop for UdpSource {
         for t in self.threads.drain(..) {
             let _ = t.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::video::nal::Nal;
+
+    fn unit(nal_type: u8) -> AccessUnit {
+        AccessUnit {
+            nals: vec![Nal::from_payload(&[nal_type, 0x88])],
+            arrived: Instant::now(),
+            boundary: crate::video::assemble::Boundary::ShortDatagram,
+        }
+    }
+
+    #[test]
+    fn a_long_backlog_jumps_to_its_newest_idr() {
+        let mut b: VecDeque<AccessUnit> = (0..10)
+            .map(|i| unit(if i == 3 || i == 6 { 5 } else { 1 }))
+            .collect();
+        assert_eq!(
+            trim_backlog(&mut b, 20),
+            (0, false),
+            "short backlogs are left alone"
+        );
+        assert_eq!(trim_backlog(&mut b, 5), (6, false));
+        assert_eq!(b.len(), 4);
+        assert!(b[0].is_idr());
+    }
+
+    #[test]
+    fn a_huge_backlog_without_idr_is_dropped_and_needs_resync() {
+        let mut b: VecDeque<AccessUnit> = (0..8).map(|_| unit(1)).collect();
+        assert_eq!(
+            trim_backlog(&mut b, 5),
+            (0, false),
+            "waits for an IDR while it can"
+        );
+        let mut b: VecDeque<AccessUnit> = (0..30).map(|_| unit(1)).collect();
+        assert_eq!(trim_backlog(&mut b, 5), (30, true));
+        assert!(b.is_empty());
     }
 }
