@@ -104,6 +104,13 @@ impl Decoder {
         self.sps.as_ref()
     }
 
+    /// Drops pictures until the next IDR, for a caller that knows data was lost (for example
+    /// a backlog it had to throw away).
+    pub fn resync(&mut self) {
+        self.waiting_for_idr = true;
+        self.failed_since_idr = true;
+    }
+
     /// Whether pictures are being dropped until the next IDR.
     pub fn waiting_for_idr(&self) -> bool {
         self.waiting_for_idr
@@ -146,6 +153,11 @@ impl Decoder {
                         self.have_sps = true;
                     }
                     Err(e @ VideoError::UnsupportedProfile { .. }) => {
+                        // Nothing of this stream may reach openh264 until a supported SPS.
+                        self.have_sps = false;
+                        self.have_pps = false;
+                        self.sps = None;
+                        self.waiting_for_idr = true;
                         self.stats.ignored_nals += 1;
                         if nals.iter().any(Nal::is_vcl) {
                             self.stats.dropped += 1;
