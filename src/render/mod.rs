@@ -28,6 +28,7 @@ pub mod effects;
 pub mod marker;
 mod raster;
 pub mod scene;
+pub mod sheet;
 
 pub use background::Background;
 pub use effects::Lighting;

@@ -1,0 +1,377 @@
+//! Printable pages of labelled markers (a mission's "sheet"), as SVG (sharp at any size) or PNG.
+//!
+//! Markers sit on a grid of cells of the page; neighbours are at least the quiet zone apart, so
+//! the white paper between them is every marker's quiet zone. Each marker is labelled below with a
+//! title and a caption (a mission puts the pattern's name and its commands there).
+
+use std::fmt::Write as _;
+
+use image::{GrayImage, Luma};
+
+use super::marker::layout_cell;
+use crate::grid::BitGrid;
+
+/// One labelled marker.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SheetItem {
+    pub grid: BitGrid,
+    pub title: String,
+    pub caption: String,
+}
+
+/// Page geometry, in millimetres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SheetLayout {
+    pub page_w_mm: f64,
+    pub page_h_mm: f64,
+    /// White margin of the page (printers cannot print to the edge).
+    pub margin_mm: f64,
+    /// Outer edge of each marker's black border.
+    pub marker_mm: f64,
+    /// Minimum white space around a marker, in cells of that marker.
+    pub quiet_cells: u32,
+    /// Height reserved under each marker for its two label lines.
+    pub label_mm: f64,
+}
+
+impl SheetLayout {
+    /// A4 portrait, 150 mm markers (one per page: big markers are read from far away).
+    pub fn a4(marker_mm: f64) -> SheetLayout {
+        SheetLayout {
+            page_w_mm: 210.0,
+            page_h_mm: 297.0,
+            margin_mm: 10.0,
+            marker_mm,
+            quiet_cells: 2,
+            label_mm: 14.0,
+        }
+    }
+
+    /// US Letter portrait.
+    pub fn letter(marker_mm: f64) -> SheetLayout {
+        SheetLayout {
+            page_w_mm: 215.9,
+            page_h_mm: 279.4,
+            ..SheetLayout::a4(marker_mm)
+        }
+    }
+
+    fn gap_mm(&self, grid: &BitGrid) -> f64 {
+        self.quiet_cells as f64 * self.marker_mm / (grid.cols() as f64 + 2.0)
+    }
+
+    fn marker_h_mm(&self, grid: &BitGrid) -> f64 {
+        self.marker_mm * (grid.rows() as f64 + 2.0) / (grid.cols() as f64 + 2.0)
+    }
+}
+
+/// Why a sheet cannot be laid out.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SheetError {
+    #[error("a {marker_mm} mm marker with its quiet zone and label does not fit on a {page_w_mm}×{page_h_mm} mm page; choose a smaller --size-mm")]
+    TooBig {
+        marker_mm: f64,
+        page_w_mm: f64,
+        page_h_mm: f64,
+    },
+    #[error("nothing to draw: the sheet has no markers")]
+    Empty,
+}
+
+/// Where each item lands: `(page, x_mm, y_mm)` of the border's top-left corner.
+pub fn layout(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<(usize, f64, f64)>, SheetError> {
+    let first = items.first().ok_or(SheetError::Empty)?;
+    let gap = l.gap_mm(&first.grid);
+    // The largest marker of the set decides the pitch, so every marker keeps its quiet zone.
+    let mh = items
+        .iter()
+        .map(|i| l.marker_h_mm(&i.grid))
+        .fold(0.0, f64::max);
+    let pitch_x = l.marker_mm + gap;
+    let pitch_y = mh + l.label_mm + gap;
+    let usable_w = l.page_w_mm - 2.0 * l.margin_mm;
+    let usable_h = l.page_h_mm - 2.0 * l.margin_mm;
+    let cols = ((usable_w + gap) / pitch_x).floor() as usize;
+    let rows = ((usable_h + gap) / pitch_y).floor() as usize;
+    if cols == 0 || rows == 0 || !l.marker_mm.is_finite() || l.marker_mm <= 0.0 {
+        return Err(SheetError::TooBig {
+            marker_mm: l.marker_mm,
+            page_w_mm: l.page_w_mm,
+            page_h_mm: l.page_h_mm,
+        });
+    }
+    // Centre the block of markers on the page.
+    let block_w = cols as f64 * pitch_x - gap;
+    let x0 = (l.page_w_mm - block_w) / 2.0;
+    let per_page = cols * rows;
+    Ok((0..items.len())
+        .map(|i| {
+            let (page, k) = (i / per_page, i % per_page);
+            let (r, c) = (k / cols, k % cols);
+            (
+                page,
+                x0 + c as f64 * pitch_x,
+                l.margin_mm + r as f64 * pitch_y,
+            )
+        })
+        .collect())
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// One SVG document per page, in millimetres.
+pub fn sheet_svg(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<String>, SheetError> {
+    let places = layout(items, l)?;
+    let pages = places.iter().map(|p| p.0).max().unwrap_or(0) + 1;
+    let mut out = Vec::with_capacity(pages);
+    for page in 0..pages {
+        let mut s = String::new();
+        let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}">"#,
+            w = l.page_w_mm,
+            h = l.page_h_mm
+        );
+        let _ = writeln!(
+            s,
+            r##"<rect x="0" y="0" width="{}" height="{}" fill="#fff"/>"##,
+            l.page_w_mm, l.page_h_mm
+        );
+        for (item, &(_, x, y)) in items.iter().zip(&places).filter(|(_, p)| p.0 == page) {
+            let g = &item.grid;
+            let cell = l.marker_mm / (g.cols() as f64 + 2.0);
+            let mut d = String::new();
+            for row in 0..g.rows() as i64 + 2 {
+                for col in 0..g.cols() as i64 + 2 {
+                    if layout_cell(g, 0, col, row) == Some(false) {
+                        let _ = write!(
+                            d,
+                            "M{:.4} {:.4}h{cell:.4}v{cell:.4}h-{cell:.4}z",
+                            x + col as f64 * cell,
+                            y + row as f64 * cell
+                        );
+                    }
+                }
+            }
+            let _ = writeln!(
+                s,
+                r##"<path fill="#000" shape-rendering="crispEdges" d="{d}"/>"##
+            );
+            let ty = y + l.marker_h_mm(g);
+            let _ = writeln!(
+                s,
+                r##"<text x="{x:.3}" y="{:.3}" font-family="sans-serif" font-size="5" font-weight="bold">{}</text>"##,
+                ty + 6.0,
+                escape(&item.title)
+            );
+            let _ = writeln!(
+                s,
+                r##"<text x="{x:.3}" y="{:.3}" font-family="sans-serif" font-size="3.5">{}</text>"##,
+                ty + 11.0,
+                escape(&item.caption)
+            );
+        }
+        s.push_str("</svg>\n");
+        out.push(s);
+    }
+    Ok(out)
+}
+
+/// One grayscale image per page at `dpi`, labels in an 8×8 bitmap font.
+pub fn sheet_png(
+    items: &[SheetItem],
+    l: &SheetLayout,
+    dpi: f64,
+) -> Result<Vec<GrayImage>, SheetError> {
+    let places = layout(items, l)?;
+    let pages = places.iter().map(|p| p.0).max().unwrap_or(0) + 1;
+    let px = |mm: f64| mm * dpi / 25.4;
+    let (w, h) = (
+        px(l.page_w_mm).round() as u32,
+        px(l.page_h_mm).round() as u32,
+    );
+    let mut out = Vec::with_capacity(pages);
+    for page in 0..pages {
+        let mut img = GrayImage::from_pixel(w, h, Luma([255]));
+        for (item, &(_, x, y)) in items.iter().zip(&places).filter(|(_, p)| p.0 == page) {
+            let g = &item.grid;
+            let cell = l.marker_mm / (g.cols() as f64 + 2.0);
+            let (x0, y0) = (px(x), px(y));
+            let (mw, mh) = (px(l.marker_mm), px(l.marker_h_mm(g)));
+            for yy in y0.floor() as u32..(y0 + mh).ceil().min(h as f64) as u32 {
+                for xx in x0.floor() as u32..(x0 + mw).ceil().min(w as f64) as u32 {
+                    // The cell under this pixel's centre.
+                    let col = ((xx as f64 + 0.5 - x0) / px(cell)).floor() as i64;
+                    let row = ((yy as f64 + 0.5 - y0) / px(cell)).floor() as i64;
+                    if layout_cell(g, 0, col, row) == Some(false) {
+                        img.put_pixel(xx, yy, Luma([0]));
+                    }
+                }
+            }
+            let ty = y + l.marker_h_mm(g);
+            let big = (px(4.5) / 8.0).round().max(1.0) as u32;
+            let small = (px(3.0) / 8.0).round().max(1.0) as u32;
+            draw_text(
+                &mut img,
+                px(x) as i64,
+                px(ty + 2.0) as i64,
+                big,
+                &item.title,
+            );
+            draw_text(
+                &mut img,
+                px(x) as i64,
+                px(ty + 8.0) as i64,
+                small,
+                &item.caption,
+            );
+        }
+        out.push(img);
+    }
+    Ok(out)
+}
+
+/// Draws ASCII text with the public-domain 8×8 font, each font pixel `scale` pixels square;
+/// characters outside the font become '?'. Clipped at the image edges.
+pub fn draw_text(img: &mut GrayImage, x: i64, y: i64, scale: u32, text: &str) {
+    use font8x8::UnicodeFonts;
+    let s = scale.max(1) as i64;
+    for (i, ch) in text.chars().enumerate() {
+        let glyph = font8x8::BASIC_FONTS
+            .get(ch)
+            .or_else(|| font8x8::BASIC_FONTS.get('?'))
+            .unwrap_or([0; 8]);
+        for (gy, bits) in glyph.iter().enumerate() {
+            for gx in 0..8 {
+                if bits & (1 << gx) == 0 {
+                    continue;
+                }
+                for dy in 0..s {
+                    for dx in 0..s {
+                        let px = x + (i as i64 * 8 + gx) * s + dx;
+                        let py = y + gy as i64 * s + dy;
+                        if px >= 0
+                            && py >= 0
+                            && (px as u32) < img.width()
+                            && (py as u32) < img.height()
+                        {
+                            img.put_pixel(px as u32, py as u32, Luma([0]));
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::GridSize;
+
+    fn items(n: usize) -> Vec<SheetItem> {
+        (0..n)
+            .map(|i| {
+                let bits = (0..100).map(|k| (k * (i + 3)) % 7 < 3).collect();
+                SheetItem {
+                    grid: BitGrid::new(GridSize::DEFAULT, bits).unwrap(),
+                    title: format!("p{i}"),
+                    caption: "takeoff".into(),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn markers_keep_their_quiet_zone_and_stay_on_the_page() {
+        for marker_mm in [30.0, 60.0, 90.0, 150.0] {
+            let l = SheetLayout::a4(marker_mm);
+            let its = items(10);
+            let places = layout(&its, &l).unwrap();
+            let gap = l.gap_mm(&its[0].grid);
+            for (i, a) in places.iter().enumerate() {
+                assert!(
+                    a.1 >= l.margin_mm - 1e-9
+                        && a.1 + marker_mm <= l.page_w_mm - l.margin_mm + 1e-9
+                );
+                assert!(
+                    a.2 >= l.margin_mm - 1e-9
+                        && a.2 + marker_mm + l.label_mm <= l.page_h_mm - l.margin_mm + 1e-9
+                );
+                for b in &places[..i] {
+                    if a.0 != b.0 {
+                        continue;
+                    }
+                    let apart_x = (a.1 - b.1).abs() >= marker_mm + gap - 1e-9;
+                    let apart_y = (a.2 - b.2).abs() >= marker_mm + l.label_mm + gap - 1e-9;
+                    assert!(apart_x || apart_y, "{marker_mm} mm: {a:?} overlaps {b:?}");
+                }
+            }
+        }
+        assert_eq!(
+            layout(&items(10), &SheetLayout::a4(150.0)).unwrap()[9].0,
+            9,
+            "one per page"
+        );
+    }
+
+    #[test]
+    fn too_big_and_empty_are_errors() {
+        assert!(matches!(
+            layout(&items(1), &SheetLayout::a4(260.0)),
+            Err(SheetError::TooBig { .. })
+        ));
+        assert_eq!(layout(&[], &SheetLayout::a4(50.0)), Err(SheetError::Empty));
+    }
+
+    #[test]
+    fn png_page_reads_back_as_the_marker() {
+        let its = items(1);
+        let l = SheetLayout::a4(120.0);
+        let pages = sheet_png(&its, &l, 100.0).unwrap();
+        assert_eq!(pages.len(), 1);
+        let img = &pages[0];
+        let (_, x, y) = layout(&its, &l).unwrap()[0];
+        let cell = 120.0 / 12.0;
+        let at = |c: f64, r: f64| {
+            let p = |mm: f64| (mm * 100.0 / 25.4) as u32;
+            img.get_pixel(p(x + (c + 0.5) * cell), p(y + (r + 0.5) * cell))
+                .0[0]
+        };
+        for r in 0..10 {
+            for c in 0..10 {
+                let want = if its[0].grid.get(r, c) { 255 } else { 0 };
+                assert_eq!(at(c as f64 + 1.0, r as f64 + 1.0), want, "cell ({r}, {c})");
+            }
+        }
+        assert_eq!(at(0.0, 0.0), 0, "border is black");
+        // The label is drawn below the marker.
+        let below = (y + 120.0 + 2.0) * 100.0 / 25.4;
+        let ink = (below as u32..(below + 30.0) as u32)
+            .flat_map(|yy| (0..img.width()).map(move |xx| (xx, yy)))
+            .filter(|&(xx, yy)| img.get_pixel(xx, yy).0[0] == 0)
+            .count();
+        assert!(ink > 20, "label ink: {ink}");
+    }
+
+    #[test]
+    fn svg_pages_hold_every_marker_and_escape_labels() {
+        let mut its = items(5);
+        its[0].caption = "up 30, forward 60 <&>".into();
+        let pages = sheet_svg(&its, &SheetLayout::a4(80.0)).unwrap();
+        let all: String = pages.concat();
+        for i in 0..5 {
+            assert!(all.contains(&format!(">p{i}</text>")));
+        }
+        assert!(all.contains("&lt;&amp;&gt;"));
+        assert!(pages
+            .iter()
+            .all(|p| p.starts_with("<?xml") && p.trim_end().ends_with("</svg>")));
+    }
+}
