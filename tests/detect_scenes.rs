@@ -244,3 +244,117 @@ fn one_cell_quiet_zone_is_enough() {
         assert_all_found(&format!("quiet 1 on {}", r.markers.len()), &det, &r, 1.0);
     }
 }
+
+/// Writes the benchmark's frames for looking at (`--ignored`).
+#[test]
+#[ignore]
+fn write_bench_frames() {
+    let g = random_grid(GridSize::DEFAULT, 1);
+    let one = Scene::new()
+        .marker(MarkerPlacement::facing(
+            g,
+            160.0,
+            Vec2::new(480.0, 360.0),
+            20.0,
+        ))
+        .background(Background::clutter())
+        .noise(3.0)
+        .seed(1)
+        .render();
+    let dir = std::env::var("OUT").unwrap_or("/tmp".into());
+    one.image.save(format!("{dir}/one.png")).unwrap();
+}
+
+#[test]
+fn canny_option_for_comparison_still_reads_markers() {
+    let det = Detector::new(DetectorConfig {
+        canny: true,
+        ..Default::default()
+    });
+    for (i, side) in [200.0, 120.0].into_iter().enumerate() {
+        let g = random_grid(GridSize::DEFAULT, 90 + i as u64);
+        let r = facing(g, side, CENTRE, 30.0)
+            .noise(2.0)
+            .seed(i as u64)
+            .render();
+        assert_all_found(&format!("canny side {side}"), &det, &r, 1.0);
+    }
+}
+
+#[test]
+fn full_resolution_search_reads_the_same() {
+    let det = Detector::new(DetectorConfig {
+        decimate: 1,
+        ..Default::default()
+    });
+    for (i, side) in [300.0, 100.0, 48.0].into_iter().enumerate() {
+        let g = random_grid(GridSize::DEFAULT, 95 + i as u64);
+        let r = facing(g, side, CENTRE, 40.0 * i as f32)
+            .noise(3.0)
+            .background(Background::clutter())
+            .seed(i as u64)
+            .render();
+        assert_all_found(&format!("decimate 1 side {side}"), &det, &r, 1.0);
+    }
+}
+
+/// The original system's two false positives are considered and rejected, for the right reason:
+/// the white sheet around each marker (its "border" is white) and the television without a
+/// marker (its surroundings are not a white quiet zone, or its edge cells are not all dark).
+#[test]
+fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
+    use hopdrone::detect::Reject;
+    use std::collections::HashMap;
+    let det = detector();
+    let tally = |trace: &hopdrone::detect::Trace, into: &mut HashMap<Reject, usize>| {
+        for c in &trace.candidates {
+            if let Err(e) = c.outcome {
+                *into.entry(e).or_insert(0) += 1;
+            }
+        }
+    };
+    let mut paper = HashMap::new();
+    for seed in 0..6u64 {
+        let g = random_grid(GridSize::DEFAULT, 200 + seed);
+        let r = facing(
+            g,
+            140.0,
+            Vec2::new(300.0 + 60.0 * seed as f32, 300.0),
+            10.0 * seed as f32,
+        )
+        .background(Background::paper_on_table())
+        .noise(2.0)
+        .seed(seed)
+        .render();
+        let (dets, _, trace) = det.detect_traced(&r.image);
+        assert_eq!(dets.len(), 1, "paper seed {seed}");
+        assert!(compare(&dets[0], &r.markers[0]).is_some());
+        tally(&trace, &mut paper);
+    }
+    let sheets = paper.get(&Reject::BorderNotDark).copied().unwrap_or(0);
+    assert!(
+        sheets >= 4,
+        "white sheets rejected for their light border: {paper:?}"
+    );
+
+    let mut tv = HashMap::new();
+    for seed in 0..10u64 {
+        let r = Scene::new()
+            .background(Background::TvDistractor)
+            .noise(2.0)
+            .seed(seed)
+            .render();
+        let (dets, _, trace) = det.detect_traced(&r.image);
+        assert!(dets.is_empty(), "tv seed {seed}");
+        tally(&trace, &mut tv);
+    }
+    let count = |r: Reject| tv.get(&r).copied().unwrap_or(0);
+    let tvs = count(Reject::BorderNotDark)
+        + count(Reject::QuietZoneNotLight)
+        + count(Reject::LowContrast);
+    println!("paper {paper:?} tv {tv:?}");
+    assert!(
+        tvs >= 5,
+        "televisions rejected by the border checks: {tv:?}"
+    );
+}

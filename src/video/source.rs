@@ -1,19 +1,20 @@
 //! Where frames come from, behind one trait: the drone's UDP stream, an `.h264` file, or image
 //! files and folders. Consumers (detector, pilot, CLI) do not care which.
 
+use std::collections::VecDeque;
 use std::fs::File;
 use std::io::Read;
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{mpsc, Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use image::GrayImage;
 
-use super::assemble::{AssemblerStats, FrameAssembler, TELLO_DATAGRAM};
-use super::decode::{Decoder, DecoderStats};
+use super::assemble::{AccessUnit, AssemblerStats, FrameAssembler, TELLO_DATAGRAM};
+use super::decode::{Decoder, DecoderOptions, DecoderStats};
 use super::latest::{Latest, LatestStats, WaitError};
 use super::VideoError;
 
@@ -78,7 +79,13 @@ pub struct H264FileSource {
 }
 
 impl H264FileSource {
+    /// Opens a file for Baseline/Main decoding.
     pub fn open(path: &Path) -> Result<Self, VideoError> {
+        Self::with_options(path, DecoderOptions::default())
+    }
+
+    /// Opens a file with explicit decoder options.
+    pub fn with_options(path: &Path, options: DecoderOptions) -> Result<Self, VideoError> {
         let file = File::open(path).map_err(|source| VideoError::Io {
             path: path.to_path_buf(),
             source,
@@ -87,7 +94,7 @@ impl H264FileSource {
             path: path.to_path_buf(),
             file: Some(file),
             assembler: FrameAssembler::stream(),
-            decoder: Decoder::new()?,
+            decoder: Decoder::with_options(options)?,
             chunk: vec![0; 64 * 1024],
             pictures: 0,
             done: false,
@@ -246,6 +253,7 @@ pub struct UdpConfig {
     pub only_from: Option<IpAddr>,
     /// How long [`FrameSource::next_frame`] waits before reporting that no video arrives.
     pub frame_timeout: Duration,
+    pub decoder: DecoderOptions,
 }
 
 impl Default for UdpConfig {
@@ -255,6 +263,7 @@ impl Default for UdpConfig {
             datagram_size: TELLO_DATAGRAM,
             only_from: None,
             frame_timeout: Duration::from_secs(2),
+            decoder: DecoderOptions::default(),
         }
     }
 }
@@ -267,19 +276,24 @@ struct Shared {
     error: Mutex<Option<VideoError>>,
 }
 
-/// The live UDP stream: a thread receives, assembles and decodes, keeping only the newest
-/// frame; [`FrameSource::next_frame`] takes it.
+/// Access units waiting for the decoder beyond this (about 2 s of video) mean the CPU cannot
+/// keep up: the backlog is cut at its newest IDR so latency stays bounded.
+pub const MAX_BACKLOG: usize = 60;
+
+/// The live UDP stream. One thread receives and assembles (it never waits on the decoder, so a
+/// key-frame burst does not overflow the socket buffer), another decodes and keeps only the
+/// newest frame; [`FrameSource::next_frame`] takes it.
 pub struct UdpSource {
     config: UdpConfig,
     local: SocketAddr,
     latest: Arc<Latest<Frame>>,
     shared: Arc<Shared>,
     stop: Arc<AtomicBool>,
-    thread: Option<JoinHandle<()>>,
+    threads: Vec<JoinHandle<()>>,
 }
 
 impl UdpSource {
-    /// Binds the socket and starts the decoder thread.
+    /// Binds the socket and starts the receiver and decoder threads.
     pub fn bind(config: UdpConfig) -> Result<Self, VideoError> {
         let bind_err = |source| VideoError::Bind {
             addr: config.bind,
@@ -290,20 +304,28 @@ impl UdpSource {
             .set_read_timeout(Some(Duration::from_millis(50)))
             .map_err(bind_err)?;
         let local = socket.local_addr().map_err(bind_err)?;
-        let decoder = Decoder::new()?;
+        let decoder = Decoder::with_options(config.decoder)?;
         let latest = Arc::new(Latest::new());
         let shared = Arc::new(Shared {
             stats: Mutex::new(SourceStats::default()),
             error: Mutex::new(None),
         });
         let stop = Arc::new(AtomicBool::new(false));
-        let thread = {
-            let (latest, shared, stop) = (latest.clone(), shared.clone(), stop.clone());
-            let cfg = config.clone();
+        let (tx, rx) = mpsc::channel::<AccessUnit>();
+        let spawn_err = |e| VideoError::Codec(format!("could not start a video thread: {e}"));
+        let receiver = {
+            let (shared, stop, cfg) = (shared.clone(), stop.clone(), config.clone());
             std::thread::Builder::new()
-                .name("video-udp".into())
-                .spawn(move || receive_loop(socket, cfg, decoder, &latest, &shared, &stop))
-                .map_err(|e| VideoError::Codec(format!("could not start the video thread: {e}")))?
+                .name("video-recv".into())
+                .spawn(move || receive_loop(socket, &cfg, tx, &shared, &stop))
+                .map_err(spawn_err)?
+        };
+        let decoder_thread = {
+            let (latest, shared, stop) = (latest.clone(), shared.clone(), stop.clone());
+            std::thread::Builder::new()
+                .name("video-decode".into())
+                .spawn(move || decode_loop(rx, decoder, &latest, &shared, &stop))
+                .map_err(spawn_err)?
         };
         Ok(UdpSource {
             config,
@@ -311,7 +333,7 @@ impl UdpSource {
             latest,
             shared,
             stop,
-            thread: Some(thread),
+            threads: vec![receiver, decoder_thread],
         })
     }
 
@@ -337,15 +359,13 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 
 fn receive_loop(
     socket: UdpSocket,
-    cfg: UdpConfig,
-    mut decoder: Decoder,
-    latest: &Latest<Frame>,
+    cfg: &UdpConfig,
+    tx: mpsc::Sender<AccessUnit>,
     shared: &Shared,
     stop: &AtomicBool,
 ) {
     let mut assembler = FrameAssembler::with_datagram_size(cfg.datagram_size);
     let mut buf = [0u8; RECV_BUFFER];
-    let mut pictures = 0u64;
     while !stop.load(Ordering::Relaxed) {
         let (n, from) = match socket.recv_from(&mut buf) {
             Ok(x) => x,
@@ -371,54 +391,109 @@ fn receive_loop(
             continue;
         }
         assembler.push_datagram(&buf[..n], Instant::now());
-        while let Some(unit) = assembler.pop() {
-            let index = pictures;
-            if unit.has_picture() {
-                pictures += 1;
-            }
-            let result = decoder.decode_unit(&unit);
-            // Counters first, so a consumer that just got the frame sees them up to date.
-            update_stats(shared, &decoder, &assembler);
-            match result {
-                Ok(Some(image)) => latest.publish(Frame {
-                    index,
-                    image,
-                    arrived: unit.arrived,
-                }),
-                Ok(None) => {}
-                Err(e) => {
-                    tracing::warn!("video: {e}");
-                    *lock(&shared.error) = Some(e);
-                }
+        // Counters before the units leave, so a consumer holding a frame sees them current.
+        lock(&shared.stats).assembler = assembler.stats();
+        for unit in assembler.drain() {
+            if tx.send(unit).is_err() {
+                return;
             }
         }
-        update_stats(shared, &decoder, &assembler);
+    }
+}
+
+/// When more than `max` units wait, jumps to the newest IDR among them; with none and more
+/// than `4 × max` waiting, drops everything (the decoder must then resync at the next IDR).
+/// Returns the pictures skipped and whether a resync is needed.
+fn trim_backlog(backlog: &mut VecDeque<AccessUnit>, max: usize) -> (u64, bool) {
+    if backlog.len() <= max {
+        return (0, false);
+    }
+    let (end, resync) = match backlog.iter().rposition(AccessUnit::is_idr) {
+        Some(idr) => (idr, false),
+        None if backlog.len() > 4 * max => (backlog.len(), true),
+        None => (0, false),
+    };
+    let skipped = backlog.drain(..end).filter(AccessUnit::has_picture).count() as u64;
+    (skipped, resync)
+}
+
+fn decode_loop(
+    rx: mpsc::Receiver<AccessUnit>,
+    mut decoder: Decoder,
+    latest: &Latest<Frame>,
+    shared: &Shared,
+    stop: &AtomicBool,
+) {
+    let mut backlog: VecDeque<AccessUnit> = VecDeque::new();
+    let mut pictures = 0u64;
+    let mut cut = 0u64;
+    'run: while !stop.load(Ordering::Relaxed) {
+        if backlog.is_empty() {
+            match rx.recv_timeout(Duration::from_millis(50)) {
+                Ok(u) => backlog.push_back(u),
+                Err(mpsc::RecvTimeoutError::Timeout) => continue,
+                Err(mpsc::RecvTimeoutError::Disconnected) => break 'run,
+            }
+        }
+        backlog.extend(rx.try_iter());
+        let (skipped, resync) = trim_backlog(&mut backlog, MAX_BACKLOG);
+        if skipped > 0 || resync {
+            pictures += skipped;
+            cut += skipped;
+            if resync {
+                decoder.resync();
+            }
+            tracing::warn!("video decoding fell behind; skipped {skipped} pictures");
+        }
+        let Some(unit) = backlog.pop_front() else {
+            continue;
+        };
+        let index = pictures;
+        if unit.has_picture() {
+            pictures += 1;
+        }
+        let result = decoder.decode_unit(&unit);
+        {
+            let mut s = lock(&shared.stats);
+            s.decoder.clone_from(decoder.stats());
+            s.decoder.dropped += cut;
+        }
+        match result {
+            Ok(Some(image)) => latest.publish(Frame {
+                index,
+                image,
+                arrived: unit.arrived,
+            }),
+            Ok(None) => {}
+            Err(e) => {
+                tracing::warn!("video: {e}");
+                *lock(&shared.error) = Some(e);
+            }
+        }
     }
     latest.close();
 }
 
-fn update_stats(shared: &Shared, decoder: &Decoder, assembler: &FrameAssembler) {
-    let mut s = lock(&shared.stats);
-    s.decoder.clone_from(decoder.stats());
-    s.assembler = assembler.stats();
-}
-
 impl FrameSource for UdpSource {
     fn next_frame(&mut self) -> Result<Option<Frame>, VideoError> {
-        if let Some(e) = lock(&self.shared.error).take() {
-            return Err(e);
-        }
-        match self.latest.wait(self.config.frame_timeout) {
-            Ok(f) => Ok(Some(f)),
-            Err(WaitError::Closed) => Ok(None),
-            Err(WaitError::Timeout) => {
-                if let Some(e) = lock(&self.shared.error).take() {
-                    return Err(e);
+        // Wait in short steps so a stream error (an unsupported profile) is reported at once
+        // rather than after the whole timeout.
+        let deadline = Instant::now() + self.config.frame_timeout;
+        loop {
+            if let Some(e) = lock(&self.shared.error).take() {
+                return Err(e);
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.latest.wait(left.min(Duration::from_millis(50))) {
+                Ok(f) => return Ok(Some(f)),
+                Err(WaitError::Closed) => return Ok(None),
+                Err(WaitError::Timeout) if left.is_zero() => {
+                    return Err(VideoError::NoVideo {
+                        addr: self.local,
+                        waited: self.config.frame_timeout,
+                    })
                 }
-                Err(VideoError::NoVideo {
-                    addr: self.local,
-                    waited: self.config.frame_timeout,
-                })
+                Err(WaitError::Timeout) => {}
             }
         }
     }
@@ -437,8 +512,50 @@ impl FrameSource for UdpSource {
 impl Drop for UdpSource {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
-        if let Some(t) = self.thread.take() {
+        for t in self.threads.drain(..) {
             let _ = t.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::video::nal::Nal;
+
+    fn unit(nal_type: u8) -> AccessUnit {
+        AccessUnit {
+            nals: vec![Nal::from_payload(&[nal_type, 0x88])],
+            arrived: Instant::now(),
+            boundary: crate::video::assemble::Boundary::ShortDatagram,
+        }
+    }
+
+    #[test]
+    fn a_long_backlog_jumps_to_its_newest_idr() {
+        let mut b: VecDeque<AccessUnit> = (0..10)
+            .map(|i| unit(if i == 3 || i == 6 { 5 } else { 1 }))
+            .collect();
+        assert_eq!(
+            trim_backlog(&mut b, 20),
+            (0, false),
+            "short backlogs are left alone"
+        );
+        assert_eq!(trim_backlog(&mut b, 5), (6, false));
+        assert_eq!(b.len(), 4);
+        assert!(b[0].is_idr());
+    }
+
+    #[test]
+    fn a_huge_backlog_without_idr_is_dropped_and_needs_resync() {
+        let mut b: VecDeque<AccessUnit> = (0..8).map(|_| unit(1)).collect();
+        assert_eq!(
+            trim_backlog(&mut b, 5),
+            (0, false),
+            "waits for an IDR while it can"
+        );
+        let mut b: VecDeque<AccessUnit> = (0..30).map(|_| unit(1)).collect();
+        assert_eq!(trim_backlog(&mut b, 5), (30, true));
+        assert!(b.is_empty());
     }
 }
