@@ -1,19 +1,15 @@
 //! `hopdrone demo`: the whole loop on one machine. A simulated Tello on loopback streams H.264 of
 //! its camera; the pilot reads the markers from that video and flies the mission against it.
 
-use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
 
 use anyhow::Context;
-use hopdrone::pilot::{Mission, Outcome};
-use hopdrone::tello::sim::video::{RenderedVideo, VideoSettings};
-use hopdrone::tello::sim::{Scenario, SimConfig, Simulator};
-use hopdrone::tello::{Client, StateListener, StateListenerConfig};
-use hopdrone::video::source::{UdpConfig, UdpSource};
+use hopdrone::pilot::link::{expected_commands, Demo, DemoConfig};
+use hopdrone::pilot::{FlightConfig, Outcome};
+use hopdrone::tello::sim::Scenario;
 
-use super::fly::{run_flight, Link, Setup};
+use super::fly::run_flight;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -37,48 +33,35 @@ pub struct Args {
     pub sim_record: Option<PathBuf>,
 }
 
-/// What a completed mission sends, in order: every bound pattern's commands once.
-pub fn expected_commands(mission: &Mission) -> Vec<String> {
-    mission
-        .bindings
-        .iter()
-        .flat_map(|b| b.commands.iter().map(|c| c.to_string()))
-        .collect()
-}
-
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mission = super::mission::load(args.mission.as_deref())?;
     let mut scenario = match &args.scenario {
         Some(p) => Scenario::load(p)?,
         None => Scenario::builtin(),
     };
-    let missing = scenario.resolve_patterns(|name| {
-        mission
-            .patterns
-            .index_of(name)
-            .map(|i| mission.patterns.patterns[i].grid.clone())
-    });
-    if !missing.is_empty() {
-        anyhow::bail!(
-            "the scenario's markers {missing:?} are not patterns of the mission '{}'; give them bits in the scenario or use a mission that names them",
-            mission.name
-        );
-    }
+    Demo::resolve(&mission, &mut scenario)?;
     let cancel = hopdrone::pilot::flight::ctrl_c_flag().context("installing the Ctrl-C handler")?;
-    let (link, sim) = start(&mission, scenario, &args)?;
+    let cfg = DemoConfig {
+        time_scale: args.time_scale,
+        fps: args.fps,
+        ..DemoConfig::default()
+    };
+    let demo = Demo::start(scenario, &cfg)?;
     println!(
         "demo: simulated Tello on {} (time ×{}, {} fps); mission '{}'",
-        sim.command_addr(),
+        demo.sim.command_addr(),
         args.time_scale,
         args.fps,
         mission.name
     );
-    let mut setup = Setup::new(sim.command_addr());
-    setup.record = args.record.clone();
-    let report = run_flight(&mission, &setup, &link, &cancel)?;
-    // Let the simulator finish the landing it is flying.
-    let landed = sim.wait_until(Duration::from_secs(10), |s| !s.flying);
-    let record = sim.shutdown();
+    let report = run_flight(
+        &mission,
+        &demo.link,
+        &FlightConfig::default(),
+        args.record.as_deref(),
+        &cancel,
+    )?;
+    let (landed, record) = demo.finish();
     if let Some(p) = &args.sim_record {
         std::fs::write(p, record.to_json())
             .with_context(|| format!("writing the simulator record to {}", p.display()))?;
@@ -98,48 +81,4 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         );
         Ok(ExitCode::from(super::EXIT_FAILURE))
     }
-}
-
-/// Binds the pilot's ports on loopback, then starts the simulator sending to them.
-pub fn start(
-    mission: &Mission,
-    scenario: Scenario,
-    args: &Args,
-) -> anyhow::Result<(Link, Simulator)> {
-    let _ = mission;
-    let lo = IpAddr::V4(Ipv4Addr::LOCALHOST);
-    let state = StateListener::start(StateListenerConfig {
-        bind: SocketAddr::new(lo, 0),
-        from_ip: Some(lo),
-        ..Default::default()
-    })?;
-    let video = UdpSource::bind(UdpConfig {
-        bind: SocketAddr::new(lo, 0),
-        only_from: Some(lo),
-        ..Default::default()
-    })?;
-    let sim = Simulator::start(
-        SimConfig {
-            bind: lo,
-            command_port: 0,
-            state_port: state.local_addr().port(),
-            video_port: video.local_addr().port(),
-            time_scale: args.time_scale,
-            fps: args.fps,
-            video: Some(RenderedVideo::new(VideoSettings::default())),
-            ..SimConfig::default()
-        },
-        scenario,
-    )?;
-    let mut cfg = Setup::new(sim.command_addr()).client;
-    cfg.bind = SocketAddr::new(lo, 0);
-    let client = Client::connect(cfg)?;
-    Ok((
-        Link {
-            client,
-            state,
-            video,
-        },
-        sim,
-    ))
 }

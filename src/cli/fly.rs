@@ -1,7 +1,7 @@
 //! `hopdrone fly`: fly a Tello (or a simulator) with a mission. `demo` reuses all of this.
 
 use std::io::Write;
-use std::net::{IpAddr, SocketAddr};
+use std::net::IpAddr;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
@@ -10,11 +10,11 @@ use std::time::Duration;
 use anyhow::Context;
 use hopdrone::hopfield::Recognition;
 use hopdrone::pilot::flight::median_p95;
+use hopdrone::pilot::link::{Link, LinkConfig};
 use hopdrone::pilot::{
-    fly, Event, FlightConfig, FlightReport, FrameOutcome, Mission, Observer, Outcome,
+    Event, FlightConfig, FlightReport, FrameOutcome, Mission, Observer, Outcome,
 };
-use hopdrone::tello::{Client, ClientConfig, StateListener, StateListenerConfig};
-use hopdrone::video::source::{Frame, FrameSource, UdpConfig, UdpSource};
+use hopdrone::video::source::{Frame, FrameSource};
 use image::{Rgb, RgbImage};
 
 #[derive(clap::Args, Debug)]
@@ -47,86 +47,17 @@ pub struct Args {
     pub record: Option<PathBuf>,
 }
 
-/// Everything a flight needs besides the mission.
-pub struct Setup {
-    pub drone: SocketAddr,
-    pub listen: IpAddr,
-    pub state_port: u16,
-    pub video_port: u16,
-    pub min_battery: u8,
-    pub client: ClientConfig,
-    pub flight: FlightConfig,
-    pub record: Option<PathBuf>,
-}
-
-impl Setup {
-    pub fn new(drone: SocketAddr) -> Setup {
-        Setup {
-            drone,
-            listen: IpAddr::from([0, 0, 0, 0]),
-            state_port: 8890,
-            video_port: 11111,
-            min_battery: 15,
-            client: ClientConfig::for_drone(drone),
-            flight: FlightConfig::default(),
-            record: None,
-        }
-    }
-}
-
-/// The local ports, bound before anything is sent so that the drone's first packets are caught.
-pub struct Link {
-    pub client: Client,
-    pub state: StateListener,
-    pub video: UdpSource,
-}
-
-impl Link {
-    pub fn open(setup: &Setup) -> anyhow::Result<Link> {
-        let state = StateListener::start(StateListenerConfig {
-            bind: SocketAddr::new(setup.listen, setup.state_port),
-            from_ip: Some(setup.drone.ip()),
-            ..Default::default()
-        })?;
-        let video = UdpSource::bind(UdpConfig {
-            bind: SocketAddr::new(setup.listen, setup.video_port),
-            only_from: Some(setup.drone.ip()),
-            ..Default::default()
-        })
-        .context("opening the video port (is another program using it? choose another with --video-port)")?;
-        let mut client_cfg = setup.client.clone();
-        client_cfg.drone = setup.drone;
-        client_cfg.low_battery_percent = setup.min_battery;
-        if setup.drone.ip().is_loopback() {
-            client_cfg.bind = SocketAddr::new(setup.drone.ip(), 0);
-        }
-        let client = Client::connect(client_cfg)?;
-        Ok(Link {
-            client,
-            state,
-            video,
-        })
-    }
-}
-
-/// Flies the mission over `link`, printing a live transcript (and recording if asked).
+/// Flies the mission over `link`, printing a live transcript (and recording if asked) and the
+/// summary.
 pub fn run_flight(
     mission: &Mission,
-    setup: &Setup,
     link: &Link,
+    flight: &FlightConfig,
+    record: Option<&Path>,
     cancel: &AtomicBool,
 ) -> anyhow::Result<FlightReport> {
-    let mut observer = Transcript::new(setup.record.as_deref())?;
-    let frames = link.video.latest();
-    let report = fly(
-        mission,
-        &frames,
-        &link.client,
-        &link.state,
-        cancel,
-        &setup.flight,
-        &mut observer,
-    )?;
+    let mut observer = Transcript::new(record)?;
+    let report = link.fly(mission, cancel, flight, &mut observer)?;
     print_summary(&report, link);
     Ok(report)
 }
@@ -134,20 +65,25 @@ pub fn run_flight(
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let drone = super::tello::parse_drone(&args.drone)?;
     let mission = super::mission::load(args.mission.as_deref())?;
-    let mut setup = Setup::new(drone);
-    setup.listen = args.listen;
-    setup.state_port = args.state_port;
-    setup.video_port = args.video_port;
-    setup.min_battery = args.min_battery;
-    setup.record = args.record;
+    let mut cfg = LinkConfig::for_drone(drone);
+    cfg.listen = args.listen;
+    cfg.state_port = args.state_port;
+    cfg.video_port = args.video_port;
+    cfg.client.low_battery_percent = args.min_battery;
     let cancel = hopdrone::pilot::flight::ctrl_c_flag().context("installing the Ctrl-C handler")?;
-    let link = Link::open(&setup)?;
+    let link = Link::open(&cfg)?;
     println!(
         "flying mission '{}' ({} patterns) with the drone at {drone}; Ctrl-C lands",
         mission.name,
         mission.patterns.len()
     );
-    let report = run_flight(&mission, &setup, &link, &cancel)?;
+    let report = run_flight(
+        &mission,
+        &link,
+        &FlightConfig::default(),
+        args.record.as_deref(),
+        &cancel,
+    )?;
     Ok(if report.outcome == Outcome::Landed {
         ExitCode::SUCCESS
     } else {

@@ -12,3 +12,4 @@ pub mod perceive;
 
 pub use flight::{fly, Event, FlightConfig, FlightError, FlightReport, Observer, Outcome};
 pub use perceive::{FrameOutcome, Perception, Sighting};
+pub mod link;

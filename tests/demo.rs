@@ -1,0 +1,140 @@
+//! End to end on loopback (127.0.0.1 only): the simulator streams real H.264 of what its camera
+//! sees, the pilot decodes it, reads the markers, and flies the mission against the simulator.
+
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use hopdrone::grid::BitGrid;
+use hopdrone::pilot::link::{expected_commands, Demo, DemoConfig};
+use hopdrone::pilot::{Event, FlightConfig, FlightReport, Mission, Outcome};
+use hopdrone::tello::sim::scenario::{BackgroundSpec, MarkerSpec};
+use hopdrone::tello::sim::{Record, Scenario};
+use rand::{Rng, SeedableRng};
+
+fn config() -> DemoConfig {
+    DemoConfig {
+        time_scale: 4.0,
+        fps: 15,
+        ..DemoConfig::default()
+    }
+}
+
+/// Flies `mission` in `scenario`; with `limit`, cancels after that long (for runs that should
+/// never take off or finish).
+fn run(
+    mission: &Mission,
+    mut scenario: Scenario,
+    limit: Option<Duration>,
+) -> (FlightReport, bool, Record, Vec<Event>) {
+    Demo::resolve(mission, &mut scenario).unwrap();
+    let demo = Demo::start(scenario, &config()).unwrap();
+    let cancel = AtomicBool::new(false);
+    let mut events = Vec::new();
+    let report = std::thread::scope(|s| {
+        if let Some(limit) = limit {
+            let cancel = &cancel;
+            s.spawn(move || {
+                std::thread::sleep(limit);
+                cancel.store(true, std::sync::atomic::Ordering::SeqCst);
+            });
+        }
+        demo.link
+            .fly(
+                mission,
+                &cancel,
+                &FlightConfig::default(),
+                &mut |e: &Event| events.push(e.clone()),
+            )
+            .unwrap()
+    });
+    let (landed, record) = demo.finish();
+    (report, landed, record, events)
+}
+
+#[test]
+fn the_demo_mission_completes_with_each_command_once() {
+    let mission = Mission::builtin();
+    let (report, landed, record, _) = run(&mission, Scenario::builtin(), None);
+    assert_eq!(report.outcome, Outcome::Landed);
+    assert!(landed);
+    assert_eq!(record.motion_commands(), expected_commands(&mission));
+    let fired: Vec<&str> = report.fired.iter().map(|(_, n)| n.as_str()).collect();
+    assert_eq!(
+        fired,
+        [
+            "takeoff",
+            "forward",
+            "go-over",
+            "turn",
+            "go-around",
+            "flip",
+            "land"
+        ]
+    );
+    assert!(!report.latencies.is_empty());
+}
+
+#[test]
+fn loss_and_delayed_replies_still_complete_and_nothing_is_sent_twice() {
+    let mission = Mission::builtin();
+    let mut scenario = Scenario::builtin();
+    scenario.faults.loss = 0.05;
+    scenario.faults.reply_delay_rate = 0.3;
+    scenario.faults.reply_delay_ms = 300;
+    let (report, landed, record, _) = run(&mission, scenario, None);
+    assert_eq!(report.outcome, Outcome::Landed, "fired {:?}", report.fired);
+    assert!(landed);
+    // Exactly the mission, in order: a lost or late reply never makes a move go out twice.
+    assert_eq!(record.motion_commands(), expected_commands(&mission));
+}
+
+#[test]
+fn the_television_distractor_fires_nothing() {
+    let mission = Mission::builtin();
+    let mut scenario = Scenario::builtin();
+    scenario.background = BackgroundSpec::TvDistractor;
+    scenario.markers.clear();
+    let (report, _, record, events) = run(&mission, scenario, Some(Duration::from_secs(3)));
+    assert_eq!(report.outcome, Outcome::Cancelled);
+    assert!(report.frames > 20, "video flowed: {} frames", report.frames);
+    assert!(report.fired.is_empty(), "{:?}", report.fired);
+    assert!(!events.iter().any(|e| matches!(e, Event::Recognized { .. })));
+    assert!(record.motion_commands().is_empty());
+}
+
+#[test]
+fn an_unknown_pattern_fires_nothing() {
+    let mission = Mission::builtin();
+    let mut scenario = Scenario::builtin();
+    // A marker whose bits are no pattern of the mission, where the takeoff card would be.
+    let mut card: MarkerSpec = scenario.markers[0].clone();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let bits = (0..100).map(|_| rng.random::<bool>()).collect();
+    let stranger = BitGrid::new(mission.patterns.size, bits).unwrap();
+    let nearest = mission
+        .patterns
+        .patterns
+        .iter()
+        .flat_map(|p| (0..4).map(move |k| p.grid.rotated(k)))
+        .filter_map(|g| g.hamming(&stranger))
+        .min()
+        .unwrap();
+    assert!(
+        nearest >= 30,
+        "the stranger is far from every pattern: {nearest}"
+    );
+    card.name = "stranger".into();
+    card.bits = Some(stranger.to_bit_string());
+    card.rows = Some(10);
+    card.cols = Some(10);
+    card.hide_after = None;
+    scenario.markers = vec![card];
+    let (report, _, record, events) = run(&mission, scenario, Some(Duration::from_secs(3)));
+    assert!(report.frames > 20);
+    assert!(report.fired.is_empty(), "{:?}", report.fired);
+    assert!(
+        events.iter().any(|e| matches!(e, Event::Rejected { .. })),
+        "the stranger was read and rejected"
+    );
+    assert!(record.motion_commands().is_empty());
+}
