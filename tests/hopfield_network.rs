@@ -283,6 +283,13 @@ fn engines_share_one_interface() {
             let (out, st) = e.recall(&noisy, &RecallConfig::passes(5));
             assert_eq!(&out, p, "{kind:?}");
             assert!(st.converged);
+            match &e {
+                Engine::Hopfield(net) => {
+                    assert!((st.energy - net.energy(out.words())).abs() < 1e-3)
+                }
+                Engine::Dense(d) => assert!((st.energy - d.energy(out.words())).abs() < 1e-3),
+                Engine::Nearest(_) => assert_eq!(st.energy, noisy.hamming(&out) as f64),
+            }
         }
     }
     assert!("hopfield".parse::<EngineKind>().is_err());

@@ -141,20 +141,42 @@ fn unknown_reasons_say_why() {
         } => assert!(distance > radius),
         other => panic!("{other:?}"),
     }
-    // Hebbian memories hold the inverted patterns as spurious attractors.
+    // Hebbian memories hold the inverted patterns as spurious attractors: with no distance
+    // limit, the network itself must refuse them.
     let hebb = Recognizer::new(
         set.clone(),
         RecognizerConfig {
             engine: EngineKind::Hopfield(Rule::Hebbian),
+            radius: Some(100),
             ..Default::default()
         },
     )
     .unwrap();
-    assert_eq!(
-        hebb.recognize(&set.patterns[0].grid.inverted()),
-        Recognition::Unknown {
-            reason: UnknownReason::Spurious
+    for p in &set.patterns {
+        for k in 0..4 {
+            let got = hebb.recognize(&p.grid.rotated(k).inverted());
+            assert!(!got.is_known(), "inverted {} accepted: {got:?}", p.name);
         }
+    }
+    // Far from every pattern, Hebbian recall wanders into mixtures (spurious states) or cycles.
+    let mut r = ChaCha8Rng::seed_from_u64(17);
+    let (mut spurious, mut cycles) = (0, 0);
+    for _ in 0..300 {
+        let g = BitGrid::new(set.size, (0..100).map(|_| r.random()).collect()).unwrap();
+        match hebb.recognize(&g) {
+            Recognition::Unknown {
+                reason: UnknownReason::Spurious,
+            } => spurious += 1,
+            Recognition::Unknown {
+                reason: UnknownReason::NoConvergence,
+            } => cycles += 1,
+            _ => {}
+        }
+    }
+    eprintln!("spurious {spurious} cycles {cycles}");
+    assert!(
+        spurious > 0 && cycles > 0,
+        "spurious {spurious}, cycles {cycles}"
     );
     // With a single pass nothing can converge from a noisy read: it is never accepted.
     let one_pass = Recognizer::new(

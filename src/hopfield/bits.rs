@@ -21,6 +21,63 @@ pub fn hamming(a: &[u64], b: &[u64]) -> usize {
         .sum()
 }
 
+/// Whether this CPU runs the `popcnt`/AVX2 builds of the hot loops (detected once, cached).
+/// The crate is compiled for baseline x86-64, where `count_ones` is a dozen instructions.
+#[inline]
+pub fn simd() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("popcnt") && std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[inline(always)]
+fn hamming_rows_impl(x: &[u64], rows: &[u64], wpp: usize, out: &mut [u32]) {
+    for (o, r) in out.iter_mut().zip(rows.chunks_exact(wpp)) {
+        *o = r.iter().zip(x).map(|(a, b)| (a ^ b).count_ones()).sum();
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt,avx2")]
+fn hamming_rows_simd(x: &[u64], rows: &[u64], wpp: usize, out: &mut [u32]) {
+    hamming_rows_impl(x, rows, wpp, out)
+}
+
+/// Hamming distance from `x` to each row of `rows` (consecutive states of `wpp` words).
+#[inline]
+pub fn hamming_rows(x: &[u64], rows: &[u64], wpp: usize, out: &mut [u32]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd() {
+        // SAFETY: the CPU supports the enabled features (checked just above).
+        return unsafe { hamming_rows_simd(x, rows, wpp, out) };
+    }
+    hamming_rows_impl(x, rows, wpp, out)
+}
+
+/// Packs booleans into words eight at a time (a multiply gathers eight 0/1 bytes into a byte).
+pub fn pack_bools(bits: &[bool], out: &mut [u64]) {
+    out.fill(0);
+    let mut chunks = bits.chunks_exact(8);
+    for (c, chunk) in (&mut chunks).enumerate() {
+        let mut b = [0u8; 8];
+        for (d, &s) in b.iter_mut().zip(chunk) {
+            *d = s as u8;
+        }
+        let byte = u64::from_le_bytes(b).wrapping_mul(0x0102_0408_1020_4080) >> 56;
+        out[c >> 3] |= byte << ((c & 7) * 8);
+    }
+    let base = bits.len() - chunks.remainder().len();
+    for (j, &s) in chunks.remainder().iter().enumerate() {
+        let i = base + j;
+        out[i >> 6] |= (s as u64) << (i & 63);
+    }
+}
+
 /// Overlap `ξ·x` of two bipolar states of `n` neurons (N − 2·Hamming).
 #[inline]
 pub fn overlap(a: &[u64], b: &[u64], n: usize) -> i32 {
@@ -189,5 +246,19 @@ mod tests {
         assert_eq!(Bits::ones(100).count_ones(), 100);
         assert_eq!(overlap(b.words(), b.words(), 100), 100);
         assert_eq!(overlap(b.words(), inv.words(), 100), -100);
+        for len in [1, 7, 8, 9, 63, 64, 65, 100, 256] {
+            let x = Bits::random(len, &mut rng);
+            let mut w = vec![0u64; words_for(len)];
+            pack_bools(&x.to_bools(), &mut w);
+            assert_eq!(w, x.words(), "len {len}");
+        }
+        let rows: Vec<u64> = (0..6)
+            .flat_map(|_| Bits::random(100, &mut rng).words().to_vec())
+            .collect();
+        let mut d = [0u32; 3];
+        hamming_rows(b.words(), &rows, 2, &mut d);
+        for (i, &v) in d.iter().enumerate() {
+            assert_eq!(v as usize, hamming(b.words(), &rows[2 * i..2 * i + 2]));
+        }
     }
 }

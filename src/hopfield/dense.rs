@@ -77,6 +77,7 @@ impl DenseMemory {
         s.cur[..w].copy_from_slice(&input[..w]);
         let mut iterations = 0;
         let mut converged = false;
+        let mut energy = f64::NAN;
         for it in 1..=cfg.max_iterations {
             iterations = it;
             self.store.overlaps_into(&s.cur[..w], &mut s.m[..k]);
@@ -111,16 +112,21 @@ impl DenseMemory {
             };
             if changes == 0 {
                 converged = true;
+                // The weights of this step are those of the final state: E = −(max + ln Σp)/β.
+                energy = -(max as f64 + (total as f64).ln() / self.beta as f64);
                 break;
             }
             std::mem::swap(&mut s.cur, &mut s.next);
         }
         out[..w].copy_from_slice(&s.cur[..w]);
-        self.store.overlaps_into(&s.cur[..w], &mut s.m[..k]);
+        if !converged {
+            self.store.overlaps_into(&s.cur[..w], &mut s.m[..k]);
+            energy = self.energy_of(&s.m[..k]);
+        }
         RecallStats {
             iterations,
             converged,
-            energy: self.energy_of(&s.m[..k]),
+            energy,
         }
     }
 }

@@ -179,6 +179,7 @@ impl Engine {
                 RecallStats {
                     iterations: 1,
                     converged: true,
+                    // The "energy" of the decoder: the distance to the chosen pattern.
                     energy: d as f64,
                 }
             }

@@ -535,6 +535,23 @@ fn spins_into(x: &[u64], spins: &mut [f32]) {
 }
 
 fn dense_field(w: &[f32], n: usize, spins: &[f32], h: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if bits::simd() {
+        // SAFETY: AVX2 is present (checked just above). Same operations in the same order as
+        // the portable build, so the results are identical.
+        return unsafe { dense_field_simd(w, n, spins, h) };
+    }
+    dense_field_impl(w, n, spins, h)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt,avx2")]
+fn dense_field_simd(w: &[f32], n: usize, spins: &[f32], h: &mut [f32]) {
+    dense_field_impl(w, n, spins, h)
+}
+
+#[inline(always)]
+fn dense_field_impl(w: &[f32], n: usize, spins: &[f32], h: &mut [f32]) {
     let row = |i: usize| -> f32 {
         let r = &w[i * n..(i + 1) * n];
         // Eight partial sums let the compiler vectorise without reassociating.

@@ -67,9 +67,23 @@ impl PatternStore {
 
     /// Overlaps ξ_μ·x for every pattern.
     pub fn overlaps_into(&self, x: &[u64], out: &mut [i32]) {
+        if self.wpp <= 4 && out.len() <= 64 {
+            let mut d = [0u32; 64];
+            let k = out.len();
+            bits::hamming_rows(x, &self.packed[..k * self.wpp], self.wpp, &mut d[..k]);
+            for (o, &h) in out.iter_mut().zip(&d[..k]) {
+                *o = self.n as i32 - 2 * h as i32;
+            }
+            return;
+        }
         for (mu, o) in out.iter_mut().enumerate() {
             *o = bits::overlap(self.pattern(mu), x, self.n);
         }
+    }
+
+    /// All patterns packed back to back (`words_per_pattern` words each).
+    pub fn packed(&self) -> &[u64] {
+        &self.packed
     }
 
     /// Index of the stored pattern equal to `x`, if any.
@@ -93,13 +107,12 @@ impl PatternStore {
     pub fn combine_into(&self, m: &[i32], field: &mut [i32]) {
         let n = self.n;
         let chunk = |start: usize, out: &mut [i32]| {
-            out.fill(0);
-            for (mu, &mv) in m.iter().enumerate() {
-                let masks = &self.masks[mu * n + start..mu * n + start + out.len()];
-                for (h, &mk) in out.iter_mut().zip(masks) {
-                    *h += (mv ^ mk) - mk;
-                }
+            #[cfg(target_arch = "x86_64")]
+            if bits::simd() {
+                // SAFETY: AVX2 is present (checked just above).
+                return unsafe { combine_simd(&self.masks, n, m, start, out) };
             }
+            combine_impl(&self.masks, n, m, start, out)
         };
         if n >= PAR_NEURONS {
             field[..n]
@@ -129,9 +142,26 @@ impl PatternStore {
     }
 }
 
+#[inline(always)]
+fn combine_impl(masks: &[i32], n: usize, m: &[i32], start: usize, out: &mut [i32]) {
+    out.fill(0);
+    for (mu, &mv) in m.iter().enumerate() {
+        let mk = &masks[mu * n + start..mu * n + start + out.len()];
+        for (h, &k) in out.iter_mut().zip(mk) {
+            *h += (mv ^ k) - k;
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt,avx2")]
+fn combine_simd(masks: &[i32], n: usize, m: &[i32], start: usize, out: &mut [i32]) {
+    combine_impl(masks, n, m, start, out)
+}
+
 /// Writes the sign of each field value into packed words. A value is a tie when |h| ≤ `eps`;
 /// ties go to +1, to −1, or keep the previous state, per `tie`. Returns the number of changes.
-pub fn threshold_into<T: Copy + PartialOrd + Default + std::ops::Neg<Output = T>>(
+pub fn threshold_into<T: Copy + PartialOrd + std::ops::Neg<Output = T>>(
     field: &[T],
     eps: T,
     tie: super::network::TieRule,
@@ -140,25 +170,24 @@ pub fn threshold_into<T: Copy + PartialOrd + Default + std::ops::Neg<Output = T>
 ) -> usize {
     use super::network::TieRule;
     let n = field.len();
+    let neg = -eps;
     let mut changes = 0;
-    for (w, (o, p)) in out.iter_mut().zip(prev).enumerate() {
+    for (w, (o, &p)) in out.iter_mut().zip(prev).enumerate() {
         let start = w * 64;
         let end = (start + 64).min(n);
-        let mut word = 0u64;
+        // Branch-free: bit = (h > eps) | (tie & |h| <= eps), with the tie bits chosen per word.
+        let tie_bits = match tie {
+            TieRule::Plus => !0u64,
+            TieRule::Minus => 0,
+            TieRule::Keep => p,
+        };
+        let mut pos = 0u64;
+        let mut zero = 0u64;
         for (j, &h) in field[start..end].iter().enumerate() {
-            let on = if h > eps {
-                true
-            } else if h < -eps {
-                false
-            } else {
-                match tie {
-                    TieRule::Plus => true,
-                    TieRule::Minus => false,
-                    TieRule::Keep => (p >> j) & 1 == 1,
-                }
-            };
-            word |= (on as u64) << j;
+            pos |= ((h > eps) as u64) << j;
+            zero |= ((h >= neg && h <= eps) as u64) << j;
         }
+        let word = pos | (zero & tie_bits);
         changes += (word ^ p).count_ones() as usize;
         *o = word;
     }

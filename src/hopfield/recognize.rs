@@ -1,9 +1,10 @@
 //! Rotation-aware recognition with rejection: the step between the detector's bits and a command.
 //!
-//! For each rotation k whose shape fits the input, the input is turned back by k, recalled by the
-//! engine, and accepted only if the recalled state *is* a stored pattern and the input (turned
-//! back) lies within the rejection radius of it. The nearest accepted candidate wins; two at the
-//! same distance are rejected as ambiguous. Everything else is `Unknown`, never a command.
+//! For each rotation k whose shape fits the input, the input is turned back by k and compared with
+//! every pattern. The rotation holding the nearest codeword is recalled by the engine, and the
+//! input is accepted only if the recalled state *is* that stored pattern, the input (turned back)
+//! lies within the rejection radius of it, and no other codeword (another pattern, or the same
+//! pattern in another rotation) is as close. Everything else is `Unknown`, never a command.
 
 use std::cell::RefCell;
 use std::fmt;
@@ -49,7 +50,7 @@ pub enum UnknownReason {
     NoConvergence,
     /// Recall settled on a state that is not a stored pattern (a mixture or an inverse).
     Spurious,
-    /// A stored pattern was recalled, but the input is further from it than the radius.
+    /// The nearest codeword (pattern `index` read in `rotation`) is further than the radius.
     TooFar {
         index: usize,
         rotation: u8,
@@ -133,6 +134,8 @@ struct Plan {
     observed: GridSize,
     /// `perm[p]` = index in the observed grid of pattern-frame cell `p`.
     perm: Vec<u16>,
+    /// Every pattern as it reads in this rotation, packed (`words_for(N)` words each).
+    codewords: Vec<u64>,
 }
 
 /// Pattern set + engine + rejection rule.
@@ -173,10 +176,20 @@ impl Recognizer {
                     .into_iter()
                     .map(|i| i as u16)
                     .collect();
+                let codewords = set
+                    .patterns
+                    .iter()
+                    .flat_map(|p| {
+                        let mut w = vec![0u64; words_for(size.cells())];
+                        bits::pack_bools(p.grid.rotated(k as i32).bits(), &mut w);
+                        w
+                    })
+                    .collect();
                 Plan {
                     rotation: k,
                     observed,
                     perm,
+                    codewords,
                 }
             })
             .collect();
@@ -235,91 +248,93 @@ impl Recognizer {
     }
 
     /// As [`Recognizer::recognize`] with caller-owned buffers.
+    ///
+    /// Every rotation of the input is compared with every pattern first (popcounts); only the
+    /// rotation holding the nearest codeword is recalled. That is exactly the set of inputs the
+    /// rule accepts (the recalled pattern must be the unique nearest codeword within the radius),
+    /// at the cost of one recall instead of four.
     pub fn recognize_with(&self, grid: &BitGrid, scratch: &mut Scratch) -> Recognition {
         let n = self.set.size.cells();
         let w = words_for(n);
         let store = self.engine.patterns();
+        let k_count = store.len();
         let input = grid.bits();
-        let mut fitted = false;
-        let mut best: Option<(usize, u8, usize, u32)> = None;
-        // dist[k][j]: Hamming distance between the input turned back by k and pattern j.
-        let mut dist = [[u16::MAX; 64]; 4];
-        let k_max = store.len().min(64);
-        let mut too_far: Option<(usize, u8, usize)> = None;
-        let mut spurious = false;
-        let mut cand = [0u64; 4];
-        let mut out = [0u64; 4];
+        let mut obs = [0u64; 4];
+        if input.len() == n {
+            bits::pack_bools(input, &mut obs[..w]);
+        }
+        // Nearest codeword (pattern, rotation, distance) and whether another one ties with it.
+        let mut best: Option<(usize, u8, usize)> = None;
+        let mut tie: Option<usize> = None;
+        let mut d = [0u32; 64];
         for plan in &self.plans {
             if plan.observed != grid.size() {
                 continue;
             }
-            fitted = true;
-            cand[..w].fill(0);
-            for (p, &src) in plan.perm.iter().enumerate() {
-                cand[p >> 6] |= (input[src as usize] as u64) << (p & 63);
-            }
-            for (j, d) in dist[plan.rotation as usize][..k_max].iter_mut().enumerate() {
-                *d = bits::hamming(&cand[..w], store.pattern(j)) as u16;
-            }
-            let st =
-                self.engine
-                    .recall_into(&cand[..w], &mut out[..w], &self.config.recall, scratch);
-            let Some(index) = store.find(&out[..w]) else {
-                spurious |= st.converged;
-                continue;
-            };
-            let distance = bits::hamming(&cand[..w], store.pattern(index));
-            if distance > self.radius {
-                if too_far.is_none_or(|(_, _, d)| distance < d) {
-                    too_far = Some((index, plan.rotation, distance));
-                }
-                continue;
-            }
-            if best.is_none_or(|(_, _, bd, _)| distance < bd) {
-                best = Some((index, plan.rotation, distance, st.iterations));
-            }
-        }
-        let reason = if !fitted {
-            UnknownReason::WrongSize {
-                got: grid.size(),
-                expected: self.set.size,
-            }
-        } else if let Some((index, rotation, distance, iterations)) = best {
-            // Accept only the unique nearest codeword: any other pattern or rotation at most as
-            // close makes the answer (or the rotation, hence the corners) a guess.
-            let rival = (0..4u8)
-                .flat_map(|k| (0..k_max).map(move |j| (k, j)))
-                .find(|&(k, j)| {
-                    (k, j) != (rotation, index) && (dist[k as usize][j] as usize) <= distance
-                })
-                .map(|(_, j)| j);
-            match rival {
-                None => {
-                    return Recognition::Known {
-                        index,
-                        name: self.names[index].clone(),
-                        rotation,
-                        distance,
-                        iterations,
+            bits::hamming_rows(&obs[..w], &plan.codewords, w, &mut d[..k_count]);
+            for (j, &dj) in d[..k_count].iter().enumerate() {
+                let dj = dj as usize;
+                match best {
+                    Some((_, _, bd)) if dj > bd => {}
+                    Some((_, _, bd)) if dj == bd => tie = Some(j),
+                    _ => {
+                        best = Some((j, plan.rotation, dj));
+                        tie = None;
                     }
                 }
-                Some(second) => UnknownReason::Ambiguous {
-                    first: index,
-                    second,
-                    distance,
-                },
             }
-        } else if let Some((index, rotation, distance)) = too_far {
+        }
+        let Some((index, rotation, distance)) = best else {
+            return Recognition::Unknown {
+                reason: UnknownReason::WrongSize {
+                    got: grid.size(),
+                    expected: self.set.size,
+                },
+            };
+        };
+        let reason = if distance > self.radius {
             UnknownReason::TooFar {
                 index,
                 rotation,
                 distance,
                 radius: self.radius,
             }
-        } else if spurious {
-            UnknownReason::Spurious
+        } else if let Some(second) = tie {
+            UnknownReason::Ambiguous {
+                first: index,
+                second,
+                distance,
+            }
         } else {
-            UnknownReason::NoConvergence
+            // The input turned back by the winning rotation, in the patterns' frame.
+            let mut cand = [0u64; 4];
+            let perm = &self.plans[rotation as usize].perm;
+            for (p, &src) in perm.iter().enumerate() {
+                cand[p >> 6] |= (input[src as usize] as u64) << (p & 63);
+            }
+            let mut out = [0u64; 4];
+            let st =
+                self.engine
+                    .recall_into(&cand[..w], &mut out[..w], &self.config.recall, scratch);
+            match store.find(&out[..w]) {
+                Some(j) if j == index => {
+                    return Recognition::Known {
+                        index,
+                        name: self.names[index].clone(),
+                        rotation,
+                        distance,
+                        iterations: st.iterations,
+                    }
+                }
+                // The engine settled on another pattern: the answer is not unique.
+                Some(j) => UnknownReason::Ambiguous {
+                    first: j,
+                    second: index,
+                    distance: bits::hamming(&cand[..w], store.pattern(j)),
+                },
+                None if st.converged => UnknownReason::Spurious,
+                None => UnknownReason::NoConvergence,
+            }
         };
         Recognition::Unknown { reason }
     }
