@@ -42,6 +42,19 @@ pub fn flip_random<R: Rng + ?Sized>(x: &mut [bool], k: usize, r: &mut R) {
     }
 }
 
+/// The paper's Fig. 12 (one pass), read off the figure: mean correct patterns out of 10 for
+/// k = 0..29 flipped bits, 20 repetitions of one random set.
+pub const PAPER_FIG12: [f64; 30] = [
+    10.0, 10.0, 10.0, 10.0, 10.0, 9.79, 9.82, 9.46, 9.18, 9.25, 8.68, 8.91, 7.66, 7.07, 7.45, 6.43,
+    6.00, 5.36, 4.86, 4.21, 3.89, 3.46, 2.54, 1.82, 1.25, 1.18, 0.86, 0.50, 0.36, 0.57,
+];
+
+/// The paper's Fig. 13 (five passes), same setting.
+pub const PAPER_FIG13: [f64; 30] = [
+    10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0,
+    10.0, 9.96, 10.0, 9.96, 9.95, 9.80, 9.76, 9.71, 9.65, 9.60, 9.45, 9.34, 8.51, 8.51,
+];
+
 /// Where the stored patterns come from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PatternSource {
@@ -423,8 +436,18 @@ impl CapacityRow {
     }
 }
 
+/// Median, robust to the preemptions of a shared machine.
+fn median(v: &mut [u64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mid = v.len() / 2;
+    let (_, m, _) = v.select_nth_unstable(mid);
+    *m as f64
+}
+
 /// The recall radius (largest k such that every level 0, step, …, k is ≥ threshold correct, with
-/// step = ⌈N/100⌉) and the mean time per recall, for each method × N × K. Cells run in parallel;
+/// step = ⌈N/100⌉) and the median time per recall, for each method × N × K. Cells run in parallel;
 /// cells that a rule cannot hold (pseudo-inverse with K > N) are skipped. `progress` is called
 /// once per cell.
 pub fn capacity(
@@ -470,8 +493,7 @@ pub fn capacity(
             let mut scratch = Scratch::new();
             let mut out = Bits::zeros(n);
             let mut radius: i64 = -1;
-            let mut spent = 0f64;
-            let mut recalls = 0u64;
+            let mut times: Vec<u64> = Vec::new();
             let mut flips = 0;
             while flips <= n / 2 {
                 let mut correct = 0usize;
@@ -485,8 +507,7 @@ pub fn capacity(
                     }
                     let t0 = Instant::now();
                     engine.recall_into(x.words(), out.words_mut(), &rcfg, &mut scratch);
-                    spent += t0.elapsed().as_nanos() as f64;
-                    recalls += 1;
+                    times.push(t0.elapsed().as_nanos() as u64);
                     if out == pats[mu] {
                         correct += 1;
                     }
@@ -504,7 +525,7 @@ pub fn capacity(
                 patterns: k,
                 iterations: m.iterations,
                 recall_radius: radius,
-                ns_per_recall: spent / recalls.max(1) as f64,
+                ns_per_recall: median(&mut times),
                 trials: per_level,
             })
         })

@@ -6,7 +6,9 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use hopdrone::experiment::plot::{line_chart, Series};
-use hopdrone::experiment::recall::{noise, NoiseConfig, PatternSource, NOISE_HEADER};
+use hopdrone::experiment::recall::{
+    noise, NoiseConfig, PatternSource, NOISE_HEADER, PAPER_FIG12, PAPER_FIG13,
+};
 use hopdrone::hopfield::{Method, PatternSet};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -38,6 +40,9 @@ pub struct Args {
     /// Also turn each input by a random multiple of 90°; correct = right pattern and rotation.
     #[arg(long)]
     rotations: bool,
+    /// Also draw the paper's Fig. 12 and 13 curves (10 patterns, k = 0..29) on the plot.
+    #[arg(long)]
+    with_paper: bool,
     /// CSV output (stdout when absent).
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -69,7 +74,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let lines: Vec<String> = rows.iter().map(|r| r.csv()).collect();
     write_csv(a.csv.as_deref(), NOISE_HEADER, &lines)?;
     if let Some(plot) = &a.plot {
-        let series: Vec<Series> = cfg
+        let mut series: Vec<Series> = cfg
             .methods
             .iter()
             .map(|m| Series {
@@ -81,6 +86,22 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                     .collect(),
             })
             .collect();
+        if a.with_paper {
+            for (name, curve) in [
+                ("paper Fig. 12 (1 pass)", &PAPER_FIG12),
+                ("paper Fig. 13 (5 passes)", &PAPER_FIG13),
+            ] {
+                series.push(Series {
+                    name: name.into(),
+                    points: curve
+                        .iter()
+                        .enumerate()
+                        .filter(|(k, _)| *k <= a.max_flips)
+                        .map(|(k, &v)| (k as f64, v, None))
+                        .collect(),
+                });
+            }
+        }
         let k = rows.first().map_or(0, |r| r.patterns);
         let title = format!(
             "Correct patterns out of {k} vs flipped bits ({} reps{})",
