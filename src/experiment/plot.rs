@@ -41,7 +41,8 @@ const COLORS: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-fn check_svg(path: &Path) -> anyhow::Result<()> {
+/// Checks that a plot path can be written (SVG only), so commands can fail before the work.
+pub fn check_svg(path: &Path) -> anyhow::Result<()> {
     match path.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("svg") => Ok(()),
         Some(e) if e.eq_ignore_ascii_case("png") => bail!(

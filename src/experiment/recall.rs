@@ -165,6 +165,9 @@ pub fn noise(cfg: &NoiseConfig, progress: &(dyn Fn(u64) + Sync)) -> anyhow::Resu
         bail!("nothing to run: give at least one method and one repetition");
     }
     let n = cfg.source.neurons();
+    if n == 0 || cfg.source.count() == 0 {
+        bail!("need at least one pattern of at least one neuron (check --random and --neurons)");
+    }
     if cfg.max_flips > n {
         bail!("--max-flips {} is more than the {n} neurons", cfg.max_flips);
     }

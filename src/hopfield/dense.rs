@@ -88,7 +88,10 @@ impl DenseMemory {
                 .expect("at least one pattern");
             let mut total = 0f32;
             for (p, &v) in s.p[..k].iter_mut().zip(&s.m[..k]) {
-                *p = (self.beta * (v - max) as f32).exp();
+                let x = self.beta * (v - max) as f32;
+                // e^-20 is below half an f32 ulp of the winner's weight 1: it cannot change the
+                // sum, so skip the exp.
+                *p = if x < -20.0 { 0.0 } else { x.exp() };
                 total += *p;
             }
             // When the winner outweighs all others together, every field component has the

@@ -57,7 +57,7 @@ pub enum HopfieldError {
     Toml(String),
     #[error(transparent)]
     Grid(#[from] GridError),
-    #[error("cannot read or write {path}: {source}")]
+    #[error("cannot read or write {path}")]
     Io {
         path: String,
         #[source]

@@ -129,8 +129,12 @@ impl PatternStore {
         self.overlaps_into(x, m);
         self.combine_into(m, field);
         let k = self.len() as i32;
-        for (i, h) in field[..self.n].iter_mut().enumerate() {
-            *h -= if bits::get(x, i) { k } else { -k };
+        for (w, chunk) in field[..self.n].chunks_mut(64).enumerate() {
+            let word = x[w];
+            for (j, h) in chunk.iter_mut().enumerate() {
+                // −K·xᵢ without a branch: xᵢ = 2·bit − 1.
+                *h -= k * (2 * ((word >> j) & 1) as i32 - 1);
+            }
         }
     }
 

@@ -47,6 +47,9 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    if let Some(p) = &a.plot {
+        hopdrone::experiment::plot::check_svg(p)?;
+    }
     if !(0.0..=1.0).contains(&a.threshold) {
         anyhow::bail!("--threshold must be between 0 and 1");
     }

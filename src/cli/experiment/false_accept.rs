@@ -42,6 +42,9 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    if let Some(p) = &a.plot {
+        hopdrone::experiment::plot::check_svg(p)?;
+    }
     if a.inputs == 0 {
         bail!("--inputs must be at least 1");
     }

@@ -52,6 +52,9 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    if let Some(p) = &a.plot {
+        hopdrone::experiment::plot::check_svg(p)?;
+    }
     let methods = Method::parse_list(&a.methods)?;
     let source = match &a.patterns {
         Some(p) => PatternSource::Set(load_set(p)?),
