@@ -163,6 +163,8 @@ impl Recognizer {
                 set.len()
             )));
         }
+        // The fields are public: re-check sizes and names (at most 16×16 = 256 cells).
+        let set = PatternSet::new(set.size, set.patterns)?;
         let engine = Engine::new(config.engine, &set.bits())?;
         let min_distance = analyze(&set.grids()).min_distance;
         let radius = config
