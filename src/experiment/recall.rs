@@ -202,7 +202,7 @@ pub fn noise(cfg: &NoiseConfig, progress: &(dyn Fn(u64) + Sync)) -> anyhow::Resu
                         },
                     )
                     .with_context(|| format!("building {m} for repetition {rep}"))?;
-                    for k in 0..=cfg.max_flips {
+                    for (k, hits) in out[mi].iter_mut().enumerate() {
                         for (mu, p) in pats.iter().enumerate() {
                             let mut r = rng(cfg.seed, &[rep as u64, k as u64, mu as u64]);
                             let turn = r.random_range(0..4u8);
@@ -211,7 +211,7 @@ pub fn noise(cfg: &NoiseConfig, progress: &(dyn Fn(u64) + Sync)) -> anyhow::Resu
                             flip_random(&mut b, k, &mut r);
                             let g = BitGrid::new(g.size(), b)?;
                             if rec.recognize_with(&g, &mut scratch).known() == Some((mu, turn)) {
-                                out[mi][k] += 1;
+                                *hits += 1;
                             }
                         }
                     }
@@ -219,7 +219,7 @@ pub fn noise(cfg: &NoiseConfig, progress: &(dyn Fn(u64) + Sync)) -> anyhow::Resu
                     let engine = Engine::new(m.kind, &bits)
                         .with_context(|| format!("building {m} for repetition {rep}"))?;
                     let mut y = Bits::zeros(n);
-                    for k in 0..=cfg.max_flips {
+                    for (k, hits) in out[mi].iter_mut().enumerate() {
                         for (mu, p) in pats.iter().enumerate() {
                             let mut r = rng(cfg.seed, &[rep as u64, k as u64, mu as u64]);
                             // Draw the turn anyway, so both modes flip the same cells.
@@ -229,7 +229,7 @@ pub fn noise(cfg: &NoiseConfig, progress: &(dyn Fn(u64) + Sync)) -> anyhow::Resu
                             let x = Bits::from_bools(&b);
                             engine.recall_into(x.words(), y.words_mut(), &rcfg, &mut scratch);
                             if y == bits[mu] {
-                                out[mi][k] += 1;
+                                *hits += 1;
                             }
                         }
                     }

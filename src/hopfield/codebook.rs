@@ -218,7 +218,7 @@ pub fn generate(cfg: &CodebookConfig) -> Result<Codebook, HopfieldError> {
         let candidate = energy - old_w + new_w;
         // Threshold accepting: allow a worsening of up to t/2^20 of the cost, t falling to 0.
         let t = (40_000u128 * (cfg.iterations - it) as u128) / cfg.iterations as u128;
-        if candidate <= energy + (energy * t >> 20) {
+        if candidate <= energy + ((energy * t) >> 20) {
             energy = candidate;
             pats[i][a] = false;
             pats[i][b] = true;
