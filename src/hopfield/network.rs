@@ -313,10 +313,13 @@ impl Network {
             None => {
                 for it in 1..=cfg.max_iterations {
                     iterations = it;
-                    self.store
-                        .hebbian_field_into(&s.cur[..w], &mut s.m[..k], &mut s.hi[..n]);
-                    let changes =
-                        threshold_into(&s.hi[..n], 0, cfg.tie, &s.cur[..w], &mut s.next[..w]);
+                    let changes = self.store.hebbian_pass(
+                        &s.cur[..w],
+                        &mut s.m[..k],
+                        &mut s.hi[..n],
+                        cfg.tie,
+                        &mut s.next[..w],
+                    );
                     if changes == 0 {
                         converged = true;
                         break;

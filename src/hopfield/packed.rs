@@ -138,6 +138,53 @@ impl PatternStore {
         }
     }
 
+    /// One synchronous Hebbian pass from `x` into `out`: overlaps into `m`, field into `field`,
+    /// signs with the tie rule. Returns the number of neurons that changed. Small networks run a
+    /// fused popcnt/AVX2 build when the CPU has it (same integer arithmetic, same result).
+    pub fn hebbian_pass(
+        &self,
+        x: &[u64],
+        m: &mut [i32],
+        field: &mut [i32],
+        tie: super::network::TieRule,
+        out: &mut [u64],
+    ) -> usize {
+        #[cfg(target_arch = "x86_64")]
+        if self.n < PAR_NEURONS && bits::simd() {
+            // SAFETY: popcnt and AVX2 are present (checked just above).
+            return unsafe { self.hebbian_pass_simd(x, m, field, tie, out) };
+        }
+        self.hebbian_field_into(x, m, field);
+        threshold_into(&field[..self.n], 0, tie, x, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "popcnt,avx2")]
+    fn hebbian_pass_simd(
+        &self,
+        x: &[u64],
+        m: &mut [i32],
+        field: &mut [i32],
+        tie: super::network::TieRule,
+        out: &mut [u64],
+    ) -> usize {
+        let (n, wpp) = (self.n, self.wpp);
+        for (mu, mv) in m.iter_mut().enumerate() {
+            let p = &self.packed[mu * wpp..(mu + 1) * wpp];
+            let d: u32 = p.iter().zip(x).map(|(a, b)| (a ^ b).count_ones()).sum();
+            *mv = n as i32 - 2 * d as i32;
+        }
+        combine_impl(&self.masks, n, m, 0, &mut field[..n]);
+        let k = m.len() as i32;
+        for (w, chunk) in field[..n].chunks_mut(64).enumerate() {
+            let word = x[w];
+            for (j, h) in chunk.iter_mut().enumerate() {
+                *h -= k * (2 * ((word >> j) & 1) as i32 - 1);
+            }
+        }
+        threshold_into(&field[..n], 0, tie, x, out)
+    }
+
     /// Hebbian energy −½ xᵀWx with W = (1/N) Σ ξξᵀ, zero diagonal, from the overlaps of x.
     pub fn hebbian_energy(&self, m: &[i32]) -> f64 {
         let sq: i64 = m.iter().map(|&v| (v as i64) * (v as i64)).sum();
@@ -165,6 +212,7 @@ fn combine_simd(masks: &[i32], n: usize, m: &[i32], start: usize, out: &mut [i32
 
 /// Writes the sign of each field value into packed words. A value is a tie when |h| ≤ `eps`;
 /// ties go to +1, to −1, or keep the previous state, per `tie`. Returns the number of changes.
+#[inline(always)]
 pub fn threshold_into<T: Copy + PartialOrd + std::ops::Neg<Output = T>>(
     field: &[T],
     eps: T,
