@@ -313,10 +313,13 @@ impl Network {
             None => {
                 for it in 1..=cfg.max_iterations {
                     iterations = it;
-                    self.store
-                        .hebbian_field_into(&s.cur[..w], &mut s.m[..k], &mut s.hi[..n]);
-                    let changes =
-                        threshold_into(&s.hi[..n], 0, cfg.tie, &s.cur[..w], &mut s.next[..w]);
+                    let changes = self.store.hebbian_pass(
+                        &s.cur[..w],
+                        &mut s.m[..k],
+                        &mut s.hi[..n],
+                        cfg.tie,
+                        &mut s.next[..w],
+                    );
                     if changes == 0 {
                         converged = true;
                         break;
@@ -535,6 +538,23 @@ fn spins_into(x: &[u64], spins: &mut [f32]) {
 }
 
 fn dense_field(w: &[f32], n: usize, spins: &[f32], h: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if bits::simd() {
+        // SAFETY: AVX2 is present (checked just above). Same operations in the same order as
+        // the portable build, so the results are identical.
+        return unsafe { dense_field_simd(w, n, spins, h) };
+    }
+    dense_field_impl(w, n, spins, h)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt,avx2")]
+fn dense_field_simd(w: &[f32], n: usize, spins: &[f32], h: &mut [f32]) {
+    dense_field_impl(w, n, spins, h)
+}
+
+#[inline(always)]
+fn dense_field_impl(w: &[f32], n: usize, spins: &[f32], h: &mut [f32]) {
     let row = |i: usize| -> f32 {
         let r = &w[i * n..(i + 1) * n];
         // Eight partial sums let the compiler vectorise without reassociating.
