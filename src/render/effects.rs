@@ -140,18 +140,43 @@ pub fn add_noise(buf: &mut [f32], sigma: f32, seed: u64) {
     }
 }
 
-/// Rounds and clamps to 8 bits (NaN becomes 0).
+/// Rounds (half to even) and clamps to 8 bits; NaN becomes 0.
 pub fn quantize(buf: &[f32]) -> Vec<u8> {
-    // `as u8` saturates and maps NaN to 0; adding 0.5 then truncating rounds half up without the
-    // libm `round` call baseline x86-64 makes.
+    // Branch-free so that it vectorises: the comparisons map NaN to 0, and adding 2^23 to a
+    // value in 0..=255 leaves its nearest integer in the low mantissa bits.
     buf.iter()
-        .map(|&v| (v.max(0.0).min(255.0) + 0.5) as i32 as u8)
+        .map(|&v| {
+            let c = if v > 0.0 { v } else { 0.0 };
+            let c = if c < 255.0 { c } else { 255.0 };
+            ((c + 8_388_608.0).to_bits() & 0xff) as u8
+        })
         .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quantize_rounds_and_clamps() {
+        let v = [
+            -3.0,
+            0.49,
+            0.51,
+            1.5,
+            2.5,
+            127.4,
+            254.6,
+            255.0,
+            300.0,
+            f32::NAN,
+            f32::INFINITY,
+        ];
+        assert_eq!(
+            quantize(&v),
+            vec![0, 0, 1, 2, 2, 127, 255, 255, 255, 0, 255]
+        );
+    }
 
     #[test]
     fn levels_map_black_and_white() {

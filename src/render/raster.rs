@@ -36,20 +36,6 @@ impl Layer<'_> {
         }
     }
 
-    /// Fractional cell coordinates of image point `(x, y)`, or `None` when its ray misses the
-    /// plane in front of the camera.
-    #[inline]
-    fn cell_coords(&self, x: f64, y: f64) -> Option<(f64, f64)> {
-        let p = self.hinv * DVec3::new(x, y, 1.0);
-        if p.z <= 1e-12 {
-            return None;
-        }
-        Some((
-            (p.x / p.z - self.origin.x) / self.cell.x,
-            (p.y / p.z - self.origin.y) / self.cell.y,
-        ))
-    }
-
     /// Draws the layer over `buf` (row-major, `width × height`), blending edge pixels with what is
     /// already there. `aa` is the number of sub-samples per axis on edges (at least 1).
     pub fn draw(&self, buf: &mut [f32], width: usize, height: usize, aa: u32) {
@@ -146,21 +132,32 @@ impl Layer<'_> {
         Some(first)
     }
 
+    /// Mean of `aa × aa` samples at the sub-cell centres of pixel `(x, y)`; samples that miss
+    /// the layer take the value underneath.
     fn supersample(&self, x: usize, y: usize, aa: usize, under: f32) -> f32 {
         let step = 1.0 / aa as f64;
+        // Homogeneous plane point of the first sample, stepped by homography columns.
+        let first = self.hinv * DVec3::new(x as f64 + 0.5 * step, y as f64 + 0.5 * step, 1.0);
+        let (dx, dy) = (self.hinv.x_axis * step, self.hinv.y_axis * step);
+        let (icx, icy) = (1.0 / self.cell.x, 1.0 / self.cell.y);
         let mut sum = 0.0f32;
-        for j in 0..aa {
-            let sy = y as f64 + (j as f64 + 0.5) * step;
-            for i in 0..aa {
-                let sx = x as f64 + (i as f64 + 0.5) * step;
-                let v = match self.cell_coords(sx, sy) {
-                    Some((u, v)) if u.abs() < 1e9 && v.abs() < 1e9 => {
-                        self.colour(fast_floor(u), fast_floor(v))
+        let mut row = first;
+        for _ in 0..aa {
+            let mut p = row;
+            for _ in 0..aa {
+                let mut v = f32::NAN;
+                if p.z > 1e-12 {
+                    let r = 1.0 / p.z;
+                    let u = (p.x * r - self.origin.x) * icx;
+                    let w = (p.y * r - self.origin.y) * icy;
+                    if u.abs() < 1e9 && w.abs() < 1e9 {
+                        v = self.colour(fast_floor(u), fast_floor(w));
                     }
-                    _ => f32::NAN,
-                };
+                }
                 sum += if v.is_nan() { under } else { v };
+                p += dx;
             }
+            row += dy;
         }
         sum / (aa * aa) as f32
     }

@@ -206,20 +206,33 @@ fn print_summary(results: &[range::StepResult]) {
         let exact: usize = rows.iter().map(|r| r.exact).sum();
         let detected: usize = rows.iter().map(|r| r.detected).sum();
         let false_det: usize = rows.iter().map(|r| r.false_detections).sum();
-        // The unbroken run of sweep points, from the first one where the marker fits the frame,
-        // where every frame was read exactly.
+        // The longest unbroken run of sweep points where every in-frame frame was read exactly.
         let fits: Vec<&&range::StepResult> = rows.iter().filter(|r| r.in_frame > 0).collect();
-        let miss = fits.iter().position(|r| r.exact < r.in_frame);
-        let span = match (fits.first(), miss) {
-            (None, _) => "the marker never fits the frame".to_string(),
-            (Some(a), None) => format!("100 % exact at every {param} from {:.2}", a.point.x),
-            (Some(_), Some(0)) => format!("first miss at the first point ({:.2})", fits[0].point.x),
-            (Some(a), Some(m)) => format!(
-                "100 % exact for {param} {:.2}..{:.2}, first miss at {:.2} ({:.1} px per cell)",
-                a.point.x,
-                fits[m - 1].point.x,
-                fits[m].point.x,
-                fits[m].mean_px_per_cell()
+        let (mut best, mut start) = (None::<(usize, usize)>, None::<usize>);
+        for (i, r) in fits.iter().enumerate() {
+            if r.exact == r.in_frame {
+                let s0 = *start.get_or_insert(i);
+                if best.is_none_or(|(a, b)| i - s0 > b - a) {
+                    best = Some((s0, i));
+                }
+            } else {
+                start = None;
+            }
+        }
+        let span = match best {
+            None => "never 100 % exact".to_string(),
+            Some((a, b)) => format!(
+                "100 % exact over {param} {:.2}..{:.2}{}",
+                fits[a].point.x,
+                fits[b].point.x,
+                match fits.get(b + 1) {
+                    Some(m) => format!(
+                        ", next point {:.2} misses ({:.1} px per cell)",
+                        m.point.x,
+                        m.mean_px_per_cell()
+                    ),
+                    None => String::new(),
+                }
             ),
         };
         eprintln!(
