@@ -50,7 +50,8 @@ pub struct Args {
     /// Write the table here (one row per sweep point and background).
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Write the rate chart here (SVG); false detections go to <stem>-false.svg beside it.
+    /// Write the rate chart here (SVG); false detections go to <stem>-false.svg beside it. The
+    /// angle sweep writes <stem>-roll.svg and <stem>-tilt.svg (and their -false charts).
     #[arg(long)]
     plot: Option<PathBuf>,
 }
@@ -125,12 +126,12 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             v
         };
         let stem = path.with_extension("");
-        for (i, param) in params.iter().enumerate() {
-            // One chart per swept parameter (the angle sweep has two).
-            let suffix = if i == 0 {
-                String::new()
+        for param in &params {
+            // One chart per swept parameter (the angle sweep has two: -roll and -tilt).
+            let suffix = if params.len() > 1 {
+                format!("-{}", param.trim_end_matches("_deg"))
             } else {
-                format!("-{param}")
+                String::new()
             };
             let rate_path = PathBuf::from(format!("{}{suffix}.svg", stem.display()));
             let false_path = PathBuf::from(format!("{}{suffix}-false.svg", stem.display()));
