@@ -4,12 +4,14 @@
 //! perspective. `glam`'s `transform_point2` would treat the matrix as affine; points are projected
 //! with a 3-vector and divided by its third component instead.
 
-use glam::{DMat3, DVec2, DVec3, Vec2};
+use glam::{DMat3, DVec2, DVec3, Mat3, Vec2, Vec3};
 
 /// Maps marker-plane coordinates to image pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Homography {
-    pub m: DMat3,
+    m: DMat3,
+    /// The same matrix in f32 for per-pixel sampling (plenty for coordinates below 10⁵).
+    m32: Mat3,
 }
 
 /// Solves `a·x = b` (8×8) by Gaussian elimination with partial pivoting.
@@ -72,8 +74,20 @@ impl Homography {
             DVec3::new(0.0, s, 0.0),
             DVec3::new(c.x, c.y, 1.0),
         );
-        let m = t * hn;
-        m.is_finite().then_some(Homography { m })
+        Homography::from_matrix(t * hn)
+    }
+
+    /// Wraps a plane-to-image matrix; `None` unless finite.
+    pub fn from_matrix(m: DMat3) -> Option<Homography> {
+        m.is_finite().then(|| Homography {
+            m,
+            m32: m.as_mat3(),
+        })
+    }
+
+    /// The 3×3 matrix (column-major, as glam stores it).
+    pub fn matrix(&self) -> DMat3 {
+        self.m
     }
 
     /// Maps the rectangle `[0, w] × [0, h]` (marker units) onto an image quad, corner `i` of the
@@ -99,15 +113,18 @@ impl Homography {
     /// [`project`](Self::project) in f32 for pixel sampling.
     #[inline]
     pub fn project_f32(&self, x: f32, y: f32) -> Vec2 {
-        self.project(DVec2::new(x as f64, y as f64)).as_vec2()
+        let v = self.m32 * Vec3::new(x, y, 1.0);
+        Vec2::new(v.x / v.z, v.y / v.z)
     }
 
     /// The image-to-plane map, `None` when singular.
     pub fn inverse(&self) -> Option<Homography> {
         let det = self.m.determinant();
-        (det.abs() > 1e-15 && det.is_finite()).then(|| Homography {
-            m: self.m.inverse(),
-        })
+        if det.abs() > 1e-15 && det.is_finite() {
+            Homography::from_matrix(self.m.inverse())
+        } else {
+            None
+        }
     }
 }
 

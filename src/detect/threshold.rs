@@ -45,12 +45,18 @@ impl Integral {
             let prev_q = &prev_q[y * stride..];
             let cur_q = &mut cur_q[..stride];
             let (mut rs, mut rq) = (0u32, 0u32);
-            for x in 0..w {
-                let v = row[x] as u32;
+            for ((((&v, c), cq), p), pq) in row
+                .iter()
+                .zip(&mut cur[1..])
+                .zip(&mut cur_q[1..])
+                .zip(&prev[1..])
+                .zip(&prev_q[1..])
+            {
+                let v = v as u32;
                 rs += v;
                 rq = rq.wrapping_add(v * v);
-                cur[x + 1] = prev[x + 1].wrapping_add(rs);
-                cur_q[x + 1] = prev_q[x + 1].wrapping_add(rq);
+                *c = p.wrapping_add(rs);
+                *cq = pq.wrapping_add(rq);
             }
         }
     }
