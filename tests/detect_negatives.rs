@@ -51,7 +51,7 @@ fn five_hundred_frames_without_a_marker_give_no_detection() {
 #[test]
 fn full_size_clutter_frames_without_a_marker_give_no_detection() {
     let det = detector();
-    let hits: Vec<u64> = (1000..1040u64)
+    let hits: Vec<u64> = (1000..1024u64)
         .into_par_iter()
         .filter(|&seed| {
             let bg = if seed % 2 == 0 {

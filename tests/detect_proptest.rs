@@ -60,3 +60,37 @@ proptest! {
         prop_assert!(err <= 1.0, "corner error {}", err);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Nothing from outside may panic: arbitrary sizes (including 0 and 1) and contents, with
+    /// and without decimation.
+    #[test]
+    fn arbitrary_images_never_panic(
+        w in 0u32..90,
+        h in 0u32..90,
+        seed in any::<u64>(),
+        blocky in any::<bool>(),
+        decimate in 1u32..4,
+    ) {
+        use hopdrone::detect::{Detector, DetectorConfig};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let cell = rng.random_range(1..8u32);
+        let levels: Vec<u8> = (0..64).map(|_| if rng.random_bool(0.5) { rng.random_range(0..40) } else { rng.random_range(200..=255) }).collect();
+        let img = image::GrayImage::from_fn(w, h, |x, y| {
+            if blocky {
+                image::Luma([levels[((x / cell * 7 + y / cell * 13) % 64) as usize]])
+            } else {
+                image::Luma([(x.wrapping_mul(2654435761).wrapping_add(y.wrapping_mul(40503)) ^ seed as u32) as u8])
+            }
+        });
+        let det = Detector::new(DetectorConfig { decimate, decimate_min_side: 16, ..Default::default() });
+        let (dets, times) = det.detect_timed(&img);
+        prop_assert!(times.total >= times.decode);
+        for d in dets {
+            prop_assert!(d.corners.iter().all(|c| c.is_finite()));
+        }
+    }
+}

@@ -358,3 +358,33 @@ fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
         "televisions rejected by the border checks: {tv:?}"
     );
 }
+
+/// A marker cut by the frame edge is either not reported or reported with its true bits: a
+/// partial view never turns into a wrong reading.
+#[test]
+fn markers_cut_by_the_frame_edge_are_never_misread() {
+    let det = detector();
+    let g = random_grid(GridSize::DEFAULT, 300);
+    for (i, centre) in [
+        Vec2::new(10.0, 360.0),
+        Vec2::new(950.0, 300.0),
+        Vec2::new(480.0, 5.0),
+        Vec2::new(955.0, 715.0),
+        Vec2::new(60.0, 360.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let r = facing(g.clone(), 200.0, centre, 15.0 * i as f32)
+            .noise(2.0)
+            .seed(i as u64)
+            .render();
+        for d in det.detect(&r.image) {
+            assert!(
+                compare(&d, &r.markers[0]).is_some(),
+                "misread at {centre}: {}",
+                d.bits.to_bit_string()
+            );
+        }
+    }
+}
