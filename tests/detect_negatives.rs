@@ -24,7 +24,7 @@ fn five_hundred_frames_without_a_marker_give_no_detection() {
                 _ => Background::clutter(),
             };
             let r = Scene::new()
-                .camera(cam.clone())
+                .camera(cam)
                 .background(bg)
                 .noise((seed % 5) as f32)
                 .blur(if seed % 3 == 0 { 1.0 } else { 0.0 })

@@ -190,7 +190,7 @@ pub fn decode(
     };
     let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
     let contrast = light.at(cu, cv) - dark.at(cu, cv);
-    if !(contrast >= prm.min_contrast.max(1e-3)) {
+    if contrast.is_nan() || contrast < prm.min_contrast.max(1e-3) {
         // A "border" as light as what surrounds it is the white-sheet case.
         return Err(if contrast <= -prm.min_contrast {
             Reject::BorderNotDark

@@ -26,8 +26,9 @@ fn solve8(mut a: [[f64; 8]; 8], mut b: [f64; 8]) -> Option<[f64; 8]> {
         for r in col + 1..8 {
             let f = a[r][col] / a[col][col];
             if f != 0.0 {
-                for k in col..8 {
-                    a[r][k] -= f * a[col][k];
+                let pivot_row = a[col];
+                for (x, p) in a[r][col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * p;
                 }
                 b[r] -= f * b[col];
             }
