@@ -388,3 +388,94 @@ fn markers_cut_by_the_frame_edge_are_never_misread() {
         }
     }
 }
+
+/// Beyond the 48 px: 32 px across (under 3 px per cell) still reads with the default
+/// decimated search.
+#[test]
+fn small_markers_down_to_32_px() {
+    let det = detector();
+    for seed in 0..5u64 {
+        let g = random_grid(GridSize::DEFAULT, 500 + seed);
+        let c = CENTRE + Vec2::new(seed as f32 * 7.3, seed as f32 * 3.1);
+        let r = facing(g, 32.0, c, seed as f32 * 17.0)
+            .noise(2.0)
+            .seed(seed)
+            .render();
+        assert_all_found(&format!("32 px seed {seed}"), &det, &r, 1.0);
+    }
+}
+
+/// Prints the envelope's edges (not asserted; the numbers in docs/detection.md come from here).
+#[test]
+#[ignore]
+fn explore_limits() {
+    for dec in [2u32, 1] {
+        let det = Detector::new(DetectorConfig {
+            decimate: dec,
+            ..Default::default()
+        });
+        for side in [48.0f32, 44.0, 40.0, 36.0, 32.0, 28.0, 24.0] {
+            let mut ok = 0;
+            for seed in 0..10u64 {
+                let g = random_grid(GridSize::DEFAULT, 500 + seed);
+                let r = facing(
+                    g,
+                    side,
+                    CENTRE + Vec2::new(seed as f32 * 7.3, seed as f32 * 3.1),
+                    seed as f32 * 17.0,
+                )
+                .noise(2.0)
+                .seed(seed)
+                .render();
+                if det
+                    .detect(&r.image)
+                    .iter()
+                    .any(|d| compare(d, &r.markers[0]).is_some())
+                {
+                    ok += 1;
+                }
+            }
+            println!("decimate {dec} side {side}: {ok}/10");
+        }
+    }
+    let det = detector();
+    for tilt in [60.0, 65.0, 70.0, 75.0] {
+        let mut ok = 0;
+        for seed in 0..8u64 {
+            let g = random_grid(GridSize::DEFAULT, 600 + seed);
+            let m = MarkerPlacement::at_distance(g, 0.2, 0.9).angles(
+                if seed % 2 == 0 { tilt } else { 0.0 },
+                if seed % 2 == 1 { tilt } else { 0.0 },
+                seed as f64 * 20.0,
+            );
+            let r = Scene::new().marker(m).noise(2.0).seed(seed).render();
+            if det
+                .detect(&r.image)
+                .iter()
+                .any(|d| compare(d, &r.markers[0]).is_some())
+            {
+                ok += 1;
+            }
+        }
+        println!("tilt {tilt}: {ok}/8");
+    }
+    for sigma in [8.0f32, 12.0, 16.0, 24.0] {
+        let mut ok = 0;
+        for seed in 0..8u64 {
+            let g = random_grid(GridSize::DEFAULT, 700 + seed);
+            let r = facing(g, 100.0, CENTRE, seed as f32 * 13.0)
+                .noise(sigma)
+                .blur(1.0)
+                .seed(seed)
+                .render();
+            if det
+                .detect(&r.image)
+                .iter()
+                .any(|d| compare(d, &r.markers[0]).is_some())
+            {
+                ok += 1;
+            }
+        }
+        println!("noise {sigma} blur 1 side 100: {ok}/8");
+    }
+}
