@@ -36,20 +36,6 @@ impl Layer<'_> {
         }
     }
 
-    /// Fractional cell coordinates of image point `(x, y)`, or `None` when its ray misses the
-    /// plane in front of the camera.
-    #[inline]
-    fn cell_coords(&self, x: f64, y: f64) -> Option<(f64, f64)> {
-        let p = self.hinv * DVec3::new(x, y, 1.0);
-        if p.z <= 1e-12 {
-            return None;
-        }
-        Some((
-            (p.x / p.z - self.origin.x) / self.cell.x,
-            (p.y / p.z - self.origin.y) / self.cell.y,
-        ))
-    }
-
     /// Draws the layer over `buf` (row-major, `width × height`), blending edge pixels with what is
     /// already there. `aa` is the number of sub-samples per axis on edges (at least 1).
     pub fn draw(&self, buf: &mut [f32], width: usize, height: usize, aa: u32) {
@@ -71,7 +57,10 @@ impl Layer<'_> {
                     let r = 1.0 / p.z;
                     let u = (p.x * r - self.origin.x) * inv_cx;
                     let v = (p.y * r - self.origin.y) * inv_cy;
-                    if u.abs() < 1e9 && v.abs() < 1e9 {
+                    // Clamping keeps far-away corners far outside the layer, which is all the
+                    // uniformity test needs to know about them.
+                    let (u, v) = (u.clamp(-1e9, 1e9), v.clamp(-1e9, 1e9));
+                    if u.is_finite() && v.is_finite() {
                         *slot = (fast_floor(u) as i32, fast_floor(v) as i32);
                     }
                 }
@@ -112,7 +101,12 @@ impl Layer<'_> {
     /// rectangle of cells spanned by them; if all those cells share a colour, so does the pixel.
     #[inline]
     fn uniform(&self, corners: &[(i32, i32); 4]) -> Option<f32> {
-        if corners.contains(&INVALID) {
+        let behind = corners.iter().filter(|&&c| c == INVALID).count();
+        if behind == 4 {
+            // The depth is affine over the pixel: behind at all four corners, behind everywhere.
+            return Some(f32::NAN);
+        }
+        if behind > 0 {
             return None;
         }
         let cmin = corners.iter().map(|c| c.0).min()? as i64;
@@ -138,21 +132,32 @@ impl Layer<'_> {
         Some(first)
     }
 
+    /// Mean of `aa × aa` samples at the sub-cell centres of pixel `(x, y)`; samples that miss
+    /// the layer take the value underneath.
     fn supersample(&self, x: usize, y: usize, aa: usize, under: f32) -> f32 {
         let step = 1.0 / aa as f64;
+        // Homogeneous plane point of the first sample, stepped by homography columns.
+        let first = self.hinv * DVec3::new(x as f64 + 0.5 * step, y as f64 + 0.5 * step, 1.0);
+        let (dx, dy) = (self.hinv.x_axis * step, self.hinv.y_axis * step);
+        let (icx, icy) = (1.0 / self.cell.x, 1.0 / self.cell.y);
         let mut sum = 0.0f32;
-        for j in 0..aa {
-            let sy = y as f64 + (j as f64 + 0.5) * step;
-            for i in 0..aa {
-                let sx = x as f64 + (i as f64 + 0.5) * step;
-                let v = match self.cell_coords(sx, sy) {
-                    Some((u, v)) if u.abs() < 1e9 && v.abs() < 1e9 => {
-                        self.colour(fast_floor(u), fast_floor(v))
+        let mut row = first;
+        for _ in 0..aa {
+            let mut p = row;
+            for _ in 0..aa {
+                let mut v = f32::NAN;
+                if p.z > 1e-12 {
+                    let r = 1.0 / p.z;
+                    let u = (p.x * r - self.origin.x) * icx;
+                    let w = (p.y * r - self.origin.y) * icy;
+                    if u.abs() < 1e9 && w.abs() < 1e9 {
+                        v = self.colour(fast_floor(u), fast_floor(w));
                     }
-                    _ => f32::NAN,
-                };
+                }
                 sum += if v.is_nan() { under } else { v };
+                p += dx;
             }
+            row += dy;
         }
         sum / (aa * aa) as f32
     }
@@ -197,7 +202,7 @@ impl Layer<'_> {
     }
 }
 
-/// Marks a pixel corner whose ray misses the plane.
+/// Marks a pixel corner whose ray misses the plane (behind the camera or parallel to it).
 const INVALID: (i32, i32) = (i32::MIN, i32::MIN);
 
 /// `floor` without the libm call that baseline x86-64 (no SSE4.1) makes for `f64::floor`;

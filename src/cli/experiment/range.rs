@@ -147,6 +147,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                 "rate (solid: detected, dashed: exact bits)",
                 (0.0, 1.02),
                 &range::rate_lines(&results, param),
+                false,
             )?;
             let fl = range::false_lines(&results, param);
             let ymax = fl
@@ -161,6 +162,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                 "false detections per frame",
                 (0.0, ymax * 1.05),
                 &fl,
+                true,
             )?;
             eprintln!("wrote {} and {}", rate_path.display(), false_path.display());
         }
@@ -204,14 +206,34 @@ fn print_summary(results: &[range::StepResult]) {
         let exact: usize = rows.iter().map(|r| r.exact).sum();
         let detected: usize = rows.iter().map(|r| r.detected).sum();
         let false_det: usize = rows.iter().map(|r| r.false_detections).sum();
-        let full: Vec<f64> = rows
-            .iter()
-            .filter(|r| r.in_frame > 0 && r.exact == r.in_frame)
-            .map(|r| r.point.x)
-            .collect();
-        let span = match (full.first(), full.last()) {
-            (Some(a), Some(b)) => format!("all exact for {param} {a:.2}..{b:.2}"),
-            _ => "never all exact".to_string(),
+        // The longest unbroken run of sweep points where every in-frame frame was read exactly.
+        let fits: Vec<&&range::StepResult> = rows.iter().filter(|r| r.in_frame > 0).collect();
+        let (mut best, mut start) = (None::<(usize, usize)>, None::<usize>);
+        for (i, r) in fits.iter().enumerate() {
+            if r.exact == r.in_frame {
+                let s0 = *start.get_or_insert(i);
+                if best.is_none_or(|(a, b)| i - s0 > b - a) {
+                    best = Some((s0, i));
+                }
+            } else {
+                start = None;
+            }
+        }
+        let span = match best {
+            None => "never 100 % exact".to_string(),
+            Some((a, b)) => format!(
+                "100 % exact over {param} {:.2}..{:.2}{}",
+                fits[a].point.x,
+                fits[b].point.x,
+                match fits.get(b + 1) {
+                    Some(m) => format!(
+                        ", next point {:.2} misses ({:.1} px per cell)",
+                        m.point.x,
+                        m.mean_px_per_cell()
+                    ),
+                    None => String::new(),
+                }
+            ),
         };
         eprintln!(
             "{bg:>8} {param}: detected {detected}/{frames}, exact {exact}/{frames}, \
