@@ -157,7 +157,7 @@ pub fn exposure_levels(e: f64) -> (f32, f32) {
 }
 
 fn steps(first: f64, last: f64, step: f64) -> Vec<f64> {
-    if !(step > 0.0) || !(last >= first) {
+    if step.is_nan() || step <= 0.0 || last.is_nan() || first.is_nan() || last < first {
         return vec![first];
     }
     let n = ((last - first) / step + 1e-9).floor() as usize;
@@ -500,7 +500,7 @@ pub fn line_chart(
         x0 = x0.min(p.0);
         x1 = x1.max(p.0);
     }
-    if !(x0 < x1) {
+    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
         x0 = 0.0;
         x1 = 1.0;
     }

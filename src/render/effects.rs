@@ -81,9 +81,9 @@ impl Lighting {
 }
 
 /// Separable Gaussian blur with standard deviation `sigma` pixels (edges clamped). A `sigma`
-/// below 0.05 does nothing.
+/// below 0.05 (or NaN) does nothing.
 pub fn gaussian_blur(buf: &mut [f32], width: usize, height: usize, sigma: f32) {
-    if !(sigma >= 0.05) || width == 0 || height == 0 {
+    if sigma.is_nan() || sigma < 0.05 || width == 0 || height == 0 {
         return;
     }
     let r = (3.0 * sigma).ceil() as usize;
@@ -95,40 +95,39 @@ pub fn gaussian_blur(buf: &mut [f32], width: usize, height: usize, sigma: f32) {
         .collect();
     let s: f32 = k.iter().sum();
     k.iter_mut().for_each(|w| *w /= s);
-    let mut tmp = vec![0.0f32; width.max(height)];
-    // Rows.
+    // Rows: a padded copy of each row so the inner loop needs no clamping.
+    let mut padded = vec![0.0f32; width + 2 * r];
     for row in buf.chunks_exact_mut(width) {
-        for x in 0..width {
-            let mut acc = 0.0;
-            for (i, w) in k.iter().enumerate() {
-                let sx = (x + i).saturating_sub(r).min(width - 1);
-                acc += w * row[sx];
-            }
-            tmp[x] = acc;
+        padded[r..r + width].copy_from_slice(row);
+        let (first, last) = (row[0], row[width - 1]);
+        padded[..r].fill(first);
+        padded[r + width..].fill(last);
+        for (x, out) in row.iter_mut().enumerate() {
+            *out = k
+                .iter()
+                .zip(&padded[x..x + 2 * r + 1])
+                .map(|(w, v)| w * v)
+                .sum();
         }
-        row.copy_from_slice(&tmp[..width]);
     }
-    // Columns, a block of columns at a time would be faster; rows of the transposed access are
-    // still cheap at these sizes (a 960×720 frame with σ = 1 takes a few ms).
-    let mut col = vec![0.0f32; height];
-    for x in 0..width {
-        for y in 0..height {
-            col[y] = buf[y * width + x];
-        }
-        for y in 0..height {
-            let mut acc = 0.0;
-            for (i, w) in k.iter().enumerate() {
-                let sy = (y + i).saturating_sub(r).min(height - 1);
-                acc += w * col[sy];
+    // Columns, a whole row at a time (cache-friendly, vectorises): out row y is the weighted
+    // sum of source rows y − r ..= y + r, clamped at the top and bottom.
+    let src = buf.to_vec();
+    for (y, out) in buf.chunks_exact_mut(width).enumerate() {
+        out.fill(0.0);
+        for (i, w) in k.iter().enumerate() {
+            let sy = (y + i).saturating_sub(r).min(height - 1);
+            let line = &src[sy * width..(sy + 1) * width];
+            for (o, v) in out.iter_mut().zip(line) {
+                *o += w * v;
             }
-            buf[y * width + x] = acc;
         }
     }
 }
 
 /// Adds Gaussian noise of standard deviation `sigma` (in luma units), deterministic from `seed`.
 pub fn add_noise(buf: &mut [f32], sigma: f32, seed: u64) {
-    if !(sigma > 0.0) {
+    if sigma.is_nan() || sigma <= 0.0 {
         return;
     }
     let Ok(normal) = Normal::new(0.0f32, sigma) else {

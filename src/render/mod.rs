@@ -22,6 +22,11 @@
 //! ```
 //!
 //! Pixel convention: pixel `(x, y)` covers `[x, x+1) × [y, y+1)`; its centre is `(x+0.5, y+0.5)`.
+//!
+//! Speed (CPU time per 960×720 frame on the shared 2-core machine, `benches/render.rs` has the
+//! criterion version): empty frame 0.3 ms; one marker at 1 m 2.5 ms; a marker filling the frame
+//! (0.35 m) 10 ms; clutter background +1.7 ms (or nothing with [`Background::prerendered`]); blur
+//! σ = 1 about +4 ms; noise about +6 ms. Rendering is single-threaded, so frames render in parallel.
 
 pub mod background;
 pub mod effects;

@@ -71,7 +71,7 @@ impl Layer<'_> {
         for y in y0..y1 {
             fill_row(&mut bottom, y + 1);
             let line = &mut buf[y * width..(y + 1) * width];
-            for x in x0..x1 {
+            for (x, px) in line.iter_mut().enumerate().take(x1).skip(x0) {
                 let i = x - x0;
                 let corners = [top[i], top[i + 1], bottom[i], bottom[i + 1]];
                 let v = if corners[1] == corners[0]
@@ -85,8 +85,8 @@ impl Layer<'_> {
                 };
                 match v {
                     Some(v) if v.is_nan() => {}
-                    Some(v) => line[x] = v,
-                    None => line[x] = self.supersample(x, y, aa, line[x]),
+                    Some(v) => *px = v,
+                    None => *px = self.supersample(x, y, aa, *px),
                 }
             }
             std::mem::swap(&mut top, &mut bottom);
@@ -234,12 +234,13 @@ pub fn homography_from_points(src: [DVec2; 4], dst: [DVec2; 4]) -> Option<DMat3>
             return None;
         }
         a.swap(col, piv);
-        for row in 0..8 {
+        let pivot = a[col];
+        for (row, line) in a.iter_mut().enumerate() {
             if row != col {
-                let f = a[row][col] / a[col][col];
+                let f = line[col] / pivot[col];
                 if f != 0.0 {
-                    for k in col..9 {
-                        a[row][k] -= f * a[col][k];
+                    for (x, p) in line[col..].iter_mut().zip(&pivot[col..]) {
+                        *x -= f * p;
                     }
                 }
             }

@@ -678,7 +678,7 @@ pub fn render(scene: &Scene) -> RenderedScene {
     }
     scene.lighting.apply(&mut buf, w, h);
     effects::gaussian_blur(&mut buf, w, h, scene.blur_sigma);
-    effects::add_noise(&mut buf, scene.noise_sigma, scene.seed ^ 0x6e6f_6973_65);
+    effects::add_noise(&mut buf, scene.noise_sigma, scene.seed ^ 0x6e_6f69_7365);
     let image = GrayImage::from_raw(cam.width, cam.height, effects::quantize(&buf))
         .expect("buffer has width × height pixels");
     RenderedScene {
@@ -890,8 +890,8 @@ mod tests {
         let scene = Scene::new().marker(MarkerPlacement::with_corners(g.clone(), quad));
         let out = scene.render();
         let t = &out.markers[0];
-        for i in 0..4 {
-            assert!(close(t.corners[i], quad[i], 1e-3));
+        for (c, q) in t.corners.iter().zip(quad) {
+            assert!(close(*c, q, 1e-3));
         }
         assert!(t.visible);
         // Every data cell centre shows that cell's colour.
