@@ -157,3 +157,27 @@ fn scene_writes_a_frame_and_its_truth() {
     // 0.2 m at 1.5 m: 123 px head-on, a little less turned by 30°.
     assert!(side > 100.0 && side < 123.0, "{side}");
 }
+
+#[test]
+fn scene_refuses_bad_numbers_with_a_clear_error() {
+    for (args, want) in [
+        (
+            &["--distance", "-1"][..],
+            "--distance must be a positive number of metres",
+        ),
+        (&["--noise", "nan"][..], "--noise must be between 0 and 100"),
+        (&["--size", "5x5"][..], "16 to 8192 pixels"),
+        (&["--offset", "1"][..], "write X,Y"),
+    ] {
+        let o = bin()
+            .args(["render", "scene"])
+            .args(args)
+            .arg("-o")
+            .arg(tmp("bad-scene.png"))
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}

@@ -74,7 +74,12 @@ pub struct SceneArgs {
     #[arg(long, default_value_t = 0.2)]
     marker_size: f64,
     /// Distance from the camera to the marker's centre along the optical axis, metres.
-    #[arg(long, default_value_t = 1.0, conflicts_with = "side_px")]
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        conflicts_with = "side_px",
+        allow_hyphen_values = true
+    )]
     distance: f64,
     /// Turn about the vertical axis, degrees (positive: right edge away).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
