@@ -6,6 +6,7 @@
 //!   and the exact image position of each marker's corners (the conventions are in its docs).
 //! - [`background`]: flat, clutter, a sheet of paper on a table, the television distractor, or
 //!   any image; [`effects`]: lighting, blur, noise, quantisation.
+//! - [`sheet`]: printable pages of several labelled markers (a mission's patterns).
 //!
 //! ```
 //! use hopdrone::render::{Background, MarkerPlacement, Scene};
