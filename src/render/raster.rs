@@ -36,20 +36,6 @@ impl Layer<'_> {
         }
     }
 
-    /// Fractional cell coordinates of image point `(x, y)`, or `None` when its ray misses the
-    /// plane in front of the camera.
-    #[inline]
-    fn cell_coords(&self, x: f64, y: f64) -> Option<(f64, f64)> {
-        let p = self.hinv * DVec3::new(x, y, 1.0);
-        if p.z <= 1e-12 {
-            return None;
-        }
-        Some((
-            (p.x / p.z - self.origin.x) / self.cell.x,
-            (p.y / p.z - self.origin.y) / self.cell.y,
-        ))
-    }
-
     /// Draws the layer over `buf` (row-major, `width × height`), blending edge pixels with what is
     /// already there. `aa` is the number of sub-samples per axis on edges (at least 1).
     pub fn draw(&self, buf: &mut [f32], width: usize, height: usize, aa: u32) {
@@ -85,7 +71,7 @@ impl Layer<'_> {
         for y in y0..y1 {
             fill_row(&mut bottom, y + 1);
             let line = &mut buf[y * width..(y + 1) * width];
-            for x in x0..x1 {
+            for (x, px) in line.iter_mut().enumerate().take(x1).skip(x0) {
                 let i = x - x0;
                 let corners = [top[i], top[i + 1], bottom[i], bottom[i + 1]];
                 let v = if corners[1] == corners[0]
@@ -99,8 +85,8 @@ impl Layer<'_> {
                 };
                 match v {
                     Some(v) if v.is_nan() => {}
-                    Some(v) => line[x] = v,
-                    None => line[x] = self.supersample(x, y, aa, line[x]),
+                    Some(v) => *px = v,
+                    None => *px = self.supersample(x, y, aa, *px),
                 }
             }
             std::mem::swap(&mut top, &mut bottom);
@@ -146,21 +132,32 @@ impl Layer<'_> {
         Some(first)
     }
 
+    /// Mean of `aa × aa` samples at the sub-cell centres of pixel `(x, y)`; samples that miss
+    /// the layer take the value underneath.
     fn supersample(&self, x: usize, y: usize, aa: usize, under: f32) -> f32 {
         let step = 1.0 / aa as f64;
+        // Homogeneous plane point of the first sample, stepped by homography columns.
+        let first = self.hinv * DVec3::new(x as f64 + 0.5 * step, y as f64 + 0.5 * step, 1.0);
+        let (dx, dy) = (self.hinv.x_axis * step, self.hinv.y_axis * step);
+        let (icx, icy) = (1.0 / self.cell.x, 1.0 / self.cell.y);
         let mut sum = 0.0f32;
-        for j in 0..aa {
-            let sy = y as f64 + (j as f64 + 0.5) * step;
-            for i in 0..aa {
-                let sx = x as f64 + (i as f64 + 0.5) * step;
-                let v = match self.cell_coords(sx, sy) {
-                    Some((u, v)) if u.abs() < 1e9 && v.abs() < 1e9 => {
-                        self.colour(fast_floor(u), fast_floor(v))
+        let mut row = first;
+        for _ in 0..aa {
+            let mut p = row;
+            for _ in 0..aa {
+                let mut v = f32::NAN;
+                if p.z > 1e-12 {
+                    let r = 1.0 / p.z;
+                    let u = (p.x * r - self.origin.x) * icx;
+                    let w = (p.y * r - self.origin.y) * icy;
+                    if u.abs() < 1e9 && w.abs() < 1e9 {
+                        v = self.colour(fast_floor(u), fast_floor(w));
                     }
-                    _ => f32::NAN,
-                };
+                }
                 sum += if v.is_nan() { under } else { v };
+                p += dx;
             }
+            row += dy;
         }
         sum / (aa * aa) as f32
     }
@@ -237,12 +234,13 @@ pub fn homography_from_points(src: [DVec2; 4], dst: [DVec2; 4]) -> Option<DMat3>
             return None;
         }
         a.swap(col, piv);
-        for row in 0..8 {
+        let pivot = a[col];
+        for (row, line) in a.iter_mut().enumerate() {
             if row != col {
-                let f = a[row][col] / a[col][col];
+                let f = line[col] / pivot[col];
                 if f != 0.0 {
-                    for k in col..9 {
-                        a[row][k] -= f * a[col][k];
+                    for (x, p) in line[col..].iter_mut().zip(&pivot[col..]) {
+                        *x -= f * p;
                     }
                 }
             }
