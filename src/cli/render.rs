@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context};
 use glam::Vec2;
+use hopdrone::render::sheet::{sheet_png, sheet_svg, SheetItem, SheetLayout};
 use hopdrone::render::{
     marker::{marker_svg, png_with_resolution, printable_marker},
     Background, Camera, Lighting, MarkerPlacement, Scene,
@@ -18,6 +19,33 @@ pub enum Command {
     Marker(MarkerArgs),
     /// Render a camera frame with one marker and print its ground-truth corners as JSON.
     Scene(SceneArgs),
+    /// Draw every marker of a mission on printable pages, labelled with its name and commands.
+    Sheet(SheetArgs),
+}
+
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Paper {
+    A4,
+    Letter,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SheetArgs {
+    /// Mission file (TOML); the built-in default when omitted.
+    #[arg(long)]
+    mission: Option<PathBuf>,
+    /// Outer edge of each marker's black border on paper, millimetres.
+    #[arg(long, default_value_t = 150.0)]
+    size_mm: f64,
+    /// Paper size.
+    #[arg(long, value_enum, default_value_t = Paper::A4)]
+    paper: Paper,
+    /// Resolution of PNG pages.
+    #[arg(long, default_value_t = 150.0)]
+    dpi: f64,
+    /// Output: NAME.svg or NAME.png; several pages become NAME-1.svg, NAME-2.svg, ….
+    #[arg(short, long)]
+    output: PathBuf,
 }
 
 #[derive(clap::Args, Debug)]
@@ -164,7 +192,91 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
     match command {
         Command::Marker(a) => run_marker(a),
         Command::Scene(a) => run_scene(a),
+        Command::Sheet(a) => run_sheet(a),
     }
+}
+
+/// `dir/stem.ext` for one page, `dir/stem-N.ext` for several.
+fn page_path(output: &Path, page: usize, pages: usize) -> PathBuf {
+    if pages == 1 {
+        return output.to_path_buf();
+    }
+    let stem = output
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("sheet");
+    output.with_file_name(format!("{stem}-{}.{}", page + 1, extension(output)))
+}
+
+fn run_sheet(a: SheetArgs) -> anyhow::Result<ExitCode> {
+    let mission = super::mission::load(a.mission.as_deref())?;
+    let items: Vec<SheetItem> = mission
+        .patterns
+        .patterns
+        .iter()
+        .zip(&mission.bindings)
+        .map(|(p, b)| SheetItem {
+            grid: p.grid.clone(),
+            title: p.name.clone(),
+            caption: if b.commands.is_empty() {
+                "(flies nothing)".to_string()
+            } else {
+                b.commands
+                    .iter()
+                    .map(|c| c.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            },
+        })
+        .collect();
+    let layout = match a.paper {
+        Paper::A4 => SheetLayout::a4(a.size_mm),
+        Paper::Letter => SheetLayout::letter(a.size_mm),
+    };
+    let ext = extension(&a.output);
+    let files: Vec<(PathBuf, Vec<u8>)> = match ext.as_str() {
+        "svg" => {
+            let pages = sheet_svg(&items, &layout)?;
+            let n = pages.len();
+            pages
+                .into_iter()
+                .enumerate()
+                .map(|(i, s)| (page_path(&a.output, i, n), s.into_bytes()))
+                .collect()
+        }
+        "png" => {
+            if !(a.dpi.is_finite() && (30.0..=1200.0).contains(&a.dpi)) {
+                bail!("--dpi must be 30 to 1200 (got {})", a.dpi);
+            }
+            let pages = sheet_png(&items, &layout, a.dpi)?;
+            let n = pages.len();
+            let ppm = (a.dpi / 0.0254).round() as u32;
+            pages
+                .iter()
+                .enumerate()
+                .map(|(i, img)| {
+                    let bytes = png_with_resolution(img, ppm).context("cannot encode the PNG")?;
+                    Ok((page_path(&a.output, i, n), bytes))
+                })
+                .collect::<anyhow::Result<_>>()?
+        }
+        other => bail!(
+            "cannot tell the format of {} (extension '{other}'): name it .png or .svg",
+            a.output.display()
+        ),
+    };
+    for (path, bytes) in &files {
+        std::fs::write(path, bytes).with_context(|| format!("cannot write {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    println!(
+        "{} markers of mission '{}' on {} page(s), border {} mm: print at actual size",
+        items.len(),
+        mission.name,
+        files.len(),
+        a.size_mm
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn parse_bits(grid: GridSize, bits: &str) -> anyhow::Result<BitGrid> {

@@ -30,7 +30,7 @@ pub struct SheetLayout {
     pub marker_mm: f64,
     /// Minimum white space around a marker, in cells of that marker.
     pub quiet_cells: u32,
-    /// Height reserved under each marker for its two label lines.
+    /// Height reserved for the two label lines, below the marker's quiet zone.
     pub label_mm: f64,
 }
 
@@ -88,7 +88,8 @@ pub fn layout(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<(usize, f64, f
         .map(|i| l.marker_h_mm(&i.grid))
         .fold(0.0, f64::max);
     let pitch_x = l.marker_mm + gap;
-    let pitch_y = mh + l.label_mm + gap;
+    // The label is ink: it sits below the quiet zone, and another quiet zone follows it.
+    let pitch_y = mh + gap + l.label_mm + gap;
     let usable_w = l.page_w_mm - 2.0 * l.margin_mm;
     let usable_h = l.page_h_mm - 2.0 * l.margin_mm;
     let cols = ((usable_w + gap) / pitch_x).floor() as usize;
@@ -163,7 +164,7 @@ pub fn sheet_svg(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<String>, Sh
                 s,
                 r##"<path fill="#000" shape-rendering="crispEdges" d="{d}"/>"##
             );
-            let ty = y + l.marker_h_mm(g);
+            let ty = y + l.marker_h_mm(g) + l.gap_mm(g);
             let _ = writeln!(
                 s,
                 r##"<text x="{x:.3}" y="{:.3}" font-family="sans-serif" font-size="5" font-weight="bold">{}</text>"##,
@@ -214,7 +215,7 @@ pub fn sheet_png(
                     }
                 }
             }
-            let ty = y + l.marker_h_mm(g);
+            let ty = y + l.marker_h_mm(g) + l.gap_mm(g);
             let big = (px(4.5) / 8.0).round().max(1.0) as u32;
             let small = (px(3.0) / 8.0).round().max(1.0) as u32;
             draw_text(
@@ -309,7 +310,7 @@ mod tests {
                         continue;
                     }
                     let apart_x = (a.1 - b.1).abs() >= marker_mm + gap - 1e-9;
-                    let apart_y = (a.2 - b.2).abs() >= marker_mm + l.label_mm + gap - 1e-9;
+                    let apart_y = (a.2 - b.2).abs() >= marker_mm + 2.0 * gap + l.label_mm - 1e-9;
                     assert!(apart_x || apart_y, "{marker_mm} mm: {a:?} overlaps {b:?}");
                 }
             }
@@ -351,8 +352,15 @@ mod tests {
             }
         }
         assert_eq!(at(0.0, 0.0), 0, "border is black");
-        // The label is drawn below the marker.
-        let below = (y + 120.0 + 2.0) * 100.0 / 25.4;
+        // The quiet zone below the marker is blank; the label follows it.
+        let quiet_top = (y + 120.0) * 100.0 / 25.4 + 1.0;
+        let quiet_end = (y + 120.0 + 2.0 * cell) * 100.0 / 25.4 - 1.0;
+        let stray = (quiet_top as u32..quiet_end as u32)
+            .flat_map(|yy| (0..img.width()).map(move |xx| (xx, yy)))
+            .filter(|&(xx, yy)| img.get_pixel(xx, yy).0[0] == 0)
+            .count();
+        assert_eq!(stray, 0, "ink in the quiet zone");
+        let below = (y + 120.0 + 2.0 * cell + 2.0) * 100.0 / 25.4;
         let ink = (below as u32..(below + 30.0) as u32)
             .flat_map(|yy| (0..img.width()).map(move |xx| (xx, yy)))
             .filter(|&(xx, yy)| img.get_pixel(xx, yy).0[0] == 0)
