@@ -526,3 +526,25 @@ fn bad_configuration_is_refused() {
     let e = Simulator::start(cfg, Scenario::builtin()).err().unwrap();
     assert!(e.to_string().contains("--port"), "{e}");
 }
+
+#[test]
+fn state_packet_loss_is_injected() {
+    let count = |loss: f64| {
+        let l = listener();
+        let mut sc = Scenario::builtin();
+        sc.faults.loss = loss;
+        // 100 ms simulated at ×5: a packet every 20 ms.
+        let s = sim(5.0, l.local_addr().port(), sc);
+        let c = client(&s);
+        c.enter_sdk_mode().unwrap();
+        std::thread::sleep(Duration::from_millis(600));
+        l.stats().packets
+    };
+    let all = count(0.0);
+    let half = count(0.5);
+    assert!(all >= 15, "{all}");
+    assert!(
+        (half as f64) > all as f64 * 0.2 && (half as f64) < all as f64 * 0.8,
+        "{half} of {all} with 50 % loss"
+    );
+}

@@ -4,6 +4,12 @@
 //! - [`reply::Reply`]: `ok`, `error …`, values.
 //! - [`state::State`] and [`state::StateListener`]: telemetry from UDP 8890.
 //! - [`client::Client`]: one command in flight, movements never re-sent, keep-alive, safe landing.
+//! - [`sim::Simulator`]: a Tello on loopback speaking the same protocol, with a pose model,
+//!   state packets, auto-land, fault injection, a record, and (with [`sim::video`]) H.264 video
+//!   of its camera view.
+//!
+//! Every network test uses 127.0.0.1; only a user pointing the client at a real drone
+//! (192.168.10.1 by default) sends anything elsewhere.
 
 pub mod client;
 pub mod command;
