@@ -119,7 +119,8 @@ pub struct LightingSpec {
     pub gain: f64,
     /// Added to intensities, in 0..255 units.
     pub offset: f64,
-    /// Linear brightness change across the image per image width, (x, y), in 0..255 units.
+    /// Relative gain change per pixel along image x and y, from the image centre (as
+    /// `render::Lighting`), e.g. 0.0005 makes the right edge 24 % brighter at 960 px.
     pub gradient: [f64; 2],
 }
 
