@@ -46,6 +46,8 @@ pub struct DecoderStats {
     pub recoveries: u64,
     /// The most recent decoder complaint, for logs and reports.
     pub last_error: Option<String>,
+    /// Time spent in openh264 and copying luma out: the decoder's share of the frame budget.
+    pub busy: std::time::Duration,
 }
 
 /// An openh264 decoder that hands out luma frames and counts what it could not decode.
@@ -218,7 +220,8 @@ impl Decoder {
             return Ok(None);
         }
 
-        match self.inner.decode(&self.buf) {
+        let started = std::time::Instant::now();
+        let result = match self.inner.decode(&self.buf) {
             Ok(Some(yuv)) => {
                 let img = luma_to_gray(&yuv);
                 match img {
@@ -246,7 +249,9 @@ impl Decoder {
                 }
                 Ok(None)
             }
-        }
+        };
+        self.stats.busy += started.elapsed();
+        result
     }
 
     fn fail(&mut self, why: String) {
