@@ -10,6 +10,7 @@ use imageproc::contours::{BorderType, Contour};
 /// Contours of the binary image plus, for each, how many contours have it as parent.
 #[derive(Debug, Default, Clone)]
 pub struct ContourSet {
+    /// As `imageproc` returns them (points are pixel indices, `parent` indexes this vector).
     pub contours: Vec<Contour<i32>>,
     /// `children[i]` = number of contours whose `parent` is `i`.
     pub children: Vec<usize>,

@@ -13,7 +13,8 @@ use super::homography::Homography;
 use super::sample::bilinear;
 use crate::grid::{BitGrid, GridSize};
 
-/// How cells are sampled and judged.
+/// How cells are sampled and judged: the decoding fields of
+/// [`DetectorConfig`](super::DetectorConfig), which documents each.
 #[derive(Debug, Clone, Copy)]
 pub struct DecodeParams {
     pub patch_half_cells: f32,
@@ -94,6 +95,7 @@ pub struct Plane {
 }
 
 impl Plane {
+    /// The level at marker coordinates `(u, v)` (cells).
     pub fn at(&self, u: f32, v: f32) -> f32 {
         self.a + self.b * u + self.c * v
     }

@@ -152,6 +152,7 @@ impl Clone for Detector {
 }
 
 impl Detector {
+    /// A detector for `cfg` (buffers grow on the first frame and are reused after).
     pub fn new(cfg: DetectorConfig) -> Self {
         Detector {
             cfg,
@@ -159,6 +160,7 @@ impl Detector {
         }
     }
 
+    /// The configuration in use (for example to learn the grid size to expect).
     pub fn config(&self) -> &DetectorConfig {
         &self.cfg
     }

@@ -24,7 +24,8 @@ pub struct Quad {
     pub children: usize,
 }
 
-/// Limits a quad must meet, in pixels of the search image.
+/// Limits a quad must meet, in pixels of the search image (from the quad fields of
+/// [`DetectorConfig`](super::DetectorConfig), scaled to that image).
 #[derive(Debug, Clone, Copy)]
 pub struct QuadLimits {
     pub min_side: f32,

@@ -11,7 +11,8 @@ use image::GrayImage;
 
 use super::sample::bilinear;
 
-/// How to search for the edge of each side.
+/// How to search for the edge of each side (see the `refine_*` fields of
+/// [`DetectorConfig`](super::DetectorConfig)).
 #[derive(Debug, Clone, Copy)]
 pub struct RefineParams {
     /// Search half-range along the normal, in pixels.
