@@ -132,6 +132,12 @@ fn human_summary_grid_option_and_debug_images() {
         .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["detections"].as_array().unwrap().len(), 0);
+    // An empty folder is an error (nothing to do is a mistake), named.
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = hopdrone().arg("detect").arg(&empty).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no PNG or JPEG"));
     // A missing file is named.
     let out = hopdrone()
         .args(["detect", "/nonexistent/x.png"])

@@ -48,6 +48,12 @@ pub fn expand_paths(paths: &[PathBuf]) -> Vec<Result<PathBuf, (PathBuf, anyhow::
                         .filter(|f| f.is_file() && is_image_name(f))
                         .collect();
                     files.sort();
+                    if files.is_empty() {
+                        out.push(Err((
+                            p.clone(),
+                            anyhow::anyhow!("folder holds no PNG or JPEG files"),
+                        )));
+                    }
                     out.extend(files.into_iter().map(Ok));
                 }
                 Err(e) => out.push(Err((
