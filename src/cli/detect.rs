@@ -74,13 +74,11 @@ pub type Frames = Box<dyn Iterator<Item = anyhow::Result<GrayImage>>>;
 
 /// Opens one input as frames (an image file is a single frame).
 pub fn open_frames(path: &Path) -> anyhow::Result<Frames> {
+    if !path.exists() {
+        anyhow::bail!("no such file or folder");
+    }
     let img = image::open(path)
-        .with_context(|| {
-            format!(
-                "cannot read '{}' as an image: give a PNG or JPEG file, or a folder of them",
-                path.display()
-            )
-        })?
+        .context("not a readable image: give a PNG or JPEG file, or a folder of them")?
         .into_luma8();
     Ok(Box::new(std::iter::once(Ok(img))))
 }
