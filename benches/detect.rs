@@ -50,7 +50,26 @@ fn median(mut v: Vec<Duration>) -> f64 {
     v[v.len() / 2].as_secs_f64() * 1e3
 }
 
+/// CPU time this thread has run, from Linux's schedstat (ns); `None` elsewhere. On a shared
+/// machine it excludes the time other processes held the core, unlike wall-clock medians.
+fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
 fn print_stages(name: &str, det: &Detector, img: &GrayImage) {
+    if let Some(t0) = thread_cpu_ns() {
+        const N: u64 = 300;
+        for _ in 0..N {
+            std::hint::black_box(det.detect(img));
+        }
+        if let Some(t1) = thread_cpu_ns() {
+            println!(
+                "{name}: mean CPU time per call {:.3} ms over {N} calls",
+                (t1 - t0) as f64 / N as f64 / 1e6
+            );
+        }
+    }
     let runs: Vec<StageTimes> = (0..200).map(|_| det.detect_timed(img).1).collect();
     let col = |f: fn(&StageTimes) -> Duration| median(runs.iter().map(f).collect());
     println!(

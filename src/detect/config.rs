@@ -51,6 +51,9 @@ pub struct DetectorConfig {
     /// Stage 5. Edge points are searched along each side's normal up to this fraction of a cell
     /// on either side of the first estimate. Default 0.6.
     pub refine_search_cells: f32,
+    /// Refinement passes: 1, or 2 to re-search close to the first pass's lines (a little more
+    /// accurate under heavy blur, ~40 % more refinement time). Default 1.
+    pub refine_passes: usize,
     /// Edge points sampled per side (spread over its middle 80 %). Default 24.
     pub refine_samples: usize,
     /// Minimum fraction of a side's samples that must show an edge for the refinement to be
@@ -96,6 +99,7 @@ impl Default for DetectorConfig {
             max_side_ratio: 4.0,
             min_children: 1,
             refine_search_cells: 0.6,
+            refine_passes: 1,
             refine_samples: 24,
             refine_min_inliers: 0.5,
             patch_half_cells: 0.25,

@@ -156,25 +156,37 @@ pub fn decode(
     s.border.clear();
     s.quiet.clear();
     let lo_r = if prm.require_quiet_zone { -1 } else { 0 };
+    let mean_at = |c: i32, r: i32| {
+        let (u, v) = (c as f32 + 0.5, r as f32 + 0.5);
+        (
+            u,
+            v,
+            patch_mean(img, h, u, v, prm.patch_half_cells, prm.patch_samples),
+        )
+    };
+    // The rings first (border, quiet zone): most non-markers fail there, before any data cell.
     for r in lo_r..hgt - lo_r {
         for c in lo_r..w - lo_r {
-            let (u, v) = (c as f32 + 0.5, r as f32 + 0.5);
-            let m = patch_mean(img, h, u, v, prm.patch_half_cells, prm.patch_samples);
-            let e = (u, v, m);
             if r < 0 || c < 0 || r >= hgt || c >= w {
-                s.quiet.push(e);
+                s.quiet.push(mean_at(c, r));
             } else if r == 0 || c == 0 || r == hgt - 1 || c == w - 1 {
-                s.border.push(e);
-            } else {
-                s.data.push(e);
+                s.border.push(mean_at(c, r));
             }
         }
     }
+    let sample_data = |data: &mut Vec<(f32, f32, f32)>| {
+        for r in 1..hgt - 1 {
+            for c in 1..w - 1 {
+                data.push(mean_at(c, r));
+            }
+        }
+    };
     let min = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::INFINITY, f32::min);
     let max = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::NEG_INFINITY, f32::max);
     let (dark, light) = if prm.require_quiet_zone {
         (Plane::fit(&s.border), Plane::fit(&s.quiet))
     } else {
+        sample_data(&mut s.data);
         let lo = min(&s.data).min(min(&s.border));
         let hi = max(&s.data);
         (
@@ -220,6 +232,9 @@ pub fn decode(
             return Err(Reject::QuietZoneNotLight);
         }
         margin = margin.min(z);
+    }
+    if prm.require_quiet_zone {
+        sample_data(&mut s.data);
     }
     let mut bits = Vec::with_capacity(s.data.len());
     for e in &s.data {

@@ -285,7 +285,7 @@ impl Detector {
                     .max(df + 1.0),
                 (0.3 * cell).clamp(1.0, 3.0),
             ];
-            for search_px in passes {
+            for &search_px in passes.iter().take(cfg.refine_passes.clamp(1, 2)) {
                 let rp = refine::RefineParams {
                     search: search_px,
                     samples: cfg.refine_samples,
