@@ -1,2 +1,14 @@
 //! From frames to flight: missions, voting over frames, and the safe flight loop. The only module
 //! that knows every stage.
+
+pub mod vote;
+
+pub use vote::{VoteConfig, Voter};
+pub mod mission;
+
+pub use mission::{Binding, Mission, MissionError};
+pub mod flight;
+pub mod perceive;
+
+pub use flight::{fly, Event, FlightConfig, FlightError, FlightReport, Observer, Outcome};
+pub use perceive::{FrameOutcome, Perception, Sighting};
