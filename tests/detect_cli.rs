@@ -137,7 +137,7 @@ fn human_summary_grid_option_and_debug_images() {
     std::fs::create_dir_all(&empty).unwrap();
     let out = hopdrone().arg("detect").arg(&empty).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no PNG or JPEG"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no PNG, JPEG or .h264"));
     // A missing file is named.
     let out = hopdrone()
         .args(["detect", "/nonexistent/x.png"])
@@ -146,4 +146,38 @@ fn human_summary_grid_option_and_debug_images() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.png"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn h264_files_are_read_frame_by_frame() {
+    let clip = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("testdata/markers-baseline.h264");
+    let out = hopdrone()
+        .args(["detect", "--json"])
+        .arg(&clip)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 24);
+    for (i, f) in lines.iter().enumerate() {
+        assert_eq!(f["frame"].as_u64(), Some(i as u64));
+        assert_eq!(f["detections"].as_array().unwrap().len(), 2, "frame {i}");
+    }
+    // An unsupported stream is a clear, named failure.
+    let high = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("testdata/markers-high.h264");
+    let out = hopdrone().arg("detect").arg(&high).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("markers-high.h264") && err.contains("High"),
+        "{err}"
+    );
 }

@@ -12,7 +12,7 @@ use image::GrayImage;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Image files (PNG, JPEG) or folders of them (read in name order).
+    /// Image files (PNG, JPEG), Annex-B .h264 files, or folders of them (read in name order).
     #[arg(required = true, value_name = "PATH")]
     pub paths: Vec<PathBuf>,
     /// Data cells of the markers to read, ROWSxCOLS (the black border not counted).
@@ -26,13 +26,18 @@ pub struct Args {
     pub debug_dir: Option<PathBuf>,
 }
 
-/// File extensions taken from folders.
+/// File extensions taken from folders: images, and H.264 streams.
 const IMAGE_EXTS: [&str; 3] = ["png", "jpg", "jpeg"];
+const VIDEO_EXTS: [&str; 3] = ["h264", "264", "h26l"];
 
-fn is_image_name(p: &Path) -> bool {
+fn ext_in(p: &Path, exts: &[&str]) -> bool {
     p.extension()
         .and_then(|e| e.to_str())
-        .is_some_and(|e| IMAGE_EXTS.contains(&e.to_ascii_lowercase().as_str()))
+        .is_some_and(|e| exts.contains(&e.to_ascii_lowercase().as_str()))
+}
+
+fn is_input_name(p: &Path) -> bool {
+    ext_in(p, &IMAGE_EXTS) || ext_in(p, &VIDEO_EXTS)
 }
 
 /// Expands folders into their image files, sorted by name; files are kept as given.
@@ -45,13 +50,13 @@ pub fn expand_paths(paths: &[PathBuf]) -> Vec<Result<PathBuf, (PathBuf, anyhow::
                 Ok(rd) => {
                     let mut files: Vec<PathBuf> = rd
                         .filter_map(|e| e.ok().map(|e| e.path()))
-                        .filter(|f| f.is_file() && is_image_name(f))
+                        .filter(|f| f.is_file() && is_input_name(f))
                         .collect();
                     files.sort();
                     if files.is_empty() {
                         out.push(Err((
                             p.clone(),
-                            anyhow::anyhow!("folder holds no PNG or JPEG files"),
+                            anyhow::anyhow!("folder holds no PNG, JPEG or .h264 files"),
                         )));
                     }
                     out.extend(files.into_iter().map(Ok));
@@ -68,19 +73,43 @@ pub fn expand_paths(paths: &[PathBuf]) -> Vec<Result<PathBuf, (PathBuf, anyhow::
     out
 }
 
-/// A sequence of grey frames from one input. The only place that knows input formats, so that
-/// the video module's `.h264` source can be plugged in here.
-pub type Frames = Box<dyn Iterator<Item = anyhow::Result<GrayImage>>>;
+/// A sequence of grey frames from one input, each with its index in that input. An `Err` item
+/// concerns one frame; the frames after it still come.
+pub type Frames = Box<dyn Iterator<Item = anyhow::Result<(u64, GrayImage)>>>;
 
-/// Opens one input as frames (an image file is a single frame).
+/// Opens one input as frames: an image file is a single frame, an Annex-B `.h264` file is
+/// decoded picture by picture (`video::source`). The only place that knows input formats.
 pub fn open_frames(path: &Path) -> anyhow::Result<Frames> {
     if !path.exists() {
         anyhow::bail!("no such file or folder");
     }
+    if ext_in(path, &VIDEO_EXTS) {
+        use hopdrone::video::source::{FrameSource, H264FileSource};
+        let mut src = H264FileSource::open(path)?;
+        // A broken stream could fail on every call; give up after this many errors in a row.
+        const MAX_ERRORS_IN_A_ROW: u32 = 50;
+        let mut errors = 0;
+        return Ok(Box::new(std::iter::from_fn(move || {
+            if errors >= MAX_ERRORS_IN_A_ROW {
+                return None;
+            }
+            match src.next_frame() {
+                Ok(Some(f)) => {
+                    errors = 0;
+                    Some(Ok((f.index, f.image)))
+                }
+                Ok(None) => None,
+                Err(e) => {
+                    errors += 1;
+                    Some(Err(anyhow::Error::new(e)))
+                }
+            }
+        })));
+    }
     let img = image::open(path)
-        .context("not a readable image: give a PNG or JPEG file, or a folder of them")?
+        .context("not a readable image: give a PNG or JPEG file, an .h264 file, or a folder")?
         .into_luma8();
-    Ok(Box::new(std::iter::once(Ok(img))))
+    Ok(Box::new(std::iter::once(Ok((0, img)))))
 }
 
 #[derive(serde::Serialize)]
@@ -95,7 +124,7 @@ struct JsonDetection {
 #[derive(serde::Serialize)]
 struct JsonFrame<'a> {
     source: &'a str,
-    frame: usize,
+    frame: u64,
     width: u32,
     height: u32,
     detections: Vec<JsonDetection>,
@@ -115,7 +144,7 @@ fn json_detection(d: &Detection) -> JsonDetection {
 /// One JSON line for a frame (the stable wire format of `hopdrone detect --json`).
 pub fn frame_json(
     source: &str,
-    frame: usize,
+    frame: u64,
     img: &GrayImage,
     dets: &[Detection],
     detect_ms: f64,
@@ -134,7 +163,7 @@ pub fn frame_json(
 fn write_debug(
     dir: &Path,
     path: &Path,
-    frame: usize,
+    frame: u64,
     det: &Detector,
     img: &GrayImage,
 ) -> anyhow::Result<()> {
@@ -188,11 +217,11 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
             }
         };
         let source = path.display().to_string();
-        for (index, frame) in frames.enumerate() {
-            let img = match frame {
-                Ok(img) => img,
+        for frame in frames {
+            let (index, img) = match frame {
+                Ok(f) => f,
                 Err(e) => {
-                    report(&path, e.context(format!("frame {index}")));
+                    report(&path, e);
                     continue;
                 }
             };
