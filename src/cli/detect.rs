@@ -171,7 +171,7 @@ fn write_debug(
         .with_context(|| format!("cannot create debug folder '{}'", dir.display()))?;
     let (dets, _, trace) = det.detect_traced(img);
     let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("frame");
-    for (name, pic) in debug::stage_images(img, &trace, &dets, det.config().grid) {
+    for (name, pic) in debug::stage_images(img, &trace, &dets) {
         let out = dir.join(format!("{stem}-{frame:04}-{name}.png"));
         pic.save(&out)
             .with_context(|| format!("cannot write '{}'", out.display()))?;

@@ -6,7 +6,6 @@ use image::{DynamicImage, GrayImage, Rgb, RgbImage};
 use super::homography::Homography;
 use super::sample::bilinear;
 use super::{Detection, Trace};
-use crate::grid::GridSize;
 
 fn put(img: &mut RgbImage, x: i64, y: i64, c: Rgb<u8>) {
     if x >= 0 && y >= 0 && (x as u32) < img.width() && (y as u32) < img.height() {
@@ -58,7 +57,6 @@ pub fn stage_images(
     img: &GrayImage,
     trace: &Trace,
     dets: &[Detection],
-    grid: GridSize,
 ) -> Vec<(String, DynamicImage)> {
     // Grey stages stay grey (smaller files); drawn-on stages are colour.
     let mut out: Vec<(String, DynamicImage)> = vec![
@@ -94,7 +92,7 @@ pub fn stage_images(
         out.push((format!("6-rectified-{n}"), rectified(img, d).into()));
         out.push((
             format!("7-grid-{n}"),
-            DynamicImage::ImageLuma8(grid_picture(d, grid)),
+            DynamicImage::ImageLuma8(grid_picture(d)),
         ));
     }
     out
@@ -126,7 +124,7 @@ pub fn rectified(img: &GrayImage, d: &Detection) -> RgbImage {
 }
 
 /// The decoded bits drawn as a clean marker (border included), 16 px per cell.
-pub fn grid_picture(d: &Detection, _grid: GridSize) -> GrayImage {
+pub fn grid_picture(d: &Detection) -> GrayImage {
     const PX: u32 = 16;
     let (w, h) = (d.cols as u32 + 2, d.rows as u32 + 2);
     GrayImage::from_fn(w * PX, h * PX, |x, y| {
