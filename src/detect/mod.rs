@@ -152,6 +152,7 @@ impl Clone for Detector {
 }
 
 impl Detector {
+    /// A detector for `cfg` (buffers grow on the first frame and are reused after).
     pub fn new(cfg: DetectorConfig) -> Self {
         Detector {
             cfg,
@@ -159,6 +160,7 @@ impl Detector {
         }
     }
 
+    /// The configuration in use (for example to learn the grid size to expect).
     pub fn config(&self) -> &DetectorConfig {
         &self.cfg
     }
@@ -283,7 +285,7 @@ impl Detector {
                     .max(df + 1.0),
                 (0.3 * cell).clamp(1.0, 3.0),
             ];
-            for search_px in passes {
+            for &search_px in passes.iter().take(cfg.refine_passes.clamp(1, 2)) {
                 let rp = refine::RefineParams {
                     search: search_px,
                     samples: cfg.refine_samples,
