@@ -1,4 +1,5 @@
-//! `hopdrone detect PATH...`: find markers in image files and folders of images.
+//! `hopdrone detect PATH...`: find markers in image files, folders of images and .h264 files,
+//! and with `--patterns`, say which pattern each is.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -7,6 +8,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use hopdrone::detect::{debug, Detection, Detector, DetectorConfig};
+use hopdrone::hopfield::{PatternSet, Recognition, Recognizer, RecognizerConfig};
 use hopdrone::GridSize;
 use image::GrayImage;
 
@@ -24,6 +26,11 @@ pub struct Args {
     /// Write the stage images of every frame (PNG) into this folder.
     #[arg(long, value_name = "DIR")]
     pub debug_dir: Option<PathBuf>,
+    /// Recognise each marker against this pattern file (`builtin` for the built-in set): adds
+    /// "pattern", "rotation" and "distance", and corners start from the printed top-left.
+    /// The grid size comes from the file.
+    #[arg(long, value_name = "FILE")]
+    pub patterns: Option<PathBuf>,
 }
 
 /// File extensions taken from folders: images, and H.264 streams.
@@ -119,6 +126,65 @@ struct JsonDetection {
     rows: usize,
     cols: usize,
     margin: f32,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    recognition: Option<JsonRecognition>,
+}
+
+/// Present with `--patterns`; all null for a marker that is none of the patterns.
+#[derive(serde::Serialize)]
+struct JsonRecognition {
+    pattern: Option<String>,
+    rotation: Option<u32>,
+    distance: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rejected: Option<String>,
+}
+
+/// A detection and, with `--patterns`, what it was recognised as (the detection then in the
+/// printed orientation).
+pub struct Seen {
+    pub detection: Detection,
+    pub recognition: Option<Recognition>,
+}
+
+fn seen(d: Detection, recognizer: Option<&Recognizer>) -> Seen {
+    let Some(r) = recognizer else {
+        return Seen {
+            detection: d,
+            recognition: None,
+        };
+    };
+    let rec = r.recognize(&d.bits);
+    let detection = match rec.known() {
+        Some((_, k)) => d.rotated_to_print(k),
+        None => d,
+    };
+    Seen {
+        detection,
+        recognition: Some(rec),
+    }
+}
+
+fn json_recognition(r: &Recognition) -> JsonRecognition {
+    match r {
+        Recognition::Known {
+            name,
+            rotation,
+            distance,
+            ..
+        } => JsonRecognition {
+            pattern: Some(name.to_string()),
+            rotation: Some(*rotation as u32 * 90),
+            distance: Some(*distance),
+            rejected: None,
+        },
+        Recognition::Unknown { reason } => JsonRecognition {
+            pattern: None,
+            rotation: None,
+            distance: None,
+            rejected: Some(reason.to_string()),
+        },
+    }
 }
 
 #[derive(serde::Serialize)]
@@ -131,8 +197,10 @@ struct JsonFrame<'a> {
     detect_ms: f64,
 }
 
-fn json_detection(d: &Detection) -> JsonDetection {
+fn json_detection(s: &Seen) -> JsonDetection {
+    let d = &s.detection;
     JsonDetection {
+        recognition: s.recognition.as_ref().map(json_recognition),
         corners: d.corners.map(|c| [c.x, c.y]),
         bits: d.bits.to_bit_string(),
         rows: d.rows,
@@ -146,7 +214,7 @@ pub fn frame_json(
     source: &str,
     frame: u64,
     img: &GrayImage,
-    dets: &[Detection],
+    dets: &[Seen],
     detect_ms: f64,
 ) -> String {
     let f = JsonFrame {
@@ -192,8 +260,23 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
 }
 
+fn load_patterns(path: &Path) -> anyhow::Result<PatternSet> {
+    if path == Path::new("builtin") {
+        return Ok(PatternSet::builtin());
+    }
+    Ok(PatternSet::load(path)?)
+}
+
 fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
-    let det = Detector::new(DetectorConfig::for_grid(args.grid));
+    let recognizer = match &args.patterns {
+        Some(p) => Some(Recognizer::new(
+            load_patterns(p)?,
+            RecognizerConfig::default(),
+        )?),
+        None => None,
+    };
+    let grid = recognizer.as_ref().map_or(args.grid, |r| r.set().size);
+    let det = Detector::new(DetectorConfig::for_grid(grid));
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut failed = 0usize;
@@ -226,8 +309,12 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
                 }
             };
             let t = Instant::now();
-            let dets = det.detect(&img);
+            let found = det.detect(&img);
             let ms = t.elapsed().as_secs_f64() * 1e3;
+            let dets: Vec<Seen> = found
+                .into_iter()
+                .map(|d| seen(d, recognizer.as_ref()))
+                .collect();
             if args.json {
                 writeln!(out, "{}", frame_json(&source, index, &img, &dets, ms))?;
             } else {
@@ -239,7 +326,8 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
                     dets.len(),
                     if dets.len() == 1 { "" } else { "s" }
                 )?;
-                for (i, d) in dets.iter().enumerate() {
+                for (i, s) in dets.iter().enumerate() {
+                    let d = &s.detection;
                     let c: Vec<String> = d
                         .corners
                         .iter()
@@ -254,6 +342,22 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
                         c.join(" "),
                         d.bits.to_bit_string()
                     )?;
+                    match &s.recognition {
+                        Some(Recognition::Known {
+                            name,
+                            rotation,
+                            distance,
+                            ..
+                        }) => writeln!(
+                            out,
+                            "     pattern '{name}', rotation {}°, {distance} bits off",
+                            *rotation as u32 * 90
+                        )?,
+                        Some(Recognition::Unknown { reason }) => {
+                            writeln!(out, "     no pattern: {reason}")?
+                        }
+                        None => {}
+                    }
                 }
             }
             if let Some(dir) = &args.debug_dir {
