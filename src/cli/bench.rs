@@ -1,8 +1,198 @@
+//! `hopdrone bench pilot`: the whole loop's costs on this machine, against the frame budget.
+//! (Per-stage speed is measured by criterion: `cargo bench --bench detect|hopfield|video|render`.)
+
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use hopdrone::pilot::flight::{median_p95, peak_rss_bytes};
+use hopdrone::pilot::link::{Demo, DemoConfig};
+use hopdrone::pilot::{Event, FlightConfig, FlightReport, Mission};
+use hopdrone::tello::sim::Scenario;
+use hopdrone::video::source::FrameSource;
 
 #[derive(clap::Subcommand, Debug)]
-pub enum Command {}
+pub enum Command {
+    /// Fly the simulator at 960×720 and report latency, per-frame costs and memory.
+    Pilot(PilotArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct PilotArgs {
+    /// Camera frames per second.
+    #[arg(long, default_value_t = 30)]
+    pub fps: u32,
+    /// Seconds of hovering in front of a marker after the course, to watch memory (600 for
+    /// the ten-minute check).
+    #[arg(long, default_value_t = 20)]
+    pub hover_seconds: u64,
+}
 
 pub fn run(command: Command) -> anyhow::Result<ExitCode> {
-    match command {}
+    match command {
+        Command::Pilot(a) => pilot(a),
+    }
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Resident memory now (Linux `VmRSS`).
+fn rss_now() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    Some(line.split_whitespace().nth(1)?.parse::<u64>().ok()? * 1024)
+}
+
+struct Phase {
+    report: FlightReport,
+    decode: Duration,
+    decoded: u64,
+    sim_work_us: u64,
+    sim_frames: u64,
+    rss: Vec<(Duration, u64)>,
+}
+
+fn fly(
+    mission: &Mission,
+    mut scenario: Scenario,
+    fps: u32,
+    limit: Option<Duration>,
+) -> anyhow::Result<Phase> {
+    Demo::resolve(mission, &mut scenario)?;
+    let demo = Demo::start(
+        scenario,
+        &DemoConfig {
+            time_scale: 1.0,
+            fps,
+            ..DemoConfig::default()
+        },
+    )?;
+    let cancel = AtomicBool::new(false);
+    let rss = Mutex::new(Vec::new());
+    let done = AtomicBool::new(false);
+    let report = std::thread::scope(|s| {
+        s.spawn(|| {
+            let start = Instant::now();
+            while !done.load(Ordering::SeqCst) {
+                if let Some(r) = rss_now() {
+                    rss.lock().unwrap().push((start.elapsed(), r));
+                }
+                if limit.is_some_and(|l| start.elapsed() > l) {
+                    cancel.store(true, Ordering::SeqCst);
+                }
+                std::thread::sleep(Duration::from_millis(500));
+            }
+        });
+        let r = demo.link.fly(
+            mission,
+            &cancel,
+            &FlightConfig::default(),
+            &mut |_: &Event| {},
+        );
+        done.store(true, Ordering::SeqCst);
+        r
+    })?;
+    let v = demo.link.video.stats();
+    let c = &demo.camera.counters;
+    let phase = Phase {
+        report,
+        decode: v.decoder.busy,
+        decoded: v.decoder.decoded,
+        sim_work_us: c.work_us.load(Ordering::Relaxed),
+        sim_frames: c.frames.load(Ordering::Relaxed),
+        rss: rss.into_inner().unwrap(),
+    };
+    demo.finish();
+    Ok(phase)
+}
+
+fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
+    let budget = 1000.0 / a.fps.max(1) as f64;
+    let mission = Mission::builtin();
+    println!(
+        "bench pilot: simulator and pilot in one process, 960x720 at {} fps, time scale 1",
+        a.fps
+    );
+    println!("course: the default mission…");
+    let course = fly(&mission, Scenario::builtin(), a.fps, None)?;
+    // Hover in front of a marker bound to nothing: every frame is decoded, detected and
+    // recognised, nothing fires.
+    let mut hover = Scenario::builtin();
+    let mut card = hover.markers[1].clone();
+    card.name = "spare-1".into();
+    card.hide_after = None;
+    hover.markers = vec![hover.markers[0].clone(), card];
+    println!(
+        "hover: {} s in front of an unbound marker…",
+        a.hover_seconds
+    );
+    let still = fly(
+        &mission,
+        hover,
+        a.fps,
+        Some(Duration::from_secs(a.hover_seconds)),
+    )?;
+
+    println!("--- results ---");
+    println!("outcome of the course: {:?}", course.report.outcome);
+    if let Some((m, p)) = median_p95(&course.report.latencies) {
+        println!(
+            "frame-to-command latency ({} commands): median {:.1} ms, p95 {:.1} ms",
+            course.report.latencies.len(),
+            ms(m),
+            ms(p)
+        );
+    }
+    let mut processing = course.report.processing.clone();
+    processing.extend_from_slice(&still.report.processing);
+    let decoded = course.decoded + still.decoded;
+    let decode_mean = ms(course.decode + still.decode) / decoded.max(1) as f64;
+    if let Some((m, p)) = median_p95(&processing) {
+        println!(
+            "pilot per frame: decode {decode_mean:.2} ms (mean) + detect and recognise {:.2} ms (median, p95 {:.2}) = {:.2} ms, {:.0} % of the {budget:.1} ms frame period",
+            ms(m),
+            ms(p),
+            decode_mean + ms(m),
+            (decode_mean + ms(m)) / budget * 100.0
+        );
+    }
+    let sim_frames = course.sim_frames + still.sim_frames;
+    let sim_ms = (course.sim_work_us + still.sim_work_us) as f64 / 1e3 / sim_frames.max(1) as f64;
+    println!(
+        "simulator per frame: render and encode {sim_ms:.2} ms, {:.0} % of the frame period ({sim_frames} frames)",
+        sim_ms / budget * 100.0
+    );
+    println!(
+        "frames: {} sent by the simulator, {} decoded, {} processed by the pilot",
+        sim_frames,
+        decoded,
+        processing.len()
+    );
+    if let Some(peak) = peak_rss_bytes() {
+        println!(
+            "peak resident memory (pilot and simulator together): {:.1} MB (target for the pilot alone: under 64 MB)",
+            peak as f64 / 1e6
+        );
+    }
+    let samples = &still.rss;
+    if samples.len() >= 4 {
+        // Skip the first quarter (start-up, first IDR), then compare the second quarter's
+        // average with the last quarter's.
+        let q = samples.len() / 4;
+        let avg =
+            |s: &[(Duration, u64)]| s.iter().map(|x| x.1 as f64).sum::<f64>() / s.len() as f64;
+        let early = avg(&samples[q..2 * q]);
+        let late = avg(&samples[3 * q..]);
+        let span = samples[samples.len() - 1].0.as_secs_f64() - samples[q].0.as_secs_f64();
+        println!(
+            "memory while hovering: {:.1} MB early, {:.1} MB late ({:+.2} MB over {span:.0} s)",
+            early / 1e6,
+            late / 1e6,
+            (late - early) / 1e6
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -142,6 +142,8 @@ impl Default for DemoConfig {
 pub struct Demo {
     pub link: Link,
     pub sim: Simulator,
+    /// The simulator's camera, with its render and encode counters.
+    pub camera: std::sync::Arc<RenderedVideo>,
 }
 
 /// The scenario names markers the mission does not know.
@@ -175,6 +177,7 @@ impl Demo {
     pub fn start(scenario: Scenario, cfg: &DemoConfig) -> Result<Demo, LinkError> {
         let lo = IpAddr::V4(Ipv4Addr::LOCALHOST);
         let (state, video) = Link::listen(lo, 0, 0, lo)?;
+        let camera = RenderedVideo::new(cfg.video);
         let sim = Simulator::start(
             SimConfig {
                 bind: lo,
@@ -183,7 +186,7 @@ impl Demo {
                 video_port: video.local_addr().port(),
                 time_scale: cfg.time_scale,
                 fps: cfg.fps,
-                video: Some(RenderedVideo::new(cfg.video)),
+                video: Some(camera.clone()),
                 ..SimConfig::default()
             },
             scenario,
@@ -196,6 +199,7 @@ impl Demo {
                 video,
             },
             sim,
+            camera,
         })
     }
 
