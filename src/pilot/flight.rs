@@ -288,6 +288,7 @@ pub fn fly(
                 }
                 Exec::Done { result, landed } => {
                     busy = false;
+                    tracing::info!(?result, landed, "sequence done");
                     if let Err(e) = result {
                         break 'flight Outcome::Aborted(format!("command failed: {e}"));
                     }
@@ -347,6 +348,14 @@ pub fn fly(
         report.frames += 1;
         let out = perception.observe(&frame.image);
         report.processing.push(out.detect + out.recognize);
+        tracing::debug!(
+            frame = frame.index,
+            markers = out.sightings.len(),
+            detect_ms = out.detect.as_secs_f64() * 1e3,
+            recognize_ms = out.recognize.as_secs_f64() * 1e3,
+            age_ms = frame.arrived.elapsed().as_secs_f64() * 1e3,
+            "frame"
+        );
         report_sightings(&out, frame.index, &perception, mission, observer);
         observer.frame(&frame, &out);
         let Some(p) = out.candidate else { continue };
@@ -357,6 +366,7 @@ pub fn fly(
         let commands = mission.commands(p);
         if let Some(why) = hold_reason(commands, client.is_airborne()) {
             // Not disarmed: it fires once it may (a move seen before take-off, say).
+            tracing::info!(frame = frame.index, pattern = %name, "held: {why}");
             observer.event(&Event::Held {
                 frame: frame.index,
                 name: name.clone(),
@@ -371,7 +381,14 @@ pub fn fly(
             name: name.clone(),
             commands: commands.iter().map(|c| c.to_string()).collect(),
         });
-        tracing::info!(frame = frame.index, pattern = %name, "firing");
+        tracing::info!(
+            frame = frame.index,
+            pattern = %name,
+            votes = perception.votes(p),
+            since_arrival_ms = frame.arrived.elapsed().as_secs_f64() * 1e3,
+            "firing {:?}",
+            commands.iter().map(|c| c.to_string()).collect::<Vec<_>>()
+        );
         if commands.is_empty() {
             continue;
         }
