@@ -137,7 +137,10 @@ fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
     )?;
 
     println!("--- results ---");
-    println!("outcome of the course: {:?}", course.report.outcome);
+    println!(
+        "outcome: course {:?}, hover {:?} after {} frames",
+        course.report.outcome, still.report.outcome, still.report.frames
+    );
     if let Some((m, p)) = median_p95(&course.report.latencies) {
         println!(
             "frame-to-command latency ({} commands): median {:.1} ms, p95 {:.1} ms",
