@@ -44,7 +44,7 @@ enum Command {
     /// Inspect missions.
     #[command(subcommand)]
     Mission(cli::mission::Command),
-    /// Measure the speed of each stage and print the results.
+    /// Measure the whole loop: latency, per-frame costs and memory (stages: cargo bench).
     #[command(subcommand)]
     Bench(cli::bench::Command),
 }
