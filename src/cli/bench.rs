@@ -86,12 +86,12 @@ fn fly(
                 std::thread::sleep(Duration::from_millis(500));
             }
         });
-        let r = demo.link.fly(
-            mission,
-            &cancel,
-            &FlightConfig::default(),
-            &mut |_: &Event| {},
-        );
+        // The bench decides how long to hover: no airborne limit.
+        let cfg = FlightConfig {
+            max_airborne: None,
+            ..FlightConfig::default()
+        };
+        let r = demo.link.fly(mission, &cancel, &cfg, &mut |_: &Event| {});
         done.store(true, Ordering::SeqCst);
         r
     })?;
