@@ -1,14 +1,16 @@
-//! Charts for the experiments (plotters, SVG): mean ± std bands, heat maps.
+//! Charts for the experiments (plotters): mean ± std bands, heat maps, as SVG or PNG.
 //!
-//! Only SVG is written. PNG would need plotters' bitmap backend plus a font rasteriser (its
-//! `ttf` feature links system font libraries; `ab_glyph` needs a bundled font file), and this
-//! crate keeps free of system libraries; any browser, or `rsvg-convert -o out.png out.svg`,
-//! turns the SVG into a PNG.
+//! Every chart is drawn once, generically over the plotters backend ([`Chart`]), and written by
+//! [`write_chart`] as SVG or PNG by the path's extension. PNG is rasterised by plotters' bitmap
+//! backend and encoded by the `image` crate; its text is drawn with the public-domain 8×8 bitmap
+//! font (`font8x8`) by [`PixelFontBackend`], because plotters' own text rendering needs system font
+//! libraries (`ttf`) and this crate links none.
 
 use std::path::Path;
 
 use anyhow::{anyhow, bail, Context};
 use plotters::coord::ranged1d::SegmentValue;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -41,19 +43,257 @@ const COLORS: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-/// Checks that a plot path can be written (SVG only), so commands can fail before the work.
-pub fn check_svg(path: &Path) -> anyhow::Result<()> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("svg") => Ok(()),
-        Some(e) if e.eq_ignore_ascii_case("png") => bail!(
-            "{}: PNG output is not built in (it would need system font libraries); \
-             write .svg instead and convert it, e.g. `rsvg-convert -o out.png out.svg`",
-            path.display()
-        ),
-        _ => bail!(
-            "{}: plots are written as SVG; give a path ending in .svg",
-            path.display()
-        ),
+/// The file formats charts are written in, chosen by the path's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlotFormat {
+    Svg,
+    Png,
+}
+
+impl PlotFormat {
+    /// The format for `path` (`.svg` or `.png`, any case), or an error saying which to give.
+    pub fn of(path: &Path) -> anyhow::Result<Self> {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("svg") => Ok(PlotFormat::Svg),
+            Some(e) if e.eq_ignore_ascii_case("png") => Ok(PlotFormat::Png),
+            _ => bail!(
+                "{}: plots are written as SVG or PNG; give a path ending in .svg or .png",
+                path.display()
+            ),
+        }
+    }
+
+    /// The file extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            PlotFormat::Svg => "svg",
+            PlotFormat::Png => "png",
+        }
+    }
+}
+
+/// Checks that a plot path has a format we write, so commands can fail before the work.
+pub fn check_plot_path(path: &Path) -> anyhow::Result<PlotFormat> {
+    PlotFormat::of(path)
+}
+
+/// A chart drawn the same way on any plotters backend, so SVG and PNG show the same picture.
+pub trait Chart {
+    /// Picture size in pixels.
+    fn size(&self) -> (u32, u32);
+    /// Draws the whole chart on `root` (already filled white); `path` is only for messages.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        path: &Path,
+    ) -> anyhow::Result<()>;
+}
+
+/// Writes `chart` to `path` as SVG or PNG by its extension.
+pub fn write_chart(path: &Path, chart: &impl Chart) -> anyhow::Result<()> {
+    let format = PlotFormat::of(path)?;
+    let size = chart.size();
+    let e = plot_err(path);
+    match format {
+        PlotFormat::Svg => {
+            let root = SVGBackend::new(path, size).into_drawing_area();
+            root.fill(&WHITE).map_err(&e)?;
+            chart.draw(&root, path)?;
+            root.present().map_err(&e)?;
+        }
+        PlotFormat::Png => {
+            let e = plot_err(path);
+            let (w, h) = size;
+            let mut buf = vec![255u8; w as usize * h as usize * 3];
+            {
+                let backend = PixelFontBackend::new(BitMapBackend::with_buffer(&mut buf, size));
+                let root = backend.into_drawing_area();
+                root.fill(&WHITE).map_err(&e)?;
+                chart.draw(&root, path)?;
+                root.present().map_err(&e)?;
+            }
+            let img = image::RgbImage::from_raw(w, h, buf).ok_or_else(|| {
+                anyhow!("cannot draw {}: bitmap has the wrong size", path.display())
+            })?;
+            img.save_with_format(path, image::ImageFormat::Png)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+    }
+    Ok(())
+}
+
+pub use pixel_font::PixelFontBackend;
+
+/// PNG text without a font rasteriser.
+mod pixel_font {
+    use plotters::prelude::DrawingBackend;
+    use plotters::style::text_anchor::{HPos, VPos};
+    use plotters_backend::{
+        BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
+    };
+
+    /// Wraps a pixel backend and draws its text with the 8×8 bitmap font, scaled by a whole number
+    /// to the requested size (crisp, and needing no font rasteriser); everything else is forwarded.
+    pub struct PixelFontBackend<DB> {
+        inner: DB,
+    }
+
+    impl<DB> PixelFontBackend<DB> {
+        pub fn new(inner: DB) -> Self {
+            PixelFontBackend { inner }
+        }
+    }
+
+    /// Font pixels per glyph pixel for a font of `size` px: about 10 px of font size per glyph scale.
+    fn glyph_scale(size: f64) -> i32 {
+        if size.is_finite() {
+            ((size / 10.0).round() as i32).clamp(1, 64)
+        } else {
+            1
+        }
+    }
+
+    /// The 8×8 glyph for `ch`: ASCII, Latin-1, Greek, box and block drawing; dashes as '-', the rest '?'.
+    fn glyph(ch: char) -> [u8; 8] {
+        use font8x8::UnicodeFonts;
+        let ch = match ch {
+            '\u{2010}'..='\u{2015}' | '\u{2212}' => '-',
+            c => c,
+        };
+        font8x8::BASIC_FONTS
+            .get(ch)
+            .or_else(|| font8x8::LATIN_FONTS.get(ch))
+            .or_else(|| font8x8::GREEK_FONTS.get(ch))
+            .or_else(|| font8x8::BOX_FONTS.get(ch))
+            .or_else(|| font8x8::BLOCK_FONTS.get(ch))
+            .or_else(|| font8x8::MISC_FONTS.get(ch))
+            .or_else(|| font8x8::BASIC_FONTS.get('?'))
+            .unwrap_or([0; 8])
+    }
+
+    impl<DB: DrawingBackend> DrawingBackend for PixelFontBackend<DB> {
+        type ErrorType = DB::ErrorType;
+
+        fn get_size(&self) -> (u32, u32) {
+            self.inner.get_size()
+        }
+        fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.ensure_prepared()
+        }
+        fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.present()
+        }
+        fn draw_pixel(
+            &mut self,
+            point: BackendCoord,
+            color: BackendColor,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.draw_pixel(point, color)
+        }
+        fn draw_line<S: BackendStyle>(
+            &mut self,
+            from: BackendCoord,
+            to: BackendCoord,
+            style: &S,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.draw_line(from, to, style)
+        }
+        fn draw_rect<S: BackendStyle>(
+            &mut self,
+            upper_left: BackendCoord,
+            bottom_right: BackendCoord,
+            style: &S,
+            fill: bool,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.draw_rect(upper_left, bottom_right, style, fill)
+        }
+        fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+            &mut self,
+            path: I,
+            style: &S,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.draw_path(path, style)
+        }
+        fn draw_circle<S: BackendStyle>(
+            &mut self,
+            center: BackendCoord,
+            radius: u32,
+            style: &S,
+            fill: bool,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.draw_circle(center, radius, style, fill)
+        }
+        fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+            &mut self,
+            vert: I,
+            style: &S,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.fill_polygon(vert, style)
+        }
+        fn blit_bitmap(
+            &mut self,
+            pos: BackendCoord,
+            size: (u32, u32),
+            src: &[u8],
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            self.inner.blit_bitmap(pos, size, src)
+        }
+
+        fn draw_text<TStyle: BackendTextStyle>(
+            &mut self,
+            text: &str,
+            style: &TStyle,
+            pos: BackendCoord,
+        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+            let color = style.color();
+            if color.alpha == 0.0 || text.is_empty() {
+                return Ok(());
+            }
+            let s = glyph_scale(style.size());
+            let width = 8 * s * text.chars().count() as i32;
+            let height = 8 * s;
+            // Anchor in the unrotated text box, then rotate about `pos`, as plotters' own text does.
+            let anchor = style.anchor();
+            let dx = match anchor.h_pos {
+                HPos::Left => 0,
+                HPos::Right => -width,
+                HPos::Center => -width / 2,
+            };
+            let dy = match anchor.v_pos {
+                VPos::Top => 0,
+                VPos::Center => -height / 2,
+                VPos::Bottom => -height,
+            };
+            let trans = style.transform();
+            for (i, ch) in text.chars().enumerate() {
+                let rows = glyph(ch);
+                for (gy, bits) in rows.iter().enumerate() {
+                    for gx in 0..8 {
+                        if bits & (1 << gx) == 0 {
+                            continue;
+                        }
+                        let x0 = (i as i32 * 8 + gx) * s + dx;
+                        let y0 = gy as i32 * s + dy;
+                        for py in 0..s {
+                            for px in 0..s {
+                                let (x, y) = trans.transform(x0 + px, y0 + py);
+                                self.inner.draw_pixel((pos.0 + x, pos.1 + y), color)?;
+                            }
+                        }
+                    }
+                }
+            }
+            Ok(())
+        }
+
+        fn estimate_text_size<TStyle: BackendTextStyle>(
+            &self,
+            text: &str,
+            style: &TStyle,
+        ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+            let s = glyph_scale(style.size()) as u32;
+            Ok((8 * s * text.chars().count() as u32, 8 * s))
+        }
     }
 }
 
@@ -88,7 +328,7 @@ pub fn line_chart_with(
     series: &[Series],
     opts: &ChartOptions,
 ) -> anyhow::Result<()> {
-    check_svg(path)?;
+    PlotFormat::of(path)?;
     let pts = series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for &(x, m, sd) in pts {
@@ -114,59 +354,106 @@ pub fn line_chart_with(
         y0 -= pad;
         y1 += pad;
     }
-    let root = SVGBackend::new(path, (960, 600)).into_drawing_area();
-    let e = plot_err(path);
-    root.fill(&WHITE).map_err(&e)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(&e)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .draw()
-        .map_err(&e)?;
-    for (i, s) in series.iter().enumerate() {
-        let c = COLORS[i % COLORS.len()];
-        let band: Vec<(f64, f64, f64)> = s
-            .points
-            .iter()
-            .filter_map(|&(x, m, sd)| sd.map(|sd| (x, m, sd)))
-            .collect();
-        if band.len() >= 2 {
-            let clip = |v: f64| v.clamp(y0, y1);
-            let mut poly: Vec<(f64, f64)> =
-                band.iter().map(|&(x, m, sd)| (x, clip(m + sd))).collect();
-            poly.extend(band.iter().rev().map(|&(x, m, sd)| (x, clip(m - sd))));
-            chart
-                .draw_series(std::iter::once(Polygon::new(poly, c.mix(0.15).filled())))
-                .map_err(&e)?;
-        }
-        let line: Vec<(f64, f64)> = s.points.iter().map(|&(x, m, _)| (x, m)).collect();
-        chart
-            .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))
-            .map_err(&e)?
-            .label(s.name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
-        if opts.markers {
-            chart
-                .draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))
-                .map_err(&e)?;
-        }
+    write_chart(
+        path,
+        &LineChart {
+            title,
+            x_label,
+            y_label,
+            series,
+            markers: opts.markers,
+            x: (x0, x1),
+            y: (y0, y1),
+        },
+    )
+}
+
+struct LineChart<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    series: &'a [Series],
+    markers: bool,
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Chart for LineChart<'_> {
+    fn size(&self) -> (u32, u32) {
+        (960, 600)
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(&e)?;
-    root.present().map_err(&e)?;
-    Ok(())
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        path: &Path,
+    ) -> anyhow::Result<()> {
+        let e = plot_err(path);
+        let LineChart {
+            title,
+            x_label,
+            y_label,
+            series,
+            markers,
+            x: (x0, x1),
+            y: (y0, y1),
+        } = *self;
+        let opts = ChartOptions {
+            y_range: None,
+            markers,
+        };
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(&e)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw()
+            .map_err(&e)?;
+        for (i, s) in series.iter().enumerate() {
+            let c = COLORS[i % COLORS.len()];
+            let band: Vec<(f64, f64, f64)> = s
+                .points
+                .iter()
+                .filter_map(|&(x, m, sd)| sd.map(|sd| (x, m, sd)))
+                .collect();
+            if band.len() >= 2 {
+                let clip = |v: f64| v.clamp(y0, y1);
+                let mut poly: Vec<(f64, f64)> =
+                    band.iter().map(|&(x, m, sd)| (x, clip(m + sd))).collect();
+                poly.extend(band.iter().rev().map(|&(x, m, sd)| (x, clip(m - sd))));
+                chart
+                    .draw_series(std::iter::once(Polygon::new(poly, c.mix(0.15).filled())))
+                    .map_err(&e)?;
+            }
+            let line: Vec<(f64, f64)> = s.points.iter().map(|&(x, m, _)| (x, m)).collect();
+            chart
+                .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))
+                .map_err(&e)?
+                .label(s.name.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+            if opts.markers {
+                chart
+                    .draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))
+                    .map_err(&e)?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(&e)?;
+        Ok(())
+    }
 }
 
 /// One panel of [`heat_maps`]: `cells[y][x]`, `None` where nothing was measured.
@@ -210,88 +497,113 @@ pub fn heat_maps(
     maps: &[HeatMap],
     range: (f64, f64),
 ) -> anyhow::Result<()> {
-    check_svg(path)?;
     if maps.is_empty() {
         bail!("nothing to plot for {}", path.display());
     }
-    let cols = maps.len().min(3);
-    let rows = maps.len().div_ceil(cols);
-    let root =
-        SVGBackend::new(path, (420 * cols as u32, 360 * rows as u32 + 50)).into_drawing_area();
-    let e = plot_err(path);
-    root.fill(&WHITE).map_err(&e)?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(&e)?;
-    let panels = root.split_evenly((rows, cols));
-    for (map, area) in maps.iter().zip(panels.iter()) {
-        let ny = map.cells.len();
-        let nx = map.cells.first().map_or(0, |r| r.len());
-        if nx == 0 || ny == 0 {
-            continue;
-        }
-        let mut chart = ChartBuilder::on(area)
-            .caption(&map.title, ("sans-serif", 16))
-            .margin(8)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(
-                (0..nx as i32).into_segmented(),
-                (0..ny as i32).into_segmented(),
-            )
-            .map_err(&e)?;
-        let fmt = |ticks: &[String], v: &SegmentValue<i32>| match v {
-            SegmentValue::CenterOf(i) => ticks.get(*i as usize).cloned().unwrap_or_default(),
-            _ => String::new(),
-        };
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(map.x_label.as_str())
-            .y_desc(map.y_label.as_str())
-            .x_labels(nx)
-            .y_labels(ny)
-            .x_label_formatter(&|v| fmt(&map.x_ticks, v))
-            .y_label_formatter(&|v| fmt(&map.y_ticks, v))
-            .draw()
-            .context("drawing heat map axes")?;
-        let span = (range.1 - range.0).max(1e-12);
-        for (y, row) in map.cells.iter().enumerate() {
-            for (x, cell) in row.iter().enumerate() {
-                let (xi, yi) = (x as i32, y as i32);
-                let fill = match cell {
-                    Some(v) => colormap((v - range.0) / span).filled(),
-                    None => RGBColor(230, 230, 230).filled(),
-                };
-                chart
-                    .draw_series(std::iter::once(Rectangle::new(
-                        [
-                            (SegmentValue::Exact(xi), SegmentValue::Exact(yi)),
-                            (SegmentValue::Exact(xi + 1), SegmentValue::Exact(yi + 1)),
-                        ],
-                        fill,
-                    )))
-                    .map_err(&e)?;
-                let text = match (&map.labels, cell) {
-                    (Some(l), _) => l.get(y).and_then(|r| r.get(x)).cloned().unwrap_or_default(),
-                    (None, Some(v)) => format!("{v:.2}"),
-                    (None, None) => "–".to_string(),
-                };
-                let light = cell.is_some_and(|v| (v - range.0) / span < 0.55);
-                let style = ("sans-serif", 13)
-                    .into_font()
-                    .color(if light { &WHITE } else { &BLACK })
-                    .pos(Pos::new(HPos::Center, VPos::Center));
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        text,
-                        (SegmentValue::CenterOf(xi), SegmentValue::CenterOf(yi)),
-                        style,
-                    )))
-                    .map_err(&e)?;
+    write_chart(path, &HeatMaps { title, maps, range })
+}
+
+struct HeatMaps<'a> {
+    title: &'a str,
+    maps: &'a [HeatMap],
+    range: (f64, f64),
+}
+
+impl HeatMaps<'_> {
+    fn grid(&self) -> (usize, usize) {
+        let cols = self.maps.len().clamp(1, 3);
+        (self.maps.len().div_ceil(cols), cols)
+    }
+}
+
+impl Chart for HeatMaps<'_> {
+    fn size(&self) -> (u32, u32) {
+        let (rows, cols) = self.grid();
+        (420 * cols as u32, 360 * rows as u32 + 50)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        path: &Path,
+    ) -> anyhow::Result<()> {
+        let HeatMaps { title, maps, range } = *self;
+        let (rows, cols) = self.grid();
+        let e = plot_err(path);
+        let root = root.titled(title, ("sans-serif", 22)).map_err(&e)?;
+        let panels = root.split_evenly((rows, cols));
+        for (map, area) in maps.iter().zip(panels.iter()) {
+            let ny = map.cells.len();
+            let nx = map.cells.first().map_or(0, |r| r.len());
+            if nx == 0 || ny == 0 {
+                continue;
+            }
+            let mut chart = ChartBuilder::on(area)
+                .caption(&map.title, ("sans-serif", 16))
+                .margin(8)
+                .x_label_area_size(40)
+                .y_label_area_size(50)
+                .build_cartesian_2d(
+                    (0..nx as i32).into_segmented(),
+                    (0..ny as i32).into_segmented(),
+                )
+                .map_err(&e)?;
+            let fmt = |ticks: &[String], v: &SegmentValue<i32>| match v {
+                SegmentValue::CenterOf(i) => ticks.get(*i as usize).cloned().unwrap_or_default(),
+                _ => String::new(),
+            };
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc(map.x_label.as_str())
+                .y_desc(map.y_label.as_str())
+                .x_labels(nx)
+                .y_labels(ny)
+                .x_label_formatter(&|v| fmt(&map.x_ticks, v))
+                .y_label_formatter(&|v| fmt(&map.y_ticks, v))
+                .draw()
+                .map_err(&e)?;
+            let span = (range.1 - range.0).max(1e-12);
+            for (y, row) in map.cells.iter().enumerate() {
+                for (x, cell) in row.iter().enumerate() {
+                    let (xi, yi) = (x as i32, y as i32);
+                    let fill = match cell {
+                        Some(v) => colormap((v - range.0) / span).filled(),
+                        None => RGBColor(230, 230, 230).filled(),
+                    };
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [
+                                (SegmentValue::Exact(xi), SegmentValue::Exact(yi)),
+                                (SegmentValue::Exact(xi + 1), SegmentValue::Exact(yi + 1)),
+                            ],
+                            fill,
+                        )))
+                        .map_err(&e)?;
+                    let text = match (&map.labels, cell) {
+                        (Some(l), _) => {
+                            l.get(y).and_then(|r| r.get(x)).cloned().unwrap_or_default()
+                        }
+                        (None, Some(v)) => format!("{v:.2}"),
+                        (None, None) => "–".to_string(),
+                    };
+                    let light = cell.is_some_and(|v| (v - range.0) / span < 0.55);
+                    let style = ("sans-serif", 13)
+                        .into_font()
+                        .color(if light { &WHITE } else { &BLACK })
+                        .pos(Pos::new(HPos::Center, VPos::Center));
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            text,
+                            (SegmentValue::CenterOf(xi), SegmentValue::CenterOf(yi)),
+                            style,
+                        )))
+                        .map_err(&e)?;
+                }
             }
         }
+        Ok(())
     }
-    root.present().map_err(&e)?;
-    Ok(())
 }
 
 #[cfg(test)]
@@ -324,8 +636,55 @@ mod tests {
         let hp = dir.join("h.svg");
         heat_maps(&hp, "caps", &[hm], (0.0, 0.5)).unwrap();
         assert!(std::fs::read_to_string(&hp).unwrap().contains("0.10"));
-        let err = line_chart(&dir.join("c.png"), "t", "x", "y", &[s("a", 1.0)]).unwrap_err();
-        assert!(err.to_string().contains(".svg"));
+        let err = line_chart(&dir.join("c.gif"), "t", "x", "y", &[s("a", 1.0)]).unwrap_err();
+        assert!(err.to_string().contains(".svg or .png"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Pixels darker than mid-grey in the rectangle `[x0, x1) × [y0, y1)`.
+    fn dark(img: &image::RgbImage, (x0, y0): (u32, u32), (x1, y1): (u32, u32)) -> usize {
+        (y0..y1.min(img.height()))
+            .flat_map(|y| (x0..x1.min(img.width())).map(move |x| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0.iter().map(|&v| v as u32).sum::<u32>() < 300)
+            .count()
+    }
+
+    #[test]
+    fn png_charts_have_text_and_lines() {
+        let dir = std::env::temp_dir().join(format!("hopdrone-plotpng-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("c.png");
+        let series = [Series {
+            name: "alpha".into(),
+            points: (0..10).map(|x| (x as f64, x as f64, Some(0.5))).collect(),
+        }];
+        line_chart(&path, "Title", "x axis", "y axis", &series).unwrap();
+        let img = image::open(&path).unwrap().to_rgb8();
+        assert_eq!(img.dimensions(), (960, 600));
+        // The title is centred at the top, the y label at the left edge, the x label at the
+        // bottom: text must be drawn there, and the plot area must hold the (blue) line.
+        assert!(dark(&img, (380, 0), (580, 40)) > 50, "no title");
+        assert!(dark(&img, (0, 200), (30, 400)) > 30, "no y label");
+        assert!(dark(&img, (380, 560), (640, 600)) > 30, "no x label");
+        let blue = img.pixels().filter(|p| p.0 == [31, 119, 180]).count();
+        assert!(blue > 500, "line missing: {blue} line pixels");
+        let hp = dir.join("h.png");
+        let hm = HeatMap {
+            title: "h".into(),
+            x_label: "K".into(),
+            y_label: "N".into(),
+            x_ticks: vec!["5".into(), "10".into()],
+            y_ticks: vec!["64".into()],
+            cells: vec![vec![Some(0.1), None]],
+            labels: None,
+        };
+        heat_maps(&hp, "caps", &[hm.clone(), hm], (0.0, 0.5)).unwrap();
+        let img = image::open(&hp).unwrap().to_rgb8();
+        assert_eq!(img.dimensions(), (840, 410));
+        // The unmeasured cell is light grey with a dark dash in its middle.
+        let grey = img.pixels().filter(|p| p.0 == [230, 230, 230]).count();
+        assert!(grey > 5000, "no empty cells: {grey}");
+        assert!(dark(&img, (0, 0), (840, 50)) > 20, "no title");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

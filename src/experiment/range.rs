@@ -483,7 +483,7 @@ pub fn false_lines(results: &[StepResult], param: &str) -> Vec<Line> {
         .collect()
 }
 
-/// A small SVG line chart (plotters). `y_range` fixes the vertical axis; the legend goes at the
+/// A small line chart (plotters), SVG or PNG by the path's extension. `y_range` fixes the vertical axis; the legend goes at the
 /// top right when `legend_top` (for lines that stay low), else at the bottom centre.
 pub fn line_chart(
     path: &Path,
@@ -494,7 +494,6 @@ pub fn line_chart(
     lines: &[Line],
     legend_top: bool,
 ) -> anyhow::Result<()> {
-    use plotters::prelude::*;
     let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
     for p in lines.iter().flat_map(|l| &l.points) {
         x0 = x0.min(p.0);
@@ -504,74 +503,117 @@ pub fn line_chart(
         x0 = 0.0;
         x1 = 1.0;
     }
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
-    root.fill(&WHITE)
-        .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))?;
-    let err = |e: DrawingAreaErrorKind<_>| anyhow::anyhow!("cannot draw {}: {e}", path.display());
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(56)
-        .build_cartesian_2d(x0..x1, y_range.0..y_range.1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .draw()
-        .map_err(err)?;
-    let palette = [
-        RGBColor(31, 119, 180),
-        RGBColor(255, 127, 14),
-        RGBColor(44, 160, 44),
-        RGBColor(214, 39, 40),
-        RGBColor(148, 103, 189),
-        RGBColor(140, 86, 75),
-    ];
-    let mut colour_of: Vec<String> = Vec::new();
-    for l in lines {
-        let key = l.name.split(':').next().unwrap_or(&l.name).to_string();
-        let idx = match colour_of.iter().position(|k| *k == key) {
-            Some(i) => i,
-            None => {
-                colour_of.push(key);
-                colour_of.len() - 1
-            }
-        };
-        let colour = palette[idx % palette.len()];
-        let style = colour.stroke_width(2);
-        if l.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(l.points.clone(), 6, 4, style))
-                .map_err(err)?
-                .label(l.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 8, y)], colour.stroke_width(2))
-                });
-        } else {
-            chart
-                .draw_series(LineSeries::new(l.points.clone(), style))
-                .map_err(err)?
-                .label(l.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-        }
+    crate::experiment::plot::write_chart(
+        path,
+        &RangeChart {
+            title,
+            x_label,
+            y_label,
+            x: (x0, x1),
+            y: y_range,
+            lines,
+            legend_top,
+        },
+    )
+}
+
+struct RangeChart<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    x: (f64, f64),
+    y: (f64, f64),
+    lines: &'a [Line],
+    legend_top: bool,
+}
+
+impl crate::experiment::plot::Chart for RangeChart<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 560)
     }
-    chart
-        .configure_series_labels()
-        .position(if legend_top {
-            SeriesLabelPosition::UpperRight
-        } else {
-            SeriesLabelPosition::LowerMiddle
-        })
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)?;
-    Ok(())
+
+    fn draw<DB: plotters::prelude::DrawingBackend>(
+        &self,
+        root: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+        path: &Path,
+    ) -> anyhow::Result<()> {
+        use plotters::prelude::*;
+        let RangeChart {
+            title,
+            x_label,
+            y_label,
+            x: (x0, x1),
+            y: y_range,
+            lines,
+            legend_top,
+        } = *self;
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| {
+            anyhow::anyhow!("cannot draw {}: {e}", path.display())
+        };
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(x0..x1, y_range.0..y_range.1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw()
+            .map_err(err)?;
+        let palette = [
+            RGBColor(31, 119, 180),
+            RGBColor(255, 127, 14),
+            RGBColor(44, 160, 44),
+            RGBColor(214, 39, 40),
+            RGBColor(148, 103, 189),
+            RGBColor(140, 86, 75),
+        ];
+        let mut colour_of: Vec<String> = Vec::new();
+        for l in lines {
+            let key = l.name.split(':').next().unwrap_or(&l.name).to_string();
+            let idx = match colour_of.iter().position(|k| *k == key) {
+                Some(i) => i,
+                None => {
+                    colour_of.push(key);
+                    colour_of.len() - 1
+                }
+            };
+            let colour = palette[idx % palette.len()];
+            let style = colour.stroke_width(2);
+            if l.dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(l.points.clone(), 6, 4, style))
+                    .map_err(err)?
+                    .label(l.name.clone())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 8, y)], colour.stroke_width(2))
+                    });
+            } else {
+                chart
+                    .draw_series(LineSeries::new(l.points.clone(), style))
+                    .map_err(err)?
+                    .label(l.name.clone())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(if legend_top {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::LowerMiddle
+            })
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    }
 }
 
 #[cfg(test)]
