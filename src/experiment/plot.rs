@@ -128,6 +128,7 @@ pub use pixel_font::PixelFontBackend;
 mod pixel_font {
     use plotters::prelude::DrawingBackend;
     use plotters::style::text_anchor::{HPos, VPos};
+    use plotters::style::FontTransform;
     use plotters_backend::{
         BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
     };
@@ -169,6 +170,20 @@ mod pixel_font {
             .or_else(|| font8x8::MISC_FONTS.get(ch))
             .or_else(|| font8x8::BASIC_FONTS.get('?'))
             .unwrap_or([0; 8])
+    }
+
+    impl<DB: DrawingBackend> PixelFontBackend<DB> {
+        /// The glyph scale for `style`, made smaller (down to 1) when the text would not fit
+        /// across the picture: the 8×8 font is wider than the sans-serif an SVG viewer uses.
+        fn fitted_scale<TStyle: BackendTextStyle>(&self, text: &str, style: &TStyle) -> i32 {
+            let (w, h) = self.inner.get_size();
+            let room = match style.transform() {
+                FontTransform::Rotate90 | FontTransform::Rotate270 => h,
+                _ => w,
+            } as i32;
+            let chars = text.chars().count().max(1) as i32;
+            glyph_scale(style.size()).min((room / (8 * chars)).max(1))
+        }
     }
 
     impl<DB: DrawingBackend> DrawingBackend for PixelFontBackend<DB> {
@@ -249,7 +264,7 @@ mod pixel_font {
             if color.alpha == 0.0 || text.is_empty() {
                 return Ok(());
             }
-            let s = glyph_scale(style.size());
+            let s = self.fitted_scale(text, style);
             let width = 8 * s * text.chars().count() as i32;
             let height = 8 * s;
             // Anchor in the unrotated text box, then rotate about `pos`, as plotters' own text does.
@@ -291,7 +306,7 @@ mod pixel_font {
             text: &str,
             style: &TStyle,
         ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
-            let s = glyph_scale(style.size()) as u32;
+            let s = self.fitted_scale(text, style) as u32;
             Ok((8 * s * text.chars().count() as u32, 8 * s))
         }
     }
@@ -543,9 +558,10 @@ impl Chart for HeatMaps<'_> {
                 .margin(8)
                 .x_label_area_size(40)
                 .y_label_area_size(50)
+                // plotters' integer ranges include their end: 0..n-1 holds n cells.
                 .build_cartesian_2d(
-                    (0..nx as i32).into_segmented(),
-                    (0..ny as i32).into_segmented(),
+                    (0..nx as i32 - 1).into_segmented(),
+                    (0..ny as i32 - 1).into_segmented(),
                 )
                 .map_err(&e)?;
             let fmt = |ticks: &[String], v: &SegmentValue<i32>| match v {

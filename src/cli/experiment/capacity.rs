@@ -41,14 +41,14 @@ pub struct Args {
     /// CSV output (stdout when absent).
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// SVG heat maps of the recall radius as a fraction of N, one panel per method.
+    /// Heat maps (.svg or .png) of the recall radius as a fraction of N, one panel per method.
     #[arg(long)]
     plot: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     if let Some(p) = &a.plot {
-        hopdrone::experiment::plot::check_svg(p)?;
+        hopdrone::experiment::plot::check_plot_path(p)?;
     }
     if !(0.0..=1.0).contains(&a.threshold) {
         anyhow::bail!("--threshold must be between 0 and 1");

@@ -36,14 +36,14 @@ pub struct Args {
     /// CSV output (stdout when absent).
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// SVG plot of the rate's upper 95 % bound (log10) against the radius.
+    /// Plot (.svg or .png) of the rate's upper 95 % bound (log10) against the radius.
     #[arg(long)]
     plot: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     if let Some(p) = &a.plot {
-        hopdrone::experiment::plot::check_svg(p)?;
+        hopdrone::experiment::plot::check_plot_path(p)?;
     }
     if a.inputs == 0 {
         bail!("--inputs must be at least 1");

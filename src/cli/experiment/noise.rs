@@ -46,14 +46,14 @@ pub struct Args {
     /// CSV output (stdout when absent).
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// SVG plot of mean ± std per method.
+    /// Plot (.svg or .png) of mean ± std per method.
     #[arg(long)]
     plot: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     if let Some(p) = &a.plot {
-        hopdrone::experiment::plot::check_svg(p)?;
+        hopdrone::experiment::plot::check_plot_path(p)?;
     }
     let methods = Method::parse_list(&a.methods)?;
     let source = match &a.patterns {

@@ -50,13 +50,17 @@ pub struct Args {
     /// Write the table here (one row per sweep point and background).
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Write the rate chart here (SVG); false detections go to <stem>-false.svg beside it. The
-    /// angle sweep writes <stem>-roll.svg and <stem>-tilt.svg (and their -false charts).
+    /// Write the rate chart here (.svg or .png); false detections go to <stem>-false.<ext> beside
+    /// it. The angle sweep writes <stem>-roll.<ext> and <stem>-tilt.<ext> (and their -false charts).
     #[arg(long)]
     plot: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    let plot_ext = match &a.plot {
+        Some(p) => Some(hopdrone::experiment::plot::check_plot_path(p)?.extension()),
+        None => None,
+    };
     if !(a.marker_size.is_finite() && a.marker_size > 0.0 && a.marker_size <= 5.0) {
         bail!(
             "--marker-size must be between 0 and 5 metres (got {})",
@@ -133,8 +137,9 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             } else {
                 String::new()
             };
-            let rate_path = PathBuf::from(format!("{}{suffix}.svg", stem.display()));
-            let false_path = PathBuf::from(format!("{}{suffix}-false.svg", stem.display()));
+            let ext = plot_ext.unwrap_or("svg");
+            let rate_path = PathBuf::from(format!("{}{suffix}.{ext}", stem.display()));
+            let false_path = PathBuf::from(format!("{}{suffix}-false.{ext}", stem.display()));
             let x_label = x_label(param);
             range::line_chart(
                 &rate_path,
