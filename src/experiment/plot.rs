@@ -518,6 +518,13 @@ pub fn heat_maps(
     write_chart(path, &HeatMaps { title, maps, range })
 }
 
+/// The integer range for `n` heat-map cells. plotters' integer ranges include their end, so
+/// `0..n-1` holds `n` cells; a single cell needs `0..1` (one empty half), since a segmented
+/// range of one value has no width.
+fn cells(n: usize) -> std::ops::Range<i32> {
+    0..(n as i32 - 1).max(1)
+}
+
 struct HeatMaps<'a> {
     title: &'a str,
     maps: &'a [HeatMap],
@@ -558,11 +565,7 @@ impl Chart for HeatMaps<'_> {
                 .margin(8)
                 .x_label_area_size(40)
                 .y_label_area_size(50)
-                // plotters' integer ranges include their end: 0..n-1 holds n cells.
-                .build_cartesian_2d(
-                    (0..nx as i32 - 1).into_segmented(),
-                    (0..ny as i32 - 1).into_segmented(),
-                )
+                .build_cartesian_2d(cells(nx).into_segmented(), cells(ny).into_segmented())
                 .map_err(&e)?;
             let fmt = |ticks: &[String], v: &SegmentValue<i32>| match v {
                 SegmentValue::CenterOf(i) => ticks.get(*i as usize).cloned().unwrap_or_default(),
