@@ -641,6 +641,13 @@ mod tests {
         assert!(svg.starts_with("<svg") && svg.contains("flat: exact bits"));
         assert!(svg.matches("<polyline").count() >= 1);
         let _ = std::fs::remove_file(path);
+        // The same chart as PNG: right size, the first line's colour drawn.
+        let png = std::env::temp_dir().join(format!("hopdrone-range-{}.png", std::process::id()));
+        line_chart(&png, "t", "x", "y", (0.0, 1.0), &lines, false).unwrap();
+        let img = image::open(&png).unwrap().to_rgb8();
+        assert_eq!(img.dimensions(), (900, 560));
+        assert!(img.pixels().filter(|p| p.0 == [31, 119, 180]).count() > 300);
+        let _ = std::fs::remove_file(png);
     }
 
     #[test]
