@@ -1,0 +1,6 @@
+//! Fuzz target `nal_splitter`: see `harness::nal_splitter` in fuzz/harness.rs (shared with tests/regressions.rs).
+#![no_main]
+#[path = "../harness.rs"]
+mod harness;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| harness::nal_splitter(data));

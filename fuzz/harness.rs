@@ -1,0 +1,213 @@
+//! What each fuzz target does with one input, shared by the libFuzzer targets
+//! (fuzz/fuzz_targets/*.rs) and the normal test suite (tests/regressions.rs replays the seeds
+//! and every crash input through the same code). Each function must not panic on any input;
+//! the asserts inside check properties that hold for every input.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+use std::time::Instant;
+
+use hopdrone::detect::Detector;
+use hopdrone::hopfield::PatternSet;
+use hopdrone::pilot::Mission;
+use hopdrone::tello::sim::Scenario;
+use hopdrone::tello::{Command, Reply, State};
+use hopdrone::video::nal::{split_all, NalSplitter};
+use hopdrone::video::{Decoder, FrameAssembler};
+use image::GrayImage;
+
+/// Every target by name, for replaying a folder of inputs.
+pub const TARGETS: [(&str, fn(&[u8])); 10] = [
+    ("nal_splitter", nal_splitter),
+    ("frame_assembler", frame_assembler),
+    ("decoder", decoder),
+    ("state_parse", state_parse),
+    ("reply_parse", reply_parse),
+    ("command_parse", command_parse),
+    ("pattern_toml", pattern_toml),
+    ("mission_toml", mission_toml),
+    ("scenario_toml", scenario_toml),
+    ("detect", detect),
+];
+
+/// The Annex-B splitter fed arbitrary bytes in arbitrary pieces, as UDP delivers them. First
+/// byte: piece length (1..=256) and whether a small NAL cap is set.
+pub fn nal_splitter(data: &[u8]) {
+    let (head, rest) = match data.split_first() {
+        Some((h, r)) => (*h, r),
+        None => (0, data),
+    };
+    let piece = head as usize + 1;
+    let mut s = if head & 1 == 0 {
+        NalSplitter::new()
+    } else {
+        NalSplitter::with_max_nal(64 + head as usize * 8)
+    };
+    for chunk in rest.chunks(piece) {
+        s.push(chunk);
+        let _ = s.pending_head();
+        while let Some(n) = s.pop() {
+            let _ = (n.nal_type(), n.is_vcl(), n.is_first_slice());
+            assert!(n.annex_b().len() >= n.payload().len());
+        }
+    }
+    s.finish();
+    while s.pop().is_some() {}
+    let _ = (s.stats(), s.in_unit(), s.pending_bytes());
+    let _ = split_all(rest);
+}
+
+/// The Tello frame assembler fed arbitrary datagrams: sizes from a cycle seeded by the first
+/// byte, full 1460-byte datagrams (the Tello's "more of this frame follows") mixed with short ones.
+pub fn frame_assembler(data: &[u8]) {
+    let (head, rest) = match data.split_first() {
+        Some((h, r)) => (*h, r),
+        None => (0, data),
+    };
+    let now = Instant::now();
+    let datagrams = head & 1 == 0;
+    let mut a = if datagrams {
+        FrameAssembler::tello()
+    } else {
+        FrameAssembler::stream()
+    };
+    let mut off = 0usize;
+    let mut k = head as usize;
+    while off < rest.len() {
+        k = k.wrapping_mul(31).wrapping_add(7);
+        let len = if k % 3 == 0 { 1460 } else { 1 + k % 1460 };
+        let end = (off + len).min(rest.len());
+        if datagrams {
+            a.push_datagram(&rest[off..end], now);
+        } else {
+            a.push_bytes(&rest[off..end], now);
+        }
+        for u in a.drain() {
+            let _ = (u.is_idr(), u.has_picture(), u.to_annex_b().len());
+        }
+        off = end;
+    }
+    a.finish(now);
+    for u in a.drain() {
+        let _ = (u.is_idr(), u.has_picture(), u.to_annex_b().len());
+    }
+    let _ = a.stats();
+}
+
+/// The openh264 wrapper fed arbitrary bytes: whole (odd first byte, twice) or as the access
+/// units the assembler makes of them.
+pub fn decoder(data: &[u8]) {
+    let Ok(mut d) = Decoder::new() else { return };
+    if data.first().is_some_and(|b| b & 1 == 1) {
+        let _ = d.decode(data);
+        let _ = d.decode(data);
+        return;
+    }
+    let mut a = FrameAssembler::stream();
+    let now = Instant::now();
+    a.push_bytes(data, now);
+    a.finish(now);
+    let units: Vec<_> = a.drain().collect();
+    for u in &units {
+        if let Ok(Some(img)) = d.decode_unit(u) {
+            assert!(img.width() > 0 && img.height() > 0);
+        }
+    }
+    d.resync();
+    let _ = (d.stats(), d.sps(), d.waiting_for_idr());
+}
+
+/// The state-packet parser (UDP 8890); what it writes must read back.
+pub fn state_parse(data: &[u8]) {
+    if let Ok(s) = State::parse(data) {
+        let _ = s.airborne();
+        let wire = s.to_wire();
+        assert!(State::parse(wire.as_bytes()).is_ok(), "to_wire output does not parse: {wire:?}");
+    }
+}
+
+/// The reply parser (UDP 8889), and matching a reply to the commands that may await it.
+pub fn reply_parse(data: &[u8]) {
+    let r = Reply::parse(data);
+    let _ = (r.is_ok(), r.number());
+    for c in ["command", "takeoff", "battery?", "forward 50", "cw 90", "sdk?"] {
+        let cmd: Command = c.parse().expect("a valid command");
+        let _ = r.fits(&cmd);
+    }
+    if let Ok(s) = std::str::from_utf8(data) {
+        let _ = hopdrone::tello::reply::leading_number(s);
+    }
+}
+
+/// `str::parse::<Command>`; what parses must print and parse back the same.
+pub fn command_parse(data: &[u8]) {
+    let Ok(s) = std::str::from_utf8(data) else { return };
+    if let Ok(c) = s.parse::<Command>() {
+        let wire = c.to_string();
+        let again: Command = wire
+            .parse()
+            .unwrap_or_else(|e| panic!("{c:?} prints as {wire:?}, which does not parse: {e}"));
+        assert_eq!(again, c, "{wire:?}");
+    }
+}
+
+/// The pattern-set TOML loader.
+pub fn pattern_toml(data: &[u8]) {
+    let Ok(s) = std::str::from_utf8(data) else { return };
+    if let Ok(set) = PatternSet::from_toml_str(s) {
+        let _ = set.index_of("p0");
+    }
+}
+
+/// The mission TOML loader (a relative pattern file resolves in an empty folder); a mission
+/// that loads must survive its own TOML.
+pub fn mission_toml(data: &[u8]) {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    let Ok(s) = std::str::from_utf8(data) else { return };
+    let dir = DIR.get_or_init(|| {
+        let d = std::env::temp_dir().join("hopdrone-fuzz-mission");
+        let _ = std::fs::create_dir_all(&d);
+        d
+    });
+    if let Ok(m) = Mission::parse(s, dir) {
+        let _ = m.to_json();
+        let text = m.to_toml_string();
+        if let Err(e) = Mission::parse(&text, dir) {
+            panic!("a loaded mission does not reload from its own TOML: {e}\n{text}");
+        }
+    }
+}
+
+/// The simulator scenario TOML loader.
+pub fn scenario_toml(data: &[u8]) {
+    let Ok(s) = std::str::from_utf8(data) else { return };
+    if let Ok(sc) = Scenario::from_toml_str(s) {
+        let _ = sc.validate();
+        for m in &sc.markers {
+            let _ = m.grid();
+        }
+        let _ = sc.to_toml_string();
+    }
+}
+
+/// The detector on arbitrary small images: width and height from the first two bytes (0×0 up
+/// to 255×255), pixels from the rest (repeated; black when there is none).
+pub fn detect(data: &[u8]) {
+    static DET: OnceLock<Detector> = OnceLock::new();
+    if data.len() < 2 {
+        return;
+    }
+    let (w, h) = (data[0] as u32, data[1] as u32);
+    let px = &data[2..];
+    let n = (w * h) as usize;
+    let buf: Vec<u8> = if px.is_empty() {
+        vec![0; n]
+    } else {
+        px.iter().copied().cycle().take(n).collect()
+    };
+    let img = GrayImage::from_raw(w, h, buf).expect("buffer sized to w*h");
+    for d in DET.get_or_init(Detector::default).detect(&img) {
+        assert!(d.corners.iter().all(|c| c.is_finite()), "{d:?}");
+    }
+}
