@@ -123,7 +123,10 @@ pub fn state_parse(data: &[u8]) {
     if let Ok(s) = State::parse(data) {
         let _ = s.airborne();
         let wire = s.to_wire();
-        assert!(State::parse(wire.as_bytes()).is_ok(), "to_wire output does not parse: {wire:?}");
+        assert!(
+            State::parse(wire.as_bytes()).is_ok(),
+            "to_wire output does not parse: {wire:?}"
+        );
     }
 }
 
@@ -131,7 +134,14 @@ pub fn state_parse(data: &[u8]) {
 pub fn reply_parse(data: &[u8]) {
     let r = Reply::parse(data);
     let _ = (r.is_ok(), r.number());
-    for c in ["command", "takeoff", "battery?", "forward 50", "cw 90", "sdk?"] {
+    for c in [
+        "command",
+        "takeoff",
+        "battery?",
+        "forward 50",
+        "cw 90",
+        "sdk?",
+    ] {
         let cmd: Command = c.parse().expect("a valid command");
         let _ = r.fits(&cmd);
     }
@@ -142,7 +152,9 @@ pub fn reply_parse(data: &[u8]) {
 
 /// `str::parse::<Command>`; what parses must print and parse back the same.
 pub fn command_parse(data: &[u8]) {
-    let Ok(s) = std::str::from_utf8(data) else { return };
+    let Ok(s) = std::str::from_utf8(data) else {
+        return;
+    };
     if let Ok(c) = s.parse::<Command>() {
         let wire = c.to_string();
         let again: Command = wire
@@ -154,7 +166,9 @@ pub fn command_parse(data: &[u8]) {
 
 /// The pattern-set TOML loader.
 pub fn pattern_toml(data: &[u8]) {
-    let Ok(s) = std::str::from_utf8(data) else { return };
+    let Ok(s) = std::str::from_utf8(data) else {
+        return;
+    };
     if let Ok(set) = PatternSet::from_toml_str(s) {
         let _ = set.index_of("p0");
     }
@@ -164,7 +178,9 @@ pub fn pattern_toml(data: &[u8]) {
 /// that loads must survive its own TOML.
 pub fn mission_toml(data: &[u8]) {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
-    let Ok(s) = std::str::from_utf8(data) else { return };
+    let Ok(s) = std::str::from_utf8(data) else {
+        return;
+    };
     let dir = DIR.get_or_init(|| {
         let d = std::env::temp_dir().join("hopdrone-fuzz-mission");
         let _ = std::fs::create_dir_all(&d);
@@ -181,7 +197,9 @@ pub fn mission_toml(data: &[u8]) {
 
 /// The simulator scenario TOML loader.
 pub fn scenario_toml(data: &[u8]) {
-    let Ok(s) = std::str::from_utf8(data) else { return };
+    let Ok(s) = std::str::from_utf8(data) else {
+        return;
+    };
     if let Ok(sc) = Scenario::from_toml_str(s) {
         let _ = sc.validate();
         for m in &sc.markers {
