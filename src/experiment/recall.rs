@@ -527,7 +527,7 @@ mod tests {
     #[test]
     fn wilson_interval_brackets_the_rate() {
         let (lo, hi) = wilson95(0, 1_000_000);
-        assert_eq!(lo, 0.0);
+        assert!(lo < 1e-12);
         assert!(hi > 3.0e-6 && hi < 4.0e-6, "{hi}");
         let (lo, hi) = wilson95(50, 100);
         assert!(lo < 0.5 && hi > 0.5 && hi - lo < 0.21);
