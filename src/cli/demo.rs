@@ -75,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Ok(ExitCode::SUCCESS)
     } else {
         println!(
-            "mission NOT completed: outcome {:?}, landed {landed}; expected: {}",
+            "mission NOT completed: {}, landed {landed}; expected: {}",
             report.outcome,
             expected.join(", ")
         );

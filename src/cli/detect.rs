@@ -88,7 +88,7 @@ pub type Frames = Box<dyn Iterator<Item = anyhow::Result<(u64, GrayImage)>>>;
 /// decoded picture by picture (`video::source`). The only place that knows input formats.
 pub fn open_frames(path: &Path) -> anyhow::Result<Frames> {
     if !path.exists() {
-        anyhow::bail!("no such file or folder");
+        anyhow::bail!("no such file or folder: check the path");
     }
     if ext_in(path, &VIDEO_EXTS) {
         use hopdrone::video::source::{FrameSource, H264FileSource};

@@ -98,7 +98,7 @@ fn ms(d: Duration) -> String {
 /// The run summary: what fired, how fast, how much memory.
 pub fn print_summary(report: &FlightReport, link: &Link) {
     println!("--- summary ---");
-    println!("outcome: {:?}", report.outcome);
+    println!("outcome: {}", report.outcome);
     println!("frames processed: {}", report.frames);
     let fired: Vec<String> = report
         .fired

@@ -103,6 +103,16 @@ pub enum Outcome {
     Aborted(String),
 }
 
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Landed => f.write_str("mission landed"),
+            Outcome::Cancelled => f.write_str("cancelled (Ctrl-C)"),
+            Outcome::Aborted(why) => write!(f, "stopped: {why}"),
+        }
+    }
+}
+
 /// The run summary.
 #[derive(Debug, Clone)]
 pub struct FlightReport {
@@ -405,15 +415,17 @@ pub fn fly(
                 Outcome::Aborted(w) => w.clone(),
                 Outcome::Landed => unreachable!(),
             };
-            tracing::warn!("landing: {why}");
-            observer.event(&Event::Landing { why });
-            if let Err(e) = client.land_safely() {
-                tracing::error!("safety landing failed: {e}");
+            if client.is_airborne() {
+                tracing::warn!("landing: {why}");
+                observer.event(&Event::Landing { why });
+                if let Err(e) = client.land_safely() {
+                    tracing::error!("safety landing failed: {e}");
+                }
             }
         }
     }
     observer.event(&Event::Finished {
-        outcome: format!("{outcome:?}"),
+        outcome: outcome.to_string(),
     });
     report.outcome = outcome;
     report.peak_rss_bytes = peak_rss_bytes();

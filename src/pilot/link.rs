@@ -47,7 +47,7 @@ impl LinkConfig {
 pub enum LinkError {
     #[error(transparent)]
     State(#[from] ListenError),
-    #[error("{0} (is another program using the video port? choose another with --video-port)")]
+    #[error(transparent)]
     Video(#[from] VideoError),
     #[error(transparent)]
     Client(#[from] TelloError),

@@ -54,7 +54,7 @@ pub struct Mission {
 /// Why a mission could not be loaded; each says what to change.
 #[derive(Debug, thiserror::Error)]
 pub enum MissionError {
-    #[error("cannot read mission file {path}: {source}")]
+    #[error("cannot read mission file {path}: {source} (check the path; 'hopdrone mission show > my.toml' writes the default mission to start from)")]
     Io {
         path: PathBuf,
         #[source]
