@@ -125,6 +125,8 @@ fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
     card.name = "spare-1".into();
     card.hide_after = None;
     hover.markers = vec![hover.markers[0].clone(), card];
+    // A long hover would otherwise drain the simulated battery into a (correct) safety landing.
+    hover.drone.drain_flying_per_min = 1.0;
     println!(
         "hover: {} s in front of an unbound marker…",
         a.hover_seconds
