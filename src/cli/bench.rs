@@ -152,10 +152,10 @@ fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let mut processing = course.report.processing.clone();
-    processing.extend_from_slice(&still.report.processing);
+    processing.merge(&still.report.processing);
     let decoded = course.decoded + still.decoded;
     let decode_mean = ms(course.decode + still.decode) / decoded.max(1) as f64;
-    if let Some((m, p)) = median_p95(&processing) {
+    if let Some((m, p)) = processing.median_p95() {
         println!(
             "pilot per frame: decode {decode_mean:.2} ms (mean) + detect and recognise {:.2} ms (median, p95 {:.2}) = {:.2} ms, {:.0} % of the {budget:.1} ms frame period",
             ms(m),
@@ -174,7 +174,7 @@ fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
         "frames: {} sent by the simulator, {} decoded, {} processed by the pilot",
         sim_frames,
         decoded,
-        processing.len()
+        processing.count()
     );
     if let Some(peak) = peak_rss_bytes() {
         println!(

@@ -123,8 +123,9 @@ pub struct FlightReport {
     /// From the arrival of the last datagram of the deciding frame to the first command of its
     /// sequence leaving for the socket.
     pub latencies: Vec<Duration>,
-    /// Detect + recognise per frame.
-    pub processing: Vec<Duration>,
+    /// Detect + recognise per frame, as a fixed-size histogram: a long flight must not grow a
+    /// list by one entry per frame.
+    pub processing: Histogram,
     /// Peak resident memory of the process, when the OS tells.
     pub peak_rss_bytes: Option<u64>,
 }
@@ -134,7 +135,69 @@ impl FlightReport {
         median_p95(&self.latencies)
     }
     pub fn processing_summary(&self) -> Option<(Duration, Duration)> {
-        median_p95(&self.processing)
+        self.processing.median_p95()
+    }
+}
+
+/// Durations counted in 10 µs buckets up to 100 ms (longer ones in the last bucket): median and
+/// 95th percentile at 10 µs resolution, in constant memory however long the flight.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Histogram {
+    buckets: Vec<u32>,
+    count: u64,
+}
+
+impl Histogram {
+    const BUCKET_US: u64 = 10;
+    const BUCKETS: usize = 10_000;
+
+    pub fn new() -> Self {
+        Histogram {
+            buckets: vec![0; Self::BUCKETS],
+            count: 0,
+        }
+    }
+
+    pub fn record(&mut self, d: Duration) {
+        let i = (d.as_micros() as u64 / Self::BUCKET_US).min(Self::BUCKETS as u64 - 1) as usize;
+        self.buckets[i] = self.buckets[i].saturating_add(1);
+        self.count += 1;
+    }
+
+    /// Adds another histogram's counts (e.g. two phases of a benchmark).
+    pub fn merge(&mut self, other: &Histogram) {
+        for (a, b) in self.buckets.iter_mut().zip(&other.buckets) {
+            *a = a.saturating_add(*b);
+        }
+        self.count += other.count;
+    }
+
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// The smallest bucket at or below which a fraction `q` of the samples lie, as its upper edge.
+    fn quantile(&self, q: f64) -> Duration {
+        let rank = ((q * self.count as f64).ceil() as u64).clamp(1, self.count);
+        let mut seen = 0u64;
+        for (i, &c) in self.buckets.iter().enumerate() {
+            seen += c as u64;
+            if seen >= rank {
+                return Duration::from_micros((i as u64 + 1) * Self::BUCKET_US);
+            }
+        }
+        Duration::from_micros(Self::BUCKETS as u64 * Self::BUCKET_US)
+    }
+
+    /// Median and 95th percentile (nearest rank, rounded up to the bucket's edge).
+    pub fn median_p95(&self) -> Option<(Duration, Duration)> {
+        (self.count > 0).then(|| (self.quantile(0.5), self.quantile(0.95)))
+    }
+}
+
+impl Default for Histogram {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
@@ -257,7 +320,7 @@ pub fn fly(
         frames: 0,
         fired: Vec::new(),
         latencies: Vec::new(),
-        processing: Vec::new(),
+        processing: Histogram::new(),
         peak_rss_bytes: None,
     };
     let (tx, rx) = mpsc::channel::<Exec>();
@@ -357,7 +420,7 @@ pub fn fly(
         last_frame = Some(Instant::now());
         report.frames += 1;
         let out = perception.observe(&frame.image);
-        report.processing.push(out.detect + out.recognize);
+        report.processing.record(out.detect + out.recognize);
         tracing::debug!(
             frame = frame.index,
             markers = out.sightings.len(),
@@ -498,6 +561,28 @@ mod tests {
         assert_eq!(median_p95(&[]), None);
         let one = [Duration::from_millis(7)];
         assert_eq!(median_p95(&one), Some((one[0], one[0])));
+    }
+
+    #[test]
+    fn histogram_quantiles_match_the_sorted_samples_to_a_bucket() {
+        let mut h = Histogram::new();
+        assert_eq!(h.median_p95(), None);
+        let v: Vec<Duration> = (1..=1000).map(|i| Duration::from_micros(i * 7)).collect();
+        for d in &v {
+            h.record(*d);
+        }
+        let (m, p) = h.median_p95().unwrap();
+        let (em, ep) = median_p95(&v).unwrap();
+        let within = |a: Duration, b: Duration| a >= b && a - b <= Duration::from_micros(10);
+        assert!(within(m, em), "{m:?} vs {em:?}");
+        assert!(within(p, ep), "{p:?} vs {ep:?}");
+        let mut twice = h.clone();
+        twice.merge(&h);
+        assert_eq!(twice.count(), 2000);
+        assert_eq!(twice.median_p95(), h.median_p95());
+        // Beyond the range: counted in the last bucket, not lost.
+        h.record(Duration::from_secs(2));
+        assert_eq!(h.count(), 1001);
     }
 
     #[test]

@@ -10,6 +10,8 @@ pub use mission::{Binding, Mission, MissionError};
 pub mod flight;
 pub mod perceive;
 
-pub use flight::{fly, Event, FlightConfig, FlightError, FlightReport, Observer, Outcome};
+pub use flight::{
+    fly, Event, FlightConfig, FlightError, FlightReport, Histogram, Observer, Outcome,
+};
 pub use perceive::{FrameOutcome, Perception, Sighting};
 pub mod link;
