@@ -8,7 +8,8 @@ use std::time::Instant;
 
 use anyhow::Context;
 use hopdrone::detect::{debug, Detection, Detector, DetectorConfig};
-use hopdrone::hopfield::{PatternSet, Recognition, Recognizer, RecognizerConfig};
+use hopdrone::hopfield::{PatternSet, Recognition, Recognizer, RecognizerConfig, Scratch};
+use hopdrone::pilot::perceive;
 use hopdrone::GridSize;
 use image::GrayImage;
 
@@ -147,21 +148,19 @@ pub struct Seen {
     pub recognition: Option<Recognition>,
 }
 
-fn seen(d: Detection, recognizer: Option<&Recognizer>) -> Seen {
-    let Some(r) = recognizer else {
-        return Seen {
+fn seen(d: Detection, recognizer: Option<&Recognizer>, scratch: &mut Scratch) -> Seen {
+    match recognizer {
+        Some(r) => {
+            let s = perceive::recognize(r, d, scratch);
+            Seen {
+                detection: s.detection,
+                recognition: Some(s.recognition),
+            }
+        }
+        None => Seen {
             detection: d,
             recognition: None,
-        };
-    };
-    let rec = r.recognize(&d.bits);
-    let detection = match rec.known() {
-        Some((_, k)) => d.rotated_to_print(k),
-        None => d,
-    };
-    Seen {
-        detection,
-        recognition: Some(rec),
+        },
     }
 }
 
@@ -277,6 +276,7 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
     };
     let grid = recognizer.as_ref().map_or(args.grid, |r| r.set().size);
     let det = Detector::new(DetectorConfig::for_grid(grid));
+    let mut scratch = Scratch::default();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut failed = 0usize;
@@ -313,7 +313,7 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let dets: Vec<Seen> = found
                 .into_iter()
-                .map(|d| seen(d, recognizer.as_ref()))
+                .map(|d| seen(d, recognizer.as_ref(), &mut scratch))
                 .collect();
             if args.json {
                 writeln!(out, "{}", frame_json(&source, index, &img, &dets, ms))?;

@@ -20,6 +20,20 @@ pub struct Sighting {
     pub recognition: Recognition,
 }
 
+/// Recognises one detection; a known marker comes back with its corners and bits turned to the
+/// printed orientation. The one place that joins `detect` and `hopfield`.
+pub fn recognize(recognizer: &Recognizer, d: Detection, scratch: &mut Scratch) -> Sighting {
+    let recognition = recognizer.recognize_with(&d.bits, scratch);
+    let detection = match recognition.known() {
+        Some((_, rotation)) => d.rotated_to_print(rotation),
+        None => d,
+    };
+    Sighting {
+        detection,
+        recognition,
+    }
+}
+
 /// What one frame gave.
 #[derive(Debug, Clone)]
 pub struct FrameOutcome {
@@ -78,21 +92,13 @@ impl Perception {
         self.seen.clear();
         let sightings: Vec<Sighting> = detections
             .into_iter()
-            .map(|d| {
-                let recognition = self.recognizer.recognize_with(&d.bits, &mut self.scratch);
-                let detection = match recognition.known() {
-                    Some((index, rotation)) => {
-                        self.seen.push(index);
-                        d.rotated_to_print(rotation)
-                    }
-                    None => d,
-                };
-                Sighting {
-                    detection,
-                    recognition,
-                }
-            })
+            .map(|d| recognize(&self.recognizer, d, &mut self.scratch))
             .collect();
+        self.seen.extend(
+            sightings
+                .iter()
+                .filter_map(|s| s.recognition.known().map(|k| k.0)),
+        );
         let t2 = Instant::now();
         self.voter.push_frame(&self.seen);
         FrameOutcome {
