@@ -195,16 +195,21 @@ fn the_builtin_course_shows_the_right_marker_before_each_step() {
     })
     .unwrap();
     client.enter_sdk_mode().unwrap();
-    // (marker expected in view, the commands it triggers): the built-in mission.
-    let steps: [(&str, &[&str]); 7] = [
-        ("takeoff", &["takeoff"]),
-        ("forward", &["forward 60"]),
-        ("go-over", &["up 30", "forward 60", "down 30"]),
-        ("turn", &["cw 180"]),
-        ("go-around", &["left 30", "forward 60", "right 30"]),
-        ("flip", &["flip f"]),
-        ("land", &["land"]),
-    ];
+    // (marker expected in view, the commands it triggers): the built-in mission, so the course
+    // and the mission cannot drift apart.
+    let mission = hopdrone::pilot::Mission::builtin();
+    let steps: Vec<(&str, Vec<String>)> = mission
+        .bindings
+        .iter()
+        .filter(|b| !b.commands.is_empty())
+        .map(|b| {
+            (
+                b.name.as_str(),
+                b.commands.iter().map(|c| c.to_string()).collect(),
+            )
+        })
+        .collect();
+    assert_eq!(steps.len(), 7);
     for (name, commands) in steps {
         let (pose, shown) = sim.camera_feed().view();
         // Geometry of every marker; `shown` says which cards are up.
@@ -223,7 +228,7 @@ fn the_builtin_course_shows_the_right_marker_before_each_step() {
         let cx: f32 = t.corners.iter().map(|c| c.x).sum::<f32>() / 4.0;
         assert!((cx - 480.0).abs() < 60.0, "'{name}' off-centre: {cx}");
         assert!(t.side_px > 120.0, "'{name}' too small: {}", t.side_px);
-        for c in commands {
+        for c in &commands {
             client.send_text(c).unwrap();
         }
     }
