@@ -488,6 +488,6 @@ fn off_loopback_every_request_needs_the_printed_token() {
     let state = get_json(&demo.url(&format!("/api/state?token={token}")));
     assert!(state["land"]["requested_t_ms"].is_null());
     assert_eq!(state["frames"], 0, "no one watched, so nothing flew");
-    // Nothing flew: Ctrl-C while the demo waits for a browser is a failure, not a flight.
-    assert_eq!(demo.interrupt(), 1);
+    // Nothing flew: Ctrl-C while the demo waits for a browser exits as any Ctrl-C does (130).
+    assert_eq!(demo.interrupt(), 130);
 }

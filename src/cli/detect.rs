@@ -7,6 +7,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
+use hopdrone::camera::Camera;
+use hopdrone::detect::pose::{self, MarkerPose};
 use hopdrone::detect::{debug, Detection, Detector, DetectorConfig};
 use hopdrone::hopfield::{PatternSet, Recognition, Recognizer, RecognizerConfig, Scratch};
 use hopdrone::pilot::perceive;
@@ -32,6 +34,15 @@ pub struct Args {
     /// The grid size comes from the file.
     #[arg(long, value_name = "FILE")]
     pub patterns: Option<PathBuf>,
+    /// Printed size of the markers (outer edge of the black border, across the columns), metres:
+    /// adds "pose" to each detection and distance and bearing to the summary.
+    #[arg(long, value_name = "METRES")]
+    pub marker_size: Option<f64>,
+    /// The camera for --marker-size: 'tello' (a published Tello calibration, the default),
+    /// 'tello-ideal' (the renders' and simulator's camera) or a TOML file ('hopdrone calibrate'
+    /// writes one).
+    #[arg(long, value_name = "FILE.toml|tello", requires = "marker_size")]
+    pub camera: Option<String>,
 }
 
 /// File extensions taken from folders: images, and H.264 streams.
@@ -81,9 +92,18 @@ pub fn expand_paths(paths: &[PathBuf]) -> Vec<Result<PathBuf, (PathBuf, anyhow::
     out
 }
 
-/// A sequence of grey frames from one input, each with its index in that input. An `Err` item
-/// concerns one frame; the frames after it still come.
-pub type Frames = Box<dyn Iterator<Item = anyhow::Result<(u64, GrayImage)>>>;
+/// One grey frame of an input.
+pub struct InputFrame {
+    /// Position in the input (picture number in a stream).
+    pub index: u64,
+    pub image: GrayImage,
+    /// Milliseconds openh264's decode call took for this picture; `None` for images.
+    pub decode_ms: Option<f64>,
+}
+
+/// A sequence of grey frames from one input. An `Err` item concerns one frame; the frames
+/// after it still come.
+pub type Frames = Box<dyn Iterator<Item = anyhow::Result<InputFrame>>>;
 
 /// Opens one input as frames: an image file is a single frame, an Annex-B `.h264` file is
 /// decoded picture by picture (`video::source`). The only place that knows input formats.
@@ -104,7 +124,12 @@ pub fn open_frames(path: &Path) -> anyhow::Result<Frames> {
             match src.next_frame() {
                 Ok(Some(f)) => {
                     errors = 0;
-                    Some(Ok((f.index, f.image)))
+                    let decode = src.stats().decoder.last_decode;
+                    Some(Ok(InputFrame {
+                        index: f.index,
+                        image: f.image,
+                        decode_ms: Some(decode.as_secs_f64() * 1e3),
+                    }))
                 }
                 Ok(None) => None,
                 Err(e) => {
@@ -114,10 +139,22 @@ pub fn open_frames(path: &Path) -> anyhow::Result<Frames> {
             }
         })));
     }
-    let img = image::open(path)
-        .context("not a readable image: give a PNG or JPEG file, an .h264 file, or a folder")?
-        .into_luma8();
-    Ok(Box::new(std::iter::once(Ok((0, img)))))
+    let img = match image::open(path) {
+        Ok(i) => i.into_luma8(),
+        Err(e @ image::ImageError::Limits(_)) => anyhow::bail!(
+            "the image is too large to decode within the memory limit ({e}): scale it down first"
+        ),
+        Err(e) => {
+            return Err(anyhow::Error::new(e).context(
+                "not a readable image: give a PNG or JPEG file, an .h264 file, or a folder",
+            ))
+        }
+    };
+    Ok(Box::new(std::iter::once(Ok(InputFrame {
+        index: 0,
+        image: img,
+        decode_ms: None,
+    }))))
 }
 
 #[derive(serde::Serialize)]
@@ -129,6 +166,32 @@ struct JsonDetection {
     margin: f32,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     recognition: Option<JsonRecognition>,
+    /// With --marker-size: the pose, or null when the corners give none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pose: Option<Option<JsonPose>>,
+}
+
+/// Marker → camera: `t` the centre in metres (x right, y down, z forward), `R` row-major.
+#[derive(serde::Serialize)]
+struct JsonPose {
+    t: [f64; 3],
+    #[serde(rename = "R")]
+    r: [f64; 9],
+    distance: f64,
+    reproj_px: f64,
+    ambiguity: f64,
+}
+
+fn json_pose(p: &MarkerPose) -> JsonPose {
+    let r = p.rotation().transpose().to_cols_array(); // rows of R
+    let round = |v: f64| (v * 1e6).round() / 1e6 + 0.0; // + 0.0: no "-0.0"
+    JsonPose {
+        t: p.translation().to_array().map(round),
+        r: r.map(round),
+        distance: round(p.distance()),
+        reproj_px: round(p.best.reproj_px),
+        ambiguity: round(p.ambiguity),
+    }
 }
 
 /// Present with `--patterns`; all null for a marker that is none of the patterns.
@@ -146,6 +209,8 @@ struct JsonRecognition {
 pub struct Seen {
     pub detection: Detection,
     pub recognition: Option<Recognition>,
+    /// With --marker-size: the pose (an error when the corners give none).
+    pub pose: Option<Result<MarkerPose, pose::PoseError>>,
 }
 
 fn seen(d: Detection, recognizer: Option<&Recognizer>, scratch: &mut Scratch) -> Seen {
@@ -155,11 +220,13 @@ fn seen(d: Detection, recognizer: Option<&Recognizer>, scratch: &mut Scratch) ->
             Seen {
                 detection: s.detection,
                 recognition: Some(s.recognition),
+                pose: None,
             }
         }
         None => Seen {
             detection: d,
             recognition: None,
+            pose: None,
         },
     }
 }
@@ -194,18 +261,27 @@ struct JsonFrame<'a> {
     height: u32,
     detections: Vec<JsonDetection>,
     detect_ms: f64,
+    /// Only for frames decoded from H.264.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    decode_ms: Option<f64>,
 }
 
 fn json_detection(s: &Seen) -> JsonDetection {
     let d = &s.detection;
     JsonDetection {
         recognition: s.recognition.as_ref().map(json_recognition),
+        pose: s.pose.as_ref().map(|p| p.as_ref().ok().map(json_pose)),
         corners: d.corners.map(|c| [c.x, c.y]),
         bits: d.bits.to_bit_string(),
         rows: d.rows,
         cols: d.cols,
         margin: d.margin,
     }
+}
+
+/// Milliseconds to the microsecond.
+fn round_ms(ms: f64) -> f64 {
+    (ms * 1000.0).round() / 1000.0
 }
 
 /// One JSON line for a frame (the stable wire format of `hopdrone detect --json`).
@@ -215,6 +291,7 @@ pub fn frame_json(
     img: &GrayImage,
     dets: &[Seen],
     detect_ms: f64,
+    decode_ms: Option<f64>,
 ) -> String {
     let f = JsonFrame {
         source,
@@ -222,7 +299,8 @@ pub fn frame_json(
         width: img.width(),
         height: img.height(),
         detections: dets.iter().map(json_detection).collect(),
-        detect_ms: (detect_ms * 1000.0).round() / 1000.0,
+        detect_ms: round_ms(detect_ms),
+        decode_ms: decode_ms.map(round_ms),
     };
     serde_json::to_string(&f).expect("plain data serialises")
 }
@@ -275,6 +353,14 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
         None => None,
     };
     let grid = recognizer.as_ref().map_or(args.grid, |r| r.set().size);
+    let camera = match (&args.marker_size, &args.camera) {
+        (None, _) => None,
+        (Some(m), _) if !(m.is_finite() && *m > 0.0 && *m <= 100.0) => {
+            anyhow::bail!("--marker-size must be a positive number of metres (got {m})")
+        }
+        (Some(_), Some(c)) => Some(Camera::from_arg(c)?),
+        (Some(_), None) => Some(Camera::tello_calibrated()),
+    };
     let det = Detector::new(DetectorConfig::for_grid(grid));
     let mut scratch = Scratch::default();
     let stdout = std::io::stdout();
@@ -300,31 +386,54 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
             }
         };
         let source = path.display().to_string();
+        let mut pictures = 0usize;
         for frame in frames {
-            let (index, img) = match frame {
+            let InputFrame {
+                index,
+                image: img,
+                decode_ms,
+            } = match frame {
                 Ok(f) => f,
                 Err(e) => {
                     report(&path, e);
                     continue;
                 }
             };
+            pictures += 1;
             let t = Instant::now();
             let found = det.detect(&img);
             let ms = t.elapsed().as_secs_f64() * 1e3;
-            let dets: Vec<Seen> = found
+            let mut dets: Vec<Seen> = found
                 .into_iter()
                 .map(|d| seen(d, recognizer.as_ref(), &mut scratch))
                 .collect();
+            if let (Some(cam), Some(size)) = (&camera, args.marker_size) {
+                let cam = match cam.for_image(img.width(), img.height()) {
+                    Ok(c) => c,
+                    Err(e) => {
+                        report(&path, e.into());
+                        continue;
+                    }
+                };
+                for s in &mut dets {
+                    s.pose = Some(pose::estimate_detection(&s.detection, size, grid, &cam));
+                }
+            }
             if args.json {
-                writeln!(out, "{}", frame_json(&source, index, &img, &dets, ms))?;
+                writeln!(
+                    out,
+                    "{}",
+                    frame_json(&source, index, &img, &dets, ms, decode_ms)
+                )?;
             } else {
                 writeln!(
                     out,
-                    "{source} [frame {index}] {}x{}: {} marker{} in {ms:.2} ms",
+                    "{source} [frame {index}] {}x{}: {} marker{} in {ms:.2} ms{}",
                     img.width(),
                     img.height(),
                     dets.len(),
-                    if dets.len() == 1 { "" } else { "s" }
+                    if dets.len() == 1 { "" } else { "s" },
+                    decode_ms.map_or(String::new(), |d| format!(" (decoded in {d:.2} ms)"))
                 )?;
                 for (i, s) in dets.iter().enumerate() {
                     let d = &s.detection;
@@ -358,6 +467,20 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
                         }
                         None => {}
                     }
+                    match &s.pose {
+                        Some(Ok(p)) => writeln!(
+                            out,
+                            "     {:.3} m away, bearing {:+.1}°, elevation {:+.1}°, turned {:+.1}°, reprojection {:.2} px, ambiguity {:.2}",
+                            p.distance(),
+                            p.bearing_deg(),
+                            p.elevation_deg(),
+                            p.yaw_deg(),
+                            p.best.reproj_px,
+                            p.ambiguity
+                        )?,
+                        Some(Err(e)) => writeln!(out, "     no pose: {e}")?,
+                        None => {}
+                    }
                 }
             }
             if let Some(dir) = &args.debug_dir {
@@ -365,6 +488,14 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
                     report(&path, e);
                 }
             }
+        }
+        if pictures == 0 && ext_in(&path, &VIDEO_EXTS) {
+            report(
+                &path,
+                anyhow::anyhow!(
+                    "no picture in it could be decoded: is it a Baseline or Main profile H.264 Annex-B stream (not MP4, not cut before its first SPS/PPS and key frame)?"
+                ),
+            );
         }
     }
     out.flush()?;

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use hopdrone::pilot::{Event, FrameOutcome, Observer};
+use hopdrone::pilot::{Event, FrameOutcome, Observer, Outcome};
 use hopdrone::tello::state::TimedState;
 use hopdrone::video::source::Frame;
 use hopdrone::view::{About, View, ViewConfig, ViewObserver, DEFAULT_ADDR};
@@ -69,9 +69,10 @@ pub fn start(args: &ViewArgs, about: About, land: Arc<AtomicBool>) -> anyhow::Re
 
 /// After the flight the page keeps showing it (the final picture, mission and transcript)
 /// until Ctrl-C: a demo is over in seconds, and the pilot may want to look back. A flight ended
-/// by Ctrl-C itself (not by the page's LAND) quits at once, as without the view.
-pub fn linger(view: &View, cancel: &AtomicBool) {
-    if cancel.load(Ordering::SeqCst) && !view.land_requested() {
+/// by Ctrl-C itself (not by the page's LAND) quits at once, as without the view, and so does
+/// one whose landing failed: the user needs the terminal, and the failure's line stays last.
+pub fn linger(view: &View, cancel: &AtomicBool, outcome: &Outcome) {
+    if outcome.landing_failed() || (cancel.load(Ordering::SeqCst) && !view.land_requested()) {
         return;
     }
     // The flag landed the drone (or was never set); from here it means "quit".

@@ -197,6 +197,15 @@ pub struct PoseJson {
     pub bearing_deg: f64,
 }
 
+impl From<&crate::detect::pose::MarkerPose> for PoseJson {
+    fn from(p: &crate::detect::pose::MarkerPose) -> Self {
+        PoseJson {
+            distance_m: p.distance(),
+            bearing_deg: p.bearing_deg(),
+        }
+    }
+}
+
 /// One telemetry packet with the SDK's field names (`bat`, `h`, `tof`, `pitch`, …; `null` where
 /// the packet did not carry the field), and what the view adds.
 #[derive(Debug, Clone, Default, Serialize)]
@@ -243,6 +252,25 @@ impl TelemetryJson {
 mod tests {
     use super::*;
     use std::time::Duration;
+
+    #[test]
+    fn a_pose_shows_as_distance_and_bearing_right_positive() {
+        use crate::detect::pose::{MarkerPose, Solution};
+        use glam::{DMat3, DVec3};
+        // 3 m ahead and 3 m to the right: 4.24 m away at a bearing of +45°.
+        let pose = MarkerPose {
+            best: Solution {
+                rotation: DMat3::IDENTITY,
+                translation: DVec3::new(3.0, 0.0, 3.0),
+                reproj_px: 0.1,
+            },
+            alternative: None,
+            ambiguity: 0.0,
+        };
+        let j = serde_json::to_value(PoseJson::from(&pose)).unwrap();
+        assert!((j["distance_m"].as_f64().unwrap() - 18f64.sqrt()).abs() < 1e-9);
+        assert!((j["bearing_deg"].as_f64().unwrap() - 45.0).abs() < 1e-9);
+    }
 
     #[test]
     fn every_event_maps_to_its_message_type() {

@@ -54,8 +54,9 @@ pub(crate) struct SightingSummary {
     pub pose: Option<PoseJson>,
 }
 
-/// The marker's distance and bearing, once the pose work gives sightings a pose: fill this in
-/// from `s.pose` then. The JSON, the state and the page already carry and draw it.
+/// The marker's distance and bearing, once the pose work gives sightings a pose
+/// (`pilot::Sighting::pose`): this becomes `s.pose.as_ref().map(PoseJson::from)` then. The
+/// conversion, the JSON, the state and the page already carry and draw it.
 fn pose_of(_s: &Sighting) -> Option<PoseJson> {
     None
 }
