@@ -232,6 +232,23 @@ fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The suite injects panics on purpose and counts how each was landed; their messages and
+/// backtraces on stderr would bury the summary. Any other panic still prints as usual.
+fn quiet_injected_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if !message.starts_with("injected panic") {
+            default(info);
+        }
+    }));
+}
+
 fn chaos(a: ChaosArgs) -> anyhow::Result<ExitCode> {
     use hopdrone::pilot::chaos::{self, ChaosConfig};
     if !(a.time_scale.is_finite() && (0.5..=50.0).contains(&a.time_scale)) {
@@ -246,6 +263,7 @@ fn chaos(a: ChaosArgs) -> anyhow::Result<ExitCode> {
     // The flights' cancel flag is the signal flag, so that the suite's SIGTERM lands a flight
     // instead of ending the process.
     let cancel = hopdrone::pilot::flight::ctrl_c_flag()?;
+    quiet_injected_panics();
     let cfg = ChaosConfig {
         runs: a.runs,
         first: a.first,

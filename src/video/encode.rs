@@ -63,6 +63,26 @@ impl std::fmt::Debug for Encoder {
     }
 }
 
+/// Silences openh264's own log before its first initialisation.
+///
+/// The wrapper sets the trace level only after `InitializeExt`, which is where openh264 warns (once
+/// per encoder, on stderr) that a bit rate without frame skipping cannot be held exactly. We want
+/// no skipped frames (the simulator's stream must carry every rendered frame), so the warning says
+/// nothing we can act on and only buries the demo's output. openh264 accepts this one option
+/// before initialisation (`CWelsH264SVCEncoder::SetOption`).
+fn quiet(encoder: &mut openh264::encoder::Encoder) {
+    let mut level = openh264_sys2::WELS_LOG_QUIET as std::ffi::c_int;
+    // SAFETY: the trace level is a plain int option that openh264 copies at once; it changes no
+    // parameter the wrapper relies on, and the encoder pointer is valid for the wrapper's life.
+    // The return code only says whether the option was taken; a louder log is harmless.
+    let _ = unsafe {
+        encoder.raw_api().set_option(
+            openh264_sys2::ENCODER_OPTION_TRACE_LEVEL,
+            (&mut level as *mut std::ffi::c_int).cast(),
+        )
+    };
+}
+
 impl Encoder {
     /// An encoder for frames of `width`×`height` (both even, as 4:2:0 requires).
     pub fn new(width: u32, height: u32, settings: EncoderSettings) -> Result<Self, VideoError> {
@@ -81,11 +101,12 @@ impl Encoder {
             .scene_change_detect(false)
             .num_threads(1)
             .intra_frame_period(IntraFramePeriod::from_num_frames(settings.idr_interval));
-        let inner = openh264::encoder::Encoder::with_api_config(
+        let mut inner = openh264::encoder::Encoder::with_api_config(
             openh264::OpenH264API::from_source(),
             config,
         )
         .map_err(|e| VideoError::Codec(format!("could not create the openh264 encoder: {e}")))?;
+        quiet(&mut inner);
         Ok(Encoder {
             inner,
             source: GraySource::new(width as usize, height as usize),
