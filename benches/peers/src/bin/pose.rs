@@ -1,41 +1,84 @@
-//! AprilTag 3's `estimate_tag_pose` (orthogonal iteration from the homography, the better of its
-//! two solutions) against hopdrone's `detect::pose` on the same frames and the same corners as
-//! `hopdrone experiment pose`.
+//! AprilTag 3's `estimate_tag_pose` against hopdrone's `detect::pose` on the same rendered Tello
+//! frames and the same corners as `hopdrone experiment pose`.
 //!
-//! AprilTag has no lens model, so both get corners undistorted through the known camera
-//! (hopdrone's pose undistorts them itself; AprilTag's get them already ideal); the comparison
-//! is of the pose algorithms alone.
+//! hopdrone's markers are not an AprilTag family, so AprilTag never detects them: its pose
+//! function is fed the corners instead (`apriltag_detection_info_t` takes any detection, and the
+//! crate exposes `estimate_tag_pose` through `apriltag-sys`). Both estimators get the same four
+//! corners per trial, from two sources:
+//! - **detected**: hopdrone's detector on the rendered frame (sub-pixel refined);
+//! - **noisy corners**: the exact corners plus Gaussian noise (`corner_noise_px`, 0.2 px), which
+//!   does not depend on any detector.
 //!
-//! `cargo run --release --bin pose -- [FRAMES] [SEED]` (defaults 12 and 1) prints the CSV rows
-//! and a summary like `hopdrone experiment pose`.
+//! AprilTag has no lens model, so its corners are undistorted through the known camera first;
+//! hopdrone's pose undistorts them itself. The comparison is of the pose algorithms alone.
 //!
-//! Status: written against apriltag-sys's bindings as documented, not yet built or run (the first
-//! build of this crate, which compiles hopdrone, openh264 and AprilTag's C sources anew, did not
-//! finish on the shared machine in the session that wrote it); its figures are not in the docs.
+//! The ambiguity is judged alike for both: wrong when the chosen solution is the farther from
+//! the truth of two solutions that differ by more than `AMBIGUITY_MARGIN_DEG` (hopdrone's
+//! alternative, AprilTag's second local minimum from `estimate_tag_pose_orthogonal_iteration`,
+//! which is what `estimate_tag_pose` chooses between). "Rotation > 4°" counts gross errors
+//! whatever their cause.
+//!
+//! `cargo run --release --bin pose -- [--frames N] [--seed S] [--csv PATH]` (defaults 12, 1):
+//! runs the frames with sensor noise σ = 0 and σ = 2 (luma), prints a markdown summary and
+//! writes one CSV row per (noise, distance, angle, source, estimator).
+
+use std::fmt::Write as _;
 
 use glam::{DMat3, DVec2, DVec3};
 use hopdrone::detect::homography::Homography;
+use hopdrone::detect::lsq::rotation_angle_deg;
 use hopdrone::detect::{pose as hpose, Detector, DetectorConfig};
 use hopdrone::experiment::pose::{
-    matching_detection, noisy_corners, pose_error, PoseConfig, PoseError, Source, Summary,
-    TrialOutcome,
+    matching_detection, noisy_corners, pose_error, summarize, PoseConfig, PoseError, Source,
+    TrialOutcome, AMBIGUITY_MARGIN_DEG,
 };
 use rayon::prelude::*;
 
-/// AprilTag 3's pose from four ideal-pixel corners (printed top-left first, clockwise).
-fn apriltag_pose(ideal: &[DVec2; 4], cfg: &PoseConfig) -> Option<(DMat3, DVec3)> {
+/// A rotation error beyond this is a gross error (degrees).
+const GROSS_DEG: f64 = 4.0;
+
+/// Copies a 3×3 or 3×1 `matd_t` (row-major) and frees it.
+unsafe fn take_matd(m: *mut apriltag_sys::matd_t) -> Vec<f64> {
+    let n = ((*m).nrows * (*m).ncols) as usize;
+    let v = (*m).data.as_slice(n).to_vec();
+    apriltag_sys::matd_destroy(m);
+    v
+}
+
+fn to_pose(r: &[f64], t: &[f64]) -> Option<(DMat3, DVec3)> {
+    let r = DMat3::from_cols(
+        DVec3::new(r[0], r[3], r[6]),
+        DVec3::new(r[1], r[4], r[7]),
+        DVec3::new(r[2], r[5], r[8]),
+    );
+    let t = DVec3::new(t[0], t[1], t[2]);
+    (r.is_finite() && t.is_finite()).then_some((r, t))
+}
+
+/// AprilTag 3's pose from four ideal-pixel corners given printed top-left first, clockwise:
+/// `estimate_tag_pose`'s answer and the other local minimum of the orthogonal iteration
+/// (`None` when AprilTag finds none).
+fn apriltag_pose(
+    ideal: &[DVec2; 4],
+    cfg: &PoseConfig,
+) -> Option<((DMat3, DVec3), Option<(DMat3, DVec3)>)> {
     use apriltag_sys as sys;
-    // AprilTag's corners run counter-clockwise from the bottom-left; its H maps the ideal tag's
-    // (−1,−1), (1,−1), (1,1), (−1,1) onto them.
+    // AprilTag's frame is ours (x right, y down, z into the tag). Its detection corners wrap
+    // counter-clockwise in the image from the printed bottom-left, p[i] = H(tcx, tcy) with
+    // (tcx, tcy) = (−1, 1), (1, 1), (1, −1), (−1, −1) (apriltag.c), and its pose takes p[i] to
+    // the tag points (tcx, tcy, 0) · tagsize/2 (apriltag_pose.c).
     let p = [ideal[3], ideal[2], ideal[1], ideal[0]];
-    let src = [
-        DVec2::new(-1.0, -1.0),
-        DVec2::new(1.0, -1.0),
-        DVec2::new(1.0, 1.0),
+    let tag = [
         DVec2::new(-1.0, 1.0),
+        DVec2::new(1.0, 1.0),
+        DVec2::new(1.0, -1.0),
+        DVec2::new(-1.0, -1.0),
     ];
-    let h = Homography::from_points(src, p)?.matrix();
+    let hom = Homography::from_points(tag, p)?;
+    let h = hom.matrix();
     let cam = &cfg.camera;
+    // SAFETY: every matd_t is created here or by AprilTag, read within its size and destroyed
+    // once; the detection and info structs outlive the calls that borrow them.
     unsafe {
         let hm = sys::matd_create(3, 3);
         let data = (*hm).data.as_mut_slice(9);
@@ -46,10 +89,10 @@ fn apriltag_pose(ideal: &[DVec2; 4], cfg: &PoseConfig) -> Option<(DMat3, DVec3)>
         }
         let mut det: sys::apriltag_detection_t = std::mem::zeroed();
         det.H = hm;
-        for i in 0..4 {
-            det.p[i] = [p[i].x, p[i].y];
+        for (i, q) in p.iter().enumerate() {
+            det.p[i] = [q.x, q.y];
         }
-        let centre = Homography::from_matrix(h)?.project(DVec2::ZERO);
+        let centre = hom.project(DVec2::ZERO);
         det.c = [centre.x, centre.y];
         let mut info = sys::apriltag_detection_info_t {
             det: &mut det,
@@ -59,124 +102,295 @@ fn apriltag_pose(ideal: &[DVec2; 4], cfg: &PoseConfig) -> Option<(DMat3, DVec3)>
             cx: cam.cx,
             cy: cam.cy,
         };
-        let mut pose: sys::apriltag_pose_t = std::mem::zeroed();
-        sys::estimate_tag_pose(&mut info, &mut pose);
+        let mut chosen: sys::apriltag_pose_t = std::mem::zeroed();
+        sys::estimate_tag_pose(&mut info, &mut chosen);
+        let (mut e1, mut e2) = (0.0, 0.0);
+        let mut p1: sys::apriltag_pose_t = std::mem::zeroed();
+        let mut p2: sys::apriltag_pose_t = std::mem::zeroed();
+        sys::estimate_tag_pose_orthogonal_iteration(
+            &mut info, &mut e1, &mut p1, &mut e2, &mut p2, 50,
+        );
         sys::matd_destroy(hm);
-        if pose.R.is_null() || pose.t.is_null() {
+        if chosen.R.is_null() || chosen.t.is_null() || p1.R.is_null() {
             return None;
         }
-        let rd = (*pose.R).data.as_slice(9);
-        let td = (*pose.t).data.as_slice(3);
-        let r = DMat3::from_cols(
-            DVec3::new(rd[0], rd[3], rd[6]),
-            DVec3::new(rd[1], rd[4], rd[7]),
-            DVec3::new(rd[2], rd[5], rd[8]),
-        );
-        let t = DVec3::new(td[0], td[1], td[2]);
-        sys::matd_destroy(pose.R);
-        sys::matd_destroy(pose.t);
-        (r.is_finite() && t.is_finite()).then_some((r, t))
+        let best = to_pose(&take_matd(chosen.R), &take_matd(chosen.t))?;
+        let first = to_pose(&take_matd(p1.R), &take_matd(p1.t));
+        let second = if p2.R.is_null() {
+            None
+        } else {
+            to_pose(&take_matd(p2.R), &take_matd(p2.t))
+        };
+        // The alternative is whichever of the two minima estimate_tag_pose did not return.
+        let alt = [first, second]
+            .into_iter()
+            .flatten()
+            .max_by(|a, b| {
+                rotation_angle_deg(&a.0, &best.0).total_cmp(&rotation_angle_deg(&b.0, &best.0))
+            })
+            .filter(|a| rotation_angle_deg(&a.0, &best.0) > 1e-6);
+        Some((best, alt))
     }
 }
 
-/// A rotation error beyond this counts as the mirror solution chosen.
-const GROSS_DEG: f64 = 4.0;
-
-/// hopdrone's error with the same gross-error rule as AprilTag's.
-fn gross(mut e: PoseError) -> PoseError {
-    e.ambiguity_wrong = e.rotation_deg > GROSS_DEG;
-    e
-}
-
-fn error_of((r, t): (DMat3, DVec3), truth: &(DMat3, DVec3)) -> PoseError {
-    let rot = hopdrone::detect::lsq::rotation_angle_deg(&r, &truth.0);
+/// The error of AprilTag's answer, judged like hopdrone's (`pose_error`).
+fn apriltag_error(
+    (best, alt): ((DMat3, DVec3), Option<(DMat3, DVec3)>),
+    truth: &(DMat3, DVec3),
+) -> PoseError {
+    let rot = rotation_angle_deg(&best.0, &truth.0);
+    let ambiguity_wrong = alt.is_some_and(|a| {
+        rotation_angle_deg(&best.0, &a.0) > AMBIGUITY_MARGIN_DEG
+            && rotation_angle_deg(&a.0, &truth.0) < rot
+    });
     PoseError {
-        translation_m: t.distance(truth.1),
+        translation_m: best.1.distance(truth.1),
         rotation_deg: rot,
-        // AprilTag returns one pose, not both: a gross rotation error stands for the wrong
-        // solution, for both estimators alike (see `gross`).
-        ambiguity_wrong: rot > GROSS_DEG,
+        ambiguity_wrong,
         reproj_px: f64::NAN,
         ambiguity: f64::NAN,
     }
 }
 
-fn main() {
-    let mut args = std::env::args().skip(1);
-    let frames = args.next().and_then(|s| s.parse().ok()).unwrap_or(12);
-    let seed = args.next().and_then(|s| s.parse().ok()).unwrap_or(1);
-    let cfg = PoseConfig {
-        frames,
-        seed,
-        ..PoseConfig::default()
-    };
+/// One trial's four outcomes: (estimator, source) → error.
+#[derive(Clone, Copy)]
+struct Trial {
+    distance_m: f64,
+    angle_deg: f64,
+    visible: bool,
+    /// [hopdrone, apriltag3] × [detected, noisy corners]
+    err: [[Option<PoseError>; 2]; 2],
+    /// Largest error of either estimator on the exact corners (a convention check).
+    exact_rot_deg: f64,
+    exact_trans_m: f64,
+}
+
+const ESTIMATORS: [&str; 2] = ["hopdrone", "apriltag3"];
+const SOURCES: [Source; 2] = [Source::Detected, Source::NoisyCorners];
+
+fn run(cfg: &PoseConfig) -> Vec<Trial> {
     let n = cfg.points().len();
-    let jobs: Vec<(usize, usize)> = (0..n).flat_map(|p| (0..frames).map(move |f| (p, f))).collect();
-    // Per trial: (hopdrone outcome, AprilTag outcome) on the same corners.
-    let results: Vec<(TrialOutcome, TrialOutcome)> = jobs
-        .par_iter()
+    let jobs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|p| (0..cfg.frames).map(move |f| (p, f)))
+        .collect();
+    let size = cfg.size();
+    jobs.par_iter()
         .map_init(
             || Detector::new(DetectorConfig::default()),
             |det, &(p, f)| {
                 let trial = cfg.trial(p, f);
                 let rendered = trial.scene.render();
                 let truth = &rendered.markers[0];
-                let blank = TrialOutcome {
+                let mut out = Trial {
                     distance_m: trial.distance_m,
                     angle_deg: trial.angle_deg,
                     visible: truth.visible,
-                    detected: None,
-                    noisy: None,
-                    corner_error_px: None,
+                    err: [[None; 2]; 2],
+                    exact_rot_deg: 0.0,
+                    exact_trans_m: 0.0,
                 };
-                let (mut ours, mut theirs) = (blank, blank);
                 if !truth.visible {
-                    return (ours, theirs);
+                    return out;
                 }
-                let size = cfg.size();
                 let both = |c: &[DVec2; 4]| {
-                    let o = hpose::estimate_f64(c, size, &cfg.camera)
+                    let ours = hpose::estimate_f64(c, size, &cfg.camera)
                         .ok()
-                        .map(|p| gross(pose_error(&p, &trial.truth)));
+                        .map(|p| pose_error(&p, &trial.truth));
                     let ideal = c.map(|q| cfg.camera.undistort(q));
-                    let a = apriltag_pose(&ideal, &cfg).map(|p| error_of(p, &trial.truth));
-                    (o, a)
+                    let theirs =
+                        apriltag_pose(&ideal, cfg).map(|p| apriltag_error(p, &trial.truth));
+                    [ours, theirs]
                 };
                 if let Some((c, _)) = matching_detection(truth, &det.detect(&rendered.image)) {
-                    (ours.detected, theirs.detected) = both(&c);
+                    let [o, a] = both(&c);
+                    out.err[0][0] = o;
+                    out.err[1][0] = a;
                 }
                 let noisy = noisy_corners(truth, cfg.corner_noise_px, trial.noise_seed);
-                (ours.noisy, theirs.noisy) = both(&noisy);
-                (ours, theirs)
+                let [o, a] = both(&noisy);
+                out.err[0][1] = o;
+                out.err[1][1] = a;
+                for e in both(&truth.corners.map(|c| c.as_dvec2()))
+                    .into_iter()
+                    .flatten()
+                {
+                    out.exact_rot_deg = out.exact_rot_deg.max(e.rotation_deg);
+                    out.exact_trans_m = out.exact_trans_m.max(e.translation_m);
+                }
+                out
             },
         )
+        .collect()
+}
+
+/// Summary columns for one (estimator, source) over a selection of trials.
+struct Row {
+    visible: usize,
+    posed: usize,
+    cm: f64,
+    pct: f64,
+    p90_pct: f64,
+    rot: f64,
+    p90_rot: f64,
+    wrong: f64,
+    gross: f64,
+}
+
+fn row<'a>(trials: impl Iterator<Item = &'a Trial> + Clone, est: usize, src: usize) -> Row {
+    // Reuse the experiment's summary: put this estimator's error in the `detected` slot.
+    let as_outcomes: Vec<TrialOutcome> = trials
+        .map(|t| TrialOutcome {
+            distance_m: t.distance_m,
+            angle_deg: t.angle_deg,
+            visible: t.visible,
+            detected: t.err[est][src],
+            noisy: None,
+            corner_error_px: None,
+        })
         .collect();
-    let (ours, theirs): (Vec<_>, Vec<_>) = results.into_iter().unzip();
-    println!("{}", hopdrone::experiment::pose::to_csv(&cfg, &theirs).replace(",detected,", ",apriltag3 detected,").replace(",noisy corners,", ",apriltag3 noisy corners,"));
-    let line = |who: &str, src: Source, s: &Summary, label: &str| {
-        eprintln!(
-            "{who:>9} {:>14} {label:>18}: posed {}/{}, translation median {:.2} cm = {:.3} % (p90 {:.3} %), rotation median {:.3} deg (p90 {:.3}), rotation > 4 deg {:.2} %",
-            src.name(),
-            s.posed,
-            s.visible,
-            s.median_translation_cm,
-            s.median_translation_pct,
-            s.p90_translation_pct,
-            s.median_rotation_deg,
-            s.p90_rotation_deg,
-            s.ambiguity_wrong_rate * 100.0
-        )
-    };
-    for src in [Source::Detected, Source::NoisyCorners] {
-        for (label, max_d, max_a) in [("0.3-3 m, <= 60 deg", 3.0, 60.0), ("all", 99.0, 90.0)] {
-            let sel = |v: &Vec<TrialOutcome>| {
-                hopdrone::experiment::pose::summarize(
-                    v.iter().filter(|o| o.distance_m <= max_d && o.angle_deg <= max_a),
-                    src,
-                )
-            };
-            line("hopdrone", src, &sel(&ours), label);
-            line("apriltag3", src, &sel(&theirs), label);
+    let s = summarize(&as_outcomes, Source::Detected);
+    let gross = as_outcomes
+        .iter()
+        .filter(|o| o.visible)
+        .filter_map(|o| o.detected)
+        .filter(|e| e.rotation_deg > GROSS_DEG)
+        .count();
+    Row {
+        visible: s.visible,
+        posed: s.posed,
+        cm: s.median_translation_cm,
+        pct: s.median_translation_pct,
+        p90_pct: s.p90_translation_pct,
+        rot: s.median_rotation_deg,
+        p90_rot: s.p90_rotation_deg,
+        wrong: s.ambiguity_wrong_rate,
+        gross: if s.posed == 0 {
+            f64::NAN
+        } else {
+            gross as f64 / s.posed as f64
+        },
+    }
+}
+
+fn main() {
+    let mut frames = 12;
+    let mut seed = 1;
+    let mut csv_path: Option<String> = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut val = |name: &str| {
+            args.next()
+                .unwrap_or_else(|| panic!("{name} needs a value (see the file's doc comment)"))
+        };
+        match a.as_str() {
+            "--frames" => frames = val("--frames").parse().expect("--frames: a whole number"),
+            "--seed" => seed = val("--seed").parse().expect("--seed: a whole number"),
+            "--csv" => csv_path = Some(val("--csv")),
+            other => panic!("unknown argument {other:?}; use --frames N --seed S --csv PATH"),
         }
+    }
+    let mut csv = String::from(
+        "noise,distance_m,angle_deg,source,estimator,visible,posed,median_translation_cm,\
+         median_translation_pct,p90_translation_pct,median_rotation_deg,p90_rotation_deg,\
+         ambiguity_wrong_rate,rotation_over_4deg_rate\n",
+    );
+    let f = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.4}")
+        } else {
+            String::new()
+        }
+    };
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "| frame noise σ | corners | range | estimator | posed/visible | translation median cm | median % of distance (p90) | rotation median ° (p90) | ambiguity wrong | rotation > 4° |\n|---|---|---|---|---|---|---|---|---|---|"
+    );
+    let mut exact = (0.0f64, 0.0f64);
+    for noise in [0.0f32, 2.0] {
+        let cfg = PoseConfig {
+            frames,
+            seed,
+            noise,
+            ..PoseConfig::default()
+        };
+        let trials = run(&cfg);
+        for t in &trials {
+            exact = (exact.0.max(t.exact_rot_deg), exact.1.max(t.exact_trans_m));
+        }
+        for (d, a) in cfg.points() {
+            let at = trials
+                .iter()
+                .filter(move |t| t.distance_m == d && t.angle_deg == a);
+            for (si, src) in SOURCES.iter().enumerate() {
+                for (ei, est) in ESTIMATORS.iter().enumerate() {
+                    let r = row(at.clone(), ei, si);
+                    let _ = writeln!(
+                        csv,
+                        "{noise},{d:.2},{a:.0},{},{est},{},{},{},{},{},{},{},{},{}",
+                        src.name(),
+                        r.visible,
+                        r.posed,
+                        f(r.cm),
+                        f(r.pct),
+                        f(r.p90_pct),
+                        f(r.rot),
+                        f(r.p90_rot),
+                        f(r.wrong),
+                        f(r.gross)
+                    );
+                }
+            }
+        }
+        for (si, src) in SOURCES.iter().enumerate() {
+            // Noisy corners do not depend on the frame's noise: report them once.
+            if *src == Source::NoisyCorners && noise != 0.0 {
+                continue;
+            }
+            let noise_label = if *src == Source::NoisyCorners {
+                "–".to_string()
+            } else {
+                format!("{noise}")
+            };
+            let corners = match src {
+                Source::Detected => "detected (hopdrone)".to_string(),
+                Source::NoisyCorners => format!("exact + {} px noise", cfg.corner_noise_px),
+            };
+            for (label, max_d, max_a) in [
+                ("0.3–3 m, ≤ 60°", 3.0, 60.0),
+                ("0.3–5 m, 0–70°", 99.0, 90.0),
+            ] {
+                for (ei, est) in ESTIMATORS.iter().enumerate() {
+                    let sel = trials
+                        .iter()
+                        .filter(move |t| t.distance_m <= max_d && t.angle_deg <= max_a);
+                    let r = row(sel, ei, si);
+                    let _ = writeln!(
+                        md,
+                        "| {noise_label} | {corners} | {label} | {est} | {}/{} | {:.2} | {:.3} ({:.3}) | {:.3} ({:.3}) | {:.2} % | {:.2} % |",
+                        r.posed,
+                        r.visible,
+                        r.cm,
+                        r.pct,
+                        r.p90_pct,
+                        r.rot,
+                        r.p90_rot,
+                        r.wrong * 100.0,
+                        r.gross * 100.0
+                    );
+                }
+            }
+        }
+    }
+    print!("{md}");
+    println!(
+        "\nExact corners (a check of the conventions): worst rotation error {:.2e}°, worst translation error {:.2e} m over both estimators.",
+        exact.0, exact.1
+    );
+    if let Some(p) = csv_path {
+        std::fs::write(&p, csv).unwrap_or_else(|e| panic!("cannot write {p}: {e}"));
+        eprintln!("wrote {p}");
+    } else {
+        print!("\n{csv}");
     }
 }
