@@ -1,0 +1,94 @@
+"""OpenCV ArUco on every frame of a manifest, one thread, one JSON record per frame on stdout
+(the same records as `detect`; see src/lib.rs).
+
+Dictionaries: tag36h11 -> DICT_APRILTAG_36h11, aruco6x6_250 -> DICT_6X6_250,
+aruco5x5_1000 -> DICT_5X5_1000; the rendered 10x10 hopdrone markers get a dictionary of their
+own codes (cv2.aruco.Dictionary from the manifest's `codes`, markerSize 10, up to 10 corrected
+bits). Detector parameters are OpenCV's defaults (no corner refinement). Each frame is timed
+in memory (grey, loading excluded): one warm-up call and --reps timed calls, median CPU time
+of the process (time.process_time, as `detect` measures) and wall time.
+
+python aruco.py --manifest DIR/frames.json [--reps N]
+"""
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+
+import cv2
+import numpy as np
+
+cv2.setNumThreads(1)
+
+PREDEFINED = {
+    "tag36h11": cv2.aruco.DICT_APRILTAG_36h11,
+    "aruco6x6_250": cv2.aruco.DICT_6X6_250,
+    "aruco5x5_1000": cv2.aruco.DICT_5X5_1000,
+}
+
+
+def custom_dictionary(codes, side):
+    """A dictionary holding exactly `codes` (row-major bit strings, 1 = white)."""
+    lists = [
+        cv2.aruco.Dictionary.getByteListFromBits(
+            np.array([int(c) for c in code], dtype=np.uint8).reshape(side, side)
+        )
+        for code in codes
+    ]
+    return cv2.aruco.Dictionary(np.concatenate(lists, axis=0), side, 10)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--manifest", default="target/peers-frames/frames.json")
+    ap.add_argument("--reps", type=int, default=5)
+    args = ap.parse_args()
+    with open(args.manifest) as f:
+        m = json.load(f)
+    base = os.path.dirname(args.manifest)
+    detectors = {}
+    for fam, d in PREDEFINED.items():
+        detectors[fam] = cv2.aruco.ArucoDetector(
+            cv2.aruco.getPredefinedDictionary(d), cv2.aruco.DetectorParameters()
+        )
+    if "hopdrone10x10" in m["codes"]:
+        detectors["hopdrone10x10"] = cv2.aruco.ArucoDetector(
+            custom_dictionary(m["codes"]["hopdrone10x10"], 10), cv2.aruco.DetectorParameters()
+        )
+    for fr in m["frames"]:
+        det = detectors.get(fr["family"])
+        if det is None:
+            continue
+        img = cv2.imread(os.path.join(base, fr["file"]), cv2.IMREAD_GRAYSCALE)
+        if img is None:
+            sys.exit(f"aruco.py: cannot read {fr['file']}")
+        corners, ids, _ = det.detectMarkers(img)
+        cpu, wall = [], []
+        for _ in range(max(1, args.reps)):
+            c0, w0 = time.process_time(), time.perf_counter()
+            corners, ids, _ = det.detectMarkers(img)
+            cpu.append((time.process_time() - c0) * 1e3)
+            wall.append((time.perf_counter() - w0) * 1e3)
+        found = []
+        if ids is not None:
+            for c, i in zip(corners, ids.ravel()):
+                found.append(
+                    {"corners": c.reshape(4, 2).astype(float).tolist(), "id": int(i), "bits": None}
+                )
+        rec = {
+            "peer": "opencv-aruco",
+            "set": fr["set"],
+            "file": fr["file"],
+            "cpu_ms": statistics.median(cpu),
+            "wall_ms": statistics.median(wall),
+            "reps": args.reps,
+            "found": found,
+        }
+        print(json.dumps(rec))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,277 @@
+//! Times hopdrone and the Rust/C peers on every frame of a manifest, one thread each, and prints
+//! one JSON [`Record`] per (peer, frame) on stdout.
+//!
+//! Peers and what they read:
+//! - `hopdrone`: `detect::Detector` with `DetectorConfig::for_grid` at the frame's grid
+//!   (every family: it reads cells, recognition is a later stage);
+//! - `apriltag3`: AprilTag 3 (the `apriltag` crate, bundled C), its defaults (decimate 2,
+//!   refine edges, sharpening 0.25), one thread, tag36h11 with up to 2 corrected bits;
+//!   `apriltag3-d1`: the same at decimate 1 (how `truth.json` was made);
+//! - `kornia`: kornia-apriltag 0.2, its defaults, tag36h11;
+//! - `locus`: locus-core 0.10, its defaults, one thread, tag36h11 and ArUco 6×6_250.
+//!
+//! Each is timed on the grey frame already in memory (loading and conversion excluded), one
+//! warm-up call and `--reps` timed calls, interleaved frame by frame so that all see the same
+//! machine load. `detect --manifest DIR/frames.json [--reps N] [--peers a,b,…]`.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use hopdrone::detect::{Detector, DetectorConfig};
+use hopdrone::GridSize;
+use hopdrone_peers::{time, Found, Frame, Manifest, Record};
+use image::GrayImage;
+
+trait Peer {
+    fn name(&self) -> &str;
+    fn reads(&self, family: &str) -> bool;
+    /// Detects in `img`; `None` when this peer does not read `frame`'s family.
+    fn run(
+        &mut self,
+        frame: &Frame,
+        img: &GrayImage,
+        reps: usize,
+    ) -> Option<(f64, f64, Vec<Found>)>;
+}
+
+struct Hopdrone {
+    detectors: HashMap<(usize, usize), Detector>,
+}
+
+impl Peer for Hopdrone {
+    fn name(&self) -> &str {
+        "hopdrone"
+    }
+    fn reads(&self, _: &str) -> bool {
+        true
+    }
+    fn run(&mut self, f: &Frame, img: &GrayImage, reps: usize) -> Option<(f64, f64, Vec<Found>)> {
+        let det = self.detectors.entry((f.rows, f.cols)).or_insert_with(|| {
+            let grid = GridSize::new(f.rows, f.cols).expect("a valid grid");
+            Detector::new(DetectorConfig::for_grid(grid))
+        });
+        let (cpu, wall, found) = time(reps, || det.detect(img));
+        let found = found
+            .into_iter()
+            .map(|d| Found {
+                corners: d.corners.map(|c| [c.x as f64, c.y as f64]),
+                id: None,
+                bits: Some(
+                    d.bits
+                        .bits()
+                        .iter()
+                        .map(|&b| if b { '1' } else { '0' })
+                        .collect(),
+                ),
+            })
+            .collect();
+        Some((cpu, wall, found))
+    }
+}
+
+struct AprilTag3 {
+    name: String,
+    det: apriltag::Detector,
+}
+
+impl AprilTag3 {
+    fn new(name: &str, decimate: f32) -> Self {
+        let mut det = apriltag::Detector::builder()
+            .add_family_bits(apriltag::Family::tag_36h11(), 2)
+            .build()
+            .expect("AprilTag detector");
+        det.set_thread_number(1);
+        det.set_decimation(decimate);
+        AprilTag3 {
+            name: name.into(),
+            det,
+        }
+    }
+}
+
+impl Peer for AprilTag3 {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn reads(&self, family: &str) -> bool {
+        family == "tag36h11"
+    }
+    fn run(&mut self, _: &Frame, img: &GrayImage, reps: usize) -> Option<(f64, f64, Vec<Found>)> {
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        let mut im = apriltag::Image::zeros_with_alignment(w, h, 96).expect("AprilTag image");
+        let stride = im.stride();
+        let dst = im.as_slice_mut();
+        for (y, row) in img.as_raw().chunks_exact(w).enumerate() {
+            dst[y * stride..y * stride + w].copy_from_slice(row);
+        }
+        let (cpu, wall, found) = time(reps, || self.det.detect(&im));
+        let found = found
+            .iter()
+            .map(|d| Found {
+                corners: d.corners(),
+                id: Some(d.id() as u32),
+                bits: None,
+            })
+            .collect();
+        Some((cpu, wall, found))
+    }
+}
+
+#[cfg(feature = "kornia")]
+struct Kornia {
+    decoders: HashMap<(usize, usize), kornia_apriltag::AprilTagDecoder>,
+}
+
+#[cfg(feature = "kornia")]
+impl Peer for Kornia {
+    fn name(&self) -> &str {
+        "kornia"
+    }
+    fn reads(&self, family: &str) -> bool {
+        family == "tag36h11"
+    }
+    fn run(&mut self, _: &Frame, img: &GrayImage, reps: usize) -> Option<(f64, f64, Vec<Found>)> {
+        use kornia_apriltag::{family::TagFamilyKind, AprilTagDecoder, DecodeTagsConfig};
+        use kornia_image::{Image, ImageSize};
+        let size = ImageSize {
+            width: img.width() as usize,
+            height: img.height() as usize,
+        };
+        let dec = self
+            .decoders
+            .entry((size.width, size.height))
+            .or_insert_with(|| {
+                let cfg =
+                    DecodeTagsConfig::new(vec![TagFamilyKind::Tag36H11]).expect("kornia config");
+                AprilTagDecoder::new(cfg, size).expect("kornia decoder")
+            });
+        let im = Image::<u8, 1>::new(size, img.as_raw().clone()).expect("kornia image");
+        let (cpu, wall, found) = time(reps, || {
+            dec.clear();
+            dec.decode(&im).expect("kornia decode")
+        });
+        let found = found
+            .iter()
+            .map(|d| Found {
+                corners: d.quad.corners.map(|c| [c.x as f64, c.y as f64]),
+                id: Some(d.id as u32),
+                bits: None,
+            })
+            .collect();
+        Some((cpu, wall, found))
+    }
+}
+
+#[cfg(feature = "locus")]
+struct Locus {
+    detectors: HashMap<String, locus_core::Detector>,
+}
+
+#[cfg(feature = "locus")]
+impl Peer for Locus {
+    fn name(&self) -> &str {
+        "locus"
+    }
+    fn reads(&self, family: &str) -> bool {
+        matches!(family, "tag36h11" | "aruco6x6_250")
+    }
+    fn run(&mut self, f: &Frame, img: &GrayImage, reps: usize) -> Option<(f64, f64, Vec<Found>)> {
+        use locus_core::config::TagFamily;
+        let fam = match f.family.as_str() {
+            "tag36h11" => TagFamily::AprilTag36h11,
+            "aruco6x6_250" => TagFamily::ArUco6x6_250,
+            _ => return None,
+        };
+        let det = self.detectors.entry(f.family.clone()).or_insert_with(|| {
+            locus_core::Detector::builder()
+                .with_family(fam)
+                .with_threads(1)
+                .build()
+        });
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        let view = locus_core::ImageView::new(img.as_raw(), w, h, w).expect("locus image");
+        let (cpu, wall, found) = time(reps, || {
+            det.detect(&view, None, None, false)
+                .expect("locus detect")
+                .reassemble_owned()
+        });
+        let found = found
+            .iter()
+            .map(|d| Found {
+                corners: d.corners,
+                id: Some(d.id),
+                bits: None,
+            })
+            .collect();
+        Some((cpu, wall, found))
+    }
+}
+
+fn main() {
+    let mut manifest = PathBuf::from("target/peers-frames/frames.json");
+    let mut reps = 5;
+    let mut only: Option<Vec<String>> = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut val = || args.next().expect("an option needs a value");
+        match a.as_str() {
+            "--manifest" => manifest = val().into(),
+            "--reps" => reps = val().parse().expect("--reps: a whole number"),
+            "--peers" => only = Some(val().split(',').map(String::from).collect()),
+            other => {
+                eprintln!("unknown argument {other:?}; use --manifest FILE --reps N --peers a,b");
+                std::process::exit(2);
+            }
+        }
+    }
+    // One thread for every peer, rayon users included.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global();
+    let m = Manifest::load(&manifest).unwrap_or_else(|e| {
+        eprintln!("detect: {e}");
+        std::process::exit(2)
+    });
+    let dir = manifest.parent().unwrap_or(std::path::Path::new("."));
+    let mut peers: Vec<Box<dyn Peer>> = vec![
+        Box::new(Hopdrone {
+            detectors: HashMap::new(),
+        }),
+        Box::new(AprilTag3::new("apriltag3", 2.0)),
+        Box::new(AprilTag3::new("apriltag3-d1", 1.0)),
+    ];
+    #[cfg(feature = "kornia")]
+    peers.push(Box::new(Kornia {
+        decoders: HashMap::new(),
+    }));
+    #[cfg(feature = "locus")]
+    peers.push(Box::new(Locus {
+        detectors: HashMap::new(),
+    }));
+    if let Some(only) = &only {
+        peers.retain(|p| only.iter().any(|o| o == p.name()));
+    }
+    for f in &m.frames {
+        let path = dir.join(&f.file);
+        let img = image::open(&path)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+            .to_luma8();
+        for p in peers.iter_mut() {
+            if !p.reads(&f.family) {
+                continue;
+            }
+            if let Some((cpu_ms, wall_ms, found)) = p.run(f, &img, reps) {
+                let rec = Record {
+                    peer: p.name().into(),
+                    set: f.set.clone(),
+                    file: f.file.clone(),
+                    cpu_ms,
+                    wall_ms,
+                    reps,
+                    found,
+                };
+                println!("{}", serde_json::to_string(&rec).expect("serialise"));
+            }
+        }
+    }
+}

@@ -1,0 +1,251 @@
+//! Writes the frames every peer reads, as grey PNGs, and their manifest `frames.json`:
+//! - `render-10x10/`: `hopdrone experiment pose`'s rendered Tello frames (960×720, the Tello's
+//!   lens, clutter, sensor noise σ = 2, blur ≤ 0.6 px), one per (distance 0.3–5 m, angle 0–70°),
+//!   each with one random 10×10 hopdrone marker 20 cm across: the product's case, which no peer
+//!   decodes with its own dictionaries (OpenCV gets a dictionary of these codes);
+//! - `render-tag36h11/`: the same scenes with 6×6 grids holding tag36h11 codes (a hopdrone
+//!   marker with 6×6 cells and its white quiet zone *is* a tag36h11 tag), which every peer reads;
+//! - `photos/`: the real photos (`truth.json`), converted to grey once here so that every peer
+//!   sees the same pixels.
+//!
+//! `prepare --photos DIR --out DIR [--frames N]` (N frames per (distance, angle), default 1).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use hopdrone::experiment::pose::PoseConfig;
+use hopdrone::{BitGrid, GridSize};
+use hopdrone_peers::{Frame, Manifest, Marker};
+use rayon::prelude::*;
+
+fn find_files(dir: &Path, out: &mut BTreeMap<String, PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            find_files(&p, out);
+        } else if let Some(name) = p.file_name().and_then(|n| n.to_str()) {
+            out.insert(name.to_string(), p.clone());
+        }
+    }
+}
+
+/// tag36h11's codes in id order, as bit strings (row-major data cells, `1` = white), from
+/// AprilTag 3's own family table: code bit `i` (most significant first) is the cell at
+/// (`bit_y[i]`, `bit_x[i]`) counted from the black border's outer corner, and AprilTag reads a
+/// bright cell as 1 (apriltag.c, `quad_decode`). Turned by a half turn, that is truth.json's
+/// (OpenCV's) printed orientation; `main` checks all 587 against truth.json's set.
+fn tag36h11_by_id() -> Vec<String> {
+    // SAFETY: the family is created, read within its own sizes and destroyed here.
+    unsafe {
+        let f = apriltag_sys::tag36h11_create();
+        let fam = &*f;
+        let n = fam.nbits as usize;
+        let (bx, by) = (
+            std::slice::from_raw_parts(fam.bit_x, n),
+            std::slice::from_raw_parts(fam.bit_y, n),
+        );
+        let side = (fam.width_at_border - 2) as usize;
+        let codes = std::slice::from_raw_parts(fam.codes, fam.ncodes as usize)
+            .iter()
+            .map(|&code| {
+                let mut cells = vec!['0'; side * side];
+                for i in 0..n {
+                    if (code >> (n - 1 - i)) & 1 == 1 {
+                        let (r, c) = (by[i] as usize - 1, bx[i] as usize - 1);
+                        cells[(side - 1 - r) * side + side - 1 - c] = '1';
+                    }
+                }
+                cells.into_iter().collect()
+            })
+            .collect();
+        apriltag_sys::tag36h11_destroy(f);
+        codes
+    }
+}
+
+fn grid_of(family: &str) -> (usize, usize) {
+    match family {
+        "aruco5x5_1000" => (5, 5),
+        "hopdrone10x10" => (10, 10),
+        _ => (6, 6),
+    }
+}
+
+fn rendered(
+    set: &str,
+    family: &str,
+    cfg: &PoseConfig,
+    code_of: &(dyn Fn(usize) -> Option<(u32, String)> + Sync),
+    out: &Path,
+) -> Vec<Frame> {
+    std::fs::create_dir_all(out.join(set)).expect("create the output folder");
+    let n = cfg.points().len();
+    let jobs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|p| (0..cfg.frames).map(move |f| (p, f)))
+        .collect();
+    jobs.par_iter()
+        .enumerate()
+        .filter_map(|(i, &(p, f))| {
+            let trial = cfg.trial(p, f);
+            let mut scene = trial.scene;
+            let id = match code_of(i) {
+                Some((id, bits)) => {
+                    scene.markers[0].grid = BitGrid::parse(cfg.grid, &bits).expect("code bits");
+                    id
+                }
+                None => i as u32,
+            };
+            let r = scene.render();
+            let t = &r.markers[0];
+            if !t.visible {
+                return None;
+            }
+            let file = format!("{set}/{i:03}.png");
+            r.image
+                .save(out.join(&file))
+                .unwrap_or_else(|e| panic!("cannot write {file}: {e}"));
+            let bits: String = t
+                .grid
+                .bits()
+                .iter()
+                .map(|&b| if b { '1' } else { '0' })
+                .collect();
+            Some(Frame {
+                set: set.into(),
+                file,
+                name: format!("{:.2} m {:.0} deg #{f}", trial.distance_m, trial.angle_deg),
+                family: family.into(),
+                rows: cfg.grid.rows,
+                cols: cfg.grid.cols,
+                markers: vec![Marker {
+                    id,
+                    bits,
+                    rows: cfg.grid.rows,
+                    cols: cfg.grid.cols,
+                    corners: t.corners.map(|c| [c.x as f64, c.y as f64]),
+                    side_px: t.side_px as f64,
+                }],
+            })
+        })
+        .collect()
+}
+
+fn main() {
+    let mut photos = PathBuf::from("testdata/realphotos");
+    let mut out = PathBuf::from("target/peers-frames");
+    let mut frames = 1;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut val = || args.next().expect("an option needs a value");
+        match a.as_str() {
+            "--photos" => photos = val().into(),
+            "--out" => out = val().into(),
+            "--frames" => frames = val().parse().expect("--frames: a whole number"),
+            other => {
+                eprintln!("unknown argument {other:?}; use --photos DIR --out DIR --frames N");
+                std::process::exit(2);
+            }
+        }
+    }
+    let truth_path = photos.join("truth.json");
+    let truth: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&truth_path)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", truth_path.display())),
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", truth_path.display()));
+    let mut codes: BTreeMap<String, Vec<String>> =
+        serde_json::from_value(truth["codes"].clone()).expect("truth.json: codes");
+
+    // Rendered sets.
+    let cfg10 = PoseConfig {
+        frames,
+        ..PoseConfig::default()
+    };
+    let mut all = rendered("render-10x10", "hopdrone10x10", &cfg10, &|_| None, &out);
+    codes.insert(
+        "hopdrone10x10".into(),
+        all.iter().map(|f| f.markers[0].bits.clone()).collect(),
+    );
+    // Ids index the codes of the rendered 10×10 set in manifest order.
+    for (i, f) in all.iter_mut().enumerate() {
+        f.markers[0].id = i as u32;
+    }
+    let tag = tag36h11_by_id();
+    let known: std::collections::HashSet<&String> = codes["tag36h11"].iter().collect();
+    let unknown = tag.iter().filter(|c| !known.contains(c)).count();
+    if tag.len() != known.len() || unknown > 0 {
+        eprintln!(
+            "prepare: AprilTag's tag36h11 table ({} codes, {unknown} not in truth.json's {}) does not match truth.json",
+            tag.len(),
+            known.len()
+        );
+        std::process::exit(1);
+    }
+    let cfg6 = PoseConfig {
+        frames,
+        grid: GridSize::new(6, 6).expect("6x6"),
+        ..PoseConfig::default()
+    };
+    let pick = move |i: usize| {
+        let id = (i * 37 + 11) % tag.len();
+        Some((id as u32, tag[id].clone()))
+    };
+    all.extend(rendered("render-tag36h11", "tag36h11", &cfg6, &pick, &out));
+
+    // Photos.
+    let mut files = BTreeMap::new();
+    find_files(&photos, &mut files);
+    std::fs::create_dir_all(out.join("photos")).expect("create the output folder");
+    let fams = truth["family"].as_object().expect("truth.json: family");
+    let tframes = truth["frames"].as_object().expect("truth.json: frames");
+    let mut missing = Vec::new();
+    for (name, fam) in fams {
+        let fam = fam.as_str().expect("family name");
+        let Some(src) = files.get(name) else {
+            missing.push(name.clone());
+            continue;
+        };
+        let img = image::open(src)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", src.display()))
+            .to_luma8();
+        let file = format!("photos/{}.png", name.replace('.', "_"));
+        img.save(out.join(&file))
+            .unwrap_or_else(|e| panic!("cannot write {file}: {e}"));
+        let markers: Vec<Marker> = serde_json::from_value(tframes[name].clone())
+            .unwrap_or_else(|e| panic!("truth.json frames[{name}]: {e}"));
+        let (rows, cols) = grid_of(fam);
+        all.push(Frame {
+            set: "photos".into(),
+            file,
+            name: name.clone(),
+            family: fam.into(),
+            rows,
+            cols,
+            markers,
+        });
+    }
+    if !missing.is_empty() {
+        eprintln!(
+            "prepare: {} photo(s) of truth.json not found under {}: {} (left out)",
+            missing.len(),
+            photos.display(),
+            missing.join(", ")
+        );
+    }
+    let manifest = Manifest { codes, frames: all };
+    let path = out.join("frames.json");
+    std::fs::write(&path, serde_json::to_string(&manifest).expect("serialise"))
+        .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+    let count = |s: &str| manifest.frames.iter().filter(|f| f.set == s).count();
+    eprintln!(
+        "prepare: {} frames ({} render-10x10, {} render-tag36h11, {} photos) in {}",
+        manifest.frames.len(),
+        count("render-10x10"),
+        count("render-tag36h11"),
+        count("photos"),
+        out.display()
+    );
+}

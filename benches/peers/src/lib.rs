@@ -1,0 +1,125 @@
+//! What the detection comparison's binaries share: the frame manifest that `prepare` writes and
+//! every runner reads (the same grey frames for every peer), the record each runner prints per
+//! (peer, frame), and the process CPU clock they all time with.
+//!
+//! Flow (`scripts/bench-peers.sh`): `prepare` → `frames.json` + grey PNGs; `detect` (hopdrone and
+//! the Rust/C peers) and `aruco.py` (OpenCV) → one JSON record per line; `score` → markdown.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+/// One marker of the ground truth.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Marker {
+    /// The family's id (AprilTag's or OpenCV's numbering).
+    pub id: u32,
+    /// Row-major data bits, `1` = white, printed orientation.
+    pub bits: String,
+    pub rows: usize,
+    pub cols: usize,
+    /// Outer corners of the black border, pixels, cyclic (first corner and winding vary).
+    pub corners: [[f64; 2]; 4],
+    pub side_px: f64,
+}
+
+/// One grey frame and what it holds.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Frame {
+    /// `render-10x10`, `render-tag36h11` or `photos`.
+    pub set: String,
+    /// Grey PNG, relative to the manifest's folder.
+    pub file: String,
+    /// The photo's or render's own name.
+    pub name: String,
+    /// `tag36h11`, `aruco6x6_250`, `aruco5x5_1000` or `hopdrone10x10`.
+    pub family: String,
+    /// Data cells to read with (`hopdrone detect --grid`).
+    pub rows: usize,
+    pub cols: usize,
+    /// Every marker a detector should find (for photos: what AprilTag 3 or OpenCV found).
+    pub markers: Vec<Marker>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Every valid code of each family, row-major bits, `1` = white (truth.json's sets, sorted;
+    /// `hopdrone10x10` in id order: the rendered markers' codes, which OpenCV gets as its
+    /// dictionary).
+    pub codes: std::collections::BTreeMap<String, Vec<String>>,
+    pub frames: Vec<Frame>,
+}
+
+impl Manifest {
+    pub fn load(path: &Path) -> Result<Manifest, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e} (run `prepare` first)", path.display()))?;
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+}
+
+/// One detection as a runner reports it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Found {
+    pub corners: [[f64; 2]; 4],
+    /// The decoded id (peers that decode a dictionary).
+    pub id: Option<u32>,
+    /// The bits read, row-major from `corners[0]`, `1` = white (hopdrone, which reads cells and
+    /// leaves codes to recognition).
+    pub bits: Option<String>,
+}
+
+/// One (peer, frame): timings over `reps` calls and the detections of the last.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Record {
+    pub peer: String,
+    pub set: String,
+    pub file: String,
+    /// Median CPU time of one call (the whole process: a peer's helper threads count), ms.
+    pub cpu_ms: f64,
+    /// Median wall-clock time of one call, ms.
+    pub wall_ms: f64,
+    pub reps: usize,
+    pub found: Vec<Found>,
+}
+
+/// CPU time this process has run, all threads, ms (CLOCK_PROCESS_CPUTIME_ID). On a shared
+/// machine it leaves out the time other processes held the core, unlike the wall clock, and it
+/// counts the work a peer hands to its own pool threads (locus-core and kornia-apriltag run
+/// theirs on pool threads even at one thread), unlike a per-thread clock.
+pub fn cpu_ms() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: a valid clock id and a valid out pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 * 1e3 + ts.tv_nsec as f64 / 1e6
+}
+
+/// Runs `f` once to warm up and `reps` more times; returns the median CPU and wall ms and the
+/// last result.
+pub fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
+    let mut last = f();
+    let (mut cpu, mut wall) = (Vec::new(), Vec::new());
+    for _ in 0..reps.max(1) {
+        let (c0, w0) = (cpu_ms(), std::time::Instant::now());
+        last = std::hint::black_box(f());
+        cpu.push(cpu_ms() - c0);
+        wall.push(w0.elapsed().as_secs_f64() * 1e3);
+    }
+    (median(&mut cpu), median(&mut wall), last)
+}
+
+pub fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}

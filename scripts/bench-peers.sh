@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Detection (and pose) against the peers, end to end from a clean checkout, one thread each:
+# hopdrone, OpenCV ArUco (opencv-python-headless in a throwaway venv, benches/peers/.venv),
+# AprilTag 3 (the `apriltag` crate's bundled C), kornia-apriltag and locus-core, on the same
+# grey frames: rendered 960x720 Tello frames and the real photos. Prints a markdown table.
+#
+# Usage (from anywhere): scripts/bench-peers.sh [--reps N] [--frames N] [--pose] [--pose-frames N]
+#   --reps N         timed calls per frame and peer after one warm-up (default 5)
+#   --frames N       rendered frames per (distance, angle) point, 96 points (default 1)
+#   --pose           also run hopdrone's pose against AprilTag's estimate_tag_pose
+#                    (benches/peers/src/bin/pose.rs; CSV in benches/peers/target/frames/pose.csv)
+#   --pose-frames N  frames per pose point and noise level (default 6)
+# Environment: PHOTOS=DIR (default testdata/realphotos, else ../shared/realphotos when the
+# repository's copy is incomplete), PEERS_FEATURES (cargo features of benches/peers; default
+# "kornia,locus": set to "" to leave the pure-Rust AprilTag peers out).
+# Needs: cargo, python3 with venv, PyPI for opencv-python-headless.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+peers=benches/peers
+out=$peers/target/frames
+reps=5
+frames=1
+pose=0
+pose_frames=6
+while [[ $# -gt 0 ]]; do
+    case $1 in
+        --reps) reps=$2; shift 2 ;;
+        --frames) frames=$2; shift 2 ;;
+        --pose) pose=1; shift ;;
+        --pose-frames) pose_frames=$2; shift 2 ;;
+        *) echo "bench-peers: unknown argument $1 (see the usage at the top of $0)" >&2; exit 2 ;;
+    esac
+done
+
+photos=${PHOTOS:-testdata/realphotos}
+if [[ -z ${PHOTOS:-} && ! -e $photos/swatbotics/IMG_1409.JPG && -e ../shared/realphotos/truth.json ]]; then
+    echo "bench-peers: $photos holds only part of the photos; using ../shared/realphotos" >&2
+    photos=../shared/realphotos
+fi
+
+# The throwaway venv (never part of the product).
+venv=$peers/.venv
+if [[ ! -x $venv/bin/python ]] || ! "$venv/bin/python" -c 'import cv2' 2>/dev/null; then
+    echo "bench-peers: creating $venv (opencv-python-headless)" >&2
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install -q 'opencv-python-headless==5.1.0.95' numpy >&2
+fi
+
+echo "bench-peers: building $peers (release)" >&2
+(cd $peers && cargo build --release --no-default-features --features "${PEERS_FEATURES-kornia,locus}" >&2)
+bin=$peers/target/release
+
+mkdir -p "$out"
+rm -f "$out"/*.jsonl
+"$bin/prepare" --photos "$photos" --out "$out" --frames "$frames"
+load0=$(cut -d' ' -f1-3 /proc/loadavg)
+RAYON_NUM_THREADS=1 "$bin/detect" --manifest "$out/frames.json" --reps "$reps" > "$out/rust.jsonl"
+"$venv/bin/python" $peers/aruco.py --manifest "$out/frames.json" --reps "$reps" > "$out/aruco.jsonl"
+load1=$(cut -d' ' -f1-3 /proc/loadavg)
+
+echo "## Peers: detection, one thread each"
+echo
+echo "Command: \`scripts/bench-peers.sh --reps $reps --frames $frames\` ($(date -u +%F), commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?'))."
+echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load average $load0 before and $load1 after."
+echo "Versions: OpenCV $("$venv/bin/python" -c 'import cv2; print(cv2.__version__)'), apriltag 0.4 (AprilTag 3 C), kornia-apriltag 0.2, locus-core 0.10."
+echo "Times: per-thread CPU time of one call, median of $reps calls after a warm-up, then the median over frames."
+"$bin/score" --manifest "$out/frames.json" "$out/rust.jsonl" "$out/aruco.jsonl"
+
+if [[ $pose == 1 ]]; then
+    echo
+    echo "## Pose: hopdrone detect::pose vs AprilTag 3 estimate_tag_pose"
+    echo
+    echo "Command: \`benches/peers/target/release/pose --frames $pose_frames --csv $out/pose.csv\`."
+    echo
+    "$bin/pose" --frames "$pose_frames" --csv "$out/pose.csv"
+fi
