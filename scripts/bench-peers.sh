@@ -64,8 +64,8 @@ echo
 echo "Command: \`scripts/bench-peers.sh --reps $reps --frames $frames\` ($(date -u +%F), commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?'))."
 echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load average $load0 before and $load1 after."
 echo "Versions: OpenCV $("$venv/bin/python" -c 'import cv2; print(cv2.__version__)'), apriltag 0.4 (AprilTag 3 C), kornia-apriltag 0.2, locus-core 0.10."
-echo "Times: per-thread CPU time of one call, median of $reps calls after a warm-up, then the median over frames."
-"$bin/score" --manifest "$out/frames.json" "$out/rust.jsonl" "$out/aruco.jsonl"
+echo "Times: CPU time of the process during one call (one thread), median of $reps calls after a warm-up; ms/frame is the median over frames. Ratios: hopdrone's times on the same frames."
+"$bin/score" --manifest "$out/frames.json" --per-photo "$out/rust.jsonl" "$out/aruco.jsonl"
 
 if [[ $pose == 1 ]]; then
     echo

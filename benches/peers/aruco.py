@@ -4,7 +4,9 @@
 Dictionaries: tag36h11 -> DICT_APRILTAG_36h11, aruco6x6_250 -> DICT_6X6_250,
 aruco5x5_1000 -> DICT_5X5_1000; the rendered 10x10 hopdrone markers get a dictionary of their
 own codes (cv2.aruco.Dictionary from the manifest's `codes`, markerSize 10, up to 10 corrected
-bits). Detector parameters are OpenCV's defaults (no corner refinement). Each frame is timed
+bits). Detector parameters are OpenCV's defaults (`opencv-aruco`: no corner refinement) and
+the defaults with CORNER_REFINE_SUBPIX (`opencv-aruco-subpix`, sub-pixel corners as hopdrone and
+AprilTag give them; how truth.json's OpenCV corners were made). Each frame is timed
 in memory (grey, loading excluded): one warm-up call and --reps timed calls, median CPU time
 of the process (time.process_time, as `detect` measures) and wall time.
 
@@ -49,46 +51,52 @@ def main():
     with open(args.manifest) as f:
         m = json.load(f)
     base = os.path.dirname(args.manifest)
-    detectors = {}
-    for fam, d in PREDEFINED.items():
-        detectors[fam] = cv2.aruco.ArucoDetector(
-            cv2.aruco.getPredefinedDictionary(d), cv2.aruco.DetectorParameters()
-        )
+    def params(subpix):
+        p = cv2.aruco.DetectorParameters()
+        if subpix:
+            p.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+        return p
+
+    dictionaries = {fam: cv2.aruco.getPredefinedDictionary(d) for fam, d in PREDEFINED.items()}
     if "hopdrone10x10" in m["codes"]:
-        detectors["hopdrone10x10"] = cv2.aruco.ArucoDetector(
-            custom_dictionary(m["codes"]["hopdrone10x10"], 10), cv2.aruco.DetectorParameters()
-        )
+        dictionaries["hopdrone10x10"] = custom_dictionary(m["codes"]["hopdrone10x10"], 10)
+    peers = {
+        name: {fam: cv2.aruco.ArucoDetector(d, params(subpix)) for fam, d in dictionaries.items()}
+        for name, subpix in [("opencv-aruco", False), ("opencv-aruco-subpix", True)]
+    }
     for fr in m["frames"]:
-        det = detectors.get(fr["family"])
-        if det is None:
+        if fr["family"] not in dictionaries:
             continue
         img = cv2.imread(os.path.join(base, fr["file"]), cv2.IMREAD_GRAYSCALE)
         if img is None:
             sys.exit(f"aruco.py: cannot read {fr['file']}")
-        corners, ids, _ = det.detectMarkers(img)
-        cpu, wall = [], []
-        for _ in range(max(1, args.reps)):
-            c0, w0 = time.process_time(), time.perf_counter()
-            corners, ids, _ = det.detectMarkers(img)
-            cpu.append((time.process_time() - c0) * 1e3)
-            wall.append((time.perf_counter() - w0) * 1e3)
-        found = []
-        if ids is not None:
-            for c, i in zip(corners, ids.ravel()):
-                found.append(
-                    {"corners": c.reshape(4, 2).astype(float).tolist(), "id": int(i), "bits": None}
-                )
-        rec = {
-            "peer": "opencv-aruco",
-            "set": fr["set"],
-            "file": fr["file"],
-            "cpu_ms": statistics.median(cpu),
-            "wall_ms": statistics.median(wall),
-            "reps": args.reps,
-            "found": found,
-        }
-        print(json.dumps(rec))
+        for name, detectors in peers.items():
+            print(json.dumps(run(name, detectors[fr["family"]], fr, img, args.reps)))
 
+
+def run(name, det, fr, img, reps):
+    corners, ids, _ = det.detectMarkers(img)
+    cpu, wall = [], []
+    for _ in range(max(1, reps)):
+        c0, w0 = time.process_time(), time.perf_counter()
+        corners, ids, _ = det.detectMarkers(img)
+        cpu.append((time.process_time() - c0) * 1e3)
+        wall.append((time.perf_counter() - w0) * 1e3)
+    found = []
+    if ids is not None:
+        for c, i in zip(corners, ids.ravel()):
+            found.append(
+                {"corners": c.reshape(4, 2).astype(float).tolist(), "id": int(i), "bits": None}
+            )
+    return {
+        "peer": name,
+        "set": fr["set"],
+        "file": fr["file"],
+        "cpu_ms": statistics.median(cpu),
+        "wall_ms": statistics.median(wall),
+        "reps": reps,
+        "found": found,
+    }
 
 if __name__ == "__main__":
     main()

@@ -13,7 +13,7 @@
 //! hopdrone's times on exactly the frames that peer ran: the ratio of medians (the renders'
 //! target) and of totals (the photos' target).
 //!
-//! `score --manifest FILE RECORDS.jsonl…`
+//! `score --manifest FILE [--per-photo] RECORDS.jsonl…` (`--per-photo`: a table per photo too).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
@@ -159,10 +159,12 @@ fn score_frame(t: &mut Tally, codes: &Codes, frame: &Frame, rec: &Record) {
 fn main() {
     let mut manifest = PathBuf::from("target/peers-frames/frames.json");
     let mut inputs = Vec::new();
+    let mut per_photo = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--manifest" => manifest = args.next().expect("--manifest FILE").into(),
+            "--per-photo" => per_photo = true,
             _ => inputs.push(PathBuf::from(a)),
         }
     }
@@ -203,11 +205,13 @@ fn main() {
     let order = [
         "hopdrone",
         "opencv-aruco",
+        "opencv-aruco-subpix",
         "apriltag3",
         "apriltag3-d1",
         "kornia",
         "locus",
     ];
+    let mut photo_cells: HashMap<(String, String), String> = HashMap::new();
     for r in &records {
         let Some(frame) = frames.get(r.file.as_str()) else {
             eprintln!("score: {} is not in the manifest (stale records?)", r.file);
@@ -221,6 +225,19 @@ fn main() {
             .entry((r.set.clone(), rank, r.peer.clone()))
             .or_default();
         score_frame(t, &codes, frame, r);
+        if frame.set == "photos" {
+            let mut one = Tally::default();
+            score_frame(&mut one, &codes, frame, r);
+            photo_cells.insert(
+                (frame.name.clone(), r.peer.clone()),
+                format!("{} ({:.1} ms)", one.read, r.cpu_ms)
+                    + &if one.wrong + one.fp_extra > 0 {
+                        format!(", {} FP", one.wrong + one.fp_extra)
+                    } else {
+                        String::new()
+                    },
+            );
+        }
         if let Some(&h) = hop.get(r.file.as_str()) {
             t.hop_ms.push(h);
             t.hop_total_ms += h;
@@ -269,6 +286,34 @@ fn main() {
                 t.total_ms,
                 ratio(hmed, med),
                 ratio(t.hop_total_ms, t.total_ms),
+            );
+        }
+    }
+    if per_photo {
+        let peers: Vec<&str> = order
+            .iter()
+            .copied()
+            .filter(|p| photo_cells.keys().any(|(_, q)| q == p))
+            .collect();
+        println!("\n**Per photo**: markers read (median ms per call), FP when any\n");
+        println!("| photo | family | truth | {} |", peers.join(" | "));
+        println!("|---|---|---|{}", "---|".repeat(peers.len()));
+        for f in m.frames.iter().filter(|f| f.set == "photos") {
+            let cells: Vec<String> = peers
+                .iter()
+                .map(|p| {
+                    photo_cells
+                        .get(&(f.name.clone(), p.to_string()))
+                        .cloned()
+                        .unwrap_or_else(|| "–".into())
+                })
+                .collect();
+            println!(
+                "| {} | {} | {} | {} |",
+                f.name,
+                f.family,
+                f.markers.len(),
+                cells.join(" | ")
             );
         }
     }
