@@ -34,6 +34,9 @@ use hopdrone::experiment::pose::{
 };
 use rayon::prelude::*;
 
+/// Marker → camera rotation and the marker's centre in the camera frame.
+type Pose = (DMat3, DVec3);
+
 /// A rotation error beyond this is a gross error (degrees).
 const GROSS_DEG: f64 = 4.0;
 
@@ -45,7 +48,7 @@ unsafe fn take_matd(m: *mut apriltag_sys::matd_t) -> Vec<f64> {
     v
 }
 
-fn to_pose(r: &[f64], t: &[f64]) -> Option<(DMat3, DVec3)> {
+fn to_pose(r: &[f64], t: &[f64]) -> Option<Pose> {
     let r = DMat3::from_cols(
         DVec3::new(r[0], r[3], r[6]),
         DVec3::new(r[1], r[4], r[7]),
@@ -58,10 +61,7 @@ fn to_pose(r: &[f64], t: &[f64]) -> Option<(DMat3, DVec3)> {
 /// AprilTag 3's pose from four ideal-pixel corners given printed top-left first, clockwise:
 /// `estimate_tag_pose`'s answer and the other local minimum of the orthogonal iteration
 /// (`None` when AprilTag finds none).
-fn apriltag_pose(
-    ideal: &[DVec2; 4],
-    cfg: &PoseConfig,
-) -> Option<((DMat3, DVec3), Option<(DMat3, DVec3)>)> {
+fn apriltag_pose(ideal: &[DVec2; 4], cfg: &PoseConfig) -> Option<(Pose, Option<Pose>)> {
     use apriltag_sys as sys;
     // AprilTag's frame is ours (x right, y down, z into the tag). Its detection corners wrap
     // counter-clockwise in the image from the printed bottom-left, p[i] = H(tcx, tcy) with
@@ -134,10 +134,7 @@ fn apriltag_pose(
 }
 
 /// The error of AprilTag's answer, judged like hopdrone's (`pose_error`).
-fn apriltag_error(
-    (best, alt): ((DMat3, DVec3), Option<(DMat3, DVec3)>),
-    truth: &(DMat3, DVec3),
-) -> PoseError {
+fn apriltag_error((best, alt): (Pose, Option<Pose>), truth: &Pose) -> PoseError {
     let rot = rotation_angle_deg(&best.0, &truth.0);
     let ambiguity_wrong = alt.is_some_and(|a| {
         rotation_angle_deg(&best.0, &a.0) > AMBIGUITY_MARGIN_DEG
