@@ -11,8 +11,9 @@
 #                    (benches/peers/src/bin/pose.rs; CSV in benches/peers/target/frames/pose.csv)
 #   --pose-frames N  frames per pose point and noise level (default 6)
 # Environment: PHOTOS=DIR (default testdata/realphotos, else ../shared/realphotos when the
-# repository's copy is incomplete), PEERS_FEATURES (cargo features of benches/peers; default
-# "kornia,locus": set to "" to leave the pure-Rust AprilTag peers out).
+# repository's copy is incomplete); CARGO_TARGET_DIR (honoured; default benches/peers/target);
+# PEERS_FEATURES (cargo features of benches/peers; default "kornia,locus": set to "" to leave
+# the pure-Rust AprilTag peers out).
 # Needs: cargo, python3 with venv, PyPI for opencv-python-headless.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,7 +50,9 @@ fi
 
 echo "bench-peers: building $peers (release)" >&2
 (cd $peers && cargo build --release --no-default-features --features "${PEERS_FEATURES-kornia,locus}" >&2)
-bin=$peers/target/release
+target=${CARGO_TARGET_DIR:-$peers/target}
+[[ $target == /* ]] || target=$root/$target
+bin=$target/release
 
 mkdir -p "$out"
 rm -f "$out"/*.jsonl
