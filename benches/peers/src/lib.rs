@@ -123,3 +123,37 @@ pub fn median(v: &mut [f64]) -> f64 {
         (v[n / 2 - 1] + v[n / 2]) / 2.0
     }
 }
+
+/// tag36h11's codes in id order, as bit strings (row-major data cells, `1` = white), from
+/// AprilTag 3's own family table: code bit `i` (most significant first) is the cell at
+/// (`bit_y[i]`, `bit_x[i]`) counted from the black border's outer corner, and AprilTag reads a
+/// bright cell as 1 (apriltag.c, `quad_decode`). Turned by a half turn, that is truth.json's
+/// (OpenCV's) printed orientation; `prepare` checks all 587 against truth.json's set.
+pub fn tag36h11_by_id() -> Vec<String> {
+    // SAFETY: the family is created, read within its own sizes and destroyed here.
+    unsafe {
+        let f = apriltag_sys::tag36h11_create();
+        let fam = &*f;
+        let n = fam.nbits as usize;
+        let (bx, by) = (
+            std::slice::from_raw_parts(fam.bit_x, n),
+            std::slice::from_raw_parts(fam.bit_y, n),
+        );
+        let side = (fam.width_at_border - 2) as usize;
+        let codes = std::slice::from_raw_parts(fam.codes, fam.ncodes as usize)
+            .iter()
+            .map(|&code| {
+                let mut cells = vec!['0'; side * side];
+                for i in 0..n {
+                    if (code >> (n - 1 - i)) & 1 == 1 {
+                        let (r, c) = (by[i] as usize - 1, bx[i] as usize - 1);
+                        cells[(side - 1 - r) * side + side - 1 - c] = '1';
+                    }
+                }
+                cells.into_iter().collect()
+            })
+            .collect();
+        apriltag_sys::tag36h11_destroy(f);
+        codes
+    }
+}

@@ -12,6 +12,11 @@
 //! AprilTag has no lens model, so its corners are undistorted through the known camera first;
 //! hopdrone's pose undistorts them itself. The comparison is of the pose algorithms alone.
 //!
+//! A third source compares whole pipelines, each with its own detector: the same scenes with a
+//! tag36h11 tag (a 6×6 hopdrone marker holding a tag36h11 code) instead of the 10×10 marker;
+//! hopdrone's detector and pose against AprilTag 3's detector (its defaults: decimate 2, refined
+//! edges, one thread) and `estimate_tag_pose`.
+//!
 //! The ambiguity is judged alike for both: wrong when the chosen solution is the farther from
 //! the truth of two solutions that differ by more than `AMBIGUITY_MARGIN_DEG` (hopdrone's
 //! alternative, AprilTag's second local minimum from `estimate_tag_pose_orthogonal_iteration`,
@@ -24,14 +29,17 @@
 
 use std::fmt::Write as _;
 
+use glam::Vec2;
 use glam::{DMat3, DVec2, DVec3};
 use hopdrone::detect::homography::Homography;
 use hopdrone::detect::lsq::rotation_angle_deg;
-use hopdrone::detect::{pose as hpose, Detector, DetectorConfig};
+use hopdrone::detect::{pose as hpose, Detection, Detector, DetectorConfig};
 use hopdrone::experiment::pose::{
     matching_detection, noisy_corners, pose_error, summarize, PoseConfig, PoseError, Source,
     TrialOutcome, AMBIGUITY_MARGIN_DEG,
 };
+use hopdrone::{BitGrid, GridSize};
+use hopdrone_peers::tag36h11_by_id;
 use rayon::prelude::*;
 
 /// Marker → camera rotation and the marker's centre in the camera frame.
@@ -149,21 +157,23 @@ fn apriltag_error((best, alt): (Pose, Option<Pose>), truth: &Pose) -> PoseError 
     }
 }
 
-/// One trial's four outcomes: (estimator, source) → error.
+/// One trial's outcomes: (estimator, source) → error.
 #[derive(Clone, Copy)]
 struct Trial {
     distance_m: f64,
     angle_deg: f64,
     visible: bool,
-    /// [hopdrone, apriltag3] × [detected, noisy corners]
-    err: [[Option<PoseError>; 2]; 2],
+    /// [hopdrone, apriltag3] × [detected, noisy corners, own detector on a tag36h11 render]
+    err: [[Option<PoseError>; 3]; 2],
     /// Largest error of either estimator on the exact corners (a convention check).
     exact_rot_deg: f64,
     exact_trans_m: f64,
 }
 
 const ESTIMATORS: [&str; 2] = ["hopdrone", "apriltag3"];
-const SOURCES: [Source; 2] = [Source::Detected, Source::NoisyCorners];
+/// Corner sources: the experiment's two, and each estimator's own detector on tag36h11 renders.
+const SOURCES: [&str; 3] = ["detected", "noisy corners", "own detector"];
+const OWN: usize = 2;
 
 fn run(cfg: &PoseConfig) -> Vec<Trial> {
     let n = cfg.points().len();
@@ -182,7 +192,7 @@ fn run(cfg: &PoseConfig) -> Vec<Trial> {
                     distance_m: trial.distance_m,
                     angle_deg: trial.angle_deg,
                     visible: truth.visible,
-                    err: [[None; 2]; 2],
+                    err: [[None; 3]; 2],
                     exact_rot_deg: 0.0,
                     exact_trans_m: 0.0,
                 };
@@ -213,6 +223,78 @@ fn run(cfg: &PoseConfig) -> Vec<Trial> {
                 {
                     out.exact_rot_deg = out.exact_rot_deg.max(e.rotation_deg);
                     out.exact_trans_m = out.exact_trans_m.max(e.translation_m);
+                }
+                out
+            },
+        )
+        .collect()
+}
+
+/// The same scenes with a tag36h11 tag, each estimator on its own detector's corners.
+fn run_tags(cfg: &PoseConfig, codes: &[String]) -> Vec<Trial> {
+    let n = cfg.points().len();
+    let jobs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|p| (0..cfg.frames).map(move |f| (p, f)))
+        .collect();
+    let size = cfg.size();
+    jobs.par_iter()
+        .map_init(
+            || {
+                let mut at = apriltag::Detector::builder()
+                    .add_family_bits(apriltag::Family::tag_36h11(), 2)
+                    .build()
+                    .expect("AprilTag detector");
+                at.set_thread_number(1);
+                (Detector::new(DetectorConfig::for_grid(cfg.grid)), at)
+            },
+            |(det, at), &(p, f)| {
+                let trial = cfg.trial(p, f);
+                let mut scene = trial.scene.clone();
+                let code = &codes[(p * cfg.frames + f) * 37 % codes.len()];
+                scene.markers[0].grid = BitGrid::parse(cfg.grid, code).expect("a 6x6 code");
+                let rendered = scene.render();
+                let truth = &rendered.markers[0];
+                let mut out = Trial {
+                    distance_m: trial.distance_m,
+                    angle_deg: trial.angle_deg,
+                    visible: truth.visible,
+                    err: [[None; 3]; 2],
+                    exact_rot_deg: 0.0,
+                    exact_trans_m: 0.0,
+                };
+                if !truth.visible {
+                    return out;
+                }
+                if let Some((c, _)) = matching_detection(truth, &det.detect(&rendered.image)) {
+                    out.err[0][OWN] = hpose::estimate_f64(&c, size, &cfg.camera)
+                        .ok()
+                        .map(|p| pose_error(&p, &trial.truth));
+                }
+                let img = &rendered.image;
+                let (w, h) = (img.width() as usize, img.height() as usize);
+                let mut im =
+                    apriltag::Image::zeros_with_alignment(w, h, 96).expect("AprilTag image");
+                let stride = im.stride();
+                let dst = im.as_slice_mut();
+                for (y, row) in img.as_raw().chunks_exact(w).enumerate() {
+                    dst[y * stride..y * stride + w].copy_from_slice(row);
+                }
+                // AprilTag's corners wrap counter-clockwise; as hopdrone detections (clockwise)
+                // the matching against the truth finds their printed order the same way.
+                let theirs: Vec<Detection> = at
+                    .detect(&im)
+                    .iter()
+                    .map(|d| {
+                        let p = d.corners();
+                        let cw =
+                            [p[3], p[2], p[1], p[0]].map(|q| Vec2::new(q[0] as f32, q[1] as f32));
+                        Detection::new(cw, BitGrid::filled(cfg.grid, false), 1.0, 1.0)
+                    })
+                    .collect();
+                if let Some((c, _)) = matching_detection(truth, &theirs) {
+                    let ideal = c.map(|q| cfg.camera.undistort(q));
+                    out.err[1][OWN] =
+                        apriltag_pose(&ideal, cfg).map(|p| apriltag_error(p, &trial.truth));
                 }
                 out
             },
@@ -304,6 +386,7 @@ fn main() {
         "| frame noise σ | corners | range | estimator | posed/visible | translation median cm | median % of distance (p90) | rotation median ° (p90) | ambiguity wrong | rotation > 4° |\n|---|---|---|---|---|---|---|---|---|---|"
     );
     let mut exact = (0.0f64, 0.0f64);
+    let codes = tag36h11_by_id();
     for noise in [0.0f32, 2.0] {
         let cfg = PoseConfig {
             frames,
@@ -312,20 +395,27 @@ fn main() {
             ..PoseConfig::default()
         };
         let trials = run(&cfg);
+        let tags = run_tags(
+            &PoseConfig {
+                grid: GridSize::new(6, 6).expect("6x6"),
+                ..cfg.clone()
+            },
+            &codes,
+        );
+        let of = |si: usize| if si == OWN { &tags } else { &trials };
         for t in &trials {
             exact = (exact.0.max(t.exact_rot_deg), exact.1.max(t.exact_trans_m));
         }
         for (d, a) in cfg.points() {
-            let at = trials
-                .iter()
-                .filter(move |t| t.distance_m == d && t.angle_deg == a);
             for (si, src) in SOURCES.iter().enumerate() {
+                let at = of(si)
+                    .iter()
+                    .filter(move |t| t.distance_m == d && t.angle_deg == a);
                 for (ei, est) in ESTIMATORS.iter().enumerate() {
                     let r = row(at.clone(), ei, si);
                     let _ = writeln!(
                         csv,
-                        "{noise},{d:.2},{a:.0},{},{est},{},{},{},{},{},{},{},{},{}",
-                        src.name(),
+                        "{noise},{d:.2},{a:.0},{src},{est},{},{},{},{},{},{},{},{},{}",
                         r.visible,
                         r.posed,
                         f(r.cm),
@@ -339,26 +429,27 @@ fn main() {
                 }
             }
         }
-        for (si, src) in SOURCES.iter().enumerate() {
+        for si in 0..SOURCES.len() {
             // Noisy corners do not depend on the frame's noise: report them once.
-            if *src == Source::NoisyCorners && noise != 0.0 {
+            if si == 1 && noise != 0.0 {
                 continue;
             }
-            let noise_label = if *src == Source::NoisyCorners {
+            let noise_label = if si == 1 {
                 "–".to_string()
             } else {
                 format!("{noise}")
             };
-            let corners = match src {
-                Source::Detected => "detected (hopdrone)".to_string(),
-                Source::NoisyCorners => format!("exact + {} px noise", cfg.corner_noise_px),
+            let corners = match si {
+                0 => "detected (hopdrone)".to_string(),
+                1 => format!("exact + {} px noise", cfg.corner_noise_px),
+                _ => "own detector, tag36h11 renders".to_string(),
             };
             for (label, max_d, max_a) in [
                 ("0.3–3 m, ≤ 60°", 3.0, 60.0),
                 ("0.3–5 m, 0–70°", 99.0, 90.0),
             ] {
                 for (ei, est) in ESTIMATORS.iter().enumerate() {
-                    let sel = trials
+                    let sel = of(si)
                         .iter()
                         .filter(move |t| t.distance_m <= max_d && t.angle_deg <= max_a);
                     let r = row(sel, ei, si);

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use hopdrone::experiment::pose::PoseConfig;
 use hopdrone::{BitGrid, GridSize};
-use hopdrone_peers::{Frame, Manifest, Marker};
+use hopdrone_peers::{tag36h11_by_id, Frame, Manifest, Marker};
 use rayon::prelude::*;
 
 fn find_files(dir: &Path, out: &mut BTreeMap<String, PathBuf>) {
@@ -29,40 +29,6 @@ fn find_files(dir: &Path, out: &mut BTreeMap<String, PathBuf>) {
         } else if let Some(name) = p.file_name().and_then(|n| n.to_str()) {
             out.insert(name.to_string(), p.clone());
         }
-    }
-}
-
-/// tag36h11's codes in id order, as bit strings (row-major data cells, `1` = white), from
-/// AprilTag 3's own family table: code bit `i` (most significant first) is the cell at
-/// (`bit_y[i]`, `bit_x[i]`) counted from the black border's outer corner, and AprilTag reads a
-/// bright cell as 1 (apriltag.c, `quad_decode`). Turned by a half turn, that is truth.json's
-/// (OpenCV's) printed orientation; `main` checks all 587 against truth.json's set.
-fn tag36h11_by_id() -> Vec<String> {
-    // SAFETY: the family is created, read within its own sizes and destroyed here.
-    unsafe {
-        let f = apriltag_sys::tag36h11_create();
-        let fam = &*f;
-        let n = fam.nbits as usize;
-        let (bx, by) = (
-            std::slice::from_raw_parts(fam.bit_x, n),
-            std::slice::from_raw_parts(fam.bit_y, n),
-        );
-        let side = (fam.width_at_border - 2) as usize;
-        let codes = std::slice::from_raw_parts(fam.codes, fam.ncodes as usize)
-            .iter()
-            .map(|&code| {
-                let mut cells = vec!['0'; side * side];
-                for i in 0..n {
-                    if (code >> (n - 1 - i)) & 1 == 1 {
-                        let (r, c) = (by[i] as usize - 1, bx[i] as usize - 1);
-                        cells[(side - 1 - r) * side + side - 1 - c] = '1';
-                    }
-                }
-                cells.into_iter().collect()
-            })
-            .collect();
-        apriltag_sys::tag36h11_destroy(f);
-        codes
     }
 }
 
