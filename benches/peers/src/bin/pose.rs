@@ -170,6 +170,19 @@ struct Trial {
     exact_trans_m: f64,
 }
 
+impl Trial {
+    fn empty(trial: &hopdrone::experiment::pose::Trial, visible: bool) -> Trial {
+        Trial {
+            distance_m: trial.distance_m,
+            angle_deg: trial.angle_deg,
+            visible,
+            err: [[None; 3]; 2],
+            exact_rot_deg: 0.0,
+            exact_trans_m: 0.0,
+        }
+    }
+}
+
 const ESTIMATORS: [&str; 2] = ["hopdrone", "apriltag3"];
 /// Corner sources: the experiment's two, and each estimator's own detector on tag36h11 renders.
 const SOURCES: [&str; 3] = ["detected", "noisy corners", "own detector"];
@@ -188,14 +201,7 @@ fn run(cfg: &PoseConfig) -> Vec<Trial> {
                 let trial = cfg.trial(p, f);
                 let rendered = trial.scene.render();
                 let truth = &rendered.markers[0];
-                let mut out = Trial {
-                    distance_m: trial.distance_m,
-                    angle_deg: trial.angle_deg,
-                    visible: truth.visible,
-                    err: [[None; 3]; 2],
-                    exact_rot_deg: 0.0,
-                    exact_trans_m: 0.0,
-                };
+                let mut out = Trial::empty(&trial, truth.visible);
                 if !truth.visible {
                     return out;
                 }
@@ -254,14 +260,7 @@ fn run_tags(cfg: &PoseConfig, codes: &[String]) -> Vec<Trial> {
                 scene.markers[0].grid = BitGrid::parse(cfg.grid, code).expect("a 6x6 code");
                 let rendered = scene.render();
                 let truth = &rendered.markers[0];
-                let mut out = Trial {
-                    distance_m: trial.distance_m,
-                    angle_deg: trial.angle_deg,
-                    visible: truth.visible,
-                    err: [[None; 3]; 2],
-                    exact_rot_deg: 0.0,
-                    exact_trans_m: 0.0,
-                };
+                let mut out = Trial::empty(&trial, truth.visible);
                 if !truth.visible {
                     return out;
                 }
