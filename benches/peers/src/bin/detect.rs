@@ -12,14 +12,16 @@
 //!
 //! Each is timed on the grey frame already in memory (loading and conversion excluded), one
 //! warm-up call and `--reps` timed calls, interleaved frame by frame so that all see the same
-//! machine load. `detect --manifest DIR/frames.json [--reps N] [--peers a,b,…]`.
+//! machine load. `detect --manifest DIR/frames.json [--reps N] [--peers a,b,…] [--stages]`
+//! (`--stages`: hopdrone's per-stage medians per set on stderr, from `Detector::detect_timed`,
+//! wall clock).
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
-use hopdrone::detect::{Detector, DetectorConfig};
+use hopdrone::detect::{Detector, DetectorConfig, StageTimes};
 use hopdrone::GridSize;
-use hopdrone_peers::{time, Found, Frame, Manifest, Record};
+use hopdrone_peers::{median, time, Found, Frame, Manifest, Record};
 use image::GrayImage;
 
 trait Peer {
@@ -36,6 +38,8 @@ trait Peer {
 
 struct Hopdrone {
     detectors: HashMap<(usize, usize), Detector>,
+    /// Per set, the stage times of every timed call (with `--stages`).
+    stages: Option<std::rc::Rc<std::cell::RefCell<BTreeMap<String, Vec<StageTimes>>>>>,
 }
 
 impl Peer for Hopdrone {
@@ -51,6 +55,11 @@ impl Peer for Hopdrone {
             Detector::new(DetectorConfig::for_grid(grid))
         });
         let (cpu, wall, found) = time(reps, || det.detect(img));
+        if let Some(stages) = &self.stages {
+            let mut stages = stages.borrow_mut();
+            let v = stages.entry(f.set.clone()).or_default();
+            v.extend((0..reps.max(1)).map(|_| det.detect_timed(img).1));
+        }
         let found = found
             .into_iter()
             .map(|d| Found {
@@ -211,6 +220,7 @@ fn main() {
     let mut manifest = PathBuf::from("target/peers-frames/frames.json");
     let mut reps = 5;
     let mut only: Option<Vec<String>> = None;
+    let mut stages = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut val = || args.next().expect("an option needs a value");
@@ -218,6 +228,7 @@ fn main() {
             "--manifest" => manifest = val().into(),
             "--reps" => reps = val().parse().expect("--reps: a whole number"),
             "--peers" => only = Some(val().split(',').map(String::from).collect()),
+            "--stages" => stages = true,
             other => {
                 eprintln!("unknown argument {other:?}; use --manifest FILE --reps N --peers a,b");
                 std::process::exit(2);
@@ -233,9 +244,11 @@ fn main() {
         std::process::exit(2)
     });
     let dir = manifest.parent().unwrap_or(std::path::Path::new("."));
+    let stage_log = stages.then(|| std::rc::Rc::new(std::cell::RefCell::new(BTreeMap::new())));
     let mut peers: Vec<Box<dyn Peer>> = vec![
         Box::new(Hopdrone {
             detectors: HashMap::new(),
+            stages: stage_log.clone(),
         }),
         Box::new(AprilTag3::new("apriltag3", 2.0)),
         Box::new(AprilTag3::new("apriltag3-d1", 1.0)),
@@ -272,6 +285,30 @@ fn main() {
                 };
                 println!("{}", serde_json::to_string(&rec).expect("serialise"));
             }
+        }
+    }
+    if let Some(log) = stage_log {
+        eprintln!("\nhopdrone stages (median ms over frames × calls, wall clock):\n");
+        eprintln!("| set | calls | decimate | threshold | contours | quads | refine | decode | merge | total | candidates |");
+        eprintln!("|---|---|---|---|---|---|---|---|---|---|---|");
+        for (set, v) in log.borrow().iter() {
+            let col = |g: fn(&StageTimes) -> f64| median(&mut v.iter().map(g).collect::<Vec<_>>());
+            fn ms(d: std::time::Duration) -> f64 {
+                d.as_secs_f64() * 1e3
+            }
+            eprintln!(
+                "| {set} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.0} |",
+                v.len(),
+                col(|t| ms(t.decimate)),
+                col(|t| ms(t.threshold)),
+                col(|t| ms(t.contours)),
+                col(|t| ms(t.quads)),
+                col(|t| ms(t.refine)),
+                col(|t| ms(t.decode)),
+                col(|t| ms(t.merge)),
+                col(|t| ms(t.total)),
+                col(|t| t.candidates as f64),
+            );
         }
     }
 }
