@@ -47,6 +47,11 @@ pub struct Args {
     /// Write annotated camera frames and the transcript to this folder.
     #[arg(long)]
     pub record: Option<PathBuf>,
+    /// The drone's camera, for marker poses (missions with marker_size; approach, align,
+    /// center): 'tello' (a published Tello calibration), 'tello-ideal' or a TOML file
+    /// ('hopdrone calibrate' writes one).
+    #[arg(long, value_name = "FILE.toml|tello", default_value = "tello")]
+    pub camera: String,
 }
 
 /// Flies the mission over `link`, printing a live transcript (and recording if asked) and the
@@ -67,6 +72,7 @@ pub fn run_flight(
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let drone = super::tello::parse_drone(&args.drone)?;
     let mission = super::mission::load(args.mission.as_deref())?;
+    let camera = hopdrone::camera::Camera::from_arg(&args.camera)?;
     let mut cfg = LinkConfig::for_drone(drone);
     cfg.listen = args.listen;
     cfg.state_port = args.state_port;
@@ -80,13 +86,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         mission.name,
         mission.patterns.len()
     );
-    let report = run_flight(
-        &mission,
-        &link,
-        &FlightConfig::default(),
-        args.record.as_deref(),
-        &cancel,
-    )?;
+    let flight = FlightConfig {
+        camera,
+        ..FlightConfig::default()
+    };
+    let report = run_flight(&mission, &link, &flight, args.record.as_deref(), &cancel)?;
     Ok(exit_code(
         &report.outcome,
         report.outcome == Outcome::Landed,
@@ -230,6 +234,7 @@ impl Observer for Transcript {
                 "             <- {command}: {reply} ({:.1} s)",
                 took.as_secs_f64()
             ),
+            Event::Approach { text } => format!("             {text}"),
             Event::Landing { why } => format!("LANDING: {why}"),
             Event::Finished { outcome } => format!("finished: {outcome}"),
         };

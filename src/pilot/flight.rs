@@ -14,9 +14,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use super::mission::Mission;
+use super::approach::{ApproachConfig, PoseFeed};
+use super::mission::{Action, Mission};
 use super::perceive::{FrameOutcome, Perception};
 use super::sequence::{panic_message, Progress, Runner, Step};
+use crate::camera::Camera;
 use crate::hopfield::Recognition;
 use crate::tello::state::TimedState;
 use crate::tello::{Client, Command, StateListener, TelloError};
@@ -45,6 +47,10 @@ pub struct FlightConfig {
     /// For tests and `bench chaos` only: make the loop panic on purpose, to prove that a panic
     /// lands the drone. `None` in every real flight.
     pub inject_panic: Option<InjectPanic>,
+    /// The drone's camera, for marker poses (default: the built-in `tello`).
+    pub camera: Camera,
+    /// How `approach`, `align` and `center` measure and fly.
+    pub approach: ApproachConfig,
 }
 
 /// Where [`FlightConfig::inject_panic`] panics.
@@ -68,6 +74,8 @@ impl Default for FlightConfig {
             takeoff_max_state_age: Duration::from_secs(1),
             takeoff_max_frame_gap: Duration::from_secs(1),
             inject_panic: None,
+            camera: Camera::tello_calibrated(),
+            approach: ApproachConfig::default(),
         }
     }
 }
@@ -107,6 +115,11 @@ pub enum Event {
         command: String,
         reply: String,
         took: Duration,
+    },
+    /// What a pose-guided action (`approach`, `align`, `center`) measured and decided, and how
+    /// it ended.
+    Approach {
+        text: String,
     },
     /// The safety path started.
     Landing {
@@ -304,8 +317,10 @@ pub fn fly(
     config: &FlightConfig,
     observer: &mut dyn Observer,
 ) -> Result<FlightReport, FlightError> {
-    let perception =
-        Perception::new(mission).map_err(|e| FlightError::Perception(e.to_string()))?;
+    let perception = Perception::new(mission)
+        .map_err(|e| FlightError::Perception(e.to_string()))?
+        .with_camera(config.camera);
+    let feed = PoseFeed::new();
     client.attach_telemetry(state.telemetry());
     // Whatever happens below, a panic that unwinds out of this function lands first.
     let guard = LandingGuard(client);
@@ -321,7 +336,8 @@ pub fn fly(
         cancel,
         config,
         perception,
-        runner: Runner::new(),
+        runner: Runner::with_feed(feed.clone(), config.approach.clone()),
+        feed,
         report: FlightReport {
             outcome: Outcome::Cancelled,
             frames: 0,
@@ -405,6 +421,8 @@ struct Flight<'a> {
     config: &'a FlightConfig,
     perception: Perception,
     runner: Runner,
+    /// Recognised markers' poses, for the command thread's guided steps.
+    feed: PoseFeed,
     report: FlightReport,
     /// The deciding frame's arrival, until the first command of its sequence is sent.
     pending_latency: Option<Instant>,
@@ -515,6 +533,12 @@ impl Flight<'_> {
                 age_ms = frame.arrived.elapsed().as_secs_f64() * 1e3,
                 "frame"
             );
+            self.feed.push(
+                frame.arrived,
+                out.sightings
+                    .iter()
+                    .filter_map(|s| Some((s.recognition.known()?.0, s.pose?))),
+            );
             report_sightings(&out, frame.index, &self.perception, self.mission, observer);
             observer.frame(&frame, &out);
             if self.runner.busy() || out.candidate.is_none() {
@@ -618,6 +642,7 @@ impl Flight<'_> {
                         took,
                     });
                 }
+                Progress::Note { text } => observer.event(&Event::Approach { text }),
                 Progress::Done {
                     pattern,
                     result,
@@ -678,11 +703,14 @@ impl Flight<'_> {
 }
 
 /// Why a bound sequence may not start now, if it may not.
-fn hold_reason(commands: &[Command], airborne: bool, health: &Health) -> Option<String> {
+fn hold_reason(commands: &[Action], airborne: bool, health: &Health) -> Option<String> {
     let first = commands.first()?;
-    let moves = commands
-        .iter()
-        .any(|c| !matches!(c, Command::Read(_) | Command::Speed(_)));
+    let moves = commands.iter().any(|c| {
+        !matches!(
+            c,
+            Action::Send(Command::Read(_)) | Action::Send(Command::Speed(_))
+        )
+    });
     if !airborne && moves && *first != Command::Takeoff {
         return Some("not airborne: take off first".into());
     }
@@ -859,19 +887,25 @@ mod tests {
     #[test]
     fn moves_wait_for_takeoff_and_takeoff_waits_for_the_ground() {
         let h = healthy();
-        let fwd = [Command::Move(crate::tello::Direction::Forward, 60)];
+        let fwd = [Action::Send(Command::Move(
+            crate::tello::Direction::Forward,
+            60,
+        ))];
         assert!(hold_reason(&fwd, false, &h).is_some());
         assert!(hold_reason(&fwd, true, &h).is_none());
-        assert!(hold_reason(&[Command::Takeoff], true, &h).is_some());
-        assert!(hold_reason(&[Command::Takeoff], false, &h).is_none());
+        assert!(hold_reason(&[Action::Send(Command::Takeoff)], true, &h).is_some());
+        assert!(hold_reason(&[Action::Send(Command::Takeoff)], false, &h).is_none());
         assert!(hold_reason(&[], false, &h).is_none());
-        let read = [Command::Read(crate::tello::Query::Battery)];
+        let read = [Action::Send(Command::Read(crate::tello::Query::Battery))];
+        // Guided actions move: they wait for take-off too.
+        assert!(hold_reason(&[Action::Approach(80)], false, &h).is_some());
+        assert!(hold_reason(&[Action::Align], true, &h).is_none());
         assert!(hold_reason(&read, false, &h).is_none());
     }
 
     #[test]
     fn takeoff_needs_fresh_telemetry_a_known_battery_and_video() {
-        let t = [Command::Takeoff];
+        let t = [Action::Send(Command::Takeoff)];
         let why = |h: Health| hold_reason(&t, false, &h);
         let mut checked = 0;
         for (h, want) in [

@@ -8,6 +8,8 @@
 //! size = "10x10"            # grid of inline patterns when there is no file (default 10x10)
 //!
 //! once = false             # optional; true: every pattern fires at most once per flight
+//! marker_size = 0.2        # optional; printed size of the markers (m, outer edge of the black
+//!                          # border): sightings then carry their pose, and approach can fly
 //!
 //! [vote]                    # optional; a pattern fires when seen in `need` of the last `window` frames
 //! need = 3
@@ -20,6 +22,12 @@
 //! once = true               # optional; overrides the mission's `once` for this pattern
 //!
 //! [[pattern]]
+//! name = "card"
+//! bits = "..."
+//! marker_size = 0.15        # optional; overrides the mission's for this pattern
+//! commands = ["approach 80", "cw 90"]   # fly to 80 cm in front of it, then turn
+//!
+//! [[pattern]]
 //! name = "spare"            # recognised, flies nothing
 //! commands = []
 //! ```
@@ -28,6 +36,12 @@
 //! commands: a mission must not switch off the video or the motors), so a typo is found on the
 //! ground, not in the air. A sequence cannot end in the air by accident either: `takeoff` may
 //! only start one, and nothing but reads may follow `land`.
+//!
+//! Besides SDK commands a sequence may hold the actions that fly by the marker's pose
+//! ([`Action`], see [`super::approach`]): `approach CM` (stop CM cm in front of the marker that
+//! fired, centred on it and facing it), `align` (turn to face it squarely) and `center` (move
+//! sideways and up or down until it is centred). They need the marker's printed size
+//! (`marker_size`, for the mission or the pattern).
 
 use std::path::{Path, PathBuf};
 
@@ -36,15 +50,127 @@ use serde::{Deserialize, Serialize};
 use super::vote::VoteConfig;
 use crate::grid::{BitGrid, GridSize};
 use crate::hopfield::{NamedPattern, PatternSet};
-use crate::tello::Command;
+use crate::tello::{Command, CommandError};
 
 /// What a mission says for one pattern, in mission order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Binding {
     pub name: String,
-    pub commands: Vec<Command>,
+    /// What the pattern flies, in order: SDK commands and pose-guided actions.
+    pub commands: Vec<Action>,
     /// Fires at most once per flight (the pattern's `once`, else the mission's).
     pub once: bool,
+    /// Printed size of the marker (m, the outer edge of the black border), when known: the
+    /// pattern's `marker_size`, else the mission's.
+    pub marker_size: Option<f64>,
+}
+
+/// One entry of a pattern's sequence: an SDK command, or an action flown by the marker's pose
+/// (measure, move, measure again; see [`super::approach`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    /// One SDK command, sent once.
+    Send(Command),
+    /// Stop this many cm in front of the marker, centred on it and facing it.
+    Approach(u32),
+    /// Turn to face the marker squarely (look along its normal).
+    Align,
+    /// Move sideways and up or down until the marker is centred in the view.
+    Center,
+}
+
+/// Range of `approach CM` (cm): the SDK's range of a straight move.
+pub const APPROACH_CM: (u32, u32) = crate::tello::command::MOVE_CM;
+
+/// Marker sizes a mission may give (m): a stamp to a wall poster.
+pub const MARKER_SIZE_M: (f64, f64) = (0.01, 10.0);
+
+impl Action {
+    /// The SDK command, when this is one.
+    pub fn command(&self) -> Option<&Command> {
+        match self {
+            Action::Send(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// Whether this flies by the marker's pose (and so needs its size).
+    pub fn needs_pose(&self) -> bool {
+        !matches!(self, Action::Send(_))
+    }
+}
+
+impl From<Command> for Action {
+    fn from(c: Command) -> Self {
+        Action::Send(c)
+    }
+}
+
+impl PartialEq<Command> for Action {
+    fn eq(&self, other: &Command) -> bool {
+        self.command() == Some(other)
+    }
+}
+
+impl std::fmt::Display for Action {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Action::Send(c) => write!(f, "{c}"),
+            Action::Approach(cm) => write!(f, "approach {cm}"),
+            Action::Align => f.write_str("align"),
+            Action::Center => f.write_str("center"),
+        }
+    }
+}
+
+/// Why an action's text is not one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ActionError {
+    #[error("'approach' takes one argument, the distance to stop in front of the marker in cm ({}..={}), e.g. 'approach 80'", APPROACH_CM.0, APPROACH_CM.1)]
+    ApproachArgs,
+    #[error("'approach {cm}': the distance must be {}..={} cm", APPROACH_CM.0, APPROACH_CM.1)]
+    ApproachRange { cm: i64 },
+    #[error("'{0}' takes no argument")]
+    NoArgs(String),
+    #[error(transparent)]
+    Command(#[from] CommandError),
+}
+
+impl std::str::FromStr for Action {
+    type Err = ActionError;
+
+    /// An action's text (`approach 80`, `align`, `center`) or an SDK command's, checked for
+    /// range.
+    fn from_str(text: &str) -> Result<Action, ActionError> {
+        let words: Vec<&str> = text.split_whitespace().collect();
+        match words.first().map(|w| w.to_ascii_lowercase()).as_deref() {
+            Some("approach") => {
+                let [_, n] = words[..] else {
+                    return Err(ActionError::ApproachArgs);
+                };
+                let cm: i64 = n.parse().map_err(|_| ActionError::ApproachArgs)?;
+                if !(APPROACH_CM.0 as i64..=APPROACH_CM.1 as i64).contains(&cm) {
+                    return Err(ActionError::ApproachRange { cm });
+                }
+                Ok(Action::Approach(cm as u32))
+            }
+            Some(w @ ("align" | "center")) => {
+                if words.len() != 1 {
+                    return Err(ActionError::NoArgs(w.to_string()));
+                }
+                Ok(if w == "align" {
+                    Action::Align
+                } else {
+                    Action::Center
+                })
+            }
+            _ => {
+                let cmd: Command = text.parse()?;
+                cmd.validate()?;
+                Ok(Action::Send(cmd))
+            }
+        }
+    }
 }
 
 /// A loaded, checked mission.
@@ -86,6 +212,8 @@ pub enum MissionError {
     BadSequence { name: String, message: String },
     #[error("mission vote: {0}")]
     BadVote(String),
+    #[error("mission {what}: marker_size must be a number of metres between {} and {} (the outer edge of the black border), got {value}", MARKER_SIZE_M.0, MARKER_SIZE_M.1)]
+    BadMarkerSize { what: String, value: f64 },
     #[error("mission has no patterns: add at least one [[pattern]]")]
     Empty,
 }
@@ -102,6 +230,8 @@ struct FileMission {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     once: Option<bool>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    marker_size: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     vote: Option<VoteConfig>,
     #[serde(rename = "pattern", default)]
     pattern: Vec<FileBinding>,
@@ -117,6 +247,8 @@ struct FileBinding {
     commands: Vec<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     once: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    marker_size: Option<f64>,
 }
 
 /// The original demonstration's course, bound to the built-in pattern set in order; the last
@@ -151,30 +283,50 @@ fn allowed_in_mission(cmd: &Command) -> bool {
     )
 }
 
-fn parse_command(name: &str, text: &str) -> Result<Command, MissionError> {
+fn parse_command(name: &str, text: &str) -> Result<Action, MissionError> {
     let bad = |message: String| MissionError::BadCommand {
         name: name.to_string(),
         text: text.to_string(),
         message,
     };
-    let cmd: Command = text.parse().map_err(|e| bad(format!("{e}")))?;
-    cmd.validate().map_err(|e| bad(format!("{e}")))?;
-    if !allowed_in_mission(&cmd) {
+    let action: Action = text.parse().map_err(|e| bad(format!("{e}")))?;
+    if action.command().is_some_and(|c| !allowed_in_mission(c)) {
         return Err(bad(
-            "not allowed in a mission (only flight, speed and read commands are)".into(),
+            "not allowed in a mission (only flight, speed and read commands, and approach, align and center, are)".into(),
         ));
     }
-    Ok(cmd)
+    Ok(action)
+}
+
+fn check_marker_size(what: &str, size: Option<f64>) -> Result<Option<f64>, MissionError> {
+    match size {
+        Some(v) if !(v.is_finite() && (MARKER_SIZE_M.0..=MARKER_SIZE_M.1).contains(&v)) => {
+            Err(MissionError::BadMarkerSize {
+                what: what.to_string(),
+                value: v,
+            })
+        }
+        s => Ok(s),
+    }
 }
 
 /// Refuses a sequence that could leave the drone in the air or lift it off again: `takeoff` only
 /// first, and after `land` nothing but reads. (`["land", "takeoff"]` would fly off after the
 /// mission has "landed".)
-fn check_sequence(name: &str, commands: &[Command]) -> Result<(), MissionError> {
+fn check_sequence(
+    name: &str,
+    commands: &[Action],
+    marker_size: Option<f64>,
+) -> Result<(), MissionError> {
     let bad = |message: String| MissionError::BadSequence {
         name: name.to_string(),
         message,
     };
+    if let (Some(a), None) = (commands.iter().find(|a| a.needs_pose()), marker_size) {
+        return Err(bad(format!(
+            "'{a}' flies by the marker's pose and needs its printed size: add marker_size = 0.2 (metres, the outer edge of the black border) to the pattern or the mission"
+        )));
+    }
     if let Some(i) = commands.iter().skip(1).position(|c| *c == Command::Takeoff) {
         return Err(bad(format!(
             "'takeoff' may only be the first command of a sequence (it is command {} of {})",
@@ -185,7 +337,7 @@ fn check_sequence(name: &str, commands: &[Command]) -> Result<(), MissionError> 
     if let Some(land) = commands.iter().position(|c| *c == Command::Land) {
         if let Some(after) = commands[land + 1..]
             .iter()
-            .find(|c| !matches!(c, Command::Read(_)))
+            .find(|c| !matches!(c, Action::Send(Command::Read(_))))
         {
             return Err(bad(format!(
                 "'{after}' after 'land': only reads (e.g. 'battery?') may follow 'land', so that a mission cannot lift off again or end in the air"
@@ -219,6 +371,7 @@ impl Mission {
                     .map(|t| parse_command(name, t).expect("built-in mission is valid"))
                     .collect(),
                 once: false,
+                marker_size: None,
             })
             .collect();
         Mission {
@@ -253,6 +406,7 @@ impl Mission {
         })?;
         let vote = file.vote.unwrap_or_default();
         vote.validate().map_err(MissionError::BadVote)?;
+        let mission_size = check_marker_size("", file.marker_size)?;
         let from_file = match &file.patterns {
             Some(p) => Some(PatternSet::load(&dir.join(p))?),
             None => None,
@@ -302,7 +456,9 @@ impl Mission {
                 .iter()
                 .map(|t| parse_command(&b.name, t))
                 .collect::<Result<Vec<_>, _>>()?;
-            check_sequence(&b.name, &commands)?;
+            let marker_size = check_marker_size(&format!("pattern '{}'", b.name), b.marker_size)?
+                .or(mission_size);
+            check_sequence(&b.name, &commands, marker_size)?;
             patterns.push(NamedPattern {
                 name: b.name.clone(),
                 grid,
@@ -311,6 +467,7 @@ impl Mission {
                 name: b.name.clone(),
                 commands,
                 once: b.once.or(file.once).unwrap_or(false),
+                marker_size,
             });
         }
         // The file's other patterns are still recognised, so seeing one is never mistaken for
@@ -322,6 +479,7 @@ impl Mission {
                         name: p.name.clone(),
                         commands: Vec::new(),
                         once: file.once.unwrap_or(false),
+                        marker_size: mission_size,
                     });
                     patterns.push(p);
                 }
@@ -346,6 +504,7 @@ impl Mission {
             patterns: None,
             size: Some(self.patterns.size.to_string()),
             once: None,
+            marker_size: None,
             vote: Some(self.vote),
             pattern: self
                 .patterns
@@ -357,13 +516,16 @@ impl Mission {
                     bits: Some(rows_of(&p.grid)),
                     commands: b.commands.iter().map(|c| c.to_string()).collect(),
                     once: b.once.then_some(true),
+                    marker_size: b.marker_size,
                 })
                 .collect(),
         };
         toml::to_string(&file).expect("missions serialise")
     }
 
-    /// The mission as JSON: `{"name", "vote", "patterns": [{"name", "bits", "rows", "cols", "commands"}]}`.
+    /// The mission as JSON: `{"name", "vote", "patterns": [{"name", "bits", "rows", "cols",
+    /// "commands", "once", "marker_size"}]}`; actions are listed among the commands as their
+    /// text (`"approach 80"`), `marker_size` only when the mission gives it.
     pub fn to_json(&self) -> serde_json::Value {
         let patterns: Vec<serde_json::Value> = self
             .patterns
@@ -371,14 +533,18 @@ impl Mission {
             .iter()
             .zip(&self.bindings)
             .map(|(p, b)| {
-                serde_json::json!({
+                let mut j = serde_json::json!({
                     "name": p.name,
                     "bits": p.grid.to_bit_string(),
                     "rows": p.grid.rows(),
                     "cols": p.grid.cols(),
                     "commands": b.commands.iter().map(|c| c.to_string()).collect::<Vec<_>>(),
                     "once": b.once,
-                })
+                });
+                if let Some(size) = b.marker_size {
+                    j["marker_size"] = size.into();
+                }
+                j
             })
             .collect();
         serde_json::json!({
@@ -393,8 +559,13 @@ impl Mission {
         self.bindings.get(index).is_some_and(|b| b.once)
     }
 
-    /// Commands bound to pattern `index` (empty for unbound patterns and out-of-range indices).
-    pub fn commands(&self, index: usize) -> &[Command] {
+    /// Printed size of pattern `index`'s marker (m), when the mission gives it.
+    pub fn marker_size(&self, index: usize) -> Option<f64> {
+        self.bindings.get(index).and_then(|b| b.marker_size)
+    }
+
+    /// What pattern `index` flies (empty for unbound patterns and out-of-range indices).
+    pub fn commands(&self, index: usize) -> &[Action] {
         self.bindings
             .get(index)
             .map(|b| b.commands.as_slice())
@@ -585,7 +756,7 @@ mod tests {
         assert!(e.to_string().contains("first command"), "{e}");
         // The built-in mission obeys the same rules.
         for b in &Mission::builtin().bindings {
-            check_sequence(&b.name, &b.commands).unwrap();
+            check_sequence(&b.name, &b.commands, None).unwrap();
         }
     }
 
@@ -602,6 +773,96 @@ mod tests {
         let back = Mission::parse(&m.to_toml_string(), Path::new(".")).unwrap();
         assert_eq!(back, m);
         assert!(!Mission::builtin().once(0));
+    }
+
+    #[test]
+    fn guided_actions_parse_print_and_round_trip_like_commands() {
+        let m = one(&format!(
+            "marker_size = 0.2\n[[pattern]]\nname = \"x\"\nbits = \"{BITS}\"\ncommands = [\"takeoff\", \"approach 80\", \"align\", \"center\", \"cw 90\"]\n"
+        ))
+        .unwrap();
+        assert_eq!(
+            m.commands(0),
+            [
+                Action::Send(Command::Takeoff),
+                Action::Approach(80),
+                Action::Align,
+                Action::Center,
+                Action::Send(Command::Cw(90)),
+            ]
+        );
+        assert_eq!(m.marker_size(0), Some(0.2));
+        let j = m.to_json();
+        let cmds: Vec<&str> = j["patterns"][0]["commands"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_str().unwrap())
+            .collect();
+        assert_eq!(cmds, ["takeoff", "approach 80", "align", "center", "cw 90"]);
+        assert_eq!(j["patterns"][0]["marker_size"], 0.2);
+        let back = Mission::parse(&m.to_toml_string(), Path::new(".")).unwrap();
+        assert_eq!(back, m);
+        // Case and spacing as for commands.
+        assert_eq!(
+            "APPROACH   120".parse::<Action>().unwrap(),
+            Action::Approach(120)
+        );
+        // The default mission's JSON is unchanged: no marker_size key.
+        let d = Mission::builtin().to_json();
+        assert!(d["patterns"][0].get("marker_size").is_none());
+    }
+
+    #[test]
+    fn bad_guided_actions_and_sizes_are_refused_with_what_to_do() {
+        let size = "marker_size = 0.2\n";
+        let mut checked = 0;
+        for (cmd, want) in [
+            ("approach", "one argument"),
+            ("approach 80 90", "one argument"),
+            ("approach ten", "one argument"),
+            ("approach 5", "20..=500"),
+            ("approach 900", "20..=500"),
+            ("align 3", "no argument"),
+            ("center now", "no argument"),
+        ] {
+            let e = one(&format!(
+                "{size}[[pattern]]\nname = \"x\"\nbits = \"{BITS}\"\ncommands = [\"{cmd}\"]\n"
+            ))
+            .unwrap_err();
+            assert!(
+                matches!(&e, MissionError::BadCommand { message, .. } if message.contains(want)),
+                "{cmd}: {e}"
+            );
+            checked += 1;
+        }
+        // Without a size, a guided action cannot measure: refused, saying what to add.
+        let e = with_commands(&["takeoff", "approach 80"]).unwrap_err();
+        assert!(e.to_string().contains("marker_size"), "{e}");
+        // A size per pattern is enough, and overrides the mission's.
+        let m = one(&format!(
+            "marker_size = 0.3\n[[pattern]]\nname = \"x\"\nbits = \"{BITS}\"\nmarker_size = 0.15\ncommands = [\"align\"]\n"
+        ))
+        .unwrap();
+        assert_eq!(m.marker_size(0), Some(0.15));
+        for bad in ["0", "-0.2", "20.0", "nan"] {
+            let e = one(&format!(
+                "marker_size = {bad}\n[[pattern]]\nname = \"x\"\nbits = \"{BITS}\"\n"
+            ))
+            .unwrap_err();
+            assert!(
+                matches!(e, MissionError::BadMarkerSize { .. }) && e.to_string().contains("metres"),
+                "{bad}: {e}"
+            );
+            checked += 1;
+        }
+        // After land, not even a guided action.
+        let e = one(&format!(
+            "{size}[[pattern]]\nname = \"x\"\nbits = \"{BITS}\"\ncommands = [\"land\", \"align\"]\n"
+        ))
+        .unwrap_err();
+        assert!(matches!(e, MissionError::BadSequence { .. }), "{e}");
+        assert_eq!(checked, 11);
     }
 
     #[test]

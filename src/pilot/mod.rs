@@ -1,12 +1,13 @@
 //! From frames to flight: missions, voting over frames, and the safe flight loop. The only module
 //! that knows every stage.
 
+pub mod approach;
 pub mod vote;
 
 pub use vote::{VoteConfig, Voter};
 pub mod mission;
 
-pub use mission::{Binding, Mission, MissionError};
+pub use mission::{Action, Binding, Mission, MissionError};
 pub mod chaos;
 pub mod flight;
 pub mod perceive;

@@ -9,7 +9,10 @@ use image::GrayImage;
 
 use super::mission::Mission;
 use super::vote::Voter;
+use crate::camera::Camera;
+use crate::detect::pose::{estimate_detection, MarkerPose};
 use crate::detect::{Detection, Detector, DetectorConfig};
+use crate::grid::GridSize;
 use crate::hopfield::{Recognition, Recognizer, RecognizerConfig, Scratch};
 
 /// A marker seen in a frame and what recognition made of it.
@@ -18,6 +21,9 @@ pub struct Sighting {
     /// Corners in the printed orientation when recognised, as detected otherwise.
     pub detection: Detection,
     pub recognition: Recognition,
+    /// Where the marker is (camera frame), when it was recognised and the mission gives its
+    /// printed size (`marker_size`): R follows the printed orientation.
+    pub pose: Option<MarkerPose>,
 }
 
 /// Recognises one detection; a known marker comes back with its corners and bits turned to the
@@ -31,6 +37,7 @@ pub fn recognize(recognizer: &Recognizer, d: Detection, scratch: &mut Scratch) -
     Sighting {
         detection,
         recognition,
+        pose: None,
     }
 }
 
@@ -42,7 +49,7 @@ pub struct FrameOutcome {
     /// whether it may fire now (the flight loop does not fire while a command sequence runs) and
     /// calls [`Perception::fired`] when it does; [`Perception::candidates`] lists the others.
     pub candidate: Option<usize>,
-    /// Time spent detecting and recognising.
+    /// Time spent detecting, and recognising (with the poses of recognised markers).
     pub detect: Duration,
     pub recognize: Duration,
 }
@@ -54,6 +61,12 @@ pub struct Perception {
     voter: Voter,
     scratch: Scratch,
     seen: Vec<usize>,
+    /// Printed size per pattern (m), from the mission.
+    sizes: Vec<Option<f64>>,
+    printed: GridSize,
+    camera: Camera,
+    /// The camera fitted to the last frame size (None: it does not fit that size).
+    fitted: Option<((u32, u32), Option<Camera>)>,
 }
 
 impl Perception {
@@ -77,7 +90,39 @@ impl Perception {
             voter: Voter::new(mission.vote),
             scratch: Scratch::default(),
             seen: Vec::new(),
+            sizes: (0..mission.patterns.len())
+                .map(|i| mission.marker_size(i))
+                .collect(),
+            printed: mission.patterns.size,
+            camera: Camera::tello_calibrated(),
+            fitted: None,
         })
+    }
+
+    /// Measures poses through `camera` (default: the built-in `tello`,
+    /// [`Camera::tello_calibrated`]); scaled to each frame's size when it gives its own.
+    pub fn with_camera(mut self, camera: Camera) -> Self {
+        self.camera = camera;
+        self.fitted = None;
+        self
+    }
+
+    /// The camera for a frame of this size, if it fits it.
+    fn camera_for(&mut self, width: u32, height: u32) -> Option<Camera> {
+        match self.fitted {
+            Some((size, cam)) if size == (width, height) => cam,
+            _ => {
+                let cam = match self.camera.for_image(width, height) {
+                    Ok(c) => Some(c),
+                    Err(e) => {
+                        tracing::warn!("no marker poses: {e}");
+                        None
+                    }
+                };
+                self.fitted = Some(((width, height), cam));
+                cam
+            }
+        }
     }
 
     pub fn recognizer(&self) -> &Recognizer {
@@ -90,10 +135,22 @@ impl Perception {
         let detections = self.detector.detect(image);
         let t1 = Instant::now();
         self.seen.clear();
-        let sightings: Vec<Sighting> = detections
+        let mut sightings: Vec<Sighting> = detections
             .into_iter()
             .map(|d| recognize(&self.recognizer, d, &mut self.scratch))
             .collect();
+        if self.sizes.iter().any(Option::is_some) {
+            let camera = self.camera_for(image.width(), image.height());
+            for s in &mut sightings {
+                let size = s
+                    .recognition
+                    .known()
+                    .and_then(|(i, _)| self.sizes.get(i).copied().flatten());
+                if let (Some(size), Some(cam)) = (size, &camera) {
+                    s.pose = estimate_detection(&s.detection, size, self.printed, cam).ok();
+                }
+            }
+        }
         self.seen.extend(
             sightings
                 .iter()

@@ -13,10 +13,13 @@
 //! - **No re-arm during its own sequence.** The flight loop tells the voter that the sequence
 //!   is over only when `Done` arrives.
 //!
-//! A new kind of step (say `approach CM`, a measure-move-measure loop on the marker's pose) is a
-//! new [`Step`] variant and an arm in [`run_step`]. Whatever it measures, it moves the drone only
-//! with [`StepContext::send`] and checks [`StepContext::stopped`] between its moves; what it
-//! needs from the frames is handed to it through a field added to [`StepContext`].
+//! A new kind of step is a new [`Step`] variant and an arm in [`run_step`]. Whatever it
+//! measures, it moves the drone only with [`StepContext::send`] and checks
+//! [`StepContext::stopped`] between its moves. [`Step::Guided`] (`approach CM`, `align`,
+//! `center`: measure, move, measure again on the marker's pose, see [`super::approach`]) is
+//! one: the frames' poses reach it through the runner's [`PoseFeed`], and when it cannot reach
+//! its target it ends the sequence early with the drone hovering ([`Flow::Hover`]), which is
+//! not an error: the flight goes on.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -25,6 +28,8 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use super::approach::{fly_to, ApproachConfig, Body, Measured, PoseFeed, Target};
+use super::mission::Action;
 use crate::tello::{Client, Command, Reply};
 
 /// One step of a bound sequence.
@@ -32,6 +37,8 @@ use crate::tello::{Client, Command, Reply};
 pub enum Step {
     /// One SDK command, sent once (a movement is never re-sent).
     Send(Command),
+    /// Fly to a target on the fired marker's pose (measure, move, measure again).
+    Guided(Target),
 }
 
 impl From<Command> for Step {
@@ -40,12 +47,35 @@ impl From<Command> for Step {
     }
 }
 
+impl From<Action> for Step {
+    fn from(a: Action) -> Self {
+        match Target::of(&a) {
+            Some(t) => Step::Guided(t),
+            None => match a {
+                Action::Send(c) => Step::Send(c),
+                _ => unreachable!("every action but Send has a target"),
+            },
+        }
+    }
+}
+
 impl std::fmt::Display for Step {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Step::Send(c) => write!(f, "{c}"),
+            Step::Guided(t) => write!(f, "{t}"),
         }
     }
+}
+
+/// What the sequence does after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// On to the next step.
+    Next,
+    /// End the sequence here with the drone hovering (a guided step could not reach its
+    /// target); not an error.
+    Hover,
 }
 
 /// What the runner reports, in order, to the flight loop.
@@ -59,6 +89,10 @@ pub enum Progress {
         command: String,
         reply: Result<Reply, String>,
         took: Duration,
+    },
+    /// What a guided step measured and decided.
+    Note {
+        text: String,
     },
     /// The sequence is over: `result` is the first error, if any; `landed` when its `land`
     /// succeeded.
@@ -75,6 +109,13 @@ pub struct StepContext<'a> {
     tx: &'a mpsc::Sender<Progress>,
     stop: &'a AtomicBool,
     landed: bool,
+    /// The pattern whose sequence this is (guided steps measure its marker).
+    pattern: usize,
+    /// The frames' poses, when the flight provides them.
+    feed: Option<&'a PoseFeed>,
+    approach: &'a ApproachConfig,
+    /// When the last command's reply came (frames before it settles are not measured).
+    last_reply: Option<Instant>,
 }
 
 impl StepContext<'_> {
@@ -91,6 +132,7 @@ impl StepContext<'_> {
             at,
         });
         let result = self.client.send(cmd).map_err(|e| e.to_string());
+        self.last_reply = Some(Instant::now());
         let _ = self.tx.send(Progress::Replied {
             command: text,
             reply: result.clone(),
@@ -108,10 +150,54 @@ impl StepContext<'_> {
     }
 }
 
+/// A guided step's view of the drone: commands through [`StepContext::send`], poses of the
+/// fired marker from the feed.
+impl Body for StepContext<'_> {
+    fn send(&mut self, cmd: &Command) -> Result<(), String> {
+        StepContext::send(self, cmd).map(|_| ())
+    }
+
+    fn measure(&mut self, frames: usize, lost_after: Duration) -> Result<Measured, String> {
+        let Some(feed) = self.feed else {
+            return Err("no poses: this flight does not measure markers".into());
+        };
+        let now = Instant::now();
+        let since = self
+            .last_reply
+            .map(|t| (t + self.approach.settle).max(now))
+            .unwrap_or(now);
+        // Frames before `since` are not counted as lost time either.
+        while Instant::now() < since {
+            if self.stopped() {
+                return Err("the flight is landing".into());
+            }
+            std::thread::sleep((since - Instant::now()).min(Duration::from_millis(20)));
+        }
+        let stop = self.stop;
+        feed.collect(self.pattern, since, frames, lost_after, &|| {
+            stop.load(Ordering::SeqCst)
+        })
+    }
+
+    fn note(&mut self, text: String) {
+        tracing::info!("{text}");
+        let _ = self.tx.send(Progress::Note { text });
+    }
+}
+
 /// Runs one step.
-fn run_step(ctx: &mut StepContext<'_>, step: &Step) -> Result<(), String> {
+fn run_step(ctx: &mut StepContext<'_>, step: &Step) -> Result<Flow, String> {
     match step {
-        Step::Send(cmd) => ctx.send(cmd).map(|_| ()),
+        Step::Send(cmd) => ctx.send(cmd).map(|_| Flow::Next),
+        Step::Guided(target) => {
+            let cfg = ctx.approach;
+            let end = fly_to(ctx, *target, cfg)?;
+            Ok(if end.reached() {
+                Flow::Next
+            } else {
+                Flow::Hover
+            })
+        }
     }
 }
 
@@ -121,6 +207,8 @@ pub struct Runner {
     rx: mpsc::Receiver<Progress>,
     stop: Arc<AtomicBool>,
     running: Option<(usize, JoinHandle<()>)>,
+    feed: Option<PoseFeed>,
+    approach: ApproachConfig,
 }
 
 impl Default for Runner {
@@ -137,6 +225,17 @@ impl Runner {
             rx,
             stop: Arc::new(AtomicBool::new(false)),
             running: None,
+            feed: None,
+            approach: ApproachConfig::default(),
+        }
+    }
+
+    /// A runner whose guided steps measure on `feed`'s poses with `approach`'s settings.
+    pub fn with_feed(feed: PoseFeed, approach: ApproachConfig) -> Self {
+        Runner {
+            feed: Some(feed),
+            approach,
+            ..Runner::new()
         }
     }
 
@@ -166,6 +265,7 @@ impl Runner {
             return Err("the flight is landing".into());
         }
         let (client, tx, stop) = (client.clone(), self.tx.clone(), self.stop.clone());
+        let (feed, approach) = (self.feed.clone(), self.approach.clone());
         let handle = std::thread::Builder::new()
             .name("pilot-sequence".into())
             .spawn(move || {
@@ -174,13 +274,19 @@ impl Runner {
                     tx: &tx,
                     stop: &stop,
                     landed: false,
+                    pattern,
+                    feed: feed.as_ref(),
+                    approach: &approach,
+                    last_reply: None,
                 };
                 let run = catch_unwind(AssertUnwindSafe(|| {
                     for (i, step) in steps.iter().enumerate() {
                         if panic_before == Some(i) {
                             panic!("injected panic before step {i} ('{step}')");
                         }
-                        run_step(&mut ctx, step)?;
+                        if run_step(&mut ctx, step)? == Flow::Hover {
+                            break;
+                        }
                     }
                     Ok(())
                 }));
