@@ -151,6 +151,21 @@ impl MoveError {
     }
 }
 
+impl MoveError {
+    /// The path as flown, as the simulator flies a move: [`MoveError::apply`], heights kept
+    /// between the floor margin and the ceiling after the start. Public for studies that fly
+    /// many moves without the simulator's clock and sockets (the approach test's rig): with
+    /// [`super::pose::path_for`] and [`Drift::next_move`] they fly exactly what it would.
+    pub fn fly(&self, path: &Path) -> Path {
+        let mut flown = self.apply(path);
+        for w in flown.waypoints.iter_mut().skip(1) {
+            w.z =
+                w.z.clamp(super::flight::MIN_HEIGHT_M, super::flight::MAX_HEIGHT_M);
+        }
+        flown
+    }
+}
+
 /// The seeded source of every drift error in one run. The simulator draws one
 /// [`Drift::next_move`] per movement in the order received, so `Drift::new(&scenario.drift,
 /// scenario.seed)` replays a run's errors offline (for studies that need many flights).

@@ -212,11 +212,7 @@ impl World {
         let (path, nominal, error) = match kind {
             MotionKind::Move => {
                 let error = self.drift.next_move();
-                let mut flown = error.apply(&path);
-                for w in flown.waypoints.iter_mut().skip(1) {
-                    w.z = w.z.clamp(MIN_HEIGHT_M, MAX_HEIGHT_M);
-                }
-                (flown, path.flown_from(nominal_from), error)
+                (error.fly(&path), path.flown_from(nominal_from), error)
             }
             MotionKind::Takeoff => (
                 path.clone(),

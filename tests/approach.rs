@@ -1,0 +1,296 @@
+//! Flying to a marker from random starts, with the simulator's drift.
+//!
+//! The rig drives the pilot's own controller ([`hopdrone::pilot::approach::fly_to`], the code a
+//! flight's `approach 80` runs) against the simulator's flight model directly, not through its
+//! sockets and video stream: moves are flown with [`MoveError::fly`] on [`path_for`] and
+//! [`Drift::next_move`], exactly what the simulator does with a move, and the hover wander
+//! between frames too; each frame is rendered by the simulator's camera ([`WorldView`], the
+//! Tello's 960×720 view with sensor noise) and read by the flight's [`Perception`] (detect,
+//! recognise, pose). What it leaves out is the H.264 round trip and the clocks, which
+//! `tests/demo.rs` flies end to end. The true pose is the rig's, which is the simulator's
+//! model; the controller never sees it.
+//!
+//! Beside it, the same starts flown blind: the exact moves from the known start to the target
+//! (one `go` and one turn), with the same drift.
+
+use std::time::Duration;
+
+use hopdrone::camera::Camera;
+use hopdrone::pilot::approach::{fly_to, ApproachConfig, Body, Ending, Measured, Target};
+use hopdrone::pilot::{Action, Mission, Perception};
+use hopdrone::tello::command::Command;
+use hopdrone::tello::sim::drift::{Drift, DriftSpec};
+use hopdrone::tello::sim::pose::{path_for, wrap_deg};
+use hopdrone::tello::sim::scenario::MarkerSpec;
+use hopdrone::tello::sim::video::{VideoSettings, WorldView};
+use hopdrone::tello::sim::{Pose, Scenario};
+use rand::{Rng, SeedableRng};
+
+/// The marker: 0.2 m, centre at (0, 0, 0.85) (a drone at 0.8 m has its camera there), its face
+/// toward −y. The target of `approach 80`: 0.8 m in front, facing +y (yaw 0).
+const MARKER: [f64; 3] = [0.0, 0.0, 0.85];
+const STANDOFF_M: f64 = 0.8;
+const PATTERN: &str = "forward";
+
+fn target() -> Pose {
+    Pose::new(MARKER[0], MARKER[1] - STANDOFF_M, MARKER[2] - 0.05, 0.0)
+}
+
+fn mission() -> (Mission, usize) {
+    let mut m = Mission::builtin();
+    let i = m.patterns.index_of(PATTERN).unwrap();
+    m.bindings[i].commands = vec![Action::Approach((STANDOFF_M * 100.0) as u32)];
+    m.bindings[i].marker_size = Some(0.2);
+    (m, i)
+}
+
+fn scenario(mission: &Mission) -> Scenario {
+    let mut s = Scenario::builtin();
+    s.markers = vec![MarkerSpec {
+        name: PATTERN.into(),
+        bits: None,
+        rows: None,
+        cols: None,
+        size_m: 0.2,
+        position: MARKER,
+        yaw_deg: 180.0,
+        pitch_deg: 0.0,
+        roll_deg: 0.0,
+        quiet_cells: 2,
+        show_after: None,
+        hide_after: None,
+    }];
+    let missing = s.resolve_patterns(|n| {
+        mission
+            .patterns
+            .index_of(n)
+            .map(|i| mission.patterns.patterns[i].grid.clone())
+    });
+    assert!(missing.is_empty());
+    s
+}
+
+/// The simulated drone without the simulator's sockets.
+struct Rig<'a> {
+    pose: Pose,
+    drift: Drift,
+    /// Simulated seconds (for the hover wander).
+    t: f64,
+    view: &'a WorldView,
+    perception: Perception,
+    pattern: usize,
+    frame: u64,
+    sent: Vec<String>,
+    notes: Vec<String>,
+}
+
+const FPS: f64 = 30.0;
+
+impl Rig<'_> {
+    fn hover(&mut self, dt: f64) {
+        let (x0, y0) = self.drift.hover_offset(self.t);
+        self.t += dt;
+        let (x1, y1) = self.drift.hover_offset(self.t);
+        self.pose.x += x1 - x0;
+        self.pose.y += y1 - y0;
+    }
+
+    fn fly(&mut self, cmd: &Command) {
+        if let Some(path) = path_for(cmd, self.pose, 0.8) {
+            let error = self.drift.next_move();
+            self.pose = error.fly(&path).end().wrapped();
+            self.t += cmd.expected_duration(100).as_secs_f64();
+        }
+    }
+}
+
+impl Body for Rig<'_> {
+    fn send(&mut self, cmd: &Command) -> Result<(), String> {
+        cmd.validate().map_err(|e| e.to_string())?;
+        self.sent.push(cmd.to_string());
+        self.fly(cmd);
+        Ok(())
+    }
+
+    fn measure(&mut self, frames: usize, lost_after: Duration) -> Result<Measured, String> {
+        let mut poses = Vec::new();
+        let mut unseen = 0.0;
+        while poses.len() < frames {
+            self.hover(1.0 / FPS);
+            let img = self.view.frame(&self.pose, self.frame);
+            self.frame += 1;
+            let out = self.perception.observe(&img);
+            let pose = out
+                .sightings
+                .iter()
+                .find(|s| s.recognition.known().map(|k| k.0) == Some(self.pattern))
+                .and_then(|s| s.pose);
+            match pose {
+                Some(p) => {
+                    poses.push(p);
+                    unseen = 0.0;
+                }
+                None => {
+                    unseen += 1.0 / FPS;
+                    if unseen > lost_after.as_secs_f64() {
+                        return Ok(Measured::Lost(Duration::from_secs_f64(unseen)));
+                    }
+                }
+            }
+        }
+        Ok(Measured::Poses(poses))
+    }
+
+    fn note(&mut self, text: String) {
+        self.notes.push(text);
+    }
+}
+
+/// A random start: lateral ±1 m, 1.5–3 m out, height ±10 cm, heading ±30° from facing the
+/// marker squarely, redrawn until the whole marker is in the camera's view (an approach fires
+/// on a marker that is seen). Returns the start and how many draws were redrawn.
+fn start(rng: &mut impl Rng, view: &WorldView) -> (Pose, usize) {
+    let mut redrawn = 0;
+    loop {
+        let p = Pose::new(
+            rng.random_range(-1.0..=1.0),
+            MARKER[1] - rng.random_range(1.5..=3.0),
+            0.8 + rng.random_range(-0.1..=0.1),
+            rng.random_range(-30.0..=30.0),
+        );
+        let t = &view.scene(&p, 0).truths()[0];
+        // A margin inside the frame: corners at the very edge are not reliably read.
+        let inside = t
+            .corners
+            .iter()
+            .all(|c| (24.0..=960.0 - 24.0).contains(&c.x) && (24.0..=720.0 - 24.0).contains(&c.y));
+        if t.visible && inside {
+            return (p, redrawn);
+        }
+        redrawn += 1;
+    }
+}
+
+fn error(end: &Pose) -> (f64, f64) {
+    let t = target();
+    (end.distance(&t), wrap_deg(end.yaw_deg - t.yaw_deg).abs())
+}
+
+fn percentile(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1]
+}
+
+#[test]
+fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
+    let starts: usize = std::env::var("APPROACH_STARTS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100);
+    let (mission, pattern) = mission();
+    let view = WorldView::new(&scenario(&mission), VideoSettings::default());
+    let cfg = ApproachConfig::default();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
+    let (mut ok, mut redrawn_total) = (0, 0);
+    let (mut pos_err, mut yaw_err, mut blind_pos, mut blind_yaw, mut steps) =
+        (vec![], vec![], vec![], vec![], vec![]);
+    let mut failures = Vec::new();
+    for i in 0..starts {
+        let (from, redrawn) = start(&mut rng, &view);
+        redrawn_total += redrawn;
+        let seed = 1000 + i as u64;
+        let mut rig = Rig {
+            pose: from,
+            drift: Drift::new(&DriftSpec::default(), seed),
+            t: 0.0,
+            view: &view,
+            perception: Perception::new(&mission)
+                .unwrap()
+                .with_camera(Camera::tello()),
+            pattern,
+            frame: i as u64 * 1000,
+            sent: vec![],
+            notes: vec![],
+        };
+        let end = fly_to(&mut rig, Target::Approach(STANDOFF_M), &cfg).unwrap();
+        let (p, y) = error(&rig.pose);
+        pos_err.push(p * 100.0);
+        yaw_err.push(y);
+        if let Ending::Reached { steps: s, .. } = end {
+            steps.push(s as f64);
+        }
+        if p <= 0.05 && y <= 3.0 {
+            ok += 1;
+        } else {
+            failures.push(format!(
+                "start {i} {from:?}: ended {:.1} cm, {y:.1}° off ({end:?}); sent {:?}; {:?}",
+                p * 100.0,
+                rig.sent,
+                rig.notes
+            ));
+        }
+
+        // Blind: the exact moves from the known start, same drift.
+        let mut blind = Rig {
+            pose: from,
+            drift: Drift::new(&DriftSpec::default(), seed),
+            sent: vec![],
+            notes: vec![],
+            perception: Perception::new(&mission).unwrap(),
+            ..rig
+        };
+        let m = from.body_move_to(&target());
+        let cm = |v: f64| (v * 100.0).round() as i32;
+        blind.fly(&Command::Go {
+            x: cm(m.forward),
+            y: -cm(m.right),
+            z: cm(m.up),
+            speed: 50,
+            mid: None,
+        });
+        let turn = wrap_deg(m.turn_deg).round() as i32;
+        blind.fly(&if turn >= 0 {
+            Command::Cw(turn.max(1) as u32)
+        } else {
+            Command::Ccw(turn.unsigned_abs())
+        });
+        let (bp, by) = error(&blind.pose);
+        blind_pos.push(bp * 100.0);
+        blind_yaw.push(by);
+    }
+    let n = starts as f64;
+    let blind_ok = blind_pos
+        .iter()
+        .zip(&blind_yaw)
+        .filter(|(p, y)| **p <= 5.0 && **y <= 3.0)
+        .count();
+    println!(
+        "approach: {ok}/{starts} within 5 cm and 3° ({} starts redrawn with the marker out of view); \
+         end error median {:.1} cm / {:.2}°, p95 {:.1} cm / {:.2}°, worst {:.1} cm / {:.2}°; steps median {}",
+        redrawn_total,
+        percentile(&mut pos_err, 0.5),
+        percentile(&mut yaw_err, 0.5),
+        percentile(&mut pos_err, 0.95),
+        percentile(&mut yaw_err, 0.95),
+        percentile(&mut pos_err, 1.0),
+        percentile(&mut yaw_err, 1.0),
+        if steps.is_empty() { f64::NAN } else { percentile(&mut steps, 0.5) },
+    );
+    println!(
+        "blind:    {blind_ok}/{starts} within 5 cm and 3°; end error median {:.1} cm / {:.2}°, p95 {:.1} cm / {:.2}°, worst {:.1} cm / {:.2}°",
+        percentile(&mut blind_pos, 0.5),
+        percentile(&mut blind_yaw, 0.5),
+        percentile(&mut blind_pos, 0.95),
+        percentile(&mut blind_yaw, 0.95),
+        percentile(&mut blind_pos, 1.0),
+        percentile(&mut blind_yaw, 1.0),
+    );
+    for f in &failures {
+        println!("FAILED {f}");
+    }
+    assert_eq!(pos_err.len(), starts);
+    assert!(
+        ok as f64 >= 0.99 * n,
+        "{ok}/{starts} within 5 cm and 3°: {failures:#?}"
+    );
+}
