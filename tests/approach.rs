@@ -82,6 +82,8 @@ struct Rig<'a> {
     frame: u64,
     sent: Vec<String>,
     notes: Vec<String>,
+    /// The card is taken away after this many commands (never when `None`).
+    hide_after: Option<usize>,
 }
 
 const FPS: f64 = 30.0;
@@ -117,7 +119,8 @@ impl Body for Rig<'_> {
         let mut unseen = 0.0;
         while poses.len() < frames {
             self.hover(1.0 / FPS);
-            let img = self.view.frame(&self.pose, self.frame);
+            let hidden = self.hide_after.is_some_and(|n| self.sent.len() >= n);
+            let img = self.view.frame_shown(&self.pose, self.frame, &[!hidden]);
             self.frame += 1;
             let out = self.perception.observe(&img);
             let pose = out
@@ -211,6 +214,7 @@ fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
             frame: i as u64 * 1000,
             sent: vec![],
             notes: vec![],
+            hide_after: None,
         };
         let end = fly_to(&mut rig, Target::Approach(STANDOFF_M), &cfg).unwrap();
         let (p, y) = error(&rig.pose);
@@ -292,5 +296,100 @@ fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
     assert!(
         ok as f64 >= 0.99 * n,
         "{ok}/{starts} within 5 cm and 3°: {failures:#?}"
+    );
+}
+
+fn rig<'a>(
+    view: &'a WorldView,
+    mission: &Mission,
+    pattern: usize,
+    from: Pose,
+    drift: Drift,
+) -> Rig<'a> {
+    Rig {
+        pose: from,
+        drift,
+        t: 0.0,
+        view,
+        perception: Perception::new(mission)
+            .unwrap()
+            .with_camera(Camera::tello()),
+        pattern,
+        frame: 0,
+        sent: vec![],
+        notes: vec![],
+        hide_after: None,
+    }
+}
+
+#[test]
+fn moves_far_worse_than_a_tellos_stop_after_4_steps_and_say_why() {
+    let (mission, pattern) = mission();
+    let view = WorldView::new(&scenario(&mission), VideoSettings::default());
+    let cfg = ApproachConfig::default();
+    // Every move off by the same large amount: each step gets closer, but not close enough.
+    let wild = DriftSpec {
+        scale: 0.5,
+        lateral: 0.2,
+        yaw_deg: 4.0,
+        bias_share: 1.0,
+        ..DriftSpec::default()
+    };
+    let from = Pose::new(0.3, -2.8, 0.8, 5.0);
+    let (mut gave_up, mut tried) = (0, 0);
+    for seed in 0..12 {
+        let drift = Drift::new(&wild, seed);
+        if drift.bias().scale.abs() < 0.4 {
+            continue;
+        }
+        tried += 1;
+        let mut r = rig(&view, &mission, pattern, from, drift);
+        let end = fly_to(&mut r, Target::Approach(STANDOFF_M), &cfg).unwrap();
+        let steps = r.notes.iter().filter(|n| n.contains(" off: ")).count();
+        assert!(steps <= cfg.max_steps, "{:?}", r.notes);
+        if let Ending::GaveUp { steps: s, .. } = end {
+            gave_up += 1;
+            assert_eq!(s, 4);
+            assert_eq!(steps, 4, "{:?}", r.notes);
+            let last = r.notes.last().unwrap();
+            assert!(
+                last.contains("hovering") && last.contains("after 4 steps"),
+                "{last}"
+            );
+        }
+    }
+    assert!(tried >= 2 && gave_up >= 1, "{gave_up} of {tried}");
+}
+
+#[test]
+fn a_marker_lost_during_the_approach_stops_and_hovers() {
+    let (mission, pattern) = mission();
+    let view = WorldView::new(&scenario(&mission), VideoSettings::default());
+    let cfg = ApproachConfig::default();
+    let mut r = rig(
+        &view,
+        &mission,
+        pattern,
+        Pose::new(0.2, -2.0, 0.8, -4.0),
+        Drift::new(&DriftSpec::default(), 4),
+    );
+    // The card goes away with the first move.
+    r.hide_after = Some(1);
+    let end = fly_to(&mut r, Target::Approach(STANDOFF_M), &cfg).unwrap();
+    let Ending::Lost { unseen, steps } = end else {
+        panic!("{end:?} {:?}", r.notes)
+    };
+    assert_eq!(steps, 1);
+    assert!(unseen > cfg.lost_after, "{unseen:?}");
+    assert_eq!(
+        r.sent.last().map(String::as_str),
+        Some("stop"),
+        "{:?}",
+        r.sent
+    );
+    assert!(
+        r.notes.last().unwrap().contains("not seen"),
+        "{:?}",
+        r.notes
     );
 }
