@@ -7,18 +7,22 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
+use hopdrone::camera::Camera;
 use hopdrone::pilot::demo::{expected_commands, Demo, DemoConfig};
-use hopdrone::pilot::{FlightConfig, Outcome};
-use hopdrone::tello::sim::Scenario;
+use hopdrone::pilot::{FlightConfig, FlightReport, Mission, Outcome};
+use hopdrone::tello::sim::pose::wrap_deg;
+use hopdrone::tello::sim::{Pose, Record, Scenario};
 
 use super::fly::run_flight;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Mission file (TOML); the built-in default when omitted.
+    /// Mission file (TOML) or a built-in mission: default (when omitted), course (flown twice,
+    /// with blind moves and with approach, and compared), course-blind.
     #[arg(long)]
     pub mission: Option<PathBuf>,
-    /// Simulator scenario (TOML); the built-in course when omitted ('hopdrone sim --show-scenario').
+    /// Simulator scenario (TOML); the built-in one for the mission when omitted (the course's
+    /// cards for course and course-blind; 'hopdrone sim --show-scenario').
     #[arg(long)]
     pub scenario: Option<PathBuf>,
     /// Simulated seconds per real second (2 flies the course twice as fast).
@@ -30,21 +34,35 @@ pub struct Args {
     /// Write annotated camera frames and the transcript to this folder.
     #[arg(long)]
     pub record: Option<PathBuf>,
-    /// Also write the simulator's record (every command, reply and pose) as JSON here.
+    /// Also write the simulator's record (every command, reply and pose) as JSON here (the
+    /// approach run's for the course).
     #[arg(long)]
     pub sim_record: Option<PathBuf>,
     /// Give up (land, exit 1) when the mission has not ended after this many seconds.
     #[arg(long, default_value_t = 600.0)]
     pub timeout: f64,
+    /// The camera for marker poses: the simulator's own ('tello-ideal') unless told otherwise.
+    #[arg(long, value_name = "FILE.toml|tello", default_value = "tello-ideal")]
+    pub camera: String,
+}
+
+/// One demo flight's result.
+struct Flown {
+    report: FlightReport,
+    record: Record,
+    /// The mission did what it says and the drone is down.
+    ok: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mission = super::mission::load(args.mission.as_deref())?;
-    let mut scenario = match &args.scenario {
+    let course = mission.name == "course" || mission.name == "course-blind";
+    let scenario = match &args.scenario {
         Some(p) => Scenario::load(p)?,
+        None if course => Scenario::course(),
         None => Scenario::builtin(),
     };
-    Demo::resolve(&mission, &mut scenario)?;
+    let camera = Camera::from_arg(&args.camera)?;
     let cancel =
         hopdrone::pilot::flight::ctrl_c_flag().context("installing the signal handlers")?;
     if !(args.time_scale.is_finite() && (0.01..=100.0).contains(&args.time_scale)) {
@@ -53,6 +71,79 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             args.time_scale
         );
     }
+    if !(args.timeout.is_finite() && args.timeout > 0.0 && args.timeout <= 86_400.0) {
+        anyhow::bail!(
+            "--timeout must be a number of seconds above 0 and at most 86400, got {}",
+            args.timeout
+        );
+    }
+    if mission.name != "course" || args.scenario.is_some() {
+        let f = fly_once(&mission, scenario, camera, &args, &cancel)?;
+        if course {
+            print_course_end(&mission.name, &f.record);
+        }
+        return Ok(super::fly::exit_code(&f.report.outcome, f.ok));
+    }
+    // The course twice from the same start with the same drift: blind moves, then approach.
+    let blind = fly_once(
+        &Mission::course_blind(),
+        scenario.clone(),
+        camera,
+        &args,
+        &cancel,
+    )?;
+    if cancel.load(Ordering::SeqCst) {
+        return Ok(super::fly::exit_code(&blind.report.outcome, false));
+    }
+    let guided = fly_once(&mission, scenario, camera, &args, &cancel)?;
+    println!("--- course: where the drone ended against where it should be ---");
+    let b = print_course_end("blind moves", &blind.record);
+    let g = print_course_end("approach", &guided.record);
+    if let (Some(b), Some(g)) = (b, g) {
+        println!(
+            "approach ended {:.0} cm from the target, blind moves {:.0} cm",
+            g * 100.0,
+            b * 100.0
+        );
+    }
+    let worst = if !blind.report.outcome.landing_failed() {
+        &guided.report.outcome
+    } else {
+        &blind.report.outcome
+    };
+    Ok(super::fly::exit_code(worst, blind.ok && guided.ok))
+}
+
+/// Prints where the course ended against [`Scenario::course_end`]; the distance (m).
+fn print_course_end(label: &str, record: &Record) -> Option<f64> {
+    let (end, _) = record.final_poses()?;
+    let want: Pose = Scenario::course_end();
+    let d = (end.x - want.x).hypot(end.y - want.y);
+    let yaw = wrap_deg(end.yaw_deg - want.yaw_deg).abs();
+    println!(
+        "{label:>12}: ended at x {:.2} y {:.2} yaw {:.0}°; should be at x {:.2} y {:.2} yaw {:.0}°: {:.1} cm, {:.1}° off",
+        end.x,
+        end.y,
+        end.yaw_deg,
+        want.x,
+        want.y,
+        want.yaw_deg,
+        d * 100.0,
+        yaw
+    );
+    Some(d)
+}
+
+/// Flies `mission` once against a fresh simulator of `scenario`, printing the transcript and
+/// summary.
+fn fly_once(
+    mission: &Mission,
+    mut scenario: Scenario,
+    camera: Camera,
+    args: &Args,
+    cancel: &std::sync::Arc<AtomicBool>,
+) -> anyhow::Result<Flown> {
+    Demo::resolve(mission, &mut scenario)?;
     let cfg = DemoConfig {
         time_scale: args.time_scale,
         fps: args.fps,
@@ -66,14 +157,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.fps,
         mission.name
     );
-    if !(args.timeout.is_finite() && args.timeout > 0.0 && args.timeout <= 86_400.0) {
-        anyhow::bail!(
-            "--timeout must be a number of seconds above 0 and at most 86400, got {}",
-            args.timeout
-        );
-    }
     let limit = Duration::from_secs_f64(args.timeout);
     let ended = AtomicBool::new(false);
+    let flight = FlightConfig {
+        camera,
+        ..FlightConfig::default()
+    };
     let report = std::thread::scope(|s| {
         s.spawn(|| {
             let start = Instant::now();
@@ -86,13 +175,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 std::thread::sleep(Duration::from_millis(20));
             }
         });
-        let r = run_flight(
-            &mission,
-            &demo.link,
-            &FlightConfig::default(),
-            args.record.as_deref(),
-            &cancel,
-        );
+        let r = run_flight(mission, &demo.link, &flight, args.record.as_deref(), cancel);
         ended.store(true, Ordering::SeqCst);
         r
     })?;
@@ -102,9 +185,29 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("writing the simulator record to {}", p.display()))?;
     }
     let flown = record.motion_commands();
-    let expected = expected_commands(&mission);
-    let completed = flown == expected;
     println!("simulator flew: {}", flown.join(", "));
+    // Guided actions fly what they measure: such a mission is complete when every bound
+    // pattern fired, in order; any other when the simulator flew exactly its commands.
+    let guided = mission
+        .bindings
+        .iter()
+        .any(|b| b.commands.iter().any(|a| a.needs_pose()));
+    let (completed, expected) = if guided {
+        let fired: Vec<&str> = report.fired.iter().map(|(_, n)| n.as_str()).collect();
+        let bound: Vec<&str> = mission
+            .bindings
+            .iter()
+            .filter(|b| !b.commands.is_empty())
+            .map(|b| b.name.as_str())
+            .collect();
+        (
+            fired == bound,
+            format!("every card to fire: {}", bound.join(", ")),
+        )
+    } else {
+        let expected = expected_commands(mission);
+        (flown == expected, expected.join(", "))
+    };
     if let Some((end, nominal)) = record.final_poses() {
         println!(
             "ended at x {:.2} y {:.2} yaw {:.0}°; the commands say x {:.2} y {:.2} yaw {:.0}° (drift: {:.0} cm, {:.1}°)",
@@ -115,7 +218,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             nominal.y,
             nominal.yaw_deg,
             end.distance(&nominal) * 100.0,
-            hopdrone::tello::sim::pose::wrap_deg(end.yaw_deg - nominal.yaw_deg).abs()
+            wrap_deg(end.yaw_deg - nominal.yaw_deg).abs()
         );
     }
     let ok = report.outcome == Outcome::Landed && completed && landed;
@@ -123,10 +226,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         println!("mission completed and landed");
     } else {
         println!(
-            "mission NOT completed: {}, landed {landed}; expected: {}",
+            "mission NOT completed: {}, landed {landed}; expected: {expected}",
             report.outcome,
-            expected.join(", ")
         );
     }
-    Ok(super::fly::exit_code(&report.outcome, ok))
+    Ok(Flown { report, record, ok })
 }

@@ -143,7 +143,7 @@ pub fn print_summary(report: &FlightReport, link: &Link) {
     if let Some((m, p)) = report.processing_summary() {
         let share = m.as_secs_f64() / (1.0 / 30.0) * 100.0;
         println!(
-            "processing per frame (detect + recognise): median {}, p95 {} ({share:.0} % of a 33 ms frame)",
+            "processing per frame (detect + recognise + pose): median {}, p95 {} ({share:.0} % of a 33 ms frame)",
             ms(m),
             ms(p)
         );

@@ -7,7 +7,8 @@ use hopdrone::pilot::Mission;
 pub enum Command {
     /// Print a mission (the built-in default when no file is given) as TOML, or as JSON.
     Show {
-        /// Mission file (TOML); omit for the built-in default.
+        /// Mission file (TOML) or a built-in mission (default, course, course-blind); omit for
+        /// the built-in default.
         file: Option<PathBuf>,
         /// JSON instead of TOML.
         #[arg(long)]
@@ -15,10 +16,23 @@ pub enum Command {
     },
 }
 
-/// The mission a command should fly: the file's, or the built-in default.
+/// The mission a command should fly: the file's, a built-in one by name (`default`, `course`,
+/// `course-blind`, when no file of that name exists), or the built-in default.
 pub fn load(file: Option<&std::path::Path>) -> anyhow::Result<Mission> {
     match file {
-        Some(p) => Ok(Mission::load(p)?),
+        Some(p) => {
+            if !p.exists() {
+                if let Some(m) = p.to_str().and_then(Mission::builtin_named) {
+                    return Ok(m);
+                }
+                anyhow::bail!(
+                    "no mission file {} and no built-in mission of that name (built-in: {}; 'hopdrone mission show > my.toml' writes the default to start from)",
+                    p.display(),
+                    Mission::BUILTIN_NAMES.join(", ")
+                );
+            }
+            Ok(Mission::load(p)?)
+        }
         None => Ok(Mission::builtin()),
     }
 }

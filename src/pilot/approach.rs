@@ -299,17 +299,26 @@ impl Ending {
             let (p, y) = errors(target, c);
             format!("{:.1} cm and {:.1}° off", p * 100.0, y)
         };
+        let n = |k: usize| {
+            if k == 1 {
+                "1 step".to_string()
+            } else {
+                format!("{k} steps")
+            }
+        };
         match self {
             Ending::Reached { steps, left } => {
-                format!("{target}: reached in {steps} steps ({})", off(left))
+                format!("{target}: reached in {} ({})", n(*steps), off(left))
             }
             Ending::GaveUp { steps, left } => format!(
-                "{target}: hovering: still {} after {steps} steps (the most allowed)",
-                off(left)
+                "{target}: hovering: still {} after {} (the most allowed)",
+                off(left),
+                n(*steps)
             ),
             Ending::Lost { steps, unseen } => format!(
-                "{target}: hovering: marker not seen for {:.1} s (after {steps} steps)",
-                unseen.as_secs_f64()
+                "{target}: hovering: marker not seen for {:.1} s (after {})",
+                unseen.as_secs_f64(),
+                n(*steps)
             ),
         }
     }

@@ -266,6 +266,27 @@ const BUILTIN: [(&str, &[&str]); 10] = [
     ("spare-3", &[]),
 ];
 
+/// The card course ([`Mission::course`]): each card 2.5 m ahead of where the drone is when it
+/// fires (if every move were flown exactly), the drone stopping 80 cm in front of it.
+const COURSE: [(&str, &[&str]); 10] = [
+    ("takeoff", &["takeoff"]),
+    ("card-1", &["approach 80", "cw 90"]),
+    ("card-2", &["approach 80", "cw 90"]),
+    ("card-3", &["approach 80", "cw 90"]),
+    ("land", &["approach 80", "land"]),
+    ("spare-1", &[]),
+    ("spare-2", &[]),
+    ("spare-3", &[]),
+    ("spare-4", &[]),
+    ("spare-5", &[]),
+];
+
+/// How far ahead the course's next card is when it fires (cm).
+const COURSE_CARD_CM: i64 = 250;
+
+/// The course's cards (m).
+const COURSE_MARKER_M: f64 = 0.2;
+
 /// Commands a mission may not contain: they would cut the video, the link or the motors.
 fn allowed_in_mission(cmd: &Command) -> bool {
     !matches!(
@@ -351,18 +372,66 @@ impl Mission {
     /// The built-in default: the original demonstration (take off, forward 60 cm, go over, turn
     /// 180°, go around, flip forward, land) on the built-in pattern set.
     pub fn builtin() -> Mission {
+        Mission::on_builtin_set("default", &BUILTIN, false, None)
+    }
+
+    /// The built-in missions' names, for `--mission NAME` and its errors.
+    pub const BUILTIN_NAMES: [&'static str; 3] = ["default", "course", "course-blind"];
+
+    /// A built-in mission by name: `default` ([`Mission::builtin`]), `course`
+    /// ([`Mission::course`]) or `course-blind` ([`Mission::course_blind`]).
+    pub fn builtin_named(name: &str) -> Option<Mission> {
+        match name {
+            "default" => Some(Mission::builtin()),
+            "course" => Some(Mission::course()),
+            "course-blind" => Some(Mission::course_blind()),
+            _ => None,
+        }
+    }
+
+    /// The card course flown by the markers' poses, for the simulator's `course` scenario
+    /// (`tello::sim::Scenario::course`): take off, then at each of four cards stop 80 cm in
+    /// front of it, centred and facing it, and turn 90° to the next; the fourth is `land`. Every
+    /// pattern fires once; the cards are 0.2 m.
+    pub fn course() -> Mission {
+        Mission::on_builtin_set("course", &COURSE, true, Some(COURSE_MARKER_M))
+    }
+
+    /// The same course with blind moves: each `approach 80` replaced by the straight move that
+    /// reaches the same place when every move is flown exactly (`forward 170`, the cards being
+    /// 2.5 m ahead). What drift does to a course without poses.
+    pub fn course_blind() -> Mission {
+        let mut m = Mission::on_builtin_set("course-blind", &COURSE, true, None);
+        for b in &mut m.bindings {
+            for a in &mut b.commands {
+                if let Action::Approach(cm) = a {
+                    let forward = (COURSE_CARD_CM - *cm as i64) as u32;
+                    *a = Action::Send(Command::Move(crate::tello::Direction::Forward, forward));
+                }
+            }
+        }
+        m
+    }
+
+    /// A mission over the built-in pattern set, its patterns renamed and bound by `table`.
+    fn on_builtin_set(
+        name: &str,
+        table: &[(&str, &[&str]); 10],
+        once: bool,
+        marker_size: Option<f64>,
+    ) -> Mission {
         let set = PatternSet::builtin();
-        assert_eq!(set.len(), BUILTIN.len(), "built-in set and mission agree");
+        assert_eq!(set.len(), table.len(), "built-in set and mission agree");
         let patterns: Vec<NamedPattern> = set
             .patterns
             .into_iter()
-            .zip(BUILTIN)
+            .zip(table)
             .map(|(p, (name, _))| NamedPattern {
                 name: name.to_string(),
                 grid: p.grid,
             })
             .collect();
-        let bindings = BUILTIN
+        let bindings = table
             .iter()
             .map(|(name, cmds)| Binding {
                 name: name.to_string(),
@@ -370,12 +439,12 @@ impl Mission {
                     .iter()
                     .map(|t| parse_command(name, t).expect("built-in mission is valid"))
                     .collect(),
-                once: false,
-                marker_size: None,
+                once,
+                marker_size,
             })
             .collect();
         Mission {
-            name: "default".into(),
+            name: name.into(),
             vote: VoteConfig::default(),
             patterns: PatternSet::new(set.size, patterns).expect("built-in names are unique"),
             bindings,
@@ -863,6 +932,48 @@ mod tests {
         .unwrap_err();
         assert!(matches!(e, MissionError::BadSequence { .. }), "{e}");
         assert_eq!(checked, 11);
+    }
+
+    #[test]
+    fn the_course_approaches_each_card_and_its_blind_twin_flies_straight() {
+        let c = Mission::course();
+        let text = |m: &Mission, i: usize| -> Vec<String> {
+            m.commands(i).iter().map(|a| a.to_string()).collect()
+        };
+        assert_eq!(text(&c, 0), ["takeoff"]);
+        for i in 1..4 {
+            assert_eq!(text(&c, i), ["approach 80", "cw 90"]);
+        }
+        assert_eq!(text(&c, 4), ["approach 80", "land"]);
+        assert!((5..10).all(|i| c.commands(i).is_empty()));
+        assert!((0..10).all(|i| c.once(i) && c.marker_size(i) == Some(0.2)));
+        let b = Mission::course_blind();
+        assert_eq!(text(&b, 2), ["forward 170", "cw 90"]);
+        assert_eq!(text(&b, 4), ["forward 170", "land"]);
+        assert_eq!(
+            b.patterns,
+            Mission {
+                name: b.name.clone(),
+                ..c.clone()
+            }
+            .patterns
+        );
+        for m in [&c, &b] {
+            for bd in &m.bindings {
+                check_sequence(&bd.name, &bd.commands, bd.marker_size).unwrap();
+            }
+            let back = Mission::parse(&m.to_toml_string(), Path::new(".")).unwrap();
+            assert_eq!(&back, m);
+        }
+        for n in Mission::BUILTIN_NAMES {
+            assert_eq!(Mission::builtin_named(n).unwrap().name, n);
+        }
+        assert!(Mission::builtin_named("nope").is_none());
+        // The default mission is what it was.
+        assert_eq!(
+            Mission::builtin_named("default").unwrap(),
+            Mission::builtin()
+        );
     }
 
     #[test]

@@ -321,6 +321,36 @@ impl Scenario {
         }
     }
 
+    /// The card course for the built-in `course` mission (`pilot::Mission::course`): four cards
+    /// at the corners of a 2.5 m square flown clockwise, each 2.5 m ahead of the drone when the
+    /// one before it is done and it has turned 90° right, facing it, at the height of the
+    /// camera after take-off. Approached to 80 cm, the four stops are (0, 1.7), (1.7, 1.7),
+    /// (1.7, 0) and the start, (0, 0), where the drone lands facing −x ([`Scenario::course_end`]).
+    /// The cards stay up (only the take-off card goes after take-off): from each stop only the
+    /// next card is within the camera's 55° field of view, the others 56° or more off its axis.
+    pub fn course() -> Scenario {
+        let drone = DroneSpec::default();
+        let eye = drone.takeoff_height_m + 0.05;
+        Scenario {
+            seed: 1,
+            markers: vec![
+                marker("takeoff", [0.0, 1.0, 0.2], 180.0, None, Some("takeoff")),
+                marker("card-1", [0.0, 2.5, eye], 180.0, None, None),
+                marker("card-2", [2.5, 1.7, eye], -90.0, None, None),
+                marker("card-3", [1.7, -0.8, eye], 0.0, None, None),
+                marker("land", [-0.8, 0.0, eye], 90.0, None, None),
+            ],
+            drone,
+            ..Scenario::builtin()
+        }
+    }
+
+    /// Where the `course` ends when flown right: on the ground at the start, facing −x (the
+    /// last card's stop, 80 cm in front of it).
+    pub fn course_end() -> Pose {
+        Pose::new(0.0, 0.0, 0.0, -90.0)
+    }
+
     /// Reads a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
@@ -651,6 +681,35 @@ mod tests {
     fn a_missing_file_is_named() {
         let e = Scenario::load(Path::new("/nonexistent/course.toml")).unwrap_err();
         assert!(e.to_string().contains("/nonexistent/course.toml"), "{e}");
+    }
+
+    #[test]
+    fn from_each_course_stop_only_the_next_card_is_in_view() {
+        use crate::tello::sim::video::{VideoSettings, WorldView};
+        let mut s = Scenario::course();
+        s.validate().unwrap();
+        let g = BitGrid::filled(GridSize::DEFAULT, true);
+        assert!(s.resolve_patterns(|_| Some(g.clone())).is_empty());
+        let view = WorldView::new(&s, VideoSettings::default());
+        // Each stop before its card fires, with the index of the card that must be the only
+        // one in view (the take-off card is gone once airborne).
+        let stops = [
+            (Pose::new(0.0, 0.0, 0.8, 0.0), 1),
+            (Pose::new(0.0, 1.7, 0.8, 90.0), 2),
+            (Pose::new(1.7, 1.7, 0.8, 180.0), 3),
+            (Pose::new(1.7, 0.0, 0.8, -90.0), 4),
+        ];
+        for (pose, card) in stops {
+            let truths = view.scene(&pose, 0).truths();
+            let seen: Vec<usize> = (1..truths.len()).filter(|&i| truths[i].visible).collect();
+            assert_eq!(seen, [card], "{pose:?}");
+            // 2.5 m ahead, in the middle of the view.
+            assert!((truths[card].distance_m - 2.5).abs() < 0.01);
+        }
+        // Approached, the last card puts the drone back over the start.
+        let end = Scenario::course_end();
+        let land = &s.markers[4].position;
+        assert!(((end.x - land[0]) - 0.8).abs() < 1e-9 && (end.y - land[1]).abs() < 1e-9);
     }
 
     #[test]
