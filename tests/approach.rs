@@ -393,3 +393,53 @@ fn a_marker_lost_during_the_approach_stops_and_hovers() {
         r.notes
     );
 }
+
+/// The blind course (`course-blind`: take off, then four times `forward 170` and a turn, then
+/// land) flown through the simulator's flight model with 100 drift seeds: how far drift alone
+/// puts the drone from the course's end. No frames are needed for blind moves, so this is
+/// cheap; the approach course is flown end to end in `tests/approach_flight.rs`.
+#[test]
+fn the_blind_course_ends_off_by_what_drift_adds_up_to() {
+    let mission = Mission::course_blind();
+    let cmds: Vec<Command> = mission
+        .bindings
+        .iter()
+        .flat_map(|b| b.commands.iter().filter_map(|a| a.command().cloned()))
+        .collect();
+    assert_eq!(cmds.len(), 9, "{cmds:?}");
+    let want = Scenario::course_end();
+    let (mut off, mut yaw) = (vec![], vec![]);
+    for seed in 0..100 {
+        let mut drift = Drift::new(&DriftSpec::default(), seed);
+        let mut pose = Scenario::course().drone.start;
+        for c in &cmds {
+            let path = path_for(c, pose, 0.8).unwrap();
+            // Take-off and landing are flown exactly (the height sensor), moves with drift.
+            pose = if matches!(c, Command::Takeoff | Command::Land) {
+                path.end()
+            } else {
+                drift.next_move().fly(&path).end()
+            }
+            .wrapped();
+        }
+        off.push((pose.x - want.x).hypot(pose.y - want.y) * 100.0);
+        yaw.push(wrap_deg(pose.yaw_deg - want.yaw_deg).abs());
+    }
+    let within = off
+        .iter()
+        .zip(&yaw)
+        .filter(|(p, y)| **p <= 5.0 && **y <= 3.0)
+        .count();
+    println!(
+        "blind course: {within}/100 within 5 cm and 3°; end error median {:.1} cm / {:.1}°, p95 {:.1} cm / {:.1}°, worst {:.1} cm / {:.1}°",
+        percentile(&mut off, 0.5),
+        percentile(&mut yaw, 0.5),
+        percentile(&mut off, 0.95),
+        percentile(&mut yaw, 0.95),
+        percentile(&mut off, 1.0),
+        percentile(&mut yaw, 1.0),
+    );
+    // Drift adds up: most blind courses end farther off than an approach may.
+    assert!(percentile(&mut off, 0.5) > 5.0, "{off:?}");
+    assert!(within < 50, "{within}");
+}
