@@ -443,3 +443,40 @@ fn the_blind_course_ends_off_by_what_drift_adds_up_to() {
     assert!(percentile(&mut off, 0.5) > 5.0, "{off:?}");
     assert!(within < 50, "{within}");
 }
+
+#[test]
+fn sightings_carry_the_pose_only_when_the_mission_knows_the_size() {
+    let (mission, pattern) = mission();
+    let view = WorldView::new(&scenario(&mission), VideoSettings::default());
+    // 1.6 m straight out from the card, 0.3 m to its right, level with it.
+    let from = Pose::new(0.3, MARKER[1] - 1.6, 0.8, 0.0);
+    let img = view.frame(&from, 0);
+    let mut with = Perception::new(&mission)
+        .unwrap()
+        .with_camera(Camera::tello());
+    let out = with.observe(&img);
+    let s = out
+        .sightings
+        .iter()
+        .find(|s| s.recognition.known().map(|k| k.0) == Some(pattern))
+        .expect("the card is read");
+    let pose = s.pose.expect("a pose: the mission gives the card's size");
+    let truth = (0.3f64.powi(2) + 1.6f64.powi(2)).sqrt();
+    assert!(
+        (pose.distance() - truth).abs() < 0.01 * truth,
+        "{} vs {truth}",
+        pose.distance()
+    );
+    // The card is to the left of the camera (it stands at x = 0, the drone at x = 0.3).
+    let bearing = (-0.3f64).atan2(1.6).to_degrees();
+    assert!(
+        (pose.bearing_deg() - bearing).abs() < 0.5,
+        "{}",
+        pose.bearing_deg()
+    );
+    // Without sizes, no pose (the default mission is unchanged).
+    let mut without = Perception::new(&Mission::builtin()).unwrap();
+    let out = without.observe(&img);
+    assert!(!out.sightings.is_empty());
+    assert!(out.sightings.iter().all(|s| s.pose.is_none()));
+}

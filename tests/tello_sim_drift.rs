@@ -453,7 +453,8 @@ fn card_margins(
             _ => -1.0,
         };
         out.push((b.name.clone(), margin));
-        for c in &b.commands {
+        // The default mission holds SDK commands only.
+        for c in b.commands.iter().filter_map(|a| a.command()) {
             if let Some(path) = path_for(c, pose, scenario.drone.takeoff_height_m) {
                 pose = match c {
                     Command::Takeoff | Command::Land => path.end(),

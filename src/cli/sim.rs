@@ -8,7 +8,6 @@ use std::sync::atomic::Ordering;
 use std::time::Duration;
 
 use anyhow::Context;
-use hopdrone::pilot::Mission;
 use hopdrone::tello::sim::record::{EventKind, Record};
 use hopdrone::tello::sim::{Scenario, SimConfig, Simulator};
 
@@ -20,11 +19,12 @@ pub struct Args {
     /// Address to listen on (keep it on loopback).
     #[arg(long, default_value = "127.0.0.1")]
     pub bind: IpAddr,
-    /// Scenario file (TOML); the built-in course when omitted.
+    /// Scenario file (TOML); when omitted, the built-in one for the mission (the cards of
+    /// `--mission course`, else the default mission's course).
     #[arg(long)]
     pub scenario: Option<PathBuf>,
-    /// Mission whose patterns give the bits of markers named without bits (the built-in
-    /// mission when omitted).
+    /// Mission (file or built-in name) whose patterns give the bits of markers named without
+    /// bits (the built-in default when omitted).
     #[arg(long)]
     pub mission: Option<PathBuf>,
     /// Command port.
@@ -54,13 +54,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let mission = super::mission::load(args.mission.as_deref())?;
     let mut scenario = match &args.scenario {
         Some(p) => Scenario::load(p)?,
+        None if mission.name.starts_with("course") => Scenario::course(),
         None => Scenario::builtin(),
-    };
-    let mission = match &args.mission {
-        Some(p) => Mission::load(p)?,
-        None => Mission::builtin(),
     };
     let missing = scenario.resolve_patterns(|name| {
         mission
