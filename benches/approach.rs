@@ -32,20 +32,9 @@ fn setup() -> (Mission, Mission, GrayImage) {
         b.marker_size = Some(0.2);
     }
     let mut s = Scenario::builtin();
-    s.markers = vec![MarkerSpec {
-        name: "forward".into(),
-        bits: Some(plain.patterns.patterns[1].grid.to_bit_string()),
-        rows: Some(10),
-        cols: Some(10),
-        size_m: 0.2,
-        position: [0.0, 0.0, 0.85],
-        yaw_deg: 200.0,
-        pitch_deg: 0.0,
-        roll_deg: 0.0,
-        quiet_cells: 2,
-        show_after: None,
-        hide_after: None,
-    }];
+    let mut card = MarkerSpec::card("forward", 0.2, [0.0, 0.0, 0.85], 200.0);
+    card.bits = Some(plain.patterns.patterns[1].grid.to_bit_string());
+    s.markers = vec![card];
     let view = WorldView::new(&s, VideoSettings::default());
     let img = view.frame(&Pose::new(0.1, -1.5, 0.8, 3.0), 0);
     (plain, sized, img)
@@ -114,7 +103,8 @@ fn bench(c: &mut Criterion) {
     );
     let per = added + decision / cfg.frames as f64;
     println!(
-        "approach: detect+recognise {base:.0} µs/frame, with poses {with_pose:.0} µs (+{:.0}); \
+        "approach: detect+recognise {base:.0} µs/frame, with poses {with_pose:.0} µs ({:+.0}, \
+         a difference of two medians, noisy on a loaded machine); \
          pose+correction+feed {added:.1} µs/frame, decision {decision:.1} µs per {} frames: \
          {per:.1} µs per frame on top of detection ({:.0} % of the 50 µs target)",
         with_pose - base,

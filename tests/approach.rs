@@ -46,20 +46,7 @@ fn mission() -> (Mission, usize) {
 
 fn scenario(mission: &Mission) -> Scenario {
     let mut s = Scenario::builtin();
-    s.markers = vec![MarkerSpec {
-        name: PATTERN.into(),
-        bits: None,
-        rows: None,
-        cols: None,
-        size_m: 0.2,
-        position: MARKER,
-        yaw_deg: 180.0,
-        pitch_deg: 0.0,
-        roll_deg: 0.0,
-        quiet_cells: 2,
-        show_after: None,
-        hide_after: None,
-    }];
+    s.markers = vec![MarkerSpec::card(PATTERN, 0.2, MARKER, 180.0)];
     let missing = s.resolve_patterns(|n| {
         mission
             .patterns
@@ -184,6 +171,21 @@ fn percentile(v: &mut [f64], q: f64) -> f64 {
     v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1]
 }
 
+/// "k/n within 5 cm and 3°; end error median …, p95 …, worst …" of errors in cm and degrees.
+fn summary(pos: &mut [f64], yaw: &mut [f64]) -> String {
+    let within = pos
+        .iter()
+        .zip(yaw.iter())
+        .filter(|(p, y)| **p <= 5.0 && **y <= 3.0)
+        .count();
+    let mut q = |v: f64| (percentile(pos, v), percentile(yaw, v));
+    let ((m, my), (p, py), (w, wy)) = (q(0.5), q(0.95), q(1.0));
+    format!(
+        "{within}/{} within 5 cm and 3°; end error median {m:.1} cm / {my:.2}°, p95 {p:.1} cm / {py:.2}°, worst {w:.1} cm / {wy:.2}°",
+        pos.len()
+    )
+}
+
 #[test]
 fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
     let starts: usize = std::env::var("APPROACH_STARTS")
@@ -263,32 +265,16 @@ fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
         blind_yaw.push(by);
     }
     let n = starts as f64;
-    let blind_ok = blind_pos
-        .iter()
-        .zip(&blind_yaw)
-        .filter(|(p, y)| **p <= 5.0 && **y <= 3.0)
-        .count();
     println!(
-        "approach: {ok}/{starts} within 5 cm and 3° ({} starts redrawn with the marker out of view); \
-         end error median {:.1} cm / {:.2}°, p95 {:.1} cm / {:.2}°, worst {:.1} cm / {:.2}°; steps median {}",
-        redrawn_total,
-        percentile(&mut pos_err, 0.5),
-        percentile(&mut yaw_err, 0.5),
-        percentile(&mut pos_err, 0.95),
-        percentile(&mut yaw_err, 0.95),
-        percentile(&mut pos_err, 1.0),
-        percentile(&mut yaw_err, 1.0),
-        if steps.is_empty() { f64::NAN } else { percentile(&mut steps, 0.5) },
+        "approach: {} ({redrawn_total} starts redrawn with the marker out of view); steps median {}",
+        summary(&mut pos_err, &mut yaw_err),
+        if steps.is_empty() {
+            f64::NAN
+        } else {
+            percentile(&mut steps, 0.5)
+        },
     );
-    println!(
-        "blind:    {blind_ok}/{starts} within 5 cm and 3°; end error median {:.1} cm / {:.2}°, p95 {:.1} cm / {:.2}°, worst {:.1} cm / {:.2}°",
-        percentile(&mut blind_pos, 0.5),
-        percentile(&mut blind_yaw, 0.5),
-        percentile(&mut blind_pos, 0.95),
-        percentile(&mut blind_yaw, 0.95),
-        percentile(&mut blind_pos, 1.0),
-        percentile(&mut blind_yaw, 1.0),
-    );
+    println!("blind:    {}", summary(&mut blind_pos, &mut blind_yaw));
     for f in &failures {
         println!("FAILED {f}");
     }
@@ -430,15 +416,7 @@ fn the_blind_course_ends_off_by_what_drift_adds_up_to() {
         .zip(&yaw)
         .filter(|(p, y)| **p <= 5.0 && **y <= 3.0)
         .count();
-    println!(
-        "blind course: {within}/100 within 5 cm and 3°; end error median {:.1} cm / {:.1}°, p95 {:.1} cm / {:.1}°, worst {:.1} cm / {:.1}°",
-        percentile(&mut off, 0.5),
-        percentile(&mut yaw, 0.5),
-        percentile(&mut off, 0.95),
-        percentile(&mut yaw, 0.95),
-        percentile(&mut off, 1.0),
-        percentile(&mut yaw, 1.0),
-    );
+    println!("blind course: {}", summary(&mut off, &mut yaw));
     // Drift adds up: most blind courses end farther off than an approach may.
     assert!(percentile(&mut off, 0.5) > 5.0, "{off:?}");
     assert!(within < 50, "{within}");

@@ -231,6 +231,27 @@ impl Default for Scenario {
     }
 }
 
+impl MarkerSpec {
+    /// An upright card `size_m` across, always up, its bits looked up by name
+    /// ([`Scenario::resolve_patterns`]): centre at `position`, its face toward compass `yaw_deg`.
+    pub fn card(name: &str, size_m: f64, position: [f64; 3], yaw_deg: f64) -> MarkerSpec {
+        MarkerSpec {
+            name: name.to_string(),
+            bits: None,
+            rows: None,
+            cols: None,
+            size_m,
+            position,
+            yaw_deg,
+            pitch_deg: 0.0,
+            roll_deg: 0.0,
+            quiet_cells: default_quiet(),
+            show_after: None,
+            hide_after: None,
+        }
+    }
+}
+
 fn marker(
     name: &str,
     position: [f64; 3],
@@ -241,16 +262,7 @@ fn marker(
     MarkerSpec {
         show_after: show_after.map(str::to_string),
         hide_after: hide_after.map(str::to_string),
-        name: name.to_string(),
-        bits: None,
-        rows: None,
-        cols: None,
-        size_m: 0.2,
-        position,
-        yaw_deg,
-        pitch_deg: 0.0,
-        roll_deg: 0.0,
-        quiet_cells: 2,
+        ..MarkerSpec::card(name, 0.2, position, yaw_deg)
     }
 }
 
