@@ -195,7 +195,12 @@ fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
     let (mission, pattern) = mission();
     let view = WorldView::new(&scenario(&mission), VideoSettings::default());
     let cfg = ApproachConfig::default();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
+    // APPROACH_STARTS and APPROACH_SEED explore beyond the fixed run (2026: the docs' figures).
+    let seed: u64 = std::env::var("APPROACH_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2026);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (mut ok, mut redrawn_total) = (0, 0);
     let (mut pos_err, mut yaw_err, mut blind_pos, mut blind_yaw, mut steps) =
         (vec![], vec![], vec![], vec![], vec![]);
@@ -203,10 +208,10 @@ fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
     for i in 0..starts {
         let (from, redrawn) = start(&mut rng, &view);
         redrawn_total += redrawn;
-        let seed = 1000 + i as u64;
+        let drift_seed = seed * 1000 + i as u64;
         let mut rig = Rig {
             pose: from,
-            drift: Drift::new(&DriftSpec::default(), seed),
+            drift: Drift::new(&DriftSpec::default(), drift_seed),
             t: 0.0,
             view: &view,
             perception: Perception::new(&mission)
@@ -239,7 +244,7 @@ fn approach_from_100_random_starts_ends_within_5_cm_and_3_degrees() {
         // Blind: the exact moves from the known start, same drift.
         let mut blind = Rig {
             pose: from,
-            drift: Drift::new(&DriftSpec::default(), seed),
+            drift: Drift::new(&DriftSpec::default(), drift_seed),
             sent: vec![],
             notes: vec![],
             perception: Perception::new(&mission).unwrap(),
