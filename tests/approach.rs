@@ -463,3 +463,53 @@ fn sightings_carry_the_pose_only_when_the_mission_knows_the_size() {
     assert!(!out.sightings.is_empty());
     assert!(out.sightings.iter().all(|s| s.pose.is_none()));
 }
+
+#[test]
+fn align_faces_the_card_and_center_puts_it_on_the_axis_under_drift() {
+    let (mission, pattern) = mission();
+    let view = WorldView::new(&scenario(&mission), VideoSettings::default());
+    let cfg = ApproachConfig::default();
+    let mut checked = 0;
+    for (i, from) in [
+        Pose::new(0.3, -1.6, 0.8, -5.0),
+        Pose::new(-0.4, -2.2, 0.9, 15.0),
+        Pose::new(0.1, -1.2, 0.75, 6.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        // Align: only the heading changes, to face the card squarely (yaw 0).
+        let drift = Drift::new(&DriftSpec::default(), 50 + i as u64);
+        let mut r = rig(&view, &mission, pattern, from, drift);
+        let end = fly_to(&mut r, Target::Align, &cfg).unwrap();
+        assert!(end.reached(), "{end:?} {:?}", r.notes);
+        assert!(
+            wrap_deg(r.pose.yaw_deg).abs() <= 3.0,
+            "{:?} {:?}",
+            r.pose,
+            r.sent
+        );
+        assert!(
+            r.pose.distance(&from) < 0.05,
+            "a turn does not travel: {:?}",
+            r.pose
+        );
+        assert!(r
+            .sent
+            .iter()
+            .all(|c| c.starts_with("cw") || c.starts_with("ccw")));
+        // Center, from the same start not facing the card squarely: the drone ends on the
+        // card's axis (x = 0) at its height (camera at 0.85 m), the distance to its plane kept.
+        let square = from;
+        let drift = Drift::new(&DriftSpec::default(), 60 + i as u64);
+        let mut r = rig(&view, &mission, pattern, square, drift);
+        let end = fly_to(&mut r, Target::Center, &cfg).unwrap();
+        assert!(end.reached(), "{end:?} {:?}", r.notes);
+        let off = (r.pose.x - MARKER[0]).hypot(r.pose.z + 0.05 - MARKER[2]);
+        assert!(off <= 0.05, "{off} {:?} {:?}", r.pose, r.sent);
+        assert!((r.pose.y - square.y).abs() < 0.05, "{:?}", r.pose);
+        assert!(r.sent.iter().all(|c| c.starts_with("go ")), "{:?}", r.sent);
+        checked += 2;
+    }
+    assert_eq!(checked, 6);
+}

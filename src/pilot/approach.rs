@@ -48,7 +48,11 @@ pub enum Target {
     Approach(f64),
     /// Face the marker squarely (look along its normal); no translation.
     Align,
-    /// Put the marker's centre on the optical axis by moving sideways and up or down; no turn.
+    /// Move sideways (parallel to the card) and up or down until the drone is straight in front
+    /// of the marker's centre, at its height; no turn, the distance to the card's plane kept.
+    /// Facing it squarely, that puts the marker in the middle of the view. Defined on the card's
+    /// axis rather than the camera's, because the camera's axis swings with every move's heading
+    /// error (2° is 7 cm at 2 m) and `center` may not turn to correct it.
     Center,
 }
 
@@ -90,12 +94,24 @@ impl Target {
                 turn_cw_deg,
                 ..Correction::default()
             },
-            Target::Center => Correction {
-                forward: 0.0,
-                right: t.x,
-                up: -t.y,
-                turn_cw_deg: 0.0,
-            },
+            Target::Center => {
+                // The card's horizontal direction, flattened: the camera's offset from the
+                // card's centre along it is what to undo (the camera frame's y is vertical).
+                let x = pose.rotation().x_axis;
+                let hx = x.x.hypot(x.z);
+                let (ux, uz) = if hx > 1e-9 {
+                    (x.x / hx, x.z / hx)
+                } else {
+                    (1.0, 0.0)
+                };
+                let along = t.x * ux + t.z * uz;
+                Correction {
+                    forward: along * uz,
+                    right: along * ux,
+                    up: -t.y,
+                    turn_cw_deg: 0.0,
+                }
+            }
         }
     }
 }
@@ -204,7 +220,7 @@ fn errors(target: Target, c: &Correction) -> (f64, f64) {
     match target {
         Target::Approach(_) => (c.offset_m(), c.turn_cw_deg.abs()),
         Target::Align => (0.0, c.turn_cw_deg.abs()),
-        Target::Center => (c.right.hypot(c.up), 0.0),
+        Target::Center => (c.offset_m(), 0.0),
     }
 }
 
@@ -217,12 +233,7 @@ pub fn plan(target: Target, c: &Correction, cfg: &ApproachConfig) -> Plan {
     let mut cmds = Vec::new();
     if pos > cfg.tolerance_m {
         let cm = |m: f64| (m * 100.0).round().clamp(-500.0, 500.0) as i32;
-        let forward = if target == Target::Center {
-            0
-        } else {
-            cm(c.forward)
-        };
-        cmds.extend(go_legs(forward, cm(c.right), cm(c.up), cfg));
+        cmds.extend(go_legs(cm(c.forward), cm(c.right), cm(c.up), cfg));
     }
     if yaw > cfg.tolerance_deg {
         let deg = c.turn_cw_deg.round().clamp(-360.0, 360.0) as i32;
@@ -527,7 +538,22 @@ mod tests {
         let a = Target::Align.correction(&p);
         assert!(a.offset_m() == 0.0 && a.turn_cw_deg.abs() < 0.2);
         let ce = Target::Center.correction(&p);
-        assert!((ce.right - 0.3).abs() < 0.01 && (ce.up - 0.2).abs() < 0.01 && ce.forward == 0.0);
+        assert!(
+            (ce.right - 0.3).abs() < 0.01 && (ce.up - 0.2).abs() < 0.01,
+            "{ce:?}"
+        );
+        assert!(ce.forward.abs() < 0.01, "{ce:?}");
+        // A card 2 m straight ahead but turned 20°: the camera is 2·sin 20° off the card's
+        // axis, and the move to it runs along the card's face (keeping the distance to its
+        // plane), 70° off the camera's axis.
+        let turned = Target::Center.correction(&seen(DVec3::new(0.0, 0.0, 2.0), 20.0));
+        let off = 2.0 * 20f64.to_radians().sin();
+        assert!((turned.offset_m() - off).abs() < 0.01, "{turned:?}");
+        let dir = turned.right.atan2(turned.forward).to_degrees();
+        assert!(
+            (dir.abs() - 70.0).abs() < 0.5,
+            "along the face, 70° off the axis: {dir}"
+        );
     }
 
     #[test]
@@ -594,11 +620,11 @@ mod tests {
             plan(Target::Approach(0.8), &turn_only, &cfg),
             Plan::Fly(vec![Command::Cw(3)])
         );
-        // Center never moves forward in the end, nor turns.
+        // Center never turns.
         let Plan::Fly(c) = plan(
             Target::Center,
             &Correction {
-                forward: 1.0,
+                forward: 0.0,
                 right: 0.1,
                 up: 0.0,
                 turn_cw_deg: 30.0,
