@@ -52,6 +52,11 @@ pub struct Args {
     pub record: Option<PathBuf>,
     #[command(flatten)]
     pub view: super::view::ViewArgs,
+    /// The drone's camera, for marker poses (missions with marker_size; approach, align,
+    /// center): 'tello' (a published Tello calibration), 'tello-ideal' or a TOML file
+    /// ('hopdrone calibrate' writes one).
+    #[arg(long, value_name = "FILE.toml|tello", default_value = "tello")]
+    pub camera: String,
 }
 
 /// Flies the mission over `link`, printing a live transcript (and recording if asked) and the
@@ -80,6 +85,7 @@ pub fn run_flight(
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let drone = super::tello::parse_drone(&args.drone)?;
     let mission = super::mission::load(args.mission.as_deref())?;
+    let camera = hopdrone::camera::Camera::from_arg(&args.camera)?;
     let mut cfg = LinkConfig::for_drone(drone);
     cfg.listen = args.listen;
     cfg.state_port = args.state_port;
@@ -87,7 +93,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     cfg.client.low_battery_percent = args.min_battery;
     let cancel =
         hopdrone::pilot::flight::ctrl_c_flag().context("installing the signal handlers")?;
-    let flight = FlightConfig::default();
+    let flight = FlightConfig {
+        camera,
+        ..FlightConfig::default()
+    };
     let about = About::flight(&format!("fly {drone}"), &mission, &flight, args.min_battery);
     let view = super::view::start(&args.view, about, cancel.clone())?;
     let link = Link::open(&cfg)?;
@@ -158,7 +167,7 @@ pub fn print_summary(report: &FlightReport, link: &Link) {
     if let Some((m, p)) = report.processing_summary() {
         let share = m.as_secs_f64() / (1.0 / 30.0) * 100.0;
         println!(
-            "processing per frame (detect + recognise): median {}, p95 {} ({share:.0} % of a 33 ms frame)",
+            "processing per frame (detect + recognise + pose): median {}, p95 {} ({share:.0} % of a 33 ms frame)",
             ms(m),
             ms(p)
         );
@@ -249,6 +258,7 @@ impl Observer for Transcript {
                 "             <- {command}: {reply} ({:.1} s)",
                 took.as_secs_f64()
             ),
+            Event::Approach { text } => format!("             {text}"),
             Event::Landing { why } => format!("LANDING: {why}"),
             Event::Finished { outcome } => format!("finished: {outcome}"),
         };

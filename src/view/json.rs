@@ -73,6 +73,10 @@ pub enum Message {
         ok: bool,
         took_ms: f64,
     },
+    /// What a pose-guided action (`approach`, `align`, `center`) measured, decided or ended with.
+    Approach {
+        text: String,
+    },
     /// The safety path started (Ctrl-C, the LAND button, a failure).
     Landing {
         why: String,
@@ -144,6 +148,7 @@ pub fn from_event(e: &Event) -> Message {
             ok: reply_ok(reply),
             took_ms: ms(*took),
         },
+        Event::Approach { text } => Message::Approach { text: text.clone() },
         Event::Landing { why } => Message::Landing { why: why.clone() },
         Event::Finished { outcome } => Message::Outcome {
             outcome: outcome.clone(),
