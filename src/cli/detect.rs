@@ -16,11 +16,21 @@ use image::GrayImage;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Image files (PNG, JPEG), Annex-B .h264 files, or folders of them (read in name order).
-    #[arg(required = true, value_name = "PATH")]
+    #[arg(required_unless_present = "show_config", value_name = "PATH")]
     pub paths: Vec<PathBuf>,
-    /// Data cells of the markers to read, ROWSxCOLS (the black border not counted).
-    #[arg(long, default_value = "10x10")]
-    pub grid: GridSize,
+    /// Data cells of the markers to read, ROWSxCOLS (the black border not counted). Default
+    /// 10x10, or the grid of `--config`.
+    #[arg(long)]
+    pub grid: Option<GridSize>,
+    /// Search on the frame shrunk by this factor (1 = full resolution, 0 = automatic).
+    #[arg(long, value_name = "N")]
+    pub decimate: Option<u32>,
+    /// Detector settings (TOML, any `DetectorConfig` field); `--grid` and `--decimate` override.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
+    /// Print the effective detector settings as TOML and exit.
+    #[arg(long)]
+    pub show_config: bool,
     /// One JSON object per frame on stdout instead of the human summary.
     #[arg(long)]
     pub json: bool,
@@ -274,8 +284,22 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
         )?),
         None => None,
     };
-    let grid = recognizer.as_ref().map_or(args.grid, |r| r.set().size);
-    let det = Detector::new(DetectorConfig::for_grid(grid));
+    let mut cfg = match &args.config {
+        Some(p) => super::detector::load(p)?,
+        None => DetectorConfig::default(),
+    };
+    if let Some(g) = recognizer.as_ref().map(|r| r.set().size).or(args.grid) {
+        cfg.grid = g;
+    }
+    if let Some(d) = args.decimate {
+        cfg.decimate = d;
+        cfg.validate()?;
+    }
+    if args.show_config {
+        print!("{}", cfg.to_toml());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let det = Detector::new(cfg);
     let mut scratch = Scratch::default();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();

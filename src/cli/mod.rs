@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod demo;
 pub mod detect;
+pub mod detector;
 pub mod experiment;
 pub mod fly;
 pub mod mission;

@@ -113,7 +113,125 @@ impl Default for DetectorConfig {
     }
 }
 
+/// Why a detector configuration file was refused.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ConfigError {
+    #[error("not valid TOML: {0}")]
+    Toml(String),
+    #[error(
+        "unknown detector setting{} {}: the known ones are listed by `hopdrone detect --show-config`",
+        if .0.len() == 1 { "" } else { "s" },
+        .0.iter().map(|k| format!("'{k}'")).collect::<Vec<_>>().join(", ")
+    )]
+    UnknownKeys(Vec<String>),
+    #[error("{0}")]
+    Invalid(String),
+}
+
 impl DetectorConfig {
+    /// Reads a configuration from TOML: any subset of the fields, the rest at their defaults.
+    /// Unknown keys are an error that names every one of them (a misspelt setting must not be
+    /// silently ignored), and so are values outside their range (see [`validate`](Self::validate)).
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| ConfigError::Toml(e.message().to_string()))?;
+        let known = toml::Table::try_from(DetectorConfig::default())
+            .map_err(|e| ConfigError::Toml(e.to_string()))?;
+        let unknown: Vec<String> = table
+            .keys()
+            .filter(|k| !known.contains_key(*k))
+            .cloned()
+            .collect();
+        if !unknown.is_empty() {
+            return Err(ConfigError::UnknownKeys(unknown));
+        }
+        let cfg: DetectorConfig = table
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError::Toml(e.message().to_string()))?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// The configuration as TOML, every field present (what `--show-config` prints; reading it
+    /// back with [`from_toml`](Self::from_toml) gives the same configuration).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Checks that every field is in a range the detector can work with.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |m: String| Err(ConfigError::Invalid(m));
+        if GridSize::new(self.grid.rows, self.grid.cols).is_err() {
+            return bad(format!(
+                "grid {} is not supported: rows and cols must be {} to {}",
+                self.grid,
+                GridSize::MIN_SIDE,
+                GridSize::MAX_SIDE
+            ));
+        }
+        let fields: [(&str, f32, f32, f32); 11] = [
+            (
+                "threshold_window_frac",
+                self.threshold_window_frac,
+                0.001,
+                1.0,
+            ),
+            ("threshold_offset", self.threshold_offset, 0.0, 255.0),
+            ("threshold_min_std", self.threshold_min_std, 0.0, 255.0),
+            ("polygon_epsilon_frac", self.polygon_epsilon_frac, 0.0, 0.5),
+            ("max_area_frac", self.max_area_frac, 0.0, 1.0),
+            ("max_side_ratio", self.max_side_ratio, 1.0, 100.0),
+            ("refine_search_cells", self.refine_search_cells, 0.0, 10.0),
+            ("refine_min_inliers", self.refine_min_inliers, 0.0, 1.0),
+            ("patch_half_cells", self.patch_half_cells, 0.0, 0.5),
+            ("min_margin", self.min_margin, 0.0, 1.0),
+            ("merge_frac", self.merge_frac, 0.0, 10.0),
+        ];
+        for (name, v, lo, hi) in fields {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return bad(format!("{name} must be {lo} to {hi} (got {v})"));
+            }
+        }
+        if !(self.min_side_frac.is_finite() && (0.0..=1.0).contains(&self.min_side_frac)) {
+            return bad(format!(
+                "min_side_frac must be 0 to 1 (got {})",
+                self.min_side_frac
+            ));
+        }
+        if !(self.min_contrast.is_finite() && (0.0..=255.0).contains(&self.min_contrast)) {
+            return bad(format!(
+                "min_contrast must be 0 to 255 (got {})",
+                self.min_contrast
+            ));
+        }
+        if self.decimate > 16 {
+            return bad(format!(
+                "decimate must be 0 (automatic) to 16 (got {})",
+                self.decimate
+            ));
+        }
+        if !(1..=2).contains(&self.refine_passes) {
+            return bad(format!(
+                "refine_passes must be 1 or 2 (got {})",
+                self.refine_passes
+            ));
+        }
+        if !(2..=256).contains(&self.refine_samples) {
+            return bad(format!(
+                "refine_samples must be 2 to 256 (got {})",
+                self.refine_samples
+            ));
+        }
+        if !(1..=9).contains(&self.patch_samples) {
+            return bad(format!(
+                "patch_samples must be 1 to 9 (got {})",
+                self.patch_samples
+            ));
+        }
+        Ok(())
+    }
+
     /// The default configuration for another grid size.
     pub fn for_grid(grid: GridSize) -> Self {
         DetectorConfig {
@@ -147,6 +265,39 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(one.effective_decimate(960, 720), 1);
+    }
+
+    #[test]
+    fn toml_names_every_unknown_key_and_checks_ranges() {
+        let e = DetectorConfig::from_toml("decimate = 1\nthreshhold_offset = 3\nfoo = 2\n");
+        assert_eq!(
+            e,
+            Err(ConfigError::UnknownKeys(vec![
+                "foo".to_string(),
+                "threshhold_offset".to_string()
+            ]))
+        );
+        let msg = e.unwrap_err().to_string();
+        assert!(
+            msg.contains("'foo'") && msg.contains("'threshhold_offset'"),
+            "{msg}"
+        );
+        assert!(matches!(
+            DetectorConfig::from_toml("min_margin = 3.0"),
+            Err(ConfigError::Invalid(_))
+        ));
+        assert!(matches!(
+            DetectorConfig::from_toml("grid = { rows = 2, cols = 6 }"),
+            Err(ConfigError::Invalid(_))
+        ));
+        assert!(matches!(
+            DetectorConfig::from_toml("decimate = \"two\""),
+            Err(ConfigError::Toml(_))
+        ));
+        let c = DetectorConfig::from_toml("grid = { rows = 6, cols = 6 }\ndecimate = 1").unwrap();
+        assert_eq!((c.grid.rows, c.decimate), (6, 1));
+        let d = DetectorConfig::default();
+        assert_eq!(DetectorConfig::from_toml(&d.to_toml()), Ok(d));
     }
 
     #[test]
