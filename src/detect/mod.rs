@@ -105,6 +105,38 @@ pub struct StageTimes {
     pub candidates: usize,
 }
 
+impl StageTimes {
+    /// Adds another call's times to these (for totals over many frames).
+    pub fn add(&mut self, o: &StageTimes) {
+        self.decimate += o.decimate;
+        self.threshold += o.threshold;
+        self.contours += o.contours;
+        self.quads += o.quads;
+        self.refine += o.refine;
+        self.decode += o.decode;
+        self.merge += o.merge;
+        self.total += o.total;
+        self.candidates += o.candidates;
+    }
+
+    /// One line: each stage in milliseconds and the candidate count.
+    pub fn summary(&self) -> String {
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        format!(
+            "decimate {:.2}  threshold {:.2}  contours {:.2}  quads {:.2}  refine {:.2}  decode {:.2}  merge {:.2}  total {:.2} ms  ({} candidates)",
+            ms(self.decimate),
+            ms(self.threshold),
+            ms(self.contours),
+            ms(self.quads),
+            ms(self.refine),
+            ms(self.decode),
+            ms(self.merge),
+            ms(self.total),
+            self.candidates
+        )
+    }
+}
+
 /// Intermediate results of one frame, for `--debug-dir` and the documentation's pictures.
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
@@ -134,6 +166,8 @@ pub struct Scratch {
     decimated: GrayImage,
     integral: threshold::Integral,
     binary: GrayImage,
+    contour_scratch: contours::ContourScratch,
+    contours: contours::ContourSet,
     decode: decode::DecodeScratch,
 }
 
@@ -228,7 +262,8 @@ impl Detector {
 
         // 3. Contours.
         let t = Instant::now();
-        let set = contours::find_contours(&s.binary);
+        contours::find_contours_into(&s.binary, &mut s.contour_scratch, &mut s.contours);
+        let set = &s.contours;
         times.contours = t.elapsed();
 
         // 4. Quads.
@@ -242,17 +277,15 @@ impl Detector {
             epsilon_frac: cfg.polygon_epsilon_frac,
             child_depth: if cfg.canny { 2 } else { 1 },
         };
-        let quads = quad::quad_candidates(&set, &lim);
+        let quads = quad::quad_candidates(set, &lim);
         times.quads = t.elapsed();
         times.candidates = quads.len();
         if let Some(tr) = trace.as_deref_mut() {
             tr.decimate = d;
             tr.search = search.clone();
             tr.binary = s.binary.clone();
-            tr.contours = set
-                .contours
-                .iter()
-                .map(|c| c.points.iter().map(|p| (p.x, p.y)).collect())
+            tr.contours = (0..set.borders.len())
+                .map(|i| set.points_of(i).iter().map(|p| (p.x, p.y)).collect())
                 .collect();
         }
 

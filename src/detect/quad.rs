@@ -128,7 +128,7 @@ pub fn plausible(q: &[Vec2; 4], lim: &QuadLimits) -> bool {
 pub fn quad_candidates(set: &ContourSet, lim: &QuadLimits) -> Vec<Quad> {
     let mut out = Vec::new();
     for i in set.outer() {
-        let pts = &set.contours[i].points;
+        let pts = set.points_of(i);
         // An 8-connected border of a quad with sides ≥ min_side has at least ~2.8·min_side points.
         if (pts.len() as f32) < 2.8 * lim.min_side {
             continue;
