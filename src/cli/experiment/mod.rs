@@ -5,6 +5,7 @@ use std::process::ExitCode;
 pub mod capacity;
 pub mod false_accept;
 pub mod noise;
+pub mod photos;
 pub mod range;
 
 #[derive(clap::Subcommand, Debug)]
@@ -17,6 +18,8 @@ pub enum Command {
     FalseAccept(false_accept::Args),
     /// Recall radius and cost over neurons, patterns and iterations.
     Capacity(capacity::Args),
+    /// The detector on the real photographs of testdata/realphotos, scored against their truth.
+    Photos(photos::Args),
 }
 
 pub fn run(command: Command) -> anyhow::Result<ExitCode> {
@@ -25,5 +28,6 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
         Command::Noise(a) => noise::run(a),
         Command::FalseAccept(a) => false_accept::run(a),
         Command::Capacity(a) => capacity::run(a),
+        Command::Photos(a) => photos::run(a),
     }
 }

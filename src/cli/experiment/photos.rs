@@ -1,0 +1,132 @@
+//! `hopdrone experiment photos`: the detector on real photographs, scored against their truth.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use hopdrone::detect::{Detector, DetectorConfig};
+use hopdrone::experiment::photos::{corner_match, PhotoScore, PhotoSet, Read};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Folder with truth.json, groups.txt and the photos.
+    #[arg(default_value = "testdata/realphotos")]
+    dir: PathBuf,
+    /// Detector settings (TOML); the grid of each photo comes from groups.txt.
+    #[arg(long, value_name = "FILE.toml")]
+    config: Option<PathBuf>,
+    /// Search decimation (overrides the settings; 0 = automatic).
+    #[arg(long, value_name = "N")]
+    decimate: Option<u32>,
+    /// List every missed marker (id, size, pixels per cell, centre).
+    #[arg(long)]
+    misses: bool,
+}
+
+pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    let set = PhotoSet::load(&a.dir)?;
+    let mut base = match &a.config {
+        Some(p) => crate::cli::detector::load(p)?,
+        None => DetectorConfig::default(),
+    };
+    if let Some(d) = a.decimate {
+        base.decimate = d;
+        base.validate()?;
+    }
+    let mut total = PhotoScore::default();
+    let mut total_ms = 0.0;
+    let mut stages = hopdrone::detect::StageTimes::default();
+    println!(
+        "{:<42} {:>5} {:>5} {:>4} {:>7} {:>8}",
+        "photo", "truth", "found", "fp", "med err", "ms"
+    );
+    for photo in &set.photos {
+        let path = set.path_of(photo);
+        let img = image::open(&path)
+            .with_context(|| format!("cannot read '{}'", path.display()))?
+            .into_luma8();
+        let det = Detector::new(DetectorConfig {
+            grid: photo.grid,
+            ..base.clone()
+        });
+        // Once to warm the buffers, then timed.
+        let _ = det.detect(&img);
+        let (found, times) = det.detect_timed(&img);
+        let ms = times.total.as_secs_f64() * 1e3;
+        total_ms += ms;
+        stages.add(&times);
+        let reads: Vec<Read> = found
+            .iter()
+            .map(|d| Read {
+                corners: d.corners,
+                bits: d.bits.clone(),
+            })
+            .collect();
+        let s = set.score(photo, &reads);
+        println!(
+            "{:<42} {:>5} {:>5} {:>4} {:>7} {:>8.2}",
+            photo.path,
+            s.truth(),
+            s.found(),
+            s.false_positives,
+            s.median_corner_error()
+                .map_or("-".to_string(), |e| format!("{e:.3}")),
+            ms
+        );
+        if a.misses && !s.missed.is_empty() {
+            let (_, _, trace) = det.detect_traced(&img);
+            for &i in &s.missed {
+                let m = &photo.markers[i];
+                let c = m.corners.iter().copied().sum::<glam::Vec2>() / 4.0;
+                // What became of the nearest candidate, if any came near.
+                let near = trace
+                    .candidates
+                    .iter()
+                    .map(|k| (corner_match(&k.refined, &m.corners).0, k))
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+                    .filter(|(d, _)| *d < 0.5 * m.side_px);
+                let what = match near {
+                    None => "no candidate".to_string(),
+                    Some((d, k)) => match &k.outcome {
+                        Ok(det) => format!(
+                            "read other bits, corners {d:.2} px off, margin {:.2}",
+                            det.margin
+                        ),
+                        Err(r) => format!("rejected {r:?}, corners {d:.2} px off"),
+                    },
+                };
+                println!(
+                    "    missed id {:>3}  {:>5.1} px  {:.2} px/cell  at ({:.0}, {:.0}): {what}",
+                    m.id,
+                    m.side_px,
+                    m.px_per_cell(),
+                    c.x,
+                    c.y
+                );
+            }
+        }
+        total.add(&s);
+    }
+    let rate = |a: usize, b: usize| if b == 0 { 0.0 } else { a as f64 / b as f64 };
+    println!(
+        "total: {}/{} found ({:.3}); >= 2 px/cell {}/{} ({:.3}); < 2 px/cell {}/{} ({:.3}); \
+         false positives {}; unlisted valid {}; median corner error {}; {:.1} ms",
+        total.found(),
+        total.truth(),
+        rate(total.found(), total.truth()),
+        total.large_found,
+        total.large,
+        rate(total.large_found, total.large),
+        total.small_found,
+        total.small,
+        rate(total.small_found, total.small),
+        total.false_positives,
+        total.unlisted_valid,
+        total
+            .median_corner_error()
+            .map_or("-".to_string(), |e| format!("{e:.3} px")),
+        total_ms
+    );
+    println!("stage totals: {}", stages.summary());
+    Ok(ExitCode::SUCCESS)
+}
