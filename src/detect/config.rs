@@ -37,9 +37,10 @@ pub struct DetectorConfig {
 
     /// Stage 4. Douglas–Peucker tolerance as a fraction of the contour's perimeter. Default 0.03.
     pub polygon_epsilon_frac: f32,
-    /// Smallest accepted quad side as a fraction of the longer image side. Default 0.02
-    /// (19 px of a 960-wide frame; a 12×12-cell marker needs ≥ 4 px per cell to decode anyway).
-    pub min_side_frac: f32,
+    /// Smallest accepted quad side in full-resolution pixels per cell (border included, so a
+    /// 6×6 marker of side `8·min_cell_px`). Default 1.0: below one pixel per cell no cell can be
+    /// read at all, and anything larger than that may be a marker.
+    pub min_cell_px: f32,
     /// Largest accepted quad area as a fraction of the image area. Default 0.95.
     pub max_area_frac: f32,
     /// Largest accepted ratio of the longest to the shortest quad side. Default 4
@@ -47,6 +48,9 @@ pub struct DetectorConfig {
     pub max_side_ratio: f32,
     /// Minimum number of hole contours (white regions) directly inside a candidate. Default 1.
     pub min_children: usize,
+    /// Candidates with fewer search-image pixels per cell than this need no hole: the white
+    /// cells of a small blurred marker merge with the dark ones. Default 3.
+    pub children_min_cell_px: f32,
 
     /// Stage 5. Edge points are searched along each side's normal up to this fraction of a cell
     /// on either side of the first estimate. Default 0.6.
@@ -77,6 +81,10 @@ pub struct DetectorConfig {
     /// The rarer colour among the data cells must have at least this many cells: a plain dark
     /// rectangle (all black) or a picture frame (all white) is not a marker. Default 1.
     pub min_minority_cells: usize,
+    /// Blurs (Gaussian σ in cells, border cells' width) whose mixing of neighbouring cells is
+    /// tried undone before the cells are read; the one that makes the border and quiet-zone cells
+    /// most uniform wins, `0` meaning "as sampled".
+    pub deblur_sigmas: Vec<f32>,
 
     /// Stage 8. Two detections are one marker when their corners are closer on average than this
     /// fraction of the smaller marker's mean side. Default 0.25.
@@ -94,10 +102,11 @@ impl Default for DetectorConfig {
             threshold_min_std: 5.0,
             canny: false,
             polygon_epsilon_frac: 0.03,
-            min_side_frac: 0.02,
+            min_cell_px: 1.0,
             max_area_frac: 0.95,
             max_side_ratio: 4.0,
             min_children: 1,
+            children_min_cell_px: 3.0,
             refine_search_cells: 0.6,
             refine_passes: 1,
             refine_samples: 24,
@@ -108,6 +117,7 @@ impl Default for DetectorConfig {
             min_margin: 0.25,
             require_quiet_zone: true,
             min_minority_cells: 1,
+            deblur_sigmas: vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65],
             merge_frac: 0.25,
         }
     }
@@ -193,10 +203,10 @@ impl DetectorConfig {
                 return bad(format!("{name} must be {lo} to {hi} (got {v})"));
             }
         }
-        if !(self.min_side_frac.is_finite() && (0.0..=1.0).contains(&self.min_side_frac)) {
+        if !(self.min_cell_px.is_finite() && (0.0..=1000.0).contains(&self.min_cell_px)) {
             return bad(format!(
-                "min_side_frac must be 0 to 1 (got {})",
-                self.min_side_frac
+                "min_cell_px must be 0 to 1000 (got {})",
+                self.min_cell_px
             ));
         }
         if !(self.min_contrast.is_finite() && (0.0..=255.0).contains(&self.min_contrast)) {

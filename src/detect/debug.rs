@@ -123,6 +123,30 @@ pub fn rectified(img: &GrayImage, d: &Detection) -> RgbImage {
     out
 }
 
+/// The quad warped upright at `px` pixels per cell with a `margin`-cell frame around the border
+/// (so the quiet zone shows): what the decoder sampled, for looking at a rejected candidate.
+pub fn rectified_quad(
+    img: &GrayImage,
+    q: &[Vec2; 4],
+    rows: usize,
+    cols: usize,
+    margin: u32,
+    px: u32,
+) -> GrayImage {
+    let (w, h) = (cols as u32 + 2, rows as u32 + 2);
+    let Some(hm) = Homography::from_rect_to_quad(w as f64, h as f64, q) else {
+        return GrayImage::new(1, 1);
+    };
+    let m = margin as f64;
+    GrayImage::from_fn((w + 2 * margin) * px, (h + 2 * margin) * px, |x, y| {
+        let p = hm.project(DVec2::new(
+            (x as f64 + 0.5) / px as f64 - m,
+            (y as f64 + 0.5) / px as f64 - m,
+        ));
+        image::Luma([bilinear(img, p.x as f32, p.y as f32) as u8])
+    })
+}
+
 /// The decoded bits drawn as a clean marker (border included), 16 px per cell.
 pub fn grid_picture(d: &Detection) -> GrayImage {
     const PX: u32 = 16;

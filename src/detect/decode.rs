@@ -15,7 +15,7 @@ use crate::grid::{BitGrid, GridSize};
 
 /// How cells are sampled and judged: the decoding fields of
 /// [`DetectorConfig`](super::DetectorConfig), which documents each.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct DecodeParams {
     pub patch_half_cells: f32,
     pub patch_samples: usize,
@@ -23,6 +23,8 @@ pub struct DecodeParams {
     pub min_margin: f32,
     pub require_quiet_zone: bool,
     pub min_minority_cells: usize,
+    /// Blurs to try undoing before reading, in cells (0 = as sampled).
+    pub deblur_sigmas: Vec<f32>,
 }
 
 /// Why a candidate was not taken for a marker.
@@ -55,32 +57,52 @@ pub struct Decoded {
     pub threshold: f32,
 }
 
-/// Mean of an `n×n` grid of bilinear samples within `±half` (marker units) of `(u, v)`.
-pub fn patch_mean(img: &GrayImage, h: &Homography, u: f32, v: f32, half: f32, n: usize) -> f32 {
-    let n = n.max(1);
-    let mut s = 0.0;
-    for j in 0..n {
-        let dv = if n == 1 {
-            0.0
-        } else {
-            -half + 2.0 * half * j as f32 / (n - 1) as f32
-        };
-        for i in 0..n {
-            let du = if n == 1 {
-                0.0
-            } else {
-                -half + 2.0 * half * i as f32 / (n - 1) as f32
-            };
-            let p = h.project_f32(u + du, v + dv);
-            s += bilinear(img, p.x, p.y);
-        }
-    }
-    s / (n * n) as f32
+/// An `n×n` grid of bilinear samples within `±half` (marker units) of a cell centre, placed with
+/// the homography's local linear map (one projection per cell instead of `n²`; the patch is a
+/// fraction of a cell, over which perspective is linear to far below a pixel).
+#[derive(Debug, Clone)]
+pub struct Patch {
+    offsets: Vec<f32>,
 }
 
-/// Reusable buffers for [`decode`]: cell means with their marker coordinates.
+impl Patch {
+    pub fn new(half: f32, n: usize) -> Patch {
+        let n = n.max(1);
+        let offsets = (0..n)
+            .map(|i| {
+                if n == 1 {
+                    0.0
+                } else {
+                    -half + 2.0 * half * i as f32 / (n - 1) as f32
+                }
+            })
+            .collect();
+        Patch { offsets }
+    }
+
+    /// Mean grey level of the patch around marker point `(u, v)`.
+    pub fn mean(&self, img: &GrayImage, h: &Homography, u: f32, v: f32) -> f32 {
+        let (p, jx, jy) = h.project_with_jacobian(u, v);
+        let mut s = 0.0;
+        for &dv in &self.offsets {
+            let row = p + jy * dv;
+            for &du in &self.offsets {
+                let q = row + jx * du;
+                s += bilinear(img, q.x, q.y);
+            }
+        }
+        s / (self.offsets.len() * self.offsets.len()) as f32
+    }
+}
+
+/// Reusable buffers for [`decode`]: the sampled cell grid and its deblurred copies.
 #[derive(Debug, Default, Clone)]
 pub struct DecodeScratch {
+    /// Cell means over the marker, its quiet zone and one ring beyond, row-major.
+    grid: Vec<f32>,
+    /// Deblurred grid for the blur being tried.
+    work: Vec<f32>,
+    tmp: Vec<f32>,
     data: Vec<(f32, f32, f32)>,
     border: Vec<(f32, f32, f32)>,
     quiet: Vec<(f32, f32, f32)>,
@@ -134,15 +156,151 @@ impl Plane {
             c: c as f32,
         }
     }
+
+    /// Sum of squared residuals of the samples about the plane.
+    pub fn residual(&self, pts: &[(f32, f32, f32)]) -> f32 {
+        pts.iter()
+            .map(|&(u, v, m)| (m - self.at(u, v)).powi(2))
+            .sum()
+    }
+}
+
+/// `erf` to about 1e-7 (Abramowitz and Stegun 7.1.26), enough for blur weights.
+fn erf(x: f32) -> f32 {
+    let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
+    let y = 1.0
+        - (((((1.061_405_4 * t - 1.453_152_1) * t) + 1.421_413_8) * t - 0.284_496_74) * t
+            + 0.254_829_6)
+            * t
+            * (-x * x).exp();
+    y.copysign(x)
+}
+
+/// Weights `(w0, w1)` with which a cell and each of its two neighbours along one axis reach the
+/// cell's centre sample under a Gaussian blur of `sigma` cells (normalised so w0 + 2·w1 = 1).
+pub fn blur_weights(sigma: f32) -> (f32, f32) {
+    if !(sigma > 0.01) {
+        return (1.0, 0.0);
+    }
+    let k = 1.0 / (sigma * std::f32::consts::SQRT_2);
+    let c = erf(0.5 * k);
+    let n = 0.5 * (erf(1.5 * k) - c);
+    let s = c + 2.0 * n;
+    (c / s, n / s)
+}
+
+/// Undoes a three-tap blur `(w1, w0, w1)` along a strided line of `len` values in place: solves
+/// `w1·x[i−1] + w0·x[i] + w1·x[i+1] = y[i]` for the inner values, the two end values staying as
+/// given (they are the boundary). Thomas algorithm; `tmp` holds its factors.
+fn unblur_line(
+    v: &mut [f32],
+    start: usize,
+    step: usize,
+    len: usize,
+    w: (f32, f32),
+    tmp: &mut [f32],
+) {
+    let (w0, w1) = w;
+    if w1 == 0.0 || len < 3 {
+        return;
+    }
+    let at = |i: usize| start + i * step;
+    let n = len - 2;
+    // Forward sweep over the inner values 1..=n; the boundaries move to the right-hand side.
+    let mut prev_c = 0.0f32;
+    let mut prev_d = 0.0f32;
+    for k in 0..n {
+        let i = k + 1;
+        let mut d = v[at(i)];
+        if k == 0 {
+            d -= w1 * v[at(0)];
+        }
+        if k == n - 1 {
+            d -= w1 * v[at(len - 1)];
+        }
+        let (a, c) = (
+            if k == 0 { 0.0 } else { w1 },
+            if k == n - 1 { 0.0 } else { w1 },
+        );
+        let m = w0 - a * prev_c;
+        let ck = c / m;
+        let dk = (d - a * prev_d) / m;
+        tmp[k] = ck;
+        tmp[n + k] = dk;
+        prev_c = ck;
+        prev_d = dk;
+    }
+    // Back substitution.
+    let mut x = tmp[2 * n - 1];
+    v[at(n)] = x;
+    for k in (0..n - 1).rev() {
+        x = tmp[n + k] - tmp[k] * x;
+        v[at(k + 1)] = x;
+    }
+}
+
+/// Cell layout of the sampled grid: the marker (`w × h` cells, border included), its quiet zone
+/// and one ring beyond, so cell `(c, r)` for `c` in `−2 ..= w + 1` sits at `(r + 2)·gw + c + 2`.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    w: i32,
+    h: i32,
+    gw: usize,
+    gh: usize,
+}
+
+impl Layout {
+    fn new(size: GridSize) -> Layout {
+        let (w, h) = (size.cols as i32 + 2, size.rows as i32 + 2);
+        Layout {
+            w,
+            h,
+            gw: (w + 4) as usize,
+            gh: (h + 4) as usize,
+        }
+    }
+    #[inline]
+    fn idx(&self, c: i32, r: i32) -> usize {
+        (r + 2) as usize * self.gw + (c + 2) as usize
+    }
+    fn is_quiet(&self, c: i32, r: i32) -> bool {
+        (-1..=self.w).contains(&c)
+            && (-1..=self.h).contains(&r)
+            && (c == -1 || r == -1 || c == self.w || r == self.h)
+    }
+    fn is_border(&self, c: i32, r: i32) -> bool {
+        (0..self.w).contains(&c)
+            && (0..self.h).contains(&r)
+            && (c == 0 || r == 0 || c == self.w - 1 || r == self.h - 1)
+    }
+    /// `(u, v, value)` of every cell for which `keep` holds, within the quiet zone's extent.
+    fn collect(&self, g: &[f32], out: &mut Vec<(f32, f32, f32)>, keep: impl Fn(i32, i32) -> bool) {
+        out.clear();
+        for r in -1..=self.h {
+            for c in -1..=self.w {
+                if keep(c, r) {
+                    out.push((c as f32 + 0.5, r as f32 + 0.5, g[self.idx(c, r)]));
+                }
+            }
+        }
+    }
 }
 
 /// Reads a `size` grid from a homography that maps `[0, cols+2] × [0, rows+2]` (border included)
 /// onto the quad.
 ///
-/// The black/white split is the midpoint of the darkest and brightest cells. With the quiet zone
-/// required (the default) it is made local: the dark level is a plane fitted to the border cells
-/// and the light level a plane fitted to the quiet-zone cells, so a shadow across the marker does
-/// not move the split; without it, the global midpoint of the darkest and brightest cell is used.
+/// Every cell of the marker, of its quiet zone and of one ring beyond is sampled (the mean of a
+/// small patch at its centre). A blurred camera mixes neighbouring cells, which for small markers
+/// is what makes a lone white cell read grey; so the mixing is undone before reading: for each
+/// blur in `deblur_sigmas` (cells, `0` = as sampled) the grid is deconvolved by a separable
+/// three-tap Gaussian (exactly, with the outer ring as boundary) and read, and the reading whose
+/// least certain cell is most certain wins.
+///
+/// The black/white split is the midpoint of the darkest and brightest cells, made local:
+/// the dark level is a plane fitted to the border cells and the light level a plane fitted to the
+/// quiet-zone cells, so a shadow across the marker does not move the split. Without the quiet
+/// zone (`require_quiet_zone = false`) the global midpoint of the darkest and brightest cell is
+/// used and nothing is deblurred.
 pub fn decode(
     img: &GrayImage,
     h: &Homography,
@@ -150,59 +308,120 @@ pub fn decode(
     prm: &DecodeParams,
     s: &mut DecodeScratch,
 ) -> Result<Decoded, Reject> {
-    let (rows, cols) = (size.rows as i32, size.cols as i32);
-    let (w, hgt) = (cols + 2, rows + 2);
-    s.data.clear();
-    s.border.clear();
-    s.quiet.clear();
-    let lo_r = if prm.require_quiet_zone { -1 } else { 0 };
-    let mean_at = |c: i32, r: i32| {
-        let (u, v) = (c as f32 + 0.5, r as f32 + 0.5);
-        (
-            u,
-            v,
-            patch_mean(img, h, u, v, prm.patch_half_cells, prm.patch_samples),
-        )
+    let lay = Layout::new(size);
+    let (gw, gh) = (lay.gw, lay.gh);
+    s.grid.clear();
+    s.grid.resize(gw * gh, 0.0);
+    let patch = Patch::new(prm.patch_half_cells, prm.patch_samples);
+    let sample = |g: &mut [f32], c: i32, r: i32| {
+        g[lay.idx(c, r)] = patch.mean(img, h, c as f32 + 0.5, r as f32 + 0.5);
     };
     // The rings first (border, quiet zone): most non-markers fail there, before any data cell.
-    for r in lo_r..hgt - lo_r {
-        for c in lo_r..w - lo_r {
-            if r < 0 || c < 0 || r >= hgt || c >= w {
-                s.quiet.push(mean_at(c, r));
-            } else if r == 0 || c == 0 || r == hgt - 1 || c == w - 1 {
-                s.border.push(mean_at(c, r));
+    let (w, hgt) = (lay.w, lay.h);
+    let ring_lo = if prm.require_quiet_zone { -1 } else { 0 };
+    for r in ring_lo..hgt - ring_lo {
+        for c in ring_lo..w - ring_lo {
+            if lay.is_border(c, r) || lay.is_quiet(c, r) {
+                sample(&mut s.grid, c, r);
             }
         }
     }
-    let sample_data = |data: &mut Vec<(f32, f32, f32)>| {
-        for r in 1..hgt - 1 {
-            for c in 1..w - 1 {
-                data.push(mean_at(c, r));
+    let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
+    if prm.require_quiet_zone {
+        lay.collect(&s.grid, &mut s.border, |c, r| lay.is_border(c, r));
+        lay.collect(&s.grid, &mut s.quiet, |c, r| lay.is_quiet(c, r));
+        let raw_contrast = Plane::fit(&s.quiet).at(cu, cv) - Plane::fit(&s.border).at(cu, cv);
+        if raw_contrast.is_nan() || raw_contrast < 0.5 * prm.min_contrast.max(1e-3) {
+            return Err(if raw_contrast <= -prm.min_contrast {
+                Reject::BorderNotDark
+            } else {
+                Reject::LowContrast
+            });
+        }
+    }
+    // The data cells, and (for deblurring) the ring beyond the quiet zone.
+    for r in 1..hgt - 1 {
+        for c in 1..w - 1 {
+            sample(&mut s.grid, c, r);
+        }
+    }
+    if !prm.require_quiet_zone {
+        let DecodeScratch {
+            grid, data, border, ..
+        } = s;
+        return judge(grid, lay, size, prm, false, data, border, &mut Vec::new());
+    }
+    for r in -2..hgt + 2 {
+        for c in -2..w + 2 {
+            if r == -2 || c == -2 || r == hgt + 1 || c == w + 1 {
+                sample(&mut s.grid, c, r);
             }
         }
+    }
+    s.tmp.resize(2 * gw.max(gh), 0.0);
+    let mut best: Result<Decoded, Reject> = Err(Reject::LowContrast);
+    let sigmas: &[f32] = if prm.deblur_sigmas.is_empty() {
+        &[0.0]
+    } else {
+        &prm.deblur_sigmas
     };
+    for &sigma in sigmas {
+        s.work.clear();
+        s.work.extend_from_slice(&s.grid);
+        let wt = blur_weights(sigma);
+        if wt.1 > 0.0 {
+            for r in 0..gh {
+                unblur_line(&mut s.work, r * gw, 1, gw, wt, &mut s.tmp);
+            }
+            for c in 1..gw - 1 {
+                unblur_line(&mut s.work, c, gw, gh, wt, &mut s.tmp);
+            }
+        }
+        let r = judge(
+            &s.work,
+            lay,
+            size,
+            prm,
+            true,
+            &mut s.data,
+            &mut s.border,
+            &mut s.quiet,
+        );
+        best = match (best, r) {
+            (Ok(a), Ok(b)) => Ok(if b.margin > a.margin { b } else { a }),
+            (Ok(a), Err(_)) => Ok(a),
+            (Err(_), r) => r,
+        };
+    }
+    best
+}
+
+/// Reads the cells of one (possibly deblurred) grid and checks that it is a marker.
+#[allow(clippy::too_many_arguments)]
+fn judge(
+    g: &[f32],
+    lay: Layout,
+    size: GridSize,
+    prm: &DecodeParams,
+    quiet_zone: bool,
+    data: &mut Vec<(f32, f32, f32)>,
+    border: &mut Vec<(f32, f32, f32)>,
+    quiet: &mut Vec<(f32, f32, f32)>,
+) -> Result<Decoded, Reject> {
+    let (w, hgt) = (lay.w, lay.h);
+    let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
+    lay.collect(g, border, |c, r| lay.is_border(c, r));
+    lay.collect(g, data, |c, r| c >= 1 && r >= 1 && c < w - 1 && r < hgt - 1);
     let min = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::INFINITY, f32::min);
     let max = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::NEG_INFINITY, f32::max);
-    let (dark, light) = if prm.require_quiet_zone {
-        (Plane::fit(&s.border), Plane::fit(&s.quiet))
+    let (dark, light) = if quiet_zone {
+        lay.collect(g, quiet, |c, r| lay.is_quiet(c, r));
+        (Plane::fit(border), Plane::fit(quiet))
     } else {
-        sample_data(&mut s.data);
-        let lo = min(&s.data).min(min(&s.border));
-        let hi = max(&s.data);
-        (
-            Plane {
-                a: lo,
-                b: 0.0,
-                c: 0.0,
-            },
-            Plane {
-                a: hi,
-                b: 0.0,
-                c: 0.0,
-            },
-        )
+        quiet.clear();
+        let flat = |a: f32| Plane { a, b: 0.0, c: 0.0 };
+        (flat(min(data).min(min(border))), flat(max(data)))
     };
-    let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
     let contrast = light.at(cu, cv) - dark.at(cu, cv);
     if contrast.is_nan() || contrast < prm.min_contrast.max(1e-3) {
         // A "border" as light as what surrounds it is the white-sheet case.
@@ -219,25 +438,22 @@ pub fn decode(
         (m - 0.5 * (d + l)) / half
     };
     let mut margin = 1.0f32;
-    for e in &s.border {
+    for e in border.iter() {
         let z = score(e);
         if z >= 0.0 {
             return Err(Reject::BorderNotDark);
         }
         margin = margin.min(-z);
     }
-    for e in &s.quiet {
+    for e in quiet.iter() {
         let z = score(e);
         if z <= 0.0 {
             return Err(Reject::QuietZoneNotLight);
         }
         margin = margin.min(z);
     }
-    if prm.require_quiet_zone {
-        sample_data(&mut s.data);
-    }
-    let mut bits = Vec::with_capacity(s.data.len());
-    for e in &s.data {
+    let mut bits = Vec::with_capacity(data.len());
+    for e in data.iter() {
         let z = score(e);
         margin = margin.min(z.abs());
         bits.push(z > 0.0);
@@ -272,6 +488,7 @@ mod tests {
             min_margin: 0.25,
             require_quiet_zone: true,
             min_minority_cells: 1,
+            deblur_sigmas: vec![0.0],
         }
     }
 
@@ -451,6 +668,66 @@ mod tests {
         let h = Homography::from_rect_to_quad(12.0, 12.0, &q).unwrap();
         let r = decode(&img, &h, g.size(), &params(), &mut DecodeScratch::default());
         assert_eq!(r, Err(Reject::Uniform));
+    }
+
+    #[test]
+    fn unblurring_inverts_the_three_tap_blur_exactly() {
+        let (w0, w1) = blur_weights(0.45);
+        assert!((w0 + 2.0 * w1 - 1.0).abs() < 1e-6 && w1 > 0.1 && w0 > 2.0 * w1);
+        assert_eq!(blur_weights(0.0), (1.0, 0.0));
+        assert!((erf(0.5) - 0.520_499_9).abs() < 1e-6 && (erf(-2.0) + 0.995_322_3).abs() < 1e-6);
+        let truth: Vec<f32> = (0..12).map(|i| ((i * 7 + 3) % 5) as f32 * 40.0).collect();
+        let mut v = truth.clone();
+        for i in 1..11 {
+            v[i] = w1 * truth[i - 1] + w0 * truth[i] + w1 * truth[i + 1];
+        }
+        let mut tmp = vec![0.0; 24];
+        unblur_line(&mut v, 0, 1, 12, (w0, w1), &mut tmp);
+        for (a, b) in v.iter().zip(&truth) {
+            assert!((a - b).abs() < 1e-3, "{v:?} vs {truth:?}");
+        }
+    }
+
+    #[test]
+    fn a_blurred_small_marker_reads_once_the_blur_is_undone() {
+        // 3 px per cell, Gaussian blur of 0.5 cells: lone white cells read grey as sampled.
+        let g = sample_grid(6, 6);
+        let (img, q) = marker(&g, 3, 20, 230);
+        let mut f: Vec<f32> = img.as_raw().iter().map(|&v| v as f32).collect();
+        crate::render::effects::gaussian_blur(
+            &mut f,
+            img.width() as usize,
+            img.height() as usize,
+            1.5,
+        );
+        let blurred = GrayImage::from_raw(
+            img.width(),
+            img.height(),
+            crate::render::effects::quantize(&f),
+        )
+        .unwrap();
+        let h = Homography::from_rect_to_quad(8.0, 8.0, &q).unwrap();
+        let plain = decode(
+            &blurred,
+            &h,
+            g.size(),
+            &params(),
+            &mut DecodeScratch::default(),
+        );
+        let deblur = DecodeParams {
+            deblur_sigmas: vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65],
+            ..params()
+        };
+        let d = decode(
+            &blurred,
+            &h,
+            g.size(),
+            &deblur,
+            &mut DecodeScratch::default(),
+        )
+        .unwrap();
+        assert_eq!(d.bits, g);
+        assert!(plain.map_or(true, |p| p.margin < d.margin));
     }
 
     #[test]

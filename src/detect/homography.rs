@@ -118,6 +118,18 @@ impl Homography {
         Vec2::new(v.x / v.z, v.y / v.z)
     }
 
+    /// The image of `(x, y)` and the image-space derivatives along the plane's x and y there.
+    #[inline]
+    pub fn project_with_jacobian(&self, x: f32, y: f32) -> (Vec2, Vec2, Vec2) {
+        let v = self.m32 * Vec3::new(x, y, 1.0);
+        let iw = 1.0 / v.z;
+        let p = Vec2::new(v.x * iw, v.y * iw);
+        let (c0, c1) = (self.m32.x_axis, self.m32.y_axis);
+        let dx = Vec2::new(c0.x - p.x * c0.z, c0.y - p.y * c0.z) * iw;
+        let dy = Vec2::new(c1.x - p.x * c1.z, c1.y - p.y * c1.z) * iw;
+        (p, dx, dy)
+    }
+
     /// The image-to-plane map, `None` when singular.
     pub fn inverse(&self) -> Option<Homography> {
         let det = self.m.determinant();
@@ -154,6 +166,26 @@ mod tests {
         let inv = h.inverse().unwrap();
         let back = inv.project(centre);
         assert!(back.distance(DVec2::new(6.0, 6.0)) < 1e-6);
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let quad = [
+            Vec2::new(100.2, 50.5),
+            Vec2::new(400.7, 80.1),
+            Vec2::new(380.0, 420.3),
+            Vec2::new(90.9, 300.0),
+        ];
+        let h = Homography::from_rect_to_quad(12.0, 12.0, &quad).unwrap();
+        for (x, y) in [(0.0, 0.0), (3.5, 7.25), (11.0, 2.0)] {
+            let (p, jx, jy) = h.project_with_jacobian(x, y);
+            assert!(p.distance(h.project_f32(x, y)) < 1e-3);
+            let e = 1e-2;
+            let fx = (h.project_f32(x + e, y) - h.project_f32(x - e, y)) / (2.0 * e);
+            let fy = (h.project_f32(x, y + e) - h.project_f32(x, y - e)) / (2.0 * e);
+            assert!(jx.distance(fx) < 1e-2 * fx.length(), "{jx} vs {fx}");
+            assert!(jy.distance(fy) < 1e-2 * fy.length(), "{jy} vs {fy}");
+        }
     }
 
     #[test]

@@ -269,11 +269,14 @@ impl Detector {
         // 4. Quads.
         let t = Instant::now();
         let df = d as f32;
+        let grid = cfg.grid;
         let lim = quad::QuadLimits {
-            min_side: cfg.min_side_frac * w.max(h) as f32 / df,
+            min_side: cfg.min_cell_px * (grid.rows.min(grid.cols) + 2) as f32 / df,
             max_area: cfg.max_area_frac * (w as f32 / df) * (h as f32 / df),
             max_side_ratio: cfg.max_side_ratio,
             min_children: cfg.min_children,
+            children_min_cell_px: cfg.children_min_cell_px,
+            cells: (grid.rows.max(grid.cols) + 2) as f32,
             epsilon_frac: cfg.polygon_epsilon_frac,
             child_depth: if cfg.canny { 2 } else { 1 },
         };
@@ -290,7 +293,6 @@ impl Detector {
         }
 
         // 5–7. Refine, homography, decode: every candidate.
-        let grid = cfg.grid;
         let max_cells = (grid.rows.max(grid.cols) + 2) as f32;
         let prm = decode::DecodeParams {
             patch_half_cells: cfg.patch_half_cells,
@@ -299,6 +301,7 @@ impl Detector {
             min_margin: cfg.min_margin,
             require_quiet_zone: cfg.require_quiet_zone,
             min_minority_cells: cfg.min_minority_cells,
+            deblur_sigmas: cfg.deblur_sigmas.clone(),
         };
         let mut found = Vec::new();
         for q in &quads {

@@ -32,6 +32,11 @@ pub struct QuadLimits {
     pub max_area: f32,
     pub max_side_ratio: f32,
     pub min_children: usize,
+    /// Quads with fewer search-image pixels per cell than this need no children: at that size
+    /// the white cells blur into the dark region and leave no hole.
+    pub children_min_cell_px: f32,
+    /// Cells along a side, border included (to turn a side length into a cell size).
+    pub cells: f32,
     pub epsilon_frac: f32,
     /// Child depth to count (1 normally, 2 on Canny edges).
     pub child_depth: usize,
@@ -134,7 +139,9 @@ pub fn quad_candidates(set: &ContourSet, lim: &QuadLimits) -> Vec<Quad> {
             continue;
         }
         let children = set.descendants_at(i, lim.child_depth);
-        if children < lim.min_children {
+        // The perimeter is about the point count (8-connected steps of 1 or √2).
+        let big = pts.len() as f32 / 4.0 / lim.cells >= lim.children_min_cell_px;
+        if children < lim.min_children && big {
             continue;
         }
         let eps = lim.epsilon_frac as f64 * pts.len() as f64;
@@ -163,6 +170,8 @@ mod tests {
             max_area: 1e9,
             max_side_ratio: 4.0,
             min_children: 1,
+            children_min_cell_px: 0.0,
+            cells: 12.0,
             epsilon_frac: 0.03,
             child_depth: 1,
         }

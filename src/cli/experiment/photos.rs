@@ -18,9 +18,12 @@ pub struct Args {
     /// Search decimation (overrides the settings; 0 = automatic).
     #[arg(long, value_name = "N")]
     decimate: Option<u32>,
-    /// List every missed marker (id, size, pixels per cell, centre).
+    /// List every missed marker (id, size, pixels per cell, centre, what became of it).
     #[arg(long)]
     misses: bool,
+    /// With --misses: write each missed marker's nearest candidate, warped upright, here.
+    #[arg(long, value_name = "DIR")]
+    dump: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
@@ -85,6 +88,19 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                     .map(|k| (corner_match(&k.refined, &m.corners).0, k))
                     .min_by(|a, b| a.0.total_cmp(&b.0))
                     .filter(|(d, _)| *d < 0.5 * m.side_px);
+                if let (Some(dir), Some((_, k))) = (&a.dump, near) {
+                    std::fs::create_dir_all(dir)?;
+                    let stem = photo.path.replace('/', "_");
+                    let pic = hopdrone::detect::debug::rectified_quad(
+                        &img,
+                        &k.refined,
+                        photo.grid.rows,
+                        photo.grid.cols,
+                        2,
+                        16,
+                    );
+                    pic.save(dir.join(format!("{stem}-id{}.png", m.id)))?;
+                }
                 let what = match near {
                     None => "no candidate".to_string(),
                     Some((d, k)) => match &k.outcome {
