@@ -1,12 +1,13 @@
 //! Detector speed on rendered 960×720 frames, single-threaded: one marker in view, and none.
-//! Prints the median of each stage over many runs, then lets criterion time the whole call.
+//! Prints the median of each stage over many runs, the mean CPU time per call with and without
+//! the small-marker search, then lets criterion time the whole call.
 //! Quick run: `cargo bench --bench detect -- --warm-up-time 1 --measurement-time 3`.
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::Vec2;
-use hopdrone::detect::{Detector, DetectorConfig, StageTimes};
+use hopdrone::detect::{Detector, DetectorConfig, SmallSearch, StageTimes};
 use hopdrone::render::background::Background;
 use hopdrone::render::scene::{MarkerPlacement, Scene};
 use hopdrone::{BitGrid, GridSize};
@@ -42,7 +43,23 @@ fn frames() -> Vec<(&'static str, GrayImage)> {
         .seed(2)
         .render()
         .image;
-    vec![("one_marker", one), ("none", none)]
+    // Four markers of 2 to 3.3 px per cell (24 to 40 px): only the small-marker search reads them.
+    let mut small = Scene::new();
+    for (i, side) in [24.0f32, 30.0, 34.0, 40.0].into_iter().enumerate() {
+        let at = Vec2::new(200.0 + 180.0 * i as f32, 250.0 + 60.0 * (i % 2) as f32);
+        small = small.marker(MarkerPlacement::facing(grid(), side, at, 10.0 * i as f32));
+    }
+    let small = small
+        .background(Background::clutter())
+        .noise(3.0)
+        .seed(3)
+        .render()
+        .image;
+    vec![
+        ("one_marker", one),
+        ("none", none),
+        ("small_markers", small),
+    ]
 }
 
 fn median(mut v: Vec<Duration>) -> f64 {
@@ -50,30 +67,37 @@ fn median(mut v: Vec<Duration>) -> f64 {
     v[v.len() / 2].as_secs_f64() * 1e3
 }
 
-/// CPU time this thread has run, from Linux's schedstat (ns); `None` elsewhere. On a shared
-/// machine it excludes the time other processes held the core, unlike wall-clock medians.
-fn thread_cpu_ns() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    s.split_whitespace().next()?.parse().ok()
+use hopdrone::experiment::thread_cpu_ns;
+
+/// Median CPU time per call (ms) of two detectors on one frame, their calls interleaved so that
+/// both see the same load (wall clock where the CPU clock is missing).
+fn paired_cpu_ms(a: &Detector, b: &Detector, img: &GrayImage) -> (f64, f64) {
+    const N: usize = 400;
+    let one = |det: &Detector| -> f64 {
+        let t0 = thread_cpu_ns();
+        let (_, tm) = det.detect_timed(img);
+        match (t0, thread_cpu_ns()) {
+            (Some(x), Some(y)) => (y - x) as f64 / 1e6,
+            _ => tm.total.as_secs_f64() * 1e3,
+        }
+    };
+    let (mut ta, mut tb) = (Vec::with_capacity(N), Vec::with_capacity(N));
+    for _ in 0..N {
+        ta.push(one(a));
+        tb.push(one(b));
+    }
+    let med = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    (med(ta), med(tb))
 }
 
-fn print_stages(name: &str, det: &Detector, img: &GrayImage) {
-    if let Some(t0) = thread_cpu_ns() {
-        const N: u64 = 300;
-        for _ in 0..N {
-            std::hint::black_box(det.detect(img));
-        }
-        if let Some(t1) = thread_cpu_ns() {
-            println!(
-                "{name}: mean CPU time per call {:.3} ms over {N} calls",
-                (t1 - t0) as f64 / N as f64 / 1e6
-            );
-        }
-    }
+fn print_stages(name: &str, det: &Detector, img: &GrayImage, cpu: f64) {
     let runs: Vec<StageTimes> = (0..200).map(|_| det.detect_timed(img).1).collect();
     let col = |f: fn(&StageTimes) -> Duration| median(runs.iter().map(f).collect());
     println!(
-        "{name}: median ms  decimate {:.3}  threshold {:.3}  contours {:.3}  quads {:.3}  refine {:.3}  decode {:.3}  merge {:.3}  TOTAL {:.3}  ({} candidates, {} detections)",
+        "{name:<14} {:>8.3} {:>9.3} {:>8.3} {:>6.3} {:>6.3} {:>6.3} {:>5.3} | {:>5.3} | {:>6.3} | {:>6.3}  {:>4} {:>3}",
         col(|t| t.decimate),
         col(|t| t.threshold),
         col(|t| t.contours),
@@ -81,7 +105,9 @@ fn print_stages(name: &str, det: &Detector, img: &GrayImage) {
         col(|t| t.refine),
         col(|t| t.decode),
         col(|t| t.merge),
+        col(|t| t.small),
         col(|t| t.total),
+        cpu,
         runs[0].candidates,
         det.detect(img).len(),
     );
@@ -89,9 +115,40 @@ fn print_stages(name: &str, det: &Detector, img: &GrayImage) {
 
 fn bench(c: &mut Criterion) {
     let det = Detector::new(DetectorConfig::default());
+    let off = Detector::new(DetectorConfig {
+        small_search: SmallSearch::Off,
+        ..DetectorConfig::default()
+    });
     let frames = frames();
+    println!("median ms per stage over 200 calls (wall clock); cpu = median CPU time per call over 400 calls, interleaved with the other configuration (ms)");
+    println!(
+        "{:<14} {:>8} {:>9} {:>8} {:>6} {:>6} {:>6} {:>5} | {:>5} | {:>6} | {:>6}  {:>4} {:>3}",
+        "frame",
+        "decimate",
+        "threshold",
+        "contours",
+        "quads",
+        "refine",
+        "decode",
+        "merge",
+        "small",
+        "total",
+        "cpu",
+        "cand",
+        "det"
+    );
+    let mut ratios = Vec::new();
     for (name, img) in &frames {
-        print_stages(name, &det, img);
+        let (with, without) = paired_cpu_ms(&det, &off, img);
+        print_stages(name, &det, img, with);
+        print_stages(&format!("{name} (off)"), &off, img, without);
+        ratios.push((*name, with / without));
+    }
+    for (name, r) in ratios {
+        println!(
+            "{name}: the small-marker search costs {:+.1} % of CPU time",
+            (r - 1.0) * 100.0
+        );
     }
     let mut g = c.benchmark_group("detect_960x720");
     for (name, img) in &frames {

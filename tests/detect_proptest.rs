@@ -72,7 +72,7 @@ proptest! {
         h in 0u32..90,
         seed in any::<u64>(),
         blocky in any::<bool>(),
-        decimate in 1u32..4,
+        decimate in 0u32..4,
     ) {
         use hopdrone::detect::{Detector, DetectorConfig};
         use rand::{Rng, SeedableRng};
@@ -86,7 +86,7 @@ proptest! {
                 image::Luma([(x.wrapping_mul(2654435761).wrapping_add(y.wrapping_mul(40503)) ^ seed as u32) as u8])
             }
         });
-        let det = Detector::new(DetectorConfig { decimate, decimate_min_side: 16, ..Default::default() });
+        let det = Detector::new(DetectorConfig { decimate, ..Default::default() });
         let (dets, times) = det.detect_timed(&img);
         prop_assert!(times.total >= times.decode);
         for d in dets {

@@ -261,8 +261,14 @@ fn write_bench_frames() {
         .noise(3.0)
         .seed(1)
         .render();
+    let none = Scene::new()
+        .background(Background::clutter())
+        .noise(3.0)
+        .seed(2)
+        .render();
     let dir = std::env::var("OUT").unwrap_or("/tmp".into());
     one.image.save(format!("{dir}/one.png")).unwrap();
+    none.image.save(format!("{dir}/none.png")).unwrap();
 }
 
 #[test]

@@ -5,6 +5,22 @@
 
 use crate::grid::GridSize;
 
+/// How markers too small for the decimated search are looked for (nothing to do when the frame
+/// is searched at full resolution anyway).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SmallSearch {
+    /// Not at all.
+    Off,
+    /// A full-resolution pass over the whole frame when the decimated one finds nothing.
+    Fallback,
+    /// A full-resolution pass over the whole frame, always (two scales).
+    Full,
+    /// Full-resolution passes over windows around the dark regions of the decimated search that
+    /// are the size of a small marker.
+    Windows,
+}
+
 /// All detector parameters. `Default` is the configuration every test and benchmark uses.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
@@ -13,12 +29,20 @@ pub struct DetectorConfig {
     pub grid: GridSize,
 
     /// Stage 1. Quad search runs on an image shrunk by this integer factor (box average);
-    /// decoding and corner refinement always use the full image. `1` disables it.
-    /// Default `2` (4× fewer pixels to threshold and trace; markers down to ~48 px still found).
-    /// Images smaller than `decimate_min_side` pixels are never decimated.
+    /// decoding and corner refinement always use the full image. `1` searches at full
+    /// resolution; `0` (the default) chooses: full resolution for frames of at most
+    /// `full_res_max_px` pixels, 2 above (4× fewer pixels to threshold and trace; the small-marker
+    /// search finds what decimation hides).
     pub decimate: u32,
-    /// Images whose shorter side is below this are searched at full resolution. Default 240.
-    pub decimate_min_side: u32,
+    /// With `decimate = 0`, frames of at most this many pixels are searched at full resolution.
+    /// Default 350 000 (640×480 and smaller): such a frame costs no more at full resolution than
+    /// a decimated 1280×960 one, and at full resolution nothing is lost to decimation.
+    pub full_res_max_px: u32,
+    /// How markers too small for the decimated search are found. Default `windows`.
+    pub small_search: SmallSearch,
+    /// Markers under this many full-resolution pixels per cell are looked for again by the
+    /// small-marker search. Default 4.
+    pub small_max_cell_px: f32,
 
     /// Stage 2. Side of the adaptive-threshold window as a fraction of the shorter image side
     /// (at the search resolution), rounded to an odd number of pixels, at least 3. Default 0.04
@@ -95,8 +119,10 @@ impl Default for DetectorConfig {
     fn default() -> Self {
         DetectorConfig {
             grid: GridSize::DEFAULT,
-            decimate: 2,
-            decimate_min_side: 240,
+            decimate: 0,
+            full_res_max_px: 350_000,
+            small_search: SmallSearch::Windows,
+            small_max_cell_px: 4.0,
             threshold_window_frac: 0.04,
             threshold_offset: 10.0,
             threshold_min_std: 5.0,
@@ -252,8 +278,12 @@ impl DetectorConfig {
 
     /// The decimation factor actually used for an image of this size.
     pub fn effective_decimate(&self, width: u32, height: u32) -> u32 {
-        let d = self.decimate.max(1);
-        if d == 1 || width.min(height) < self.decimate_min_side || width.min(height) / d < 8 {
+        let d = match self.decimate {
+            0 if width as u64 * height as u64 <= self.full_res_max_px as u64 => 1,
+            0 => 2,
+            n => n,
+        };
+        if width.min(height) / d < 8 {
             1
         } else {
             d
@@ -269,12 +299,20 @@ mod tests {
     fn small_images_are_not_decimated() {
         let c = DetectorConfig::default();
         assert_eq!(c.effective_decimate(960, 720), 2);
+        assert_eq!(c.effective_decimate(4000, 3000), 2);
+        assert_eq!(c.effective_decimate(640, 480), 1);
         assert_eq!(c.effective_decimate(200, 150), 1);
         let one = DetectorConfig {
-            decimate: 0,
+            decimate: 1,
             ..Default::default()
         };
         assert_eq!(one.effective_decimate(960, 720), 1);
+        let three = DetectorConfig {
+            decimate: 3,
+            ..Default::default()
+        };
+        assert_eq!(three.effective_decimate(960, 720), 3);
+        assert_eq!(three.effective_decimate(30, 20), 1);
     }
 
     #[test]

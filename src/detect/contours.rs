@@ -43,12 +43,16 @@ pub struct ContourSet {
     pub borders: Vec<Border>,
     /// `children[i]` = number of borders whose parent is `i`.
     pub children: Vec<usize>,
+    /// Size of the binary image traced.
+    pub width: usize,
+    pub height: usize,
 }
 
 /// Reusable label image for [`find_contours_into`].
 #[derive(Debug, Default, Clone)]
 pub struct ContourScratch {
     labels: Vec<i32>,
+    dims: (usize, usize),
 }
 
 impl ContourSet {
@@ -104,15 +108,21 @@ pub fn find_contours(binary: &GrayImage) -> ContourSet {
 pub fn find_contours_into(binary: &GrayImage, scratch: &mut ContourScratch, set: &mut ContourSet) {
     set.clear();
     let (w, h) = (binary.width() as usize, binary.height() as usize);
+    (set.width, set.height) = (w, h);
     if w == 0 || h == 0 {
         return;
     }
     // Labels with a zero frame: index (y + 1) * stride + (x + 1).
     let stride = w + 2;
     let labels = &mut scratch.labels;
-    labels.clear();
-    labels.resize(stride * (h + 2), 0);
-    for (y, row) in binary.as_raw().chunks_exact(w).enumerate() {
+    if labels.len() != stride * (h + 2) || scratch.dims != (w, h) {
+        // The frame stays zero from here on: tracing only ever marks foreground pixels.
+        labels.clear();
+        labels.resize(stride * (h + 2), 0);
+        scratch.dims = (w, h);
+    }
+    let bin = binary.as_raw();
+    for (y, row) in bin.chunks_exact(w).enumerate() {
         let out = &mut labels[(y + 1) * stride + 1..][..w];
         for (o, &v) in out.iter_mut().zip(row) {
             *o = (v != 0) as i32;
@@ -126,8 +136,17 @@ pub fn find_contours_into(binary: &GrayImage, scratch: &mut ContourScratch, set:
     for y in 0..h {
         let mut lnbd: i32 = 1;
         let row0 = (y + 1) * stride + 1;
+        let brow = &bin[y * w..][..w];
         let mut x = 0;
         while x < w {
+            // Background never changes label: skip it eight pixels at a time.
+            if x + 8 <= w {
+                let chunk = u64::from_ne_bytes(brow[x..x + 8].try_into().expect("8 bytes"));
+                if chunk == 0 {
+                    x += 8;
+                    continue;
+                }
+            }
             let i = row0 + x;
             let v = labels[i];
             if v == 0 {

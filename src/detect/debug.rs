@@ -50,6 +50,7 @@ const GREEN: Rgb<u8> = Rgb([0, 220, 0]);
 const RED: Rgb<u8> = Rgb([230, 30, 30]);
 const ORANGE: Rgb<u8> = Rgb([255, 160, 0]);
 const BLUE: Rgb<u8> = Rgb([40, 120, 255]);
+const CYAN: Rgb<u8> = Rgb([0, 200, 220]);
 
 /// Named stage images of one frame: `1-gray`, `2-search`, `3-threshold`, `4-contours`,
 /// `5-candidates`, then `6-rectified-N` and `7-grid-N` per detection.
@@ -79,6 +80,17 @@ pub fn stage_images(
     }
     out.push(("4-contours".to_string(), cont.into()));
     let mut cand = gray_to_rgb(img);
+    for &[x0, y0, x1, y1] in &trace.windows {
+        let (a, b) = (
+            Vec2::new(x0 as f32, y0 as f32),
+            Vec2::new(x1 as f32, y1 as f32) - 1.0,
+        );
+        draw_quad(
+            &mut cand,
+            &[a, Vec2::new(b.x, a.y), b, Vec2::new(a.x, b.y)],
+            CYAN,
+        );
+    }
     for c in &trace.candidates {
         draw_quad(&mut cand, &c.rough, ORANGE);
         let col = if c.outcome.is_ok() { GREEN } else { RED };

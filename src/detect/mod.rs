@@ -3,7 +3,7 @@
 //!
 //! The pipeline, one module per stage (each timed, all parameters in [`DetectorConfig`]):
 //! 1. [`decimate`]: shrink the frame for the quad search (decoding stays at full resolution);
-//! 2. [`threshold`]: adaptive threshold from integral images, with a minimum local contrast;
+//! 2. [`threshold`]: adaptive threshold from running box sums, with a minimum local contrast;
 //! 3. [`contours`]: border following with hierarchy (children = white regions inside);
 //! 4. [`quad`]: quad candidates (split, Douglas–Peucker, convexity, size, shape, children);
 //! 5. [`refine`]: sub-pixel corners from line fits to each side's edge on the full image;
@@ -33,7 +33,7 @@ use std::time::{Duration, Instant};
 use glam::Vec2;
 use image::GrayImage;
 
-pub use config::DetectorConfig;
+pub use config::{DetectorConfig, SmallSearch};
 pub use decode::Reject;
 pub use homography::Homography;
 
@@ -100,6 +100,8 @@ pub struct StageTimes {
     pub refine: Duration,
     pub decode: Duration,
     pub merge: Duration,
+    /// The small-marker search (its threshold, contour and quad work is also in those stages).
+    pub small: Duration,
     pub total: Duration,
     /// Quad candidates tried.
     pub candidates: usize,
@@ -115,6 +117,7 @@ impl StageTimes {
         self.refine += o.refine;
         self.decode += o.decode;
         self.merge += o.merge;
+        self.small += o.small;
         self.total += o.total;
         self.candidates += o.candidates;
     }
@@ -123,7 +126,7 @@ impl StageTimes {
     pub fn summary(&self) -> String {
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
         format!(
-            "decimate {:.2}  threshold {:.2}  contours {:.2}  quads {:.2}  refine {:.2}  decode {:.2}  merge {:.2}  total {:.2} ms  ({} candidates)",
+            "decimate {:.2}  threshold {:.2}  contours {:.2}  quads {:.2}  refine {:.2}  decode {:.2}  merge {:.2}  (small search {:.2})  total {:.2} ms  ({} candidates)",
             ms(self.decimate),
             ms(self.threshold),
             ms(self.contours),
@@ -131,6 +134,7 @@ impl StageTimes {
             ms(self.refine),
             ms(self.decode),
             ms(self.merge),
+            ms(self.small),
             ms(self.total),
             self.candidates
         )
@@ -150,6 +154,8 @@ pub struct Trace {
     pub contours: Vec<Vec<(i32, i32)>>,
     /// Every candidate at full resolution with its refined corners and the outcome.
     pub candidates: Vec<Candidate>,
+    /// Full-resolution windows `[x0, y0, x1, y1)` searched again for small markers.
+    pub windows: Vec<[u32; 4]>,
 }
 
 /// One quad candidate and what became of it.
@@ -160,14 +166,25 @@ pub struct Candidate {
     pub outcome: Result<Detection, Reject>,
 }
 
+/// Buffers of one quad search (threshold, contours).
+#[derive(Debug, Default)]
+struct PassBuffers {
+    threshold: threshold::ThresholdScratch,
+    binary: GrayImage,
+    contour_scratch: contours::ContourScratch,
+    contours: contours::ContourSet,
+}
+
 /// Reusable buffers so that a detector in a video loop does not allocate whole frames.
 #[derive(Debug, Default)]
 pub struct Scratch {
     decimated: GrayImage,
-    integral: threshold::Integral,
-    binary: GrayImage,
-    contour_scratch: contours::ContourScratch,
-    contours: contours::ContourSet,
+    /// The search on the whole (decimated) frame.
+    main: PassBuffers,
+    /// The small-marker search (windows of the full-resolution frame, or all of it).
+    roi: PassBuffers,
+    roi_img: GrayImage,
+    blobs: Vec<[u32; 4]>,
     decode: decode::DecodeScratch,
 }
 
@@ -233,67 +250,6 @@ impl Detector {
             times.total = t_all.elapsed();
             return (Vec::new(), times);
         }
-
-        // 1. Decimate.
-        let t = Instant::now();
-        let d = cfg.effective_decimate(w, h);
-        if d > 1 {
-            decimate::decimate_into(img, d, &mut s.decimated);
-        }
-        let search: &GrayImage = if d > 1 { &s.decimated } else { img };
-        times.decimate = t.elapsed();
-
-        // 2. Threshold (and the optional Canny step).
-        let t = Instant::now();
-        let win =
-            threshold::window_size(search.width(), search.height(), cfg.threshold_window_frac);
-        threshold::adaptive_threshold_into(
-            search,
-            win,
-            cfg.threshold_offset,
-            cfg.threshold_min_std,
-            &mut s.integral,
-            &mut s.binary,
-        );
-        if cfg.canny {
-            s.binary = contours::canny_edges(&s.binary);
-        }
-        times.threshold = t.elapsed();
-
-        // 3. Contours.
-        let t = Instant::now();
-        contours::find_contours_into(&s.binary, &mut s.contour_scratch, &mut s.contours);
-        let set = &s.contours;
-        times.contours = t.elapsed();
-
-        // 4. Quads.
-        let t = Instant::now();
-        let df = d as f32;
-        let grid = cfg.grid;
-        let lim = quad::QuadLimits {
-            min_side: cfg.min_cell_px * (grid.rows.min(grid.cols) + 2) as f32 / df,
-            max_area: cfg.max_area_frac * (w as f32 / df) * (h as f32 / df),
-            max_side_ratio: cfg.max_side_ratio,
-            min_children: cfg.min_children,
-            children_min_cell_px: cfg.children_min_cell_px,
-            cells: (grid.rows.max(grid.cols) + 2) as f32,
-            epsilon_frac: cfg.polygon_epsilon_frac,
-            child_depth: if cfg.canny { 2 } else { 1 },
-        };
-        let quads = quad::quad_candidates(set, &lim);
-        times.quads = t.elapsed();
-        times.candidates = quads.len();
-        if let Some(tr) = trace.as_deref_mut() {
-            tr.decimate = d;
-            tr.search = search.clone();
-            tr.binary = s.binary.clone();
-            tr.contours = (0..set.borders.len())
-                .map(|i| set.points_of(i).iter().map(|p| (p.x, p.y)).collect())
-                .collect();
-        }
-
-        // 5–7. Refine, homography, decode: every candidate.
-        let max_cells = (grid.rows.max(grid.cols) + 2) as f32;
         let prm = decode::DecodeParams {
             patch_half_cells: cfg.patch_half_cells,
             patch_samples: cfg.patch_samples,
@@ -303,47 +259,113 @@ impl Detector {
             min_minority_cells: cfg.min_minority_cells,
             deblur_sigmas: cfg.deblur_sigmas.clone(),
         };
+        let Scratch {
+            decimated,
+            main,
+            roi,
+            roi_img,
+            decode: dec,
+            blobs,
+        } = s;
+
+        // 1. Decimate.
+        let t = Instant::now();
+        let d = cfg.effective_decimate(w, h);
+        if d > 1 {
+            decimate::decimate_into(img, d, decimated);
+        }
+        let search: &GrayImage = if d > 1 { decimated } else { img };
+        times.decimate = t.elapsed();
+
+        // 2–4. Threshold, contours, quads on the search image.
+        let win =
+            threshold::window_size(search.width(), search.height(), cfg.threshold_window_frac);
+        let quads = self.quads_in(search, d, win, main, &mut times);
+        if let Some(tr) = trace.as_deref_mut() {
+            tr.decimate = d;
+            tr.search = search.clone();
+            tr.binary = main.binary.clone();
+            tr.contours = (0..main.contours.borders.len())
+                .map(|i| {
+                    main.contours
+                        .points_of(i)
+                        .iter()
+                        .map(|p| (p.x, p.y))
+                        .collect()
+                })
+                .collect();
+        }
+        // 5–7. Refine, homography, decode: every candidate.
         let mut found = Vec::new();
         for q in &quads {
-            let t = Instant::now();
-            let rough = q.corners.map(|p| p * df);
-            let side = (0..4)
-                .map(|i| rough[i].distance(rough[(i + 1) % 4]))
-                .sum::<f32>()
-                / 4.0;
-            let cell = side / max_cells;
-            let mut refined = rough;
-            // First pass: far enough to cover the decimated contour's error, not much further
-            // (and never as far as the border's inner edge); second pass: close in.
-            let passes = [
-                (cfg.refine_search_cells * cell)
-                    .min(2.0 * df + 2.0)
-                    .max(df + 1.0),
-                (0.3 * cell).clamp(1.0, 3.0),
-            ];
-            for &search_px in passes.iter().take(cfg.refine_passes.clamp(1, 2)) {
-                let rp = refine::RefineParams {
-                    search: search_px,
-                    samples: cfg.refine_samples,
-                    min_inliers: cfg.refine_min_inliers,
-                };
-                refined = refine::refine_corners(img, &refined, &rp);
-            }
-            times.refine += t.elapsed();
+            let rough = q.corners.map(|p| p * d as f32);
+            self.try_candidate(img, rough, d, &prm, dec, &mut found, &mut times, &mut trace);
+        }
 
+        // The small-marker search: markers too small to survive decimation, looked for again at
+        // full resolution (see `SmallSearch`).
+        if d > 1 {
             let t = Instant::now();
-            let outcome = read_quad(img, &refined, grid, &prm, &mut s.decode);
-            times.decode += t.elapsed();
-            if let Ok(det) = &outcome {
-                found.push(det.clone());
+            match cfg.small_search {
+                SmallSearch::Off => {}
+                SmallSearch::Fallback | SmallSearch::Full => {
+                    if cfg.small_search == SmallSearch::Full || found.is_empty() {
+                        let full_win = threshold::window_size(w, h, cfg.threshold_window_frac);
+                        let qs = self.quads_in(img, 1, full_win, roi, &mut times);
+                        for q in &qs {
+                            self.try_candidate(
+                                img, q.corners, 1, &prm, dec, &mut found, &mut times, &mut trace,
+                            );
+                        }
+                    }
+                }
+                SmallSearch::Windows => {
+                    small_blobs(&main.contours, d, cfg, w, h, blobs);
+                    // Blobs that already gave a marker need no second look.
+                    blobs.retain(|b| {
+                        !found.iter().any(|det: &Detection| {
+                            let c = det.corners.iter().copied().sum::<Vec2>() / 4.0;
+                            c.x >= b[0] as f32
+                                && c.y >= b[1] as f32
+                                && c.x < b[2] as f32
+                                && c.y < b[3] as f32
+                        })
+                    });
+                    let cells = (cfg.grid.rows.max(cfg.grid.cols) + 2) as u32;
+                    for &[x0, y0, x1, y1] in blobs.iter() {
+                        // The blob with a margin of one cell and two pixels (its quiet zone and
+                        // the edge beyond), thresholded with a window as large as the marker:
+                        // the local mean then lies between its black and its white.
+                        let side = (x1 - x0).max(y1 - y0);
+                        let pad = side / cells + 3;
+                        let rx0 = x0.saturating_sub(pad);
+                        let ry0 = y0.saturating_sub(pad);
+                        let rx1 = (x1 + pad).min(w);
+                        let ry1 = (y1 + pad).min(h);
+                        crop_into(img, rx0, ry0, rx1 - rx0, ry1 - ry0, roi_img);
+                        let qs = self.quads_in(roi_img, 1, (side + 2 * pad) | 1, roi, &mut times);
+                        let origin = Vec2::new(rx0 as f32, ry0 as f32);
+                        for q in &qs {
+                            let c = q.corners.map(|p| p + origin);
+                            let m = c.iter().copied().sum::<Vec2>() / 4.0;
+                            if m.x < x0 as f32
+                                || m.y < y0 as f32
+                                || m.x >= x1 as f32
+                                || m.y >= y1 as f32
+                            {
+                                continue;
+                            }
+                            self.try_candidate(
+                                img, c, 1, &prm, dec, &mut found, &mut times, &mut trace,
+                            );
+                        }
+                        if let Some(tr) = trace.as_deref_mut() {
+                            tr.windows.push([rx0, ry0, rx1, ry1]);
+                        }
+                    }
+                }
             }
-            if let Some(tr) = trace.as_deref_mut() {
-                tr.candidates.push(Candidate {
-                    rough,
-                    refined,
-                    outcome,
-                });
-            }
+            times.small = t.elapsed();
         }
 
         // 8. Merge.
@@ -352,6 +374,194 @@ impl Detector {
         times.merge = t.elapsed();
         times.total = t_all.elapsed();
         (out, times)
+    }
+
+    /// Threshold, contours and quad candidates of one search image at decimation `d`.
+    fn quads_in(
+        &self,
+        search: &GrayImage,
+        d: u32,
+        win: u32,
+        b: &mut PassBuffers,
+        times: &mut StageTimes,
+    ) -> Vec<quad::Quad> {
+        let cfg = &self.cfg;
+        let t = Instant::now();
+        threshold::adaptive_threshold_into(
+            search,
+            win,
+            cfg.threshold_offset,
+            cfg.threshold_min_std,
+            &mut b.threshold,
+            &mut b.binary,
+        );
+        if cfg.canny {
+            b.binary = contours::canny_edges(&b.binary);
+        }
+        times.threshold += t.elapsed();
+
+        let t = Instant::now();
+        contours::find_contours_into(&b.binary, &mut b.contour_scratch, &mut b.contours);
+        times.contours += t.elapsed();
+
+        let t = Instant::now();
+        let df = d as f32;
+        let grid = cfg.grid;
+        let (sw, sh) = (search.width() as f32, search.height() as f32);
+        let lim = quad::QuadLimits {
+            min_side: cfg.min_cell_px * (grid.rows.min(grid.cols) + 2) as f32 / df,
+            max_area: cfg.max_area_frac * sw * sh,
+            max_side_ratio: cfg.max_side_ratio,
+            min_children: cfg.min_children,
+            children_min_cell_px: cfg.children_min_cell_px,
+            cells: (grid.rows.max(grid.cols) + 2) as f32,
+            epsilon_frac: cfg.polygon_epsilon_frac,
+            child_depth: if cfg.canny { 2 } else { 1 },
+        };
+        let quads = quad::quad_candidates(&b.contours, &lim);
+        times.quads += t.elapsed();
+        times.candidates += quads.len();
+        quads
+    }
+
+    /// Refines one rough quad (full-resolution coordinates, from a search at decimation `d`),
+    /// decodes it, and keeps what it gives.
+    #[allow(clippy::too_many_arguments)]
+    fn try_candidate(
+        &self,
+        img: &GrayImage,
+        rough: [Vec2; 4],
+        d: u32,
+        prm: &decode::DecodeParams,
+        dec: &mut decode::DecodeScratch,
+        found: &mut Vec<Detection>,
+        times: &mut StageTimes,
+        trace: &mut Option<&mut Trace>,
+    ) {
+        let cfg = &self.cfg;
+        let grid = cfg.grid;
+        let df = d as f32;
+        let t = Instant::now();
+        let max_cells = (grid.rows.max(grid.cols) + 2) as f32;
+        let side = (0..4)
+            .map(|i| rough[i].distance(rough[(i + 1) % 4]))
+            .sum::<f32>()
+            / 4.0;
+        let cell = side / max_cells;
+        let mut refined = rough;
+        // First pass: far enough to cover the decimated contour's error, not much further
+        // (and never as far as the border's inner edge); second pass: close in.
+        let passes = [
+            (cfg.refine_search_cells * cell)
+                .min(2.0 * df + 2.0)
+                .max(df + 1.0),
+            (0.3 * cell).clamp(1.0, 3.0),
+        ];
+        for &search_px in passes.iter().take(cfg.refine_passes.clamp(1, 2)) {
+            let rp = refine::RefineParams {
+                search: search_px,
+                // About one profile per pixel of the side's middle, at most refine_samples.
+                samples: cfg
+                    .refine_samples
+                    .min((0.8 * side).round().max(8.0) as usize),
+                min_inliers: cfg.refine_min_inliers,
+            };
+            refined = refine::refine_corners(img, &refined, &rp);
+        }
+        times.refine += t.elapsed();
+
+        let t = Instant::now();
+        let outcome = read_quad(img, &refined, grid, prm, dec);
+        times.decode += t.elapsed();
+        if let Ok(det) = &outcome {
+            found.push(det.clone());
+        }
+        if let Some(tr) = trace.as_deref_mut() {
+            tr.candidates.push(Candidate {
+                rough,
+                refined,
+                outcome,
+            });
+        }
+    }
+}
+
+/// Full-resolution boxes `[x0, y0, x1, y1)` around the dark regions of a decimated search whose
+/// size is that of a marker too small for the decimated search to read: between the smallest
+/// marker looked for and `small_max_cell_px` per cell.
+fn small_blobs(
+    set: &contours::ContourSet,
+    d: u32,
+    cfg: &DetectorConfig,
+    w: u32,
+    h: u32,
+    out: &mut Vec<[u32; 4]>,
+) {
+    out.clear();
+    let df = d as f32;
+    let g = cfg.grid;
+    let lo = cfg.min_cell_px * (g.rows.min(g.cols) + 2) as f32 / df;
+    let hi = cfg.small_max_cell_px * (g.rows.max(g.cols) + 2) as f32 / df;
+    for i in set.outer() {
+        let pts = set.points_of(i);
+        if (pts.len() as f32) < 2.0 * lo {
+            continue;
+        }
+        let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
+        for p in pts {
+            x0 = x0.min(p.x);
+            y0 = y0.min(p.y);
+            x1 = x1.max(p.x);
+            y1 = y1.max(p.y);
+        }
+        let (bw, bh) = ((x1 - x0 + 1) as f32, (y1 - y0 + 1) as f32);
+        let (small, big) = (bw.min(bh), bw.max(bh));
+        if small < 0.5 * lo || big > hi || big > cfg.max_side_ratio * small {
+            continue;
+        }
+        // A marker cut by the frame has no quiet zone to read; and a marker at any angle covers
+        // at least half its bounding box (lines and slivers cover much less). The polygon
+        // through the border's pixel centres loses about half a pixel all round, hence 0.3.
+        let (sw, sh) = (set.width as i32, set.height as i32);
+        if x0 <= 1 || y0 <= 1 || x1 + 2 >= sw || y1 + 2 >= sh {
+            continue;
+        }
+        if polygon_area(pts) < 0.3 * bw * bh {
+            continue;
+        }
+        // In full-resolution pixels, one search pixel of slack around.
+        let to_full = |v: i32| (v.max(0) as u32) * d;
+        out.push([
+            to_full(x0 - 1),
+            to_full(y0 - 1),
+            (to_full(x1 + 2)).min(w),
+            (to_full(y1 + 2)).min(h),
+        ]);
+    }
+}
+
+/// Area enclosed by a closed chain of pixel positions (shoelace).
+fn polygon_area(pts: &[imageproc::point::Point<i32>]) -> f32 {
+    let n = pts.len();
+    let mut a = 0i64;
+    for i in 0..n {
+        let (p, q) = (pts[i], pts[(i + 1) % n]);
+        a += p.x as i64 * q.y as i64 - q.x as i64 * p.y as i64;
+    }
+    (a.abs() as f32) / 2.0
+}
+
+/// Copies the `cw × ch` window at `(x0, y0)` of `src` into `dst` (resized as needed).
+fn crop_into(src: &GrayImage, x0: u32, y0: u32, cw: u32, ch: u32, dst: &mut GrayImage) {
+    if dst.dimensions() != (cw, ch) {
+        *dst = GrayImage::new(cw, ch);
+    }
+    let sw = src.width() as usize;
+    let s = src.as_raw();
+    let (x0, cw) = (x0 as usize, cw as usize);
+    for (r, row) in dst.chunks_exact_mut(cw.max(1)).enumerate() {
+        let from = (y0 as usize + r) * sw + x0;
+        row.copy_from_slice(&s[from..from + cw]);
     }
 }
 

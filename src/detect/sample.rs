@@ -12,8 +12,9 @@ pub fn bilinear(img: &GrayImage, x: f32, y: f32) -> f32 {
     }
     let fx = (x - 0.5).clamp(0.0, (w - 1) as f32);
     let fy = (y - 0.5).clamp(0.0, (h - 1) as f32);
-    let x0 = fx.floor() as i64;
-    let y0 = fy.floor() as i64;
+    // Non-negative after the clamp, so truncation is the floor (and much cheaper than floorf).
+    let x0 = fx as i64;
+    let y0 = fy as i64;
     let x1 = (x0 + 1).min(w - 1);
     let y1 = (y0 + 1).min(h - 1);
     let (ax, ay) = (fx - x0 as f32, fy - y0 as f32);

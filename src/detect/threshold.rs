@@ -1,80 +1,54 @@
-//! Stage 2: adaptive threshold from integral images.
+//! Stage 2: adaptive threshold from running box sums.
 //!
 //! A fixed threshold (the original system's 100) fails in dark and bright frames; a local mean
-//! follows the light. Box sums over a window cost O(1) per pixel from an integral image, and a
-//! second integral of squares gives the local standard deviation, so pixels in flat (only noisy)
-//! regions can be kept out of the foreground.
+//! follows the light. Box sums over a window cost O(1) per pixel: column sums of the window's rows
+//! are kept up to date as the window slides down (one row added, one dropped), and a prefix sum
+//! along each row turns them into box sums. A second set of sums of squares gives the local
+//! standard deviation, so pixels in flat (only noisy) regions can be kept out of the foreground.
+//! Nothing the size of the frame is allocated: the sums are a few rows long.
 
 use image::GrayImage;
 
 /// Pixel value of foreground (dark, marker-coloured) pixels in the binary image.
 pub const FOREGROUND: u8 = 255;
 
-/// Integral images of values and squared values, with a zero row and column in front.
+/// Reusable row buffers for [`adaptive_threshold_into`].
 #[derive(Debug, Default, Clone)]
-pub struct Integral {
-    width: usize,
-    height: usize,
-    sum: Vec<u32>,
-    /// Wraps for large images; box sums are still exact while a window holds < 2³² / 255² pixels.
-    sq: Vec<u32>,
-    /// Per-row column sums (scratch).
+pub struct ThresholdScratch {
+    /// Sum and sum of squares of each column over the window's rows.
+    col: Vec<u32>,
+    col_sq: Vec<u32>,
+    /// Prefix sums of those along the row (with a zero in front); wrapping, exact in differences
+    /// while a window holds fewer than 2³² / 255² pixels.
     cs: Vec<u32>,
     cq: Vec<u32>,
 }
 
-impl Integral {
-    /// Builds both integrals of `img`, reusing this struct's buffers.
-    pub fn compute(&mut self, img: &GrayImage) {
-        let (w, h) = (img.width() as usize, img.height() as usize);
-        self.width = w;
-        self.height = h;
-        let stride = w + 1;
-        let len = stride * (h + 1);
-        self.sum.clear();
-        self.sum.resize(len, 0);
-        self.sq.clear();
-        self.sq.resize(len, 0);
-        let px = img.as_raw();
-        for y in 0..h {
-            let row = &px[y * w..][..w];
-            let (prev, cur) = self.sum.split_at_mut((y + 1) * stride);
-            let prev = &prev[y * stride..];
-            let cur = &mut cur[..stride];
-            let (prev_q, cur_q) = self.sq.split_at_mut((y + 1) * stride);
-            let prev_q = &prev_q[y * stride..];
-            let cur_q = &mut cur_q[..stride];
-            let (mut rs, mut rq) = (0u32, 0u32);
-            for ((((&v, c), cq), p), pq) in row
-                .iter()
-                .zip(&mut cur[1..])
-                .zip(&mut cur_q[1..])
-                .zip(&prev[1..])
-                .zip(&prev_q[1..])
-            {
-                let v = v as u32;
-                rs += v;
-                rq = rq.wrapping_add(v * v);
-                *c = p.wrapping_add(rs);
-                *cq = pq.wrapping_add(rq);
-            }
+impl ThresholdScratch {
+    fn add_row(&mut self, row: &[u8]) {
+        for ((c, q), &v) in self.col.iter_mut().zip(self.col_sq.iter_mut()).zip(row) {
+            let v = v as u32;
+            *c += v;
+            *q += v * v;
         }
     }
-
-    /// Sum and sum of squares over `[x0, x1) × [y0, y1)` (bounds are clamped by the caller).
-    #[inline]
-    pub fn box_sums(&self, x0: usize, y0: usize, x1: usize, y1: usize) -> (u32, u32) {
-        let s = self.width + 1;
-        let (a, b, c, d) = (y0 * s + x0, y0 * s + x1, y1 * s + x0, y1 * s + x1);
-        let sum = self.sum[d]
-            .wrapping_sub(self.sum[b])
-            .wrapping_sub(self.sum[c])
-            .wrapping_add(self.sum[a]);
-        let sq = self.sq[d]
-            .wrapping_sub(self.sq[b])
-            .wrapping_sub(self.sq[c])
-            .wrapping_add(self.sq[a]);
-        (sum, sq)
+    fn sub_row(&mut self, row: &[u8]) {
+        for ((c, q), &v) in self.col.iter_mut().zip(self.col_sq.iter_mut()).zip(row) {
+            let v = v as u32;
+            *c -= v;
+            *q -= v * v;
+        }
+    }
+    fn prefix(&mut self) {
+        let (mut s, mut q) = (0u32, 0u32);
+        self.cs[0] = 0;
+        self.cq[0] = 0;
+        for (i, (&c, &cq)) in self.col.iter().zip(&self.col_sq).enumerate() {
+            s = s.wrapping_add(c);
+            q = q.wrapping_add(cq);
+            self.cs[i + 1] = s;
+            self.cq[i + 1] = q;
+        }
     }
 }
 
@@ -93,53 +67,56 @@ pub fn adaptive_threshold_into(
     window: u32,
     offset: f32,
     min_std: f32,
-    integral: &mut Integral,
+    scratch: &mut ThresholdScratch,
     out: &mut GrayImage,
 ) {
     let (w, h) = img.dimensions();
     if out.dimensions() != (w, h) {
         *out = GrayImage::new(w, h);
     }
-    out.fill(0);
+    let (wu, hu) = (w as usize, h as usize);
     if w < 3 || h < 3 {
+        out.fill(0);
         return;
     }
-    integral.compute(img);
-    let (wu, hu) = (w as usize, h as usize);
     let r = (window.max(3) / 2) as usize;
     let px = img.as_raw();
     let o = &mut **out;
+    // The frame is background; every inner pixel is written below.
+    o[..wu].fill(0);
+    o[(hu - 1) * wu..].fill(0);
     let off = offset.max(0.0);
     let min_var = min_std.max(0.0).powi(2);
-    let stride = wu + 1;
-    let Integral {
-        sum, sq, cs, cq, ..
-    } = integral;
-    cs.resize(stride, 0);
-    cq.resize(stride, 0);
+    let sc = scratch;
+    sc.col.clear();
+    sc.col.resize(wu, 0);
+    sc.col_sq.clear();
+    sc.col_sq.resize(wu, 0);
+    sc.cs.resize(wu + 1, 0);
+    sc.cq.resize(wu + 1, 0);
+    let row_of = |y: usize| &px[y * wu..][..wu];
+    // Window rows for output row 1: [0, min(h, r + 2)).
+    for y in 0..(r + 2).min(hu) {
+        sc.add_row(row_of(y));
+    }
     for y in 1..hu - 1 {
+        if y >= 2 {
+            // Rows y0..y1 with y0 = max(0, y − r), y1 = min(h, y + r + 1).
+            if y + r < hu {
+                sc.add_row(row_of(y + r));
+            }
+            if y > r {
+                sc.sub_row(row_of(y - r - 1));
+            }
+        }
+        sc.prefix();
         let y0 = y.saturating_sub(r);
         let y1 = (y + r + 1).min(hu);
-        // Column sums of the window's rows: box sums become differences of two entries.
-        for (((c, q), (t, b)), (tq, bq)) in cs
-            .iter_mut()
-            .zip(cq.iter_mut())
-            .zip(
-                sum[y0 * stride..][..stride]
-                    .iter()
-                    .zip(&sum[y1 * stride..][..stride]),
-            )
-            .zip(
-                sq[y0 * stride..][..stride]
-                    .iter()
-                    .zip(&sq[y1 * stride..][..stride]),
-            )
-        {
-            *c = b.wrapping_sub(*t);
-            *q = bq.wrapping_sub(*tq);
-        }
-        let row = &px[y * wu..][..wu];
+        let (cs, cq) = (&sc.cs, &sc.cq);
+        let row = row_of(y);
         let orow = &mut o[y * wu..][..wu];
+        orow[0] = 0;
+        orow[wu - 1] = 0;
         let rows_n = (y1 - y0) as i32;
         let judge = |x: usize, x0: usize, x1: usize| -> u8 {
             let n = rows_n * (x1 - x0) as i32;
@@ -185,7 +162,7 @@ pub fn adaptive_threshold(img: &GrayImage, window: u32, offset: f32, min_std: f3
         window,
         offset,
         min_std,
-        &mut Integral::default(),
+        &mut ThresholdScratch::default(),
         &mut out,
     );
     out
@@ -194,23 +171,6 @@ pub fn adaptive_threshold(img: &GrayImage, window: u32, offset: f32, min_std: f3
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn box_sums_match_brute_force() {
-        let img = GrayImage::from_fn(13, 9, |x, y| image::Luma([((x * 37 + y * 91) % 256) as u8]));
-        let mut ii = Integral::default();
-        ii.compute(&img);
-        let (x0, y0, x1, y1) = (2, 1, 11, 8);
-        let (mut s, mut q) = (0u32, 0u32);
-        for y in y0..y1 {
-            for x in x0..x1 {
-                let v = img.get_pixel(x as u32, y as u32).0[0] as u32;
-                s += v;
-                q += v * v;
-            }
-        }
-        assert_eq!(ii.box_sums(x0, y0, x1, y1), (s, q));
-    }
 
     #[test]
     fn dark_square_on_light_is_foreground_in_any_light_and_flat_noise_is_not() {

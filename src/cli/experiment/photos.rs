@@ -18,6 +18,9 @@ pub struct Args {
     /// Search decimation (overrides the settings; 0 = automatic).
     #[arg(long, value_name = "N")]
     decimate: Option<u32>,
+    /// Timed calls per photo (the median CPU time is reported).
+    #[arg(long, default_value_t = 5)]
+    repeat: usize,
     /// List every missed marker (id, size, pixels per cell, centre, what became of it).
     #[arg(long)]
     misses: bool,
@@ -52,10 +55,22 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             grid: photo.grid,
             ..base.clone()
         });
-        // Once to warm the buffers, then timed.
+        // Once to warm the buffers, then timed: the median CPU time of a few calls (wall clock
+        // where the CPU clock is missing).
         let _ = det.detect(&img);
         let (found, times) = det.detect_timed(&img);
-        let ms = times.total.as_secs_f64() * 1e3;
+        let mut runs: Vec<f64> = (0..a.repeat.max(1))
+            .map(|_| {
+                let t0 = hopdrone::experiment::thread_cpu_ns();
+                let (_, tm) = det.detect_timed(&img);
+                match (t0, hopdrone::experiment::thread_cpu_ns()) {
+                    (Some(a), Some(b)) => (b - a) as f64 / 1e6,
+                    _ => tm.total.as_secs_f64() * 1e3,
+                }
+            })
+            .collect();
+        runs.sort_by(f64::total_cmp);
+        let ms = runs[runs.len() / 2];
         total_ms += ms;
         stages.add(&times);
         let reads: Vec<Read> = found
@@ -143,6 +158,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             .map_or("-".to_string(), |e| format!("{e:.3} px")),
         total_ms
     );
+    println!("(times: median thread CPU time per photo; stage totals below are wall clock)");
     println!("stage totals: {}", stages.summary());
     Ok(ExitCode::SUCCESS)
 }
