@@ -6,7 +6,8 @@
 //!   distortion), with backgrounds, lighting, blur and noise, and the exact image position of
 //!   each marker's corners (the conventions are in its docs).
 //! - [`background`]: flat, clutter, a sheet of paper on a table, the television distractor, or
-//!   any image; [`effects`]: lighting, blur, noise, quantisation.
+//!   any image; [`effects`]: lighting, blur, noise, quantisation; [`realism`]: what a real camera
+//!   adds (defocus, motion blur, vignetting, shot and read noise, JPEG or H.264).
 //! - [`sheet`]: printable pages of several labelled markers (a mission's patterns).
 //!
 //! ```
@@ -35,6 +36,7 @@ pub mod effects;
 mod lens;
 pub mod marker;
 mod raster;
+pub mod realism;
 pub mod scene;
 pub mod sheet;
 
@@ -42,6 +44,7 @@ pub use background::Background;
 pub use effects::Lighting;
 pub use marker::{marker_image, marker_svg};
 pub use raster::{apply_homography, homography_from_points};
+pub use realism::{Compression, Realism};
 pub use scene::{
     render, Camera, CameraPose, MarkerPlacement, MarkerTruth, Pose, RenderedScene, Scene,
 };

@@ -31,6 +31,7 @@ use super::effects::{self, Lighting};
 use super::lens::LensMap;
 use super::marker::{layout_cell, layout_cells};
 use super::raster::{apply_homography, homography_from_points, Layer};
+use super::realism::Realism;
 use crate::grid::BitGrid;
 
 /// The camera: [`crate::camera::Camera`] (a pinhole with OpenCV's lens distortion). With a
@@ -318,6 +319,9 @@ pub struct Scene {
     pub seed: u64,
     /// Sub-samples per axis on edge pixels (1 = no anti-aliasing).
     pub antialias: u32,
+    /// What a real camera adds after the lighting (optics, sensor noise, compression); the
+    /// default adds nothing.
+    pub realism: Realism,
 }
 
 impl Default for Scene {
@@ -332,6 +336,7 @@ impl Default for Scene {
             blur_sigma: 0.0,
             seed: 0,
             antialias: 4,
+            realism: Realism::default(),
         }
     }
 }
@@ -368,6 +373,17 @@ impl Scene {
     pub fn blur(mut self, sigma: f32) -> Self {
         self.blur_sigma = sigma;
         self
+    }
+    /// The realistic camera effects to apply (see [`Realism`]).
+    pub fn realism(mut self, realism: Realism) -> Self {
+        self.realism = realism;
+        self
+    }
+    /// The Tello as it really is: its calibrated lens (with distortion) and [`Realism::tello`]
+    /// (sensor noise, slight defocus, vignetting, its H.264 stream).
+    pub fn realistic_tello(self) -> Self {
+        self.camera(crate::camera::Camera::tello_calibrated())
+            .realism(Realism::tello())
     }
     pub fn seed(mut self, seed: u64) -> Self {
         self.seed = seed;
@@ -648,9 +664,11 @@ pub fn render(scene: &Scene) -> RenderedScene {
     }
     scene.lighting.apply(&mut buf, w, h);
     effects::gaussian_blur(&mut buf, w, h, scene.blur_sigma);
+    scene.realism.apply_analog(&mut buf, w, h, scene.seed);
     effects::add_noise(&mut buf, scene.noise_sigma, scene.seed ^ 0x6e_6f69_7365);
     let image = GrayImage::from_raw(cam.width, cam.height, effects::quantize(&buf))
         .expect("buffer has width × height pixels");
+    let image = scene.realism.compress(image);
     RenderedScene {
         image,
         markers: truths,
