@@ -3,6 +3,7 @@
 //! Sizes are fractions of the image (or of the marker's cell) rather than pixels, so that one
 //! configuration serves a 320×240 thumbnail and a 960×720 Tello frame alike.
 
+use super::refine::EdgeEstimator;
 use crate::grid::GridSize;
 
 /// How markers too small for the decimated search are looked for (nothing to do when the frame
@@ -79,6 +80,8 @@ pub struct DetectorConfig {
     /// Stage 5. Edge points are searched along each side's normal up to this fraction of a cell
     /// on either side of the first estimate. Default 0.6.
     pub refine_search_cells: f32,
+    /// How each profile across a side locates the edge. Default `gradient`.
+    pub refine_edge: EdgeEstimator,
     /// Refinement passes: 1, or 2 to re-search close to the first pass's lines (a little more
     /// accurate under heavy blur, ~40 % more refinement time). Default 1.
     pub refine_passes: usize,
@@ -134,6 +137,7 @@ impl Default for DetectorConfig {
             min_children: 1,
             children_min_cell_px: 3.0,
             refine_search_cells: 0.6,
+            refine_edge: EdgeEstimator::Gradient,
             refine_passes: 1,
             refine_samples: 24,
             refine_min_inliers: 0.5,

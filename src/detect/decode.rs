@@ -27,6 +27,21 @@ pub struct DecodeParams {
     pub deblur_sigmas: Vec<f32>,
 }
 
+impl DecodeParams {
+    /// The decoding fields of a detector configuration.
+    pub fn from_config(cfg: &super::DetectorConfig) -> Self {
+        DecodeParams {
+            patch_half_cells: cfg.patch_half_cells,
+            patch_samples: cfg.patch_samples,
+            min_contrast: cfg.min_contrast,
+            min_margin: cfg.min_margin,
+            require_quiet_zone: cfg.require_quiet_zone,
+            min_minority_cells: cfg.min_minority_cells,
+            deblur_sigmas: cfg.deblur_sigmas.clone(),
+        }
+    }
+}
+
 /// Why a candidate was not taken for a marker.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Reject {
@@ -390,10 +405,25 @@ pub fn decode(
         best = match (best, r) {
             (Ok(a), Ok(b)) => Ok(if b.margin > a.margin { b } else { a }),
             (Ok(a), Err(_)) => Ok(a),
-            (Err(_), r) => r,
+            (Err(_), Ok(b)) => Ok(b),
+            (Err(a), Err(b)) => Err(if b.stage() > a.stage() { b } else { a }),
         };
     }
     best
+}
+
+impl Reject {
+    /// How far decoding got before this rejection (for reporting the most telling one).
+    fn stage(self) -> u8 {
+        match self {
+            Reject::Degenerate => 0,
+            Reject::LowContrast => 1,
+            Reject::BorderNotDark => 2,
+            Reject::QuietZoneNotLight => 3,
+            Reject::LowMargin => 4,
+            Reject::Uniform => 5,
+        }
+    }
 }
 
 /// Reads the cells of one (possibly deblurred) grid and checks that it is a marker.

@@ -250,15 +250,7 @@ impl Detector {
             times.total = t_all.elapsed();
             return (Vec::new(), times);
         }
-        let prm = decode::DecodeParams {
-            patch_half_cells: cfg.patch_half_cells,
-            patch_samples: cfg.patch_samples,
-            min_contrast: cfg.min_contrast,
-            min_margin: cfg.min_margin,
-            require_quiet_zone: cfg.require_quiet_zone,
-            min_minority_cells: cfg.min_minority_cells,
-            deblur_sigmas: cfg.deblur_sigmas.clone(),
-        };
+        let prm = decode::DecodeParams::from_config(cfg);
         let Scratch {
             decimated,
             main,
@@ -465,6 +457,7 @@ impl Detector {
                     .refine_samples
                     .min((0.8 * side).round().max(8.0) as usize),
                 min_inliers: cfg.refine_min_inliers,
+                estimator: cfg.refine_edge,
             };
             refined = refine::refine_corners(img, &refined, &rp);
         }

@@ -21,6 +21,21 @@ pub struct RefineParams {
     pub samples: usize,
     /// Minimum fraction of samples that must find an edge.
     pub min_inliers: f32,
+    pub estimator: EdgeEstimator,
+}
+
+/// How the edge's position is found on each profile across it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EdgeEstimator {
+    /// AprilTag 3's: the centroid of the squared dark-to-light gradient (differences across
+    /// ±1 px) over the whole search range. A neighbouring edge of the other sign (the border's
+    /// inner edge) weighs nothing.
+    Gradient,
+    /// The integrated "darkness" between the levels 2 px either side of the steepest step: exact
+    /// for an anti-aliased step with plateaus on both sides, biased when the border is thinner
+    /// than that (small markers).
+    Integral,
 }
 
 /// A line through `point` along unit `dir`.
@@ -68,7 +83,13 @@ pub fn fit_line(pts: &[Vec2]) -> Option<Line> {
 
 /// Position (in pixels along `normal` from `p`) of the strongest dark-to-light step within
 /// `±search`, with a parabolic sub-sample fit; `None` when there is no clear rising edge.
-pub fn edge_along_normal(img: &GrayImage, p: Vec2, normal: Vec2, search: f32) -> Option<f32> {
+pub fn edge_along_normal(
+    img: &GrayImage,
+    p: Vec2,
+    normal: Vec2,
+    search: f32,
+    estimator: EdgeEstimator,
+) -> Option<f32> {
     const STEP: f32 = 0.5;
     let n = ((search / STEP).ceil() as i32).clamp(1, 200);
     // Profile at s = k·STEP for k in −n−1 ..= n+1.
@@ -98,6 +119,20 @@ pub fn edge_along_normal(img: &GrayImage, p: Vec2, normal: Vec2, search: f32) ->
     // Need a real step: at least a quarter of the profile's range per pixel.
     if i == 0 || d < 0.25 * (hi - lo) {
         return None;
+    }
+    if estimator == EdgeEstimator::Gradient {
+        // AprilTag 3's estimator: the centroid of the squared rising gradient (over ±1 px).
+        let (mut mn, mut mc) = (0.0f32, 0.0f32);
+        for j in 2..len - 2 {
+            let g = prof[j + 2] - prof[j - 2];
+            if g <= 0.0 {
+                continue;
+            }
+            let wgt = g * g;
+            mn += wgt * (j as f32 - n as f32 - 1.0) * STEP;
+            mc += wgt;
+        }
+        return (mc > 0.0).then(|| mn / mc);
     }
     // Sub-pixel: integrate the "darkness" between the levels a little way either side of the
     // steepest step. A box-filtered (anti-aliased) step integrates to exactly its position, and a
@@ -136,7 +171,7 @@ pub fn side_edge_points(
     for k in 0..n {
         let f = 0.1 + 0.8 * (k as f32 + 0.5) / n as f32;
         let p = a.lerp(b, f);
-        if let Some(s) = edge_along_normal(img, p, outward, prm.search) {
+        if let Some(s) = edge_along_normal(img, p, outward, prm.search, prm.estimator) {
             out.push(p + outward * s);
         }
     }
@@ -239,6 +274,7 @@ mod tests {
             search: 3.0,
             samples: 24,
             min_inliers: 0.5,
+            estimator: EdgeEstimator::Gradient,
         };
         let r = refine_corners(&img, &rough, &prm);
         for i in 0..4 {
@@ -264,6 +300,7 @@ mod tests {
             search: 3.0,
             samples: 16,
             min_inliers: 0.5,
+            estimator: EdgeEstimator::Gradient,
         };
         let r = refine_corners(&img, &q, &prm);
         for i in 0..4 {

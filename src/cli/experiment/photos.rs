@@ -24,6 +24,10 @@ pub struct Args {
     /// List every missed marker (id, size, pixels per cell, centre, what became of it).
     #[arg(long)]
     misses: bool,
+    /// With --misses: also decode each missed marker at its true corners (is it the corners or
+    /// the reading that fails?).
+    #[arg(long)]
+    oracle: bool,
     /// With --misses: write each missed marker's nearest candidate, warped upright, here.
     #[arg(long, value_name = "DIR")]
     dump: Option<PathBuf>,
@@ -125,6 +129,27 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                         ),
                         Err(r) => format!("rejected {r:?}, corners {d:.2} px off"),
                     },
+                };
+                let what = if a.oracle {
+                    let mut q = m.corners;
+                    if hopdrone::detect::quad::signed_area2(&q) < 0.0 {
+                        q.reverse();
+                    }
+                    let cfg = det.config();
+                    let prm = hopdrone::detect::decode::DecodeParams::from_config(cfg);
+                    let r = hopdrone::detect::read_quad(
+                        &img,
+                        &q,
+                        cfg.grid,
+                        &prm,
+                        &mut Default::default(),
+                    );
+                    let ok = r
+                        .as_ref()
+                        .map(|d| (0..4).any(|k| d.bits == m.bits.rotated(k)));
+                    format!("{what}; at the true corners: {:?}", ok.map_err(|e| *e))
+                } else {
+                    what
                 };
                 println!(
                     "    missed id {:>3}  {:>5.1} px  {:.2} px/cell  at ({:.0}, {:.0}): {what}",
