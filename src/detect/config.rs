@@ -105,6 +105,11 @@ pub struct DetectorConfig {
     /// Require a white quiet zone just outside the black border (the marker format has ≥ 1 cell).
     /// It stops dark rectangles such as a television from being read. Default `true`.
     pub require_quiet_zone: bool,
+    /// Fraction of the quiet-zone cells that must read light; the rest (the darkest) may be
+    /// anything and are left out of the light level's fit. Default 0.9: a marker at the edge of
+    /// a box, or with a shadow across its white ring, keeps most of the ring; a television's
+    /// surroundings are dark all round.
+    pub quiet_min_light: f32,
     /// The rarer colour among the data cells must have at least this many cells: a plain dark
     /// rectangle (all black) or a picture frame (all white) is not a marker. Default 1.
     pub min_minority_cells: usize,
@@ -146,6 +151,7 @@ impl Default for DetectorConfig {
             min_contrast: 20.0,
             min_margin: 0.25,
             require_quiet_zone: true,
+            quiet_min_light: 0.9,
             min_minority_cells: 1,
             deblur_sigmas: vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65],
             merge_frac: 0.25,
@@ -210,7 +216,7 @@ impl DetectorConfig {
                 GridSize::MAX_SIDE
             ));
         }
-        let fields: [(&str, f32, f32, f32); 11] = [
+        let fields: [(&str, f32, f32, f32); 12] = [
             (
                 "threshold_window_frac",
                 self.threshold_window_frac,
@@ -226,6 +232,7 @@ impl DetectorConfig {
             ("refine_min_inliers", self.refine_min_inliers, 0.0, 1.0),
             ("patch_half_cells", self.patch_half_cells, 0.0, 0.5),
             ("min_margin", self.min_margin, 0.0, 1.0),
+            ("quiet_min_light", self.quiet_min_light, 0.0, 1.0),
             ("merge_frac", self.merge_frac, 0.0, 10.0),
         ];
         for (name, v, lo, hi) in fields {

@@ -23,6 +23,8 @@ pub struct DecodeParams {
     pub min_margin: f32,
     pub require_quiet_zone: bool,
     pub min_minority_cells: usize,
+    /// Fraction of the quiet-zone cells that must be light.
+    pub quiet_min_light: f32,
     /// Blurs to try undoing before reading, in cells (0 = as sampled).
     pub deblur_sigmas: Vec<f32>,
 }
@@ -37,6 +39,7 @@ impl DecodeParams {
             min_margin: cfg.min_margin,
             require_quiet_zone: cfg.require_quiet_zone,
             min_minority_cells: cfg.min_minority_cells,
+            quiet_min_light: cfg.quiet_min_light,
             deblur_sigmas: cfg.deblur_sigmas.clone(),
         }
     }
@@ -121,6 +124,8 @@ pub struct DecodeScratch {
     data: Vec<(f32, f32, f32)>,
     border: Vec<(f32, f32, f32)>,
     quiet: Vec<(f32, f32, f32)>,
+    /// The tentative data bits of the most certain pass.
+    bits: Vec<bool>,
 }
 
 /// A grey level varying linearly over the marker plane, `a + b·u + c·v`.
@@ -194,7 +199,7 @@ fn erf(x: f32) -> f32 {
 /// Weights `(w0, w1)` with which a cell and each of its two neighbours along one axis reach the
 /// cell's centre sample under a Gaussian blur of `sigma` cells (normalised so w0 + 2·w1 = 1).
 pub fn blur_weights(sigma: f32) -> (f32, f32) {
-    if !(sigma > 0.01) {
+    if sigma.is_nan() || sigma <= 0.01 {
         return (1.0, 0.0);
     }
     let k = 1.0 / (sigma * std::f32::consts::SQRT_2);
@@ -262,16 +267,23 @@ struct Layout {
     h: i32,
     gw: usize,
     gh: usize,
+    /// Image pixels per cell at the marker's centre, along its shorter axis.
+    cell_px: f32,
 }
 
+/// Smallest cell (pixels, shorter axis) on which some quiet-zone cells may be dark.
+const QUIET_SPARE_MIN_CELL_PX: f32 = 3.0;
+
 impl Layout {
-    fn new(size: GridSize) -> Layout {
-        let (w, h) = (size.cols as i32 + 2, size.rows as i32 + 2);
+    fn new(size: GridSize, h: &Homography) -> Layout {
+        let (w, hh) = (size.cols as i32 + 2, size.rows as i32 + 2);
+        let (_, jx, jy) = h.project_with_jacobian(w as f32 / 2.0, hh as f32 / 2.0);
         Layout {
             w,
-            h,
+            h: hh,
             gw: (w + 4) as usize,
-            gh: (h + 4) as usize,
+            gh: (hh + 4) as usize,
+            cell_px: jx.length().min(jy.length()),
         }
     }
     #[inline]
@@ -323,7 +335,7 @@ pub fn decode(
     prm: &DecodeParams,
     s: &mut DecodeScratch,
 ) -> Result<Decoded, Reject> {
-    let lay = Layout::new(size);
+    let lay = Layout::new(size, h);
     let (gw, gh) = (lay.gw, lay.gh);
     s.grid.clear();
     s.grid.resize(gw * gh, 0.0);
@@ -362,9 +374,18 @@ pub fn decode(
     }
     if !prm.require_quiet_zone {
         let DecodeScratch {
-            grid, data, border, ..
+            grid,
+            data,
+            border,
+            quiet,
+            ..
         } = s;
-        return judge(grid, lay, size, prm, false, data, border, &mut Vec::new());
+        let cells = Cells {
+            data,
+            border,
+            quiet,
+        };
+        return judge(grid, lay, size, prm, false, cells).0;
     }
     for r in -2..hgt + 2 {
         for c in -2..w + 2 {
@@ -380,36 +401,191 @@ pub fn decode(
     } else {
         &prm.deblur_sigmas
     };
+    // The tentative reading of the most certain pass that got as far as the cells, for the
+    // anisotropic second look below.
+    let mut tentative: Option<(f32, Plane, Plane)> = None;
     for &sigma in sigmas {
-        s.work.clear();
-        s.work.extend_from_slice(&s.grid);
         let wt = blur_weights(sigma);
-        if wt.1 > 0.0 {
-            for r in 0..gh {
-                unblur_line(&mut s.work, r * gw, 1, gw, wt, &mut s.tmp);
-            }
-            for c in 1..gw - 1 {
-                unblur_line(&mut s.work, c, gw, gh, wt, &mut s.tmp);
-            }
-        }
-        let r = judge(
+        unblur_grid(&s.grid, &mut s.work, lay, (wt, wt), &mut s.tmp);
+        let (r, reached) = judge(
             &s.work,
             lay,
             size,
             prm,
             true,
-            &mut s.data,
-            &mut s.border,
-            &mut s.quiet,
+            cells_of(&mut s.data, &mut s.border, &mut s.quiet),
         );
-        best = match (best, r) {
-            (Ok(a), Ok(b)) => Ok(if b.margin > a.margin { b } else { a }),
-            (Ok(a), Err(_)) => Ok(a),
-            (Err(_), Ok(b)) => Ok(b),
-            (Err(a), Err(b)) => Err(if b.stage() > a.stage() { b } else { a }),
-        };
+        if let Some((m, d, l)) = reached {
+            if tentative.is_none_or(|t| m > t.0) {
+                tentative = Some((m, d, l));
+                s.bits.clear();
+                s.bits.extend(
+                    s.data
+                        .iter()
+                        .map(|e| e.2 > 0.5 * (d.at(e.0, e.1) + l.at(e.0, e.1))),
+                );
+            }
+        }
+        best = better(best, r);
+    }
+    // Blur differs along the marker's two axes (motion, astigmatism, a tilt): with the
+    // tentative bits every cell's colour is known, so the pair of blurs that best predicts the
+    // sampled grid can be found, undone, and the cells read once more.
+    if let (Err(Reject::LowMargin), Some((_, dark, light))) = (&best, tentative) {
+        if let Some((su, sv)) =
+            fit_axis_blurs(&s.grid, lay, &s.bits, dark, light, sigmas, &mut s.work)
+        {
+            if su != sv {
+                let (wu, wv) = (blur_weights(su), blur_weights(sv));
+                unblur_grid(&s.grid, &mut s.work, lay, (wu, wv), &mut s.tmp);
+                let cells = cells_of(&mut s.data, &mut s.border, &mut s.quiet);
+                let (r, _) = judge(&s.work, lay, size, prm, true, cells);
+                best = better(best, r);
+            }
+        }
     }
     best
+}
+
+/// The data, border and quiet-zone buffers, for [`judge`].
+fn cells_of<'a>(
+    data: &'a mut Vec<(f32, f32, f32)>,
+    border: &'a mut Vec<(f32, f32, f32)>,
+    quiet: &'a mut Vec<(f32, f32, f32)>,
+) -> Cells<'a> {
+    Cells {
+        data,
+        border,
+        quiet,
+    }
+}
+
+/// The better of two readings: a success over a failure, the higher margin of two successes,
+/// and of two failures the one that got further.
+fn better(a: Result<Decoded, Reject>, b: Result<Decoded, Reject>) -> Result<Decoded, Reject> {
+    match (a, b) {
+        (Ok(a), Ok(b)) => Ok(if b.margin > a.margin { b } else { a }),
+        (Ok(a), Err(_)) => Ok(a),
+        (Err(_), Ok(b)) => Ok(b),
+        (Err(a), Err(b)) => Err(if b.stage() > a.stage() { b } else { a }),
+    }
+}
+
+/// `grid` deblurred into `out`: rows by the three-tap blur `w.0` (along the marker's x), then
+/// columns by `w.1`, the outer ring as boundary.
+fn unblur_grid(
+    grid: &[f32],
+    out: &mut Vec<f32>,
+    lay: Layout,
+    w: ((f32, f32), (f32, f32)),
+    tmp: &mut [f32],
+) {
+    let (gw, gh) = (lay.gw, lay.gh);
+    out.clear();
+    out.extend_from_slice(grid);
+    if w.0 .1 > 0.0 {
+        for r in 0..gh {
+            unblur_line(out, r * gw, 1, gw, w.0, tmp);
+        }
+    }
+    if w.1 .1 > 0.0 {
+        for c in 1..gw - 1 {
+            unblur_line(out, c, gw, gh, w.1, tmp);
+        }
+    }
+}
+
+/// The blurs along x and y (from `sigmas`) under which the tentative reading (data `bits`,
+/// black border, white quiet zone, the outer ring as sampled) best predicts the sampled grid,
+/// each candidate's grey levels fitted by least squares. `None` when nothing fits.
+fn fit_axis_blurs(
+    grid: &[f32],
+    lay: Layout,
+    bits: &[bool],
+    dark: Plane,
+    light: Plane,
+    sigmas: &[f32],
+    work: &mut Vec<f32>,
+) -> Option<(f32, f32)> {
+    let (gw, gh) = (lay.gw, lay.gh);
+    let (w, h) = (lay.w, lay.h);
+    // The template: 0 black, 1 white; the outer ring from its samples, normalised and clamped.
+    let mut t = vec![0f32; gw * gh];
+    let mut k = 0;
+    for r in -2..h + 2 {
+        for c in -2..w + 2 {
+            let i = lay.idx(c, r);
+            t[i] = if r == -2 || c == -2 || r == h + 1 || c == w + 1 {
+                let (u, v) = (c as f32 + 0.5, r as f32 + 0.5);
+                let (d, l) = (dark.at(u, v), light.at(u, v));
+                ((grid[i] - d) / (l - d).max(1e-3)).clamp(0.0, 1.0)
+            } else if lay.is_quiet(c, r) {
+                1.0
+            } else if lay.is_border(c, r) {
+                0.0
+            } else {
+                let b = bits.get(k).copied().unwrap_or(false);
+                k += 1;
+                b as u8 as f32
+            };
+        }
+    }
+    let mut best: Option<(f32, f32, f32)> = None;
+    for &su in sigmas {
+        for &sv in sigmas {
+            let (wu, wv) = (blur_weights(su), blur_weights(sv));
+            // Blur the template along x then y.
+            work.clear();
+            work.extend_from_slice(&t);
+            for (out, src) in work.chunks_exact_mut(gw).zip(t.chunks_exact(gw)) {
+                for (c, o) in out.iter_mut().enumerate().take(gw - 1).skip(1) {
+                    *o = wu.1 * (src[c - 1] + src[c + 1]) + wu.0 * src[c];
+                }
+            }
+            let xb = work.clone();
+            for c in 1..gw - 1 {
+                for r in 1..gh - 1 {
+                    let i = r * gw + c;
+                    work[i] = wv.1 * (xb[i - gw] + xb[i + gw]) + wv.0 * xb[i];
+                }
+            }
+            // Least-squares grey levels a + b·p over the quiet zone and everything inside.
+            let (mut n, mut sp, mut sg, mut spp, mut spg, mut sgg) =
+                (0f64, 0f64, 0f64, 0f64, 0f64, 0f64);
+            for r in -1..=h {
+                for c in -1..=w {
+                    let i = lay.idx(c, r);
+                    let (p, g) = (work[i] as f64, grid[i] as f64);
+                    n += 1.0;
+                    sp += p;
+                    sg += g;
+                    spp += p * p;
+                    spg += p * g;
+                    sgg += g * g;
+                }
+            }
+            let var_p = spp - sp * sp / n;
+            if var_p <= 1e-9 {
+                continue;
+            }
+            let cov = spg - sp * sg / n;
+            let res = (sgg - sg * sg / n - cov * cov / var_p) as f32;
+            if cov > 0.0 && best.is_none_or(|b| res < b.0) {
+                best = Some((res, su, sv));
+            }
+        }
+    }
+    best.map(|b| (b.1, b.2))
+}
+
+/// How far [`judge`] got: the margin and the dark and light levels, once it reached the cells.
+type Reached = Option<(f32, Plane, Plane)>;
+
+/// The cell buffers [`judge`] fills.
+struct Cells<'a> {
+    data: &'a mut Vec<(f32, f32, f32)>,
+    border: &'a mut Vec<(f32, f32, f32)>,
+    quiet: &'a mut Vec<(f32, f32, f32)>,
 }
 
 impl Reject {
@@ -427,26 +603,46 @@ impl Reject {
 }
 
 /// Reads the cells of one (possibly deblurred) grid and checks that it is a marker.
-#[allow(clippy::too_many_arguments)]
+///
+/// Besides the outcome, when the cells were reached: the margin and the dark and light levels
+/// (the data cells are then in `cells.data`).
 fn judge(
     g: &[f32],
     lay: Layout,
     size: GridSize,
     prm: &DecodeParams,
     quiet_zone: bool,
-    data: &mut Vec<(f32, f32, f32)>,
-    border: &mut Vec<(f32, f32, f32)>,
-    quiet: &mut Vec<(f32, f32, f32)>,
-) -> Result<Decoded, Reject> {
+    cells: Cells<'_>,
+) -> (Result<Decoded, Reject>, Reached) {
+    let Cells {
+        data,
+        border,
+        quiet,
+    } = cells;
     let (w, hgt) = (lay.w, lay.h);
     let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
     lay.collect(g, border, |c, r| lay.is_border(c, r));
     lay.collect(g, data, |c, r| c >= 1 && r >= 1 && c < w - 1 && r < hgt - 1);
     let min = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::INFINITY, f32::min);
     let max = |v: &[(f32, f32, f32)]| v.iter().map(|p| p.2).fold(f32::NEG_INFINITY, f32::max);
+    // Quiet-zone cells allowed to be dark: a marker at the edge of a box or a sheet, or partly
+    // shadowed, keeps most of its white ring but not all of it. Not on markers of under
+    // `QUIET_SPARE_MIN_CELL_PX` per cell, where a dark quiet cell more likely means corners a
+    // fraction of a cell off than a white ring cut short.
+    let spare = if lay.cell_px >= QUIET_SPARE_MIN_CELL_PX {
+        ((1.0 - prm.quiet_min_light.clamp(0.0, 1.0)) * (2 * (w + hgt) + 4) as f32) as usize
+    } else {
+        0
+    };
     let (dark, light) = if quiet_zone {
         lay.collect(g, quiet, |c, r| lay.is_quiet(c, r));
-        (Plane::fit(border), Plane::fit(quiet))
+        let mut light = Plane::fit(quiet);
+        if spare > 0 {
+            // Fit again without the cells furthest below the first fit.
+            quiet.sort_by(|a, b| (a.2 - light.at(a.0, a.1)).total_cmp(&(b.2 - light.at(b.0, b.1))));
+            light = Plane::fit(&quiet[spare..]);
+        }
+        (Plane::fit(border), light)
     } else {
         quiet.clear();
         let flat = |a: f32| Plane { a, b: 0.0, c: 0.0 };
@@ -455,11 +651,14 @@ fn judge(
     let contrast = light.at(cu, cv) - dark.at(cu, cv);
     if contrast.is_nan() || contrast < prm.min_contrast.max(1e-3) {
         // A "border" as light as what surrounds it is the white-sheet case.
-        return Err(if contrast <= -prm.min_contrast {
-            Reject::BorderNotDark
-        } else {
-            Reject::LowContrast
-        });
+        return (
+            Err(if contrast <= -prm.min_contrast {
+                Reject::BorderNotDark
+            } else {
+                Reject::LowContrast
+            }),
+            None,
+        );
     }
     // Signed certainty of one cell: +1 at the light level, −1 at the dark level.
     let score = |&(u, v, m): &(f32, f32, f32)| {
@@ -471,14 +670,19 @@ fn judge(
     for e in border.iter() {
         let z = score(e);
         if z >= 0.0 {
-            return Err(Reject::BorderNotDark);
+            return (Err(Reject::BorderNotDark), None);
         }
         margin = margin.min(-z);
     }
+    let mut spent = 0;
     for e in quiet.iter() {
         let z = score(e);
+        if z <= prm.min_margin && spent < spare {
+            spent += 1;
+            continue;
+        }
         if z <= 0.0 {
-            return Err(Reject::QuietZoneNotLight);
+            return (Err(Reject::QuietZoneNotLight), None);
         }
         margin = margin.min(z);
     }
@@ -488,21 +692,25 @@ fn judge(
         margin = margin.min(z.abs());
         bits.push(z > 0.0);
     }
+    let reached = Some((margin, dark, light));
     if margin < prm.min_margin {
-        return Err(Reject::LowMargin);
+        return (Err(Reject::LowMargin), reached);
     }
     let white = bits.iter().filter(|&&b| b).count();
     if white.min(bits.len() - white) < prm.min_minority_cells {
-        return Err(Reject::Uniform);
+        return (Err(Reject::Uniform), reached);
     }
     let bits = BitGrid::new(size, bits).expect("data vector has rows×cols cells");
     let thr = 0.5 * (dark.at(cu, cv) + light.at(cu, cv));
-    Ok(Decoded {
-        bits,
-        margin,
-        contrast: contrast / 255.0,
-        threshold: thr,
-    })
+    (
+        Ok(Decoded {
+            bits,
+            margin,
+            contrast: contrast / 255.0,
+            threshold: thr,
+        }),
+        reached,
+    )
 }
 
 #[cfg(test)]
@@ -518,6 +726,7 @@ mod tests {
             min_margin: 0.25,
             require_quiet_zone: true,
             min_minority_cells: 1,
+            quiet_min_light: 1.0,
             deblur_sigmas: vec![0.0],
         }
     }

@@ -439,19 +439,20 @@ impl Detector {
             .map(|i| rough[i].distance(rough[(i + 1) % 4]))
             .sum::<f32>()
             / 4.0;
-        let cell = side / max_cells;
         let mut refined = rough;
         // First pass: far enough to cover the decimated contour's error, not much further
-        // (and never as far as the border's inner edge); second pass: close in.
+        // (and never as far as the border's inner edge: a fraction of the cell measured across
+        // each side, which a steep tilt makes much smaller than along it); second pass: close in.
         let passes = [
-            (cfg.refine_search_cells * cell)
-                .min(2.0 * df + 2.0)
-                .max(df + 1.0),
-            (0.3 * cell).clamp(1.0, 3.0),
+            (cfg.refine_search_cells, df + 1.0, 2.0 * df + 2.0),
+            (0.3, 1.0, 3.0),
         ];
-        for &search_px in passes.iter().take(cfg.refine_passes.clamp(1, 2)) {
+        for &(cells_frac, min_px, max_px) in passes.iter().take(cfg.refine_passes.clamp(1, 2)) {
             let rp = refine::RefineParams {
-                search: search_px,
+                search_cells: cells_frac,
+                min_px,
+                max_px,
+                cells: max_cells,
                 // About one profile per pixel of the side's middle, at most refine_samples.
                 samples: cfg
                     .refine_samples

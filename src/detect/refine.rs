@@ -15,8 +15,14 @@ use super::sample::bilinear;
 /// [`DetectorConfig`](super::DetectorConfig)).
 #[derive(Debug, Clone, Copy)]
 pub struct RefineParams {
-    /// Search half-range along the normal, in pixels.
-    pub search: f32,
+    /// Search half-range along each side's normal, as a fraction of the cell measured across
+    /// that side (the quad's extent perpendicular to it over `cells`), clamped to
+    /// `min_px ..= max_px`.
+    pub search_cells: f32,
+    pub min_px: f32,
+    pub max_px: f32,
+    /// Cells across the marker, border included.
+    pub cells: f32,
     /// Edge samples per side.
     pub samples: usize,
     /// Minimum fraction of samples that must find an edge.
@@ -158,6 +164,7 @@ pub fn side_edge_points(
     img: &GrayImage,
     a: Vec2,
     b: Vec2,
+    search: f32,
     prm: &RefineParams,
     out: &mut Vec<Vec2>,
 ) {
@@ -171,7 +178,7 @@ pub fn side_edge_points(
     for k in 0..n {
         let f = 0.1 + 0.8 * (k as f32 + 0.5) / n as f32;
         let p = a.lerp(b, f);
-        if let Some(s) = edge_along_normal(img, p, outward, prm.search, prm.estimator) {
+        if let Some(s) = edge_along_normal(img, p, outward, search, prm.estimator) {
             out.push(p + outward * s);
         }
     }
@@ -206,9 +213,17 @@ pub fn refine_corners(img: &GrayImage, q: &[Vec2; 4], prm: &RefineParams) -> [Ve
         point: Vec2::ZERO,
         dir: Vec2::X,
     }; 4];
+    let mut max_search = 0.0f32;
     for i in 0..4 {
         let (a, b) = (q[i], q[(i + 1) % 4]);
-        side_edge_points(img, a, b, prm, &mut pts);
+        // The marker's extent across this side: from its line to the opposite side's midpoint.
+        let n = (b - a).normalize_or_zero().perp();
+        let across = (0.5 * (q[(i + 2) % 4] + q[(i + 3) % 4]) - a).dot(n).abs();
+        let search = (prm.search_cells * across / prm.cells.max(1.0))
+            .min(prm.max_px)
+            .max(prm.min_px);
+        max_search = max_search.max(search);
+        side_edge_points(img, a, b, search, prm, &mut pts);
         let need = ((prm.samples as f32 * prm.min_inliers).ceil() as usize).max(2);
         let fitted = if pts.len() >= need {
             fit_robust(&mut pts).filter(|_| pts.len() >= need)
@@ -224,7 +239,7 @@ pub fn refine_corners(img: &GrayImage, q: &[Vec2; 4], prm: &RefineParams) -> [Ve
     for i in 0..4 {
         // Corner i is where side i−1 ends and side i starts.
         if let Some(p) = lines[(i + 3) % 4].intersect(&lines[i]) {
-            if p.distance(q[i]) <= 3.0 * prm.search + 2.0 {
+            if p.distance(q[i]) <= 3.0 * max_search + 2.0 {
                 out[i] = p;
             }
         }
@@ -271,7 +286,10 @@ mod tests {
             truth[3] + Vec2::new(1.8, -0.9),
         ];
         let prm = RefineParams {
-            search: 3.0,
+            search_cells: 1.0,
+            min_px: 3.0,
+            max_px: 3.0,
+            cells: 12.0,
             samples: 24,
             min_inliers: 0.5,
             estimator: EdgeEstimator::Gradient,
@@ -297,7 +315,10 @@ mod tests {
             Vec2::new(10.0, 40.0),
         ];
         let prm = RefineParams {
-            search: 3.0,
+            search_cells: 1.0,
+            min_px: 3.0,
+            max_px: 3.0,
+            cells: 12.0,
             samples: 16,
             min_inliers: 0.5,
             estimator: EdgeEstimator::Gradient,

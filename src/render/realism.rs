@@ -160,7 +160,7 @@ impl Realism {
 /// the area of the disc over that pixel (16×16 sub-samples), so sub-pixel radii blur too. Radii
 /// under 0.1 px do nothing; edges are clamped.
 pub fn defocus(buf: &mut [f32], w: usize, h: usize, r: f32) {
-    if !(r >= 0.1) || w == 0 || h == 0 {
+    if r.is_nan() || r < 0.1 || w == 0 || h == 0 {
         return;
     }
     let r = r.min(50.0);
@@ -206,7 +206,7 @@ pub fn defocus(buf: &mut [f32], w: usize, h: usize, r: f32) {
 /// mean of bilinear samples one pixel apart (at least two) along it. Lengths under 0.5 px do
 /// nothing; edges are clamped.
 pub fn motion_blur(buf: &mut [f32], w: usize, h: usize, len: f32, deg: f32) {
-    if !(len >= 0.5) || w == 0 || h == 0 {
+    if len.is_nan() || len < 0.5 || w == 0 || h == 0 {
         return;
     }
     let n = (len.ceil() as usize + 1).max(2);
@@ -242,7 +242,7 @@ pub fn motion_blur(buf: &mut [f32], w: usize, h: usize, len: f32, deg: f32) {
 
 /// Darkens towards the corners: gain `1 − v·(d / d_corner)²`.
 pub fn vignette(buf: &mut [f32], w: usize, h: usize, v: f32) {
-    if !(v > 0.0) || w == 0 {
+    if v.is_nan() || v <= 0.0 || w == 0 {
         return;
     }
     let (cx, cy) = (w as f32 / 2.0, h as f32 / 2.0);
@@ -260,7 +260,7 @@ pub fn vignette(buf: &mut [f32], w: usize, h: usize, v: f32) {
 /// electrons, whose count varies by its square root, plus `read` electrons of read noise; the
 /// auto-exposure gain turns electrons back into grey levels. `full_well ≤ 0` does nothing.
 pub fn sensor_noise(buf: &mut [f32], light: f32, full_well: f32, read: f32, seed: u64) {
-    if !(full_well > 0.0) || !(light > 0.0) {
+    if full_well.is_nan() || full_well <= 0.0 || light.is_nan() || light <= 0.0 {
         return;
     }
     let e_per_level = full_well * light / 255.0;
