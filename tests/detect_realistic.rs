@@ -1,15 +1,262 @@
 //! The detector through the realistic camera (`render::realism`): sensor noise that grows as the
 //! light falls, defocus, motion blur, vignetting, lens distortion, and JPEG or the Tello's H.264.
+//! Small markers (2 to 3 px per cell, the border included) in frames from 320×240 to 4000×3000.
 
 mod common_detect;
 
 use common_detect::*;
-use glam::Vec2;
-use hopdrone::detect::{Detector, DetectorConfig};
+use hopdrone::detect::{Detection, Detector, DetectorConfig, SmallSearch};
 use hopdrone::render::background::Background;
-use hopdrone::render::scene::{MarkerPlacement, Scene};
-use hopdrone::render::{Compression, Realism};
+use hopdrone::render::scene::{Camera, MarkerPlacement, RenderedScene, Scene};
+use hopdrone::render::Realism;
 use hopdrone::GridSize;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// A `w×h` frame (the Tello's field of view) with `n` markers of `grid` at `ppc` to 1.1·`ppc`
+/// pixels per cell in the image (mean side over cells), turned by up to 30° about either axis and any roll, on clutter, seen through
+/// `realism` with Gaussian blur `blur` px on top.
+pub fn small_scene(
+    w: u32,
+    h: u32,
+    grid: GridSize,
+    ppc: f32,
+    n: usize,
+    blur: f32,
+    realism: Realism,
+    seed: u64,
+) -> RenderedScene {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let cam = Camera::tello_scaled(w, h);
+    let cells = (grid.cols + 2) as f64;
+    let mut scene = Scene::new()
+        .camera(cam)
+        .background(Background::clutter())
+        .blur(blur)
+        .realism(realism)
+        .seed(seed);
+    // One marker per cell of a loose grid over the frame, so that they never overlap.
+    let cols = (n as f64).sqrt().ceil() as usize;
+    let rows = n.div_ceil(cols);
+    for i in 0..n {
+        let target = ppc as f64 * rng.random_range(1.0..1.1);
+        let (gx, gy) = ((i % cols) as f64 + 0.5, (i / cols) as f64 + 0.5);
+        let px = (gx / cols as f64 - 0.5) * w as f64 * 0.8
+            + rng.random_range(-0.05..0.05) * w as f64 / cols as f64;
+        let py = (gy / rows as f64 - 0.5) * h as f64 * 0.8
+            + rng.random_range(-0.05..0.05) * h as f64 / rows as f64;
+        let angles = (
+            rng.random_range(-30.0..30.0),
+            rng.random_range(-30.0..30.0),
+            rng.random_range(0.0..360.0),
+        );
+        let g = random_grid(grid, seed * 31 + i as u64);
+        let place = |d: f64| {
+            MarkerPlacement::at_distance(g.clone(), 0.2, d)
+                .angles(angles.0, angles.1, angles.2)
+                .offset(px * d / cam.fx, py * d / cam.fy)
+        };
+        // Distance for the wanted size in the image (the tilt shortens the sides), by two
+        // corrections of a first guess.
+        let mut d = cam.fx * 0.2 / (target * cells);
+        for _ in 0..2 {
+            let t = Scene::new().camera(cam).marker(place(d)).truths();
+            d *= t[0].px_per_cell as f64 / target;
+        }
+        scene = scene.marker(place(d));
+    }
+    scene.render()
+}
+
+/// Markers visible, markers read exactly (bits and corners within 1.5 px... of a cell), and
+/// detections matching no marker.
+pub fn count(dets: &[Detection], r: &RenderedScene) -> (usize, usize, usize) {
+    let visible: Vec<_> = r.markers.iter().filter(|t| t.visible).collect();
+    let read = visible
+        .iter()
+        .filter(|t| {
+            dets.iter()
+                .any(|d| compare(d, t).is_some_and(|(_, e)| e < 0.5 * t.px_per_cell))
+        })
+        .count();
+    let wrong = dets
+        .iter()
+        .filter(|d| !visible.iter().any(|t| compare(d, t).is_some()))
+        .count();
+    (visible.len(), read, wrong)
+}
+
+/// The sensor alone: noise that follows the light (a well-lit room), no compression.
+fn sensor() -> Realism {
+    Realism {
+        full_well_e: 2000.0,
+        read_noise_e: 3.0,
+        ..Realism::default()
+    }
+}
+
+/// Recall and time of each small-marker search design on renders (`--ignored --nocapture`):
+/// the measurement behind the default `small_search`.
+#[test]
+#[ignore]
+fn compare_small_marker_search_designs() {
+    // Exploration: DETECTOR_TOML=file applies other settings to every design.
+    let base = match std::env::var("DETECTOR_TOML") {
+        Ok(p) => DetectorConfig::from_toml(&std::fs::read_to_string(p).unwrap()).unwrap(),
+        Err(_) => DetectorConfig::default(),
+    };
+    let designs: [(&str, DetectorConfig); 5] = [
+        (
+            "decimate 2, no small search",
+            DetectorConfig {
+                decimate: 2,
+                small_search: SmallSearch::Off,
+                ..base.clone()
+            },
+        ),
+        (
+            "decimate 2, full-res fallback",
+            DetectorConfig {
+                decimate: 2,
+                small_search: SmallSearch::Fallback,
+                ..base.clone()
+            },
+        ),
+        (
+            "decimate 2 + full-res pass",
+            DetectorConfig {
+                decimate: 2,
+                small_search: SmallSearch::Full,
+                ..base.clone()
+            },
+        ),
+        (
+            "decimate 2 + windows (default)",
+            DetectorConfig {
+                decimate: 2,
+                ..base.clone()
+            },
+        ),
+        (
+            "full resolution (decimate 1)",
+            DetectorConfig {
+                decimate: 1,
+                ..base.clone()
+            },
+        ),
+    ];
+    for grid in [GridSize::DEFAULT, GridSize::new(6, 6).unwrap()] {
+        for ppc in [2.0f32, 2.5, 3.0, 4.0] {
+            let frames: Vec<RenderedScene> = (0..12u64)
+                .into_par_iter()
+                .map(|s| {
+                    small_scene(
+                        960,
+                        720,
+                        grid,
+                        ppc,
+                        4,
+                        0.5 + (s % 3) as f32 * 0.25,
+                        sensor(),
+                        100 + s,
+                    )
+                })
+                .collect();
+            for (name, cfg) in &designs {
+                let det = Detector::new(DetectorConfig {
+                    grid,
+                    ..cfg.clone()
+                });
+                let (mut vis, mut read, mut wrong) = (0, 0, 0);
+                let mut ms = Vec::new();
+                for r in &frames {
+                    let (d, t) = det.detect_timed(&r.image);
+                    let c = count(&d, r);
+                    vis += c.0;
+                    read += c.1;
+                    wrong += c.2;
+                    ms.push(t.total.as_secs_f64() * 1e3);
+                }
+                ms.sort_by(f64::total_cmp);
+                println!(
+                    "{grid} {ppc} px/cell  {name:<32} read {read:>3}/{vis:<3} wrong {wrong}  median {:.2} ms",
+                    ms[ms.len() / 2]
+                );
+            }
+        }
+    }
+}
+
+/// Why small rendered markers are missed (`--ignored --nocapture`, `PPC=2.0 GRID=10x10`): for
+/// each miss, what became of the nearest candidate and whether the marker decodes at its true
+/// corners.
+#[test]
+#[ignore]
+fn diagnose_small_marker_misses() {
+    use hopdrone::detect::decode::DecodeParams;
+    use hopdrone::experiment::photos::corner_match;
+    let ppc: f32 = std::env::var("PPC")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2.0);
+    let grid: GridSize = std::env::var("GRID")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(GridSize::DEFAULT);
+    let dec: u32 = std::env::var("DECIMATE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let cfg = DetectorConfig {
+        decimate: dec,
+        ..DetectorConfig::for_grid(grid)
+    };
+    let det = Detector::new(cfg.clone());
+    let prm = DecodeParams::from_config(&cfg);
+    for s in 0..12u64 {
+        let blur = 0.5 + (s % 3) as f32 * 0.25;
+        let r = small_scene(960, 720, grid, ppc, 4, blur, sensor(), 100 + s);
+        let (d, _, trace) = det.detect_traced(&r.image);
+        for t in r.markers.iter().filter(|t| t.visible) {
+            if d.iter().any(|x| compare(x, t).is_some()) {
+                continue;
+            }
+            let near = trace
+                .candidates
+                .iter()
+                .map(|k| (corner_match(&k.refined, &t.corners).0, k))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .filter(|(e, _)| *e < 0.5 * t.side_px);
+            let what = match near {
+                None => "no candidate".to_string(),
+                Some((e, k)) => format!(
+                    "{:?}, corners {e:.2} px off",
+                    k.outcome.as_ref().map(|d| d.bits == t.grid).map_err(|e| *e)
+                ),
+            };
+            let oracle = hopdrone::detect::read_quad(
+                &r.image,
+                &t.corners,
+                grid,
+                &prm,
+                &mut Default::default(),
+            );
+            let oracle = oracle
+                .map(|o| (0..4).any(|k| o.bits == t.grid.rotated(k)))
+                .map_err(|e| e);
+            println!(
+                "seed {} blur {blur} {:.2} px/cell at {:?}: {what}; at the true corners {oracle:?}",
+                100 + s,
+                t.px_per_cell,
+                t.corners[0]
+            );
+            if let Ok(dir) = std::env::var("OUT") {
+                r.image.save(format!("{dir}/diag-{}.png", 100 + s)).unwrap();
+            }
+        }
+    }
+}
 
 /// Writes a few realistic frames for looking at (`--ignored`, `OUT=dir`).
 #[test]
@@ -25,5 +272,46 @@ fn write_realistic_frames() {
             .seed(i as u64)
             .render();
         r.image.save(format!("{dir}/real-{d}m.png")).unwrap();
+    }
+    let r = small_scene(960, 720, GridSize::DEFAULT, 2.0, 4, 1.0, sensor(), 5);
+    r.image.save(format!("{dir}/small-2ppc.png")).unwrap();
+    // Frames whose markers the default detector misses, for --debug-dir.
+    for grid in [GridSize::DEFAULT, GridSize::new(6, 6).unwrap()] {
+        let det = Detector::new(DetectorConfig::for_grid(grid));
+        for ppc in [3.0f32] {
+            for s in 0..12u64 {
+                let r = small_scene(
+                    960,
+                    720,
+                    grid,
+                    ppc,
+                    4,
+                    0.5 + (s % 3) as f32 * 0.25,
+                    sensor(),
+                    100 + s,
+                );
+                let d = det.detect(&r.image);
+                let c = count(&d, &r);
+                if c.1 < c.0 || c.2 > 0 {
+                    println!(
+                        "miss: {grid} {ppc} seed {} read {}/{} wrong {}",
+                        100 + s,
+                        c.1,
+                        c.0,
+                        c.2
+                    );
+                    for t in r.markers.iter().filter(|t| t.visible) {
+                        let ok = d.iter().any(|x| compare(x, t).is_some());
+                        println!(
+                            "   marker at {:?} {:.2} px/cell read {ok}",
+                            t.corners[0], t.px_per_cell
+                        );
+                    }
+                    r.image
+                        .save(format!("{dir}/miss-{grid}-{ppc}-{}.png", 100 + s))
+                        .unwrap();
+                }
+            }
+        }
     }
 }

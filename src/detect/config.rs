@@ -82,8 +82,10 @@ pub struct DetectorConfig {
     pub refine_search_cells: f32,
     /// How each profile across a side locates the edge. Default `gradient`.
     pub refine_edge: EdgeEstimator,
-    /// Refinement passes: 1, or 2 to re-search close to the first pass's lines (a little more
-    /// accurate under heavy blur, ~40 % more refinement time). Default 1.
+    /// Refinement passes: 1, or 2 to re-search close to the first pass's lines. Default 2: the
+    /// second, narrow search (0.3 cell) keeps the neighbouring edges of a small marker out of
+    /// the profile (real photos 263 → 265 of 274 read, two more of the small tags), for about
+    /// 40 % more refinement time.
     pub refine_passes: usize,
     /// Edge points sampled per side (spread over its middle 80 %). Default 24.
     pub refine_samples: usize,
@@ -143,7 +145,7 @@ impl Default for DetectorConfig {
             children_min_cell_px: 3.0,
             refine_search_cells: 0.6,
             refine_edge: EdgeEstimator::Gradient,
-            refine_passes: 1,
+            refine_passes: 2,
             refine_samples: 24,
             refine_min_inliers: 0.5,
             patch_half_cells: 0.25,

@@ -510,17 +510,21 @@ fn small_blobs(
         }
         let (bw, bh) = ((x1 - x0 + 1) as f32, (y1 - y0 + 1) as f32);
         let (small, big) = (bw.min(bh), bw.max(bh));
-        if small < 0.5 * lo || big > hi || big > cfg.max_side_ratio * small {
+        // The side from the area, which a roll does not change (a bounding box grows by √2);
+        // the polygon through the border's pixel centres loses about half a pixel all round.
+        let area = polygon_area(pts);
+        let side = (area + 0.5 * pts.len() as f32 + 1.0).sqrt();
+        if small < 0.5 * lo || side > hi || big > cfg.max_side_ratio * small {
             continue;
         }
         // A marker cut by the frame has no quiet zone to read; and a marker at any angle covers
-        // at least half its bounding box (lines and slivers cover much less). The polygon
-        // through the border's pixel centres loses about half a pixel all round, hence 0.3.
+        // at least half its bounding box (lines and slivers cover much less; hence 0.3 for the
+        // polygon through the pixel centres).
         let (sw, sh) = (set.width as i32, set.height as i32);
         if x0 <= 1 || y0 <= 1 || x1 + 2 >= sw || y1 + 2 >= sh {
             continue;
         }
-        if polygon_area(pts) < 0.3 * bw * bh {
+        if area < 0.3 * bw * bh {
             continue;
         }
         // In full-resolution pixels, one search pixel of slack around.

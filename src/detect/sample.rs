@@ -4,25 +4,31 @@
 use image::GrayImage;
 
 /// Interpolated grey value at continuous position `(x, y)`; 0 for an empty image.
-#[inline]
+#[inline(always)]
 pub fn bilinear(img: &GrayImage, x: f32, y: f32) -> f32 {
-    let (w, h) = (img.width() as i64, img.height() as i64);
-    if w == 0 || h == 0 || !x.is_finite() || !y.is_finite() {
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    // NaN fails both comparisons; infinities are clamped like any far point.
+    if w == 0 || h == 0 || x.is_nan() || y.is_nan() {
         return 0.0;
     }
     let fx = (x - 0.5).clamp(0.0, (w - 1) as f32);
     let fy = (y - 0.5).clamp(0.0, (h - 1) as f32);
     // Non-negative after the clamp, so truncation is the floor (and much cheaper than floorf).
-    let x0 = fx as i64;
-    let y0 = fy as i64;
-    let x1 = (x0 + 1).min(w - 1);
-    let y1 = (y0 + 1).min(h - 1);
+    let (x0, y0) = (fx as usize, fy as usize);
+    let dx = (x0 + 1 < w) as usize;
+    let dy = if y0 + 1 < h { w } else { 0 };
     let (ax, ay) = (fx - x0 as f32, fy - y0 as f32);
     let p = img.as_raw();
-    let at = |xx: i64, yy: i64| p[(yy * w + xx) as usize] as f32;
-    let top = at(x0, y0) * (1.0 - ax) + at(x1, y0) * ax;
-    let bot = at(x0, y1) * (1.0 - ax) + at(x1, y1) * ax;
-    top * (1.0 - ay) + bot * ay
+    let i = y0 * w + x0;
+    let (a, b, c, d) = (
+        p[i] as f32,
+        p[i + dx] as f32,
+        p[i + dy] as f32,
+        p[i + dy + dx] as f32,
+    );
+    let top = a + (b - a) * ax;
+    let bot = c + (d - c) * ax;
+    top + (bot - top) * ay
 }
 
 #[cfg(test)]
