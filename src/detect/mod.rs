@@ -171,7 +171,6 @@ pub struct Candidate {
 struct PassBuffers {
     threshold: threshold::ThresholdScratch,
     binary: GrayImage,
-    contour_scratch: contours::ContourScratch,
     contours: contours::ContourSet,
 }
 
@@ -277,7 +276,7 @@ impl Detector {
             tr.decimate = d;
             tr.search = search.clone();
             tr.binary = main.binary.clone();
-            tr.contours = (0..main.contours.borders.len())
+            tr.contours = (0..main.contours.len())
                 .map(|i| {
                     main.contours
                         .points_of(i)
@@ -393,7 +392,7 @@ impl Detector {
         times.threshold += t.elapsed();
 
         let t = Instant::now();
-        contours::find_contours_into(&b.binary, &mut b.contour_scratch, &mut b.contours);
+        contours::find_contours_into(&b.binary, &mut b.contours);
         times.contours += t.elapsed();
 
         let t = Instant::now();
