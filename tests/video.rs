@@ -920,6 +920,94 @@ fn x264_high_profile_clip_decodes_when_high_is_allowed() {
     );
 }
 
+/// FFmpeg's luma for every frame of a testdata clip: the CRC-32 column of
+/// `testdata/<clip>.luma-crc32` (made with `ffmpeg -threads 1 -i CLIP -vf extractplanes=y
+/// -f framehash -hash crc32`, see testdata/README.md).
+fn ffmpeg_luma_crc32(clip: &str) -> Vec<u32> {
+    let name = clip.replace(".h264", ".luma-crc32");
+    std::fs::read_to_string(testdata(&name))
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').map(str::trim).collect();
+            assert_eq!(f[4], "691200", "{name}: a 960x720 luma plane per line");
+            u32::from_str_radix(f[5], 16).unwrap()
+        })
+        .collect()
+}
+
+/// Decodes a clip as the product does and compares each frame's luma with FFmpeg's, byte for
+/// byte (by CRC-32); returns the frames compared.
+fn assert_luma_matches_ffmpeg(clip: &str, options: DecoderOptions) -> usize {
+    let want = ffmpeg_luma_crc32(clip);
+    let mut src = H264FileSource::with_options(&testdata(clip), options).unwrap();
+    let mut n = 0;
+    while let Some(f) = src.next_frame().unwrap() {
+        assert_eq!(f.image.dimensions(), (960, 720));
+        let got = crc32fast::hash(f.image.as_raw());
+        assert_eq!(
+            got, want[n],
+            "{clip} frame {n}: luma differs from FFmpeg's ({got:08x} vs {:08x})",
+            want[n]
+        );
+        n += 1;
+    }
+    assert_eq!(n, want.len(), "{clip}: every frame FFmpeg decoded");
+    n
+}
+
+#[test]
+fn decoded_luma_is_ffmpegs_exactly_on_every_x264_clip() {
+    let high = DecoderOptions {
+        allow_high_profile: true,
+    };
+    let frames = assert_luma_matches_ffmpeg("markers-baseline.h264", DecoderOptions::default())
+        + assert_luma_matches_ffmpeg("markers-main.h264", DecoderOptions::default())
+        + assert_luma_matches_ffmpeg("markers-high.h264", high);
+    assert_eq!(frames, 3 * CLIP_FRAMES as usize);
+}
+
+#[test]
+fn a_stray_byte_after_the_sps_is_tolerated_as_openh264_tolerates_it() {
+    // Some cameras send one byte too many after the SPS's trailing bits; h264-reader's strict
+    // parser would drop such an SPS (and so the whole stream), openh264 decodes it exactly.
+    let clip = std::fs::read(testdata("markers-main.h264")).unwrap();
+    let mut patched = Vec::new();
+    let mut i = 0;
+    let mut spss = 0;
+    while i < clip.len() {
+        patched.push(clip[i]);
+        if clip[i..].starts_with(&[0, 0, 1, 0x67]) {
+            // Copy the SPS up to the next start code or zero padding (`00 00 03` is
+            // emulation prevention inside it), then add the stray byte.
+            let end = (i + 4..clip.len() - 3)
+                .find(|&j| clip[j] == 0 && clip[j + 1] == 0 && clip[j + 2] < 2)
+                .unwrap();
+            patched.extend_from_slice(&clip[i + 1..end]);
+            patched.push(0x80);
+            i = end;
+            spss += 1;
+            continue;
+        }
+        i += 1;
+    }
+    assert_eq!(spss, 2, "an SPS before each of the two IDRs");
+    let dir = std::env::temp_dir().join(format!("hopdrone-stray-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("stray.h264");
+    std::fs::write(&path, &patched).unwrap();
+    let want = ffmpeg_luma_crc32("markers-main.h264");
+    let mut src = H264FileSource::open(&path).unwrap();
+    let mut n = 0;
+    while let Some(f) = src.next_frame().unwrap() {
+        assert_eq!(crc32fast::hash(f.image.as_raw()), want[n], "frame {n}");
+        n += 1;
+    }
+    assert_eq!(n, 24, "{:?}", src.stats());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// Soak test of the decoder on corrupted streams (many more cases than the property test; run
 /// by hand: `cargo test --release --test video -- --ignored corrupted_stream_soak`).
 #[test]
@@ -975,4 +1063,74 @@ fn udp_source_reports_an_unsupported_profile_instead_of_silence() {
         }) => {}
         other => panic!("expected the High-profile error, got {other:?}"),
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// openh264's assembly kernels, and `hopdrone bench decode`.
+
+#[test]
+fn the_build_script_and_the_linked_openh264_agree_on_its_assembly() {
+    let b = hopdrone::video::openh264_build();
+    assert!(["nasm", "neon", "none"].contains(&b.asm), "{b:?}");
+    assert!(!b.why.is_empty());
+    assert!(
+        b.consistent(),
+        "{}",
+        b.describe() // says what to run
+    );
+    // CI installs nasm first (.ci/run), so there the decoder must run its SIMD kernels.
+    if std::env::var_os("CI").is_some()
+        && cfg!(any(target_arch = "x86_64", target_arch = "aarch64"))
+    {
+        assert!(b.simd(), "CI must decode with SIMD: {}", b.describe());
+    }
+}
+
+#[test]
+fn bench_decode_times_every_picture_of_a_clip() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+        .args(["bench", "decode", "--passes", "2", "--json"])
+        .arg(testdata("markers-main.h264"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["pictures"], 24, "{r}");
+    assert_eq!(
+        (r["width"].as_u64(), r["height"].as_u64()),
+        (Some(960), Some(720))
+    );
+    let median = r["median_ms"].as_f64().unwrap();
+    assert!(
+        median > 0.0 && r["p95_ms"].as_f64().unwrap() >= median,
+        "{r}"
+    );
+    assert!(
+        (r["fps"].as_f64().unwrap() - 1000.0 / median).abs()
+            < 1e-6 * r["fps"].as_f64().unwrap() + 1e-9
+    );
+    let b = hopdrone::video::openh264_build();
+    assert_eq!(r["asm"], b.asm);
+    assert_eq!(r["simd"], b.simd());
+    // A file that is not H.264 is a clear error, not a report of nothing.
+    let dir = std::env::temp_dir().join(format!("hopdrone-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let junk = dir.join("junk.h264");
+    std::fs::write(&junk, b"not a video at all").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+        .args(["bench", "decode"])
+        .arg(&junk)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("junk.h264") && err.contains("no decodable picture"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -2,6 +2,7 @@
 
 pub mod photos;
 pub mod plot;
+pub mod pose;
 pub mod range;
 pub mod recall;
 

@@ -14,6 +14,7 @@ pub mod capacity;
 pub mod false_accept;
 pub mod noise;
 pub mod photos;
+pub mod pose;
 pub mod range;
 
 #[derive(clap::Subcommand, Debug)]
@@ -28,6 +29,8 @@ pub enum Command {
     Capacity(capacity::Args),
     /// The detector on the real photographs of testdata/realphotos, scored against their truth.
     Photos(photos::Args),
+    /// Pose accuracy against distance and viewing angle on rendered Tello frames.
+    Pose(pose::Args),
 }
 
 pub fn run(command: Command) -> anyhow::Result<ExitCode> {
@@ -37,6 +40,7 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
         Command::FalseAccept(a) => false_accept::run(a),
         Command::Capacity(a) => capacity::run(a),
         Command::Photos(a) => photos::run(a),
+        Command::Pose(a) => pose::run(a),
     }
 }
 

@@ -86,24 +86,29 @@ impl World {
         };
         let dm = |v: f64| (v * 10.0).round() as i32;
         let tilt = |v: f64| (v * 10.0).clamp(-20.0, 20.0).round() as i32;
-        let h = (pose.z * 100.0).round() as i32;
+        // The drone reports what it believes (dead reckoning) for yaw and height; the
+        // time-of-flight sensor and the barometer measure the true height.
+        let belief = self.nominal_at(now);
+        let h = (belief.z * 100.0).round() as i32;
+        let tof = (pose.z * 100.0).round() as i32;
         let start_yaw = self.scenario.drone.start.yaw_deg;
         let templ = 50 + (self.motor_time / 20.0).min(30.0) as i32;
         State {
+            // Mission pads off or none seen: what a real EDU reports.
             mid: Some(-1),
-            x: Some(0),
-            y: Some(0),
-            z: Some(0),
+            x: Some(-100),
+            y: Some(-100),
+            z: Some(-100),
             mpry: Some([0, 0, 0]),
             pitch: Some(-tilt(vf)),
             roll: Some(tilt(vr)),
-            yaw: Some(wrap_deg(pose.yaw_deg - start_yaw).round() as i32),
+            yaw: Some(wrap_deg(belief.yaw_deg - start_yaw).round() as i32),
             vgx: Some(dm(vf)),
             vgy: Some(dm(vr)),
             vgz: Some(dm(vu)),
             templ: Some(templ),
             temph: Some(templ + 3),
-            tof: Some(if h < 10 { 10 } else { h }),
+            tof: Some(tof.max(10)),
             h: Some(h),
             bat: Some(self.battery.ceil() as i32),
             baro: Some((100.0 + pose.z) as f32),
@@ -139,6 +144,15 @@ impl World {
         let now = self.clock.now();
         self.advance(now);
         let text = text.trim_matches(|c: char| c.is_whitespace() || c == '\0');
+        let movement = parse_unchecked(text).is_ok_and(|c| c.is_movement());
+        if self.faults.lose_command(text, movement) {
+            // Lost on the way: the drone never saw it, so it is no activity either.
+            self.log(EventKind::CommandLost {
+                from,
+                text: text.to_string(),
+            });
+            return VideoAction::None;
+        }
         if !self.sdk {
             if text.eq_ignore_ascii_case("command") {
                 self.sdk = true;
@@ -167,7 +181,8 @@ impl World {
         let cmd = match parse_unchecked(text) {
             Ok(c) => c,
             Err(CommandError::Unknown(_)) | Err(CommandError::Empty) => {
-                self.reply(from, &format!("error unknown command: {text}"));
+                // What a real Tello answers (no `error` in front).
+                self.reply(from, &format!("unknown command: {text}"));
                 return VideoAction::None;
             }
             Err(e) => {
@@ -177,6 +192,10 @@ impl World {
         };
         if let Err(e) = cmd.validate() {
             self.reply(from, &format!("error out of range: {e}"));
+            return VideoAction::None;
+        }
+        if self.scenario.faults.old_firmware && sdk20_addition(&cmd) {
+            self.reply(from, &format!("unknown command: {text}"));
             return VideoAction::None;
         }
 
@@ -190,7 +209,13 @@ impl World {
                         .as_ref()
                         .map(|m| m.text.clone())
                         .unwrap_or_default();
-                    self.reply(from, &format!("error Not joystick (busy with '{busy}')"));
+                    let answer = format!("error Not joystick (busy with '{busy}')");
+                    if cmd == Command::Land {
+                        self.log(EventKind::LandRefused {
+                            text: answer.clone(),
+                        });
+                    }
+                    self.reply(from, &answer);
                     return VideoAction::None;
                 }
             }
@@ -213,10 +238,22 @@ impl World {
                 }
             }
             Command::Land => {
-                if !self.flying {
-                    self.reply(from, "error Motor stop");
+                let refuse = if !self.flying {
+                    Some("error Motor stop")
+                } else if self.lands_refused < self.scenario.faults.refuse_land {
+                    self.lands_refused += 1;
+                    Some("error")
                 } else {
-                    self.start_land(now, Some(from), text.to_string());
+                    None
+                };
+                match refuse {
+                    Some(answer) => {
+                        self.log(EventKind::LandRefused {
+                            text: answer.into(),
+                        });
+                        self.reply(from, answer);
+                    }
+                    None => self.start_land(now, Some(from), text.to_string()),
                 }
             }
             Command::Emergency => {
@@ -224,7 +261,10 @@ impl World {
                 self.reply(from, "ok");
             }
             Command::Stop => {
-                // The held reply of the cut-short movement is never sent.
+                // As a real Tello does, the movement cut short is answered too, before the stop.
+                if let Some(to) = self.motion.as_ref().and_then(|m| m.answer_to()) {
+                    self.reply(to, "ok");
+                }
                 self.finish_motion(false);
                 self.rc = [0; 4];
                 self.reply(from, "ok");
@@ -310,4 +350,20 @@ impl World {
         }
         VideoAction::None
     }
+}
+
+/// Commands that SDK 2.0 added, which old firmware does not know.
+fn sdk20_addition(c: &Command) -> bool {
+    matches!(
+        c,
+        Command::Go { .. }
+            | Command::Curve { .. }
+            | Command::Jump { .. }
+            | Command::Mon
+            | Command::Moff
+            | Command::MDirection(_)
+            | Command::Ap { .. }
+            | Command::Read(Query::Sdk)
+            | Command::Read(Query::Sn)
+    )
 }
