@@ -36,10 +36,16 @@ pub struct Args {
     /// Give up (land, exit 1) when the mission has not ended after this many seconds.
     #[arg(long, default_value_t = 600.0)]
     pub timeout: f64,
+    #[command(flatten)]
+    pub detector: super::detector::DetectorArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mission = super::mission::load(args.mission.as_deref())?;
+    let flight = FlightConfig {
+        detector: args.detector.load()?,
+        ..FlightConfig::default()
+    };
     let mut scenario = match &args.scenario {
         Some(p) => Scenario::load(p)?,
         None => Scenario::builtin(),
@@ -89,7 +95,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let r = run_flight(
             &mission,
             &demo.link,
-            &FlightConfig::default(),
+            &flight,
             args.record.as_deref(),
             &cancel,
         );

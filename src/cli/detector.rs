@@ -4,7 +4,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use hopdrone::detect::DetectorConfig;
-use hopdrone::GridSize;
 
 /// `--detector FILE.toml`, shared by the commands that fly.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -16,15 +15,9 @@ pub struct DetectorArgs {
 }
 
 impl DetectorArgs {
-    /// The configuration for markers of `grid`: the file's settings (or the defaults) with the
-    /// grid the patterns need.
-    pub fn config(&self, grid: GridSize) -> anyhow::Result<DetectorConfig> {
-        let mut cfg = match &self.detector {
-            Some(p) => load(p)?,
-            None => DetectorConfig::default(),
-        };
-        cfg.grid = grid;
-        Ok(cfg)
+    /// The file's settings, read and checked before anything flies; `None` without the option.
+    pub fn load(&self) -> anyhow::Result<Option<DetectorConfig>> {
+        self.detector.as_deref().map(load).transpose()
     }
 }
 

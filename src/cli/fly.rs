@@ -47,6 +47,8 @@ pub struct Args {
     /// Write annotated camera frames and the transcript to this folder.
     #[arg(long)]
     pub record: Option<PathBuf>,
+    #[command(flatten)]
+    pub detector: super::detector::DetectorArgs,
 }
 
 /// Flies the mission over `link`, printing a live transcript (and recording if asked) and the
@@ -67,6 +69,10 @@ pub fn run_flight(
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let drone = super::tello::parse_drone(&args.drone)?;
     let mission = super::mission::load(args.mission.as_deref())?;
+    let flight = FlightConfig {
+        detector: args.detector.load()?,
+        ..FlightConfig::default()
+    };
     let mut cfg = LinkConfig::for_drone(drone);
     cfg.listen = args.listen;
     cfg.state_port = args.state_port;
@@ -80,13 +86,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         mission.name,
         mission.patterns.len()
     );
-    let report = run_flight(
-        &mission,
-        &link,
-        &FlightConfig::default(),
-        args.record.as_deref(),
-        &cancel,
-    )?;
+    let report = run_flight(&mission, &link, &flight, args.record.as_deref(), &cancel)?;
     Ok(exit_code(
         &report.outcome,
         report.outcome == Outcome::Landed,

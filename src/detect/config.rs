@@ -166,6 +166,9 @@ impl Default for DetectorConfig {
 pub enum ConfigError {
     #[error("not valid TOML: {0}")]
     Toml(String),
+    /// A known setting with a value of the wrong type.
+    #[error("'{key}': {message}")]
+    Value { key: String, message: String },
     #[error(
         "unknown detector setting{} {}: the known ones are listed by `hopdrone detect --show-config`",
         if .0.len() == 1 { "" } else { "s" },
@@ -181,9 +184,15 @@ impl DetectorConfig {
     /// Unknown keys are an error that names every one of them (a misspelt setting must not be
     /// silently ignored), and so are values outside their range (see [`validate`](Self::validate)).
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
-        let table: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| ConfigError::Toml(e.message().to_string()))?;
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let line = e
+                .span()
+                .map(|r| text[..r.start.min(text.len())].lines().count().max(1));
+            ConfigError::Toml(match line {
+                Some(l) => format!("line {l}: {}", e.message()),
+                None => e.message().to_string(),
+            })
+        })?;
         let known = toml::Table::try_from(DetectorConfig::default())
             .map_err(|e| ConfigError::Toml(e.to_string()))?;
         let unknown: Vec<String> = table
@@ -194,9 +203,20 @@ impl DetectorConfig {
         if !unknown.is_empty() {
             return Err(ConfigError::UnknownKeys(unknown));
         }
-        let cfg: DetectorConfig = table
-            .try_into()
-            .map_err(|e: toml::de::Error| ConfigError::Toml(e.message().to_string()))?;
+        let cfg: DetectorConfig = table.clone().try_into().map_err(|e: toml::de::Error| {
+            // serde's message names the type, not the setting: find the setting that fails alone.
+            let alone = |k: &String, v: &toml::Value| {
+                let t = toml::Table::from_iter([(k.clone(), v.clone())]);
+                t.try_into::<DetectorConfig>().is_err()
+            };
+            match table.iter().find(|(k, v)| alone(k, v)) {
+                Some((k, _)) => ConfigError::Value {
+                    key: k.clone(),
+                    message: e.message().to_string(),
+                },
+                None => ConfigError::Toml(e.message().to_string()),
+            }
+        })?;
         cfg.validate()?;
         Ok(cfg)
     }
@@ -351,10 +371,16 @@ mod tests {
             DetectorConfig::from_toml("grid = { rows = 2, cols = 6 }"),
             Err(ConfigError::Invalid(_))
         ));
-        assert!(matches!(
-            DetectorConfig::from_toml("decimate = \"two\""),
-            Err(ConfigError::Toml(_))
-        ));
+        let e = DetectorConfig::from_toml("min_margin = 0.2\ndecimate = \"two\"");
+        assert!(
+            matches!(&e, Err(ConfigError::Value { key, .. }) if key == "decimate"),
+            "{e:?}"
+        );
+        let e = DetectorConfig::from_toml("decimate = 1\nmin_margin =\n");
+        assert!(
+            matches!(&e, Err(ConfigError::Toml(m)) if m.starts_with("line 2")),
+            "{e:?}"
+        );
         let c = DetectorConfig::from_toml("grid = { rows = 6, cols = 6 }\ndecimate = 1").unwrap();
         assert_eq!((c.grid.rows, c.decimate), (6, 1));
         let d = DetectorConfig::default();

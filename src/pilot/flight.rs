@@ -45,6 +45,9 @@ pub struct FlightConfig {
     /// For tests and `bench chaos` only: make the loop panic on purpose, to prove that a panic
     /// lands the drone. `None` in every real flight.
     pub inject_panic: Option<InjectPanic>,
+    /// Detector settings (`--detector FILE.toml`); `None` for the defaults. The grid always
+    /// comes from the mission's patterns.
+    pub detector: Option<crate::detect::DetectorConfig>,
 }
 
 /// Where [`FlightConfig::inject_panic`] panics.
@@ -68,6 +71,7 @@ impl Default for FlightConfig {
             takeoff_max_state_age: Duration::from_secs(1),
             takeoff_max_frame_gap: Duration::from_secs(1),
             inject_panic: None,
+            detector: None,
         }
     }
 }
@@ -304,8 +308,18 @@ pub fn fly(
     config: &FlightConfig,
     observer: &mut dyn Observer,
 ) -> Result<FlightReport, FlightError> {
-    let perception =
-        Perception::new(mission).map_err(|e| FlightError::Perception(e.to_string()))?;
+    let perception = match &config.detector {
+        Some(d) => Perception::with_configs(
+            mission,
+            crate::detect::DetectorConfig {
+                grid: mission.patterns.size,
+                ..d.clone()
+            },
+            Default::default(),
+        ),
+        None => Perception::new(mission),
+    }
+    .map_err(|e| FlightError::Perception(e.to_string()))?;
     client.attach_telemetry(state.telemetry());
     // Whatever happens below, a panic that unwinds out of this function lands first.
     let guard = LandingGuard(client);
