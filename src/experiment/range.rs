@@ -20,7 +20,7 @@ use rayon::prelude::*;
 use crate::detect::{Detection, Detector, DetectorConfig};
 use crate::experiment::plot::Series;
 use crate::grid::{BitGrid, GridSize};
-use crate::render::{Background, Lighting, MarkerPlacement, MarkerTruth, Scene};
+use crate::render::{Background, Lighting, MarkerPlacement, MarkerTruth, Realism, Scene};
 
 /// What the experiment varies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,6 +65,12 @@ pub struct RangeConfig {
     pub max_noise: f32,
     /// Blur σ is drawn uniformly from `0..=max_blur` (pixels).
     pub max_blur: f32,
+    /// The camera: `None` for the ideal pinhole with additive noise and Gaussian blur (the
+    /// documented figures before the realistic camera); `Some` for the Tello's calibrated lens
+    /// and this sensor and link, with the light drawn from 0.4–1 of a well-lit room and a
+    /// motion streak of 0–2 px in any direction per frame (`max_noise` and `max_blur` are then
+    /// unused: the sensor's noise and the defocus replace them).
+    pub realism: Option<Realism>,
     pub seed: u64,
 }
 
@@ -87,6 +93,7 @@ impl Default for RangeConfig {
             jitter_deg: 15.0,
             max_noise: 4.0,
             max_blur: 1.0,
+            realism: None,
             seed: 1,
         }
     }
@@ -238,7 +245,10 @@ impl RangeConfig {
                 }
             }
         }
-        let camera = crate::render::Camera::tello();
+        let camera = match self.realism {
+            None => crate::render::Camera::tello(),
+            Some(_) => crate::camera::Camera::tello_calibrated(),
+        };
         // Keep the marker (with its quiet zone) inside the frame when it fits: random image
         // position within the room left over.
         let cells = self.grid.cols as f64 + 2.0;
@@ -264,14 +274,19 @@ impl RangeConfig {
             .quiet(self.quiet_cells);
         let noise = rng.random_range(0.0..=self.max_noise.max(0.0));
         let blur = rng.random_range(0.0..=self.max_blur.max(0.0));
-        Scene::new()
+        let scene = Scene::new()
             .camera(camera)
             .marker(marker)
             .background(self.backgrounds[point.background].clone())
-            .lighting(lighting)
-            .noise(noise)
-            .blur(blur)
-            .seed(rng.random())
+            .lighting(lighting);
+        match self.realism {
+            None => scene.noise(noise).blur(blur),
+            Some(r) => scene.realism(
+                r.with_light(rng.random_range(0.4..=1.0))
+                    .with_motion(rng.random_range(0.0..=2.0), rng.random_range(0.0..180.0)),
+            ),
+        }
+        .seed(rng.random())
     }
 }
 
@@ -554,6 +569,23 @@ mod tests {
             assert_eq!(r.in_frame, 2, "{r:?}");
             assert_eq!(r.exact, 2, "{r:?}");
             assert_eq!(r.false_detections, 0, "{r:?}");
+        }
+        // The same through the realistic camera (Tello lens, sensor noise, H.264).
+        let real = RangeConfig {
+            realism: Some(Realism::tello()),
+            ..cfg.clone()
+        };
+        let s = real.scene(&real.points()[0], 0, 0);
+        assert_eq!(s.realism.compression, Realism::tello().compression);
+        assert!((0.4..=1.0).contains(&s.realism.light), "{:?}", s.realism);
+        assert_eq!(s.camera, crate::camera::Camera::tello_calibrated());
+        let res_real = run(&real, &DetectorConfig::default(), &|| {});
+        for r in &res_real {
+            assert_eq!(
+                (r.in_frame, r.exact, r.false_detections),
+                (2, 2, 0),
+                "{r:?}"
+            );
         }
         let csv = to_csv(cfg.sweep, &res);
         assert_eq!(csv.lines().count(), 5);

@@ -47,8 +47,8 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let mut total_ms = 0.0;
     let mut stages = hopdrone::detect::StageTimes::default();
     println!(
-        "{:<42} {:>5} {:>5} {:>4} {:>7} {:>8}",
-        "photo", "truth", "found", "fp", "med err", "ms"
+        "{:<42} {:>9} {:>5} {:>5} {:>4} {:>7} {:>8}",
+        "photo", "px/cell", "truth", "found", "fp", "med err", "ms"
     );
     for photo in &set.photos {
         let path = set.path_of(photo);
@@ -85,9 +85,20 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             })
             .collect();
         let s = set.score(photo, &reads);
+        // The range of marker sizes in the photo, in pixels per cell (border included).
+        let ppc = photo.markers.iter().map(|m| m.px_per_cell());
+        let (lo, hi) = ppc.fold((f32::INFINITY, 0.0f32), |(a, b), v| (a.min(v), b.max(v)));
+        let ppc = if photo.markers.is_empty() {
+            "-".to_string()
+        } else if hi - lo < 0.05 * hi {
+            format!("{lo:.1}")
+        } else {
+            format!("{lo:.1}-{hi:.1}")
+        };
         println!(
-            "{:<42} {:>5} {:>5} {:>4} {:>7} {:>8.2}",
+            "{:<42} {:>9} {:>5} {:>5} {:>4} {:>7} {:>8.2}",
             photo.path,
+            ppc,
             s.truth(),
             s.found(),
             s.false_positives,

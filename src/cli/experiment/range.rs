@@ -18,6 +18,16 @@ pub enum SweepArg {
     Angle,
 }
 
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CameraArg {
+    /// A pinhole with additive noise (--max-noise) and Gaussian blur (--max-blur).
+    Ideal,
+    /// The Tello as it is: calibrated lens with distortion, sensor noise that grows as the light
+    /// falls (light 0.4–1), slight defocus, vignetting, a 0–2 px motion streak, and one picture
+    /// of its 2 Mbit/s H.264 stream (render::realism).
+    Realistic,
+}
+
 #[derive(clap::Args, Debug)]
 #[command(mut_arg("plot", |a| a.help(
     "Write the rate chart here (.svg or .png); false detections go to <stem>-false.<ext> beside \
@@ -51,6 +61,9 @@ pub struct Args {
     /// Largest blur σ drawn per frame (pixels).
     #[arg(long, default_value_t = 1.0)]
     max_blur: f32,
+    /// The camera the frames are rendered through.
+    #[arg(long, value_enum, default_value_t = CameraArg::Ideal)]
+    camera: CameraArg,
     #[command(flatten)]
     out: Output,
 }
@@ -97,6 +110,10 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         fixed_distance_m: a.distance,
         max_noise: a.max_noise,
         max_blur: a.max_blur,
+        realism: match a.camera {
+            CameraArg::Ideal => None,
+            CameraArg::Realistic => Some(hopdrone::render::Realism::tello()),
+        },
         seed: a.out.seed,
         ..RangeConfig::default()
     };
@@ -234,9 +251,17 @@ fn print_summary(results: &[range::StepResult]) {
                 }
             ),
         };
+        // The headline range: every point up to here reads at least 95 % of frames exactly.
+        let reach = match param {
+            "distance_m" => match fits.iter().take_while(|r| r.exact_rate() >= 0.95).last() {
+                Some(r) => format!("; >= 95 % exact up to {:.2} m", r.point.x),
+                None => "; under 95 % exact from the first distance".to_string(),
+            },
+            _ => String::new(),
+        };
         eprintln!(
             "{bg:>8} {param}: detected {detected}/{frames}, exact {exact}/{frames}, \
-             false detections {false_det}; {span}"
+             false detections {false_det}; {span}{reach}"
         );
     }
 }
