@@ -44,7 +44,8 @@ fn frames() -> Vec<(&'static str, GrayImage)> {
         .seed(2)
         .render()
         .image;
-    // Four markers of 2 to 3.3 px per cell (24 to 40 px): only the small-marker search reads them.
+    // Four markers of 2 to 3.3 px per cell (24 to 40 px): at the limit of the decimated search,
+    // where the small-marker search looks again.
     let mut small = Scene::new();
     for (i, side) in [24.0f32, 30.0, 34.0, 40.0].into_iter().enumerate() {
         let at = Vec2::new(200.0 + 180.0 * i as f32, 250.0 + 60.0 * (i % 2) as f32);
