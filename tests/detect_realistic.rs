@@ -15,8 +15,9 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 /// A `w×h` frame (the Tello's field of view) with `n` markers of `grid` at `ppc` to 1.1·`ppc`
-/// pixels per cell in the image (mean side over cells), turned by up to 30° about either axis and any roll, on clutter, seen through
-/// `realism` with Gaussian blur `blur` px on top.
+/// pixels per cell in the image (mean side over cells), turned by up to 30° about either axis
+/// and any roll, on clutter, seen through `realism` with Gaussian blur `blur` px on top.
+#[allow(clippy::too_many_arguments)]
 pub fn small_scene(
     w: u32,
     h: u32,
@@ -69,7 +70,7 @@ pub fn small_scene(
     scene.render()
 }
 
-/// Markers visible, markers read exactly (bits and corners within 1.5 px... of a cell), and
+/// Markers visible, markers read exactly (bits right, corners within half a cell), and
 /// detections matching no marker.
 pub fn count(dets: &[Detection], r: &RenderedScene) -> (usize, usize, usize) {
     let visible: Vec<_> = r.markers.iter().filter(|t| t.visible).collect();
@@ -242,9 +243,7 @@ fn diagnose_small_marker_misses() {
                 &prm,
                 &mut Default::default(),
             );
-            let oracle = oracle
-                .map(|o| (0..4).any(|k| o.bits == t.grid.rotated(k)))
-                .map_err(|e| e);
+            let oracle = oracle.map(|o| (0..4).any(|k| o.bits == t.grid.rotated(k)));
             println!(
                 "seed {} blur {blur} {:.2} px/cell at {:?}: {what}; at the true corners {oracle:?}",
                 100 + s,

@@ -195,6 +195,11 @@ pub struct CameraSpec {
     pub noise_sigma: f64,
     /// Blur σ (pixels); 0 by default because it costs about as much as the rest of a frame.
     pub blur_sigma: f64,
+    /// Render through the realistic Tello camera (`render::Realism::tello` without its own
+    /// compression, the stream's H.264 being the real thing): sensor noise drawn per frame in
+    /// place of `noise_sigma`, slight defocus, vignetting, and at 960×720 the calibrated lens
+    /// with its distortion. Off by default: it costs several milliseconds per frame.
+    pub realistic: bool,
 }
 
 impl Default for CameraSpec {
@@ -205,6 +210,7 @@ impl Default for CameraSpec {
             noise_sigma: 1.0,
             // Blur costs about as much as the rest of a frame; the encoder softens edges anyway.
             blur_sigma: 0.0,
+            realistic: false,
         }
     }
 }

@@ -310,6 +310,8 @@ pub struct WorldView {
     /// per-pixel noise costs more than the rest of the frame.
     noise: Option<Vec<i8>>,
     blur: f32,
+    /// The realistic camera, when the scenario asks for it.
+    realism: Option<crate::render::Realism>,
     seed: u64,
     /// Whether the background is drawn from the seed each frame (so the noise seed must stay).
     fixed_seed: bool,
@@ -318,8 +320,13 @@ pub struct WorldView {
 
 impl WorldView {
     pub fn new(scenario: &Scenario, settings: VideoSettings) -> WorldView {
+        let realistic = scenario.camera.realistic;
         let camera = if settings.width == 960 && settings.height == 720 {
-            Camera::tello()
+            if realistic {
+                crate::camera::Camera::tello_calibrated()
+            } else {
+                Camera::tello()
+            }
         } else {
             Camera::tello_scaled(settings.width, settings.height)
         };
@@ -375,8 +382,17 @@ impl WorldView {
                 offset: l.offset as f32,
                 gradient: [l.gradient[0] as f32, l.gradient[1] as f32],
             },
-            noise: noise_table(scenario.camera.noise_sigma, w * h, scenario.seed),
+            // The realistic camera draws its own sensor noise, frame by frame.
+            noise: if realistic {
+                None
+            } else {
+                noise_table(scenario.camera.noise_sigma, w * h, scenario.seed)
+            },
             blur: scenario.camera.blur_sigma as f32,
+            realism: realistic.then(|| crate::render::Realism {
+                compression: crate::render::Compression::None,
+                ..crate::render::Realism::tello()
+            }),
             seed: scenario.seed,
             fixed_seed,
             camera_height_m: settings.camera_height_m,
@@ -409,6 +425,7 @@ impl WorldView {
             .background(self.background.clone())
             .lighting(self.lighting)
             .blur(self.blur)
+            .realism(self.realism.unwrap_or_default())
             .seed(seed);
         for (i, m) in self.markers.iter().enumerate() {
             if shown.get(i).copied().unwrap_or(true) {
@@ -474,7 +491,7 @@ fn prerender(bg: &Background, w: usize, h: usize, seed: u64) -> Background {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tello::sim::scenario::MarkerSpec;
+    use crate::tello::sim::scenario::{BackgroundSpec, MarkerSpec};
 
     #[test]
     fn a_marker_ahead_is_in_the_middle_of_the_view() {
@@ -519,5 +536,55 @@ mod tests {
         let right = v.scene(&Pose::new(-0.2, 0.0, 0.8, 0.0), 0).truths();
         let rx: f32 = right[0].corners.iter().map(|c| c.x).sum::<f32>() / 4.0;
         assert!(rx > 600.0, "{rx}");
+    }
+
+    #[test]
+    fn the_realistic_camera_is_noisy_frame_by_frame_and_still_read() {
+        let mut sc = Scenario::builtin();
+        sc.background = BackgroundSpec::Clutter;
+        sc.camera.realistic = true;
+        sc.markers = vec![MarkerSpec {
+            name: "m".into(),
+            bits: Some("1100".repeat(25)),
+            rows: None,
+            cols: None,
+            size_m: 0.2,
+            position: [0.3, 2.5, 0.85],
+            yaw_deg: 180.0,
+            pitch_deg: 0.0,
+            roll_deg: 0.0,
+            quiet_cells: 2,
+            show_after: None,
+            hide_after: None,
+        }];
+        let real = WorldView::new(&sc, VideoSettings::default());
+        let pose = Pose::new(0.0, 0.0, 0.8, 0.0);
+        let (a, b) = (real.frame(&pose, 0), real.frame(&pose, 1));
+        // Sensor noise is drawn per frame: two frames from one pose differ almost everywhere.
+        let differ = a.iter().zip(b.iter()).filter(|(x, y)| x != y).count();
+        assert!(
+            differ > a.len() / 2,
+            "{differ} of {} pixels differ",
+            a.len()
+        );
+        // The lens is the calibrated one, so the truth carries its distortion.
+        assert_eq!(real.camera, crate::camera::Camera::tello_calibrated());
+        let truth = &real.scene(&pose, 0).truths()[0];
+        let det = crate::detect::Detector::new(crate::detect::DetectorConfig::default());
+        let mut read = 0;
+        for img in [&a, &b] {
+            let found = det.detect(img);
+            assert_eq!(found.len(), 1, "one marker, no false detection");
+            let err = (0..4)
+                .map(|k| {
+                    (0..4)
+                        .map(|i| found[0].corners[(i + k) % 4].distance(truth.corners[i]))
+                        .fold(0.0f32, f32::max)
+                })
+                .fold(f32::INFINITY, f32::min);
+            assert!(err < 1.0, "corners {err} px off");
+            read += 1;
+        }
+        assert_eq!(read, 2);
     }
 }
