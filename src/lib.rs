@@ -6,6 +6,8 @@
 //! `render` draws markers and scenes (the tests' fixtures and the simulator's camera), and
 //! `experiment` measures the whole; `camera` is the lens model that `render`, `detect` and the
 //! simulator share. Only `pilot` knows every stage; each other module stands alone.
+//! `view` watches the pilot (or the simulator) from the outside and serves it to a browser;
+//! nothing depends on it.
 
 pub mod camera;
 pub mod detect;
@@ -16,5 +18,6 @@ pub mod pilot;
 pub mod render;
 pub mod tello;
 pub mod video;
+pub mod view;
 
 pub use grid::{BitGrid, GridError, GridSize};

@@ -10,6 +10,8 @@ use anyhow::Context;
 use hopdrone::pilot::demo::{expected_commands, Demo, DemoConfig};
 use hopdrone::pilot::{FlightConfig, Outcome};
 use hopdrone::tello::sim::Scenario;
+use hopdrone::tello::ClientConfig;
+use hopdrone::view::About;
 
 use super::fly::run_flight;
 
@@ -36,6 +38,10 @@ pub struct Args {
     /// Give up (land, exit 1) when the mission has not ended after this many seconds.
     #[arg(long, default_value_t = 600.0)]
     pub timeout: f64,
+    /// With the view, the mission starts when a browser (or script) opens it, and the view
+    /// keeps showing the result until Ctrl-C.
+    #[command(flatten)]
+    pub view: super::view::ViewArgs,
     #[command(flatten)]
     pub detector: super::detector::DetectorArgs,
 }
@@ -59,6 +65,19 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             args.time_scale
         );
     }
+    if !(args.timeout.is_finite() && args.timeout > 0.0 && args.timeout <= 86_400.0) {
+        anyhow::bail!(
+            "--timeout must be a number of seconds above 0 and at most 86400, got {}",
+            args.timeout
+        );
+    }
+    let about = About::flight(
+        "demo",
+        &mission,
+        &flight,
+        ClientConfig::default().low_battery_percent,
+    );
+    let view = super::view::start(&args.view, about, cancel.clone())?;
     let cfg = DemoConfig {
         time_scale: args.time_scale,
         fps: args.fps,
@@ -72,12 +91,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.fps,
         mission.name
     );
-    if !(args.timeout.is_finite() && args.timeout > 0.0 && args.timeout <= 86_400.0) {
-        anyhow::bail!(
-            "--timeout must be a number of seconds above 0 and at most 86400, got {}",
-            args.timeout
-        );
+    if let Some(v) = &view {
+        println!("view: the mission starts when the page opens (Ctrl-C quits)");
+        if !v.wait_for_viewer(&cancel) {
+            println!("no browser opened the view; nothing flew");
+            demo.finish();
+            return Ok(super::fly::exit_code(&Outcome::Cancelled, false));
+        }
     }
+    // The time limit counts from the start of the flight, not from the wait for a browser.
     let limit = Duration::from_secs_f64(args.timeout);
     let ended = AtomicBool::new(false);
     let report = std::thread::scope(|s| {
@@ -98,6 +120,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             &flight,
             args.record.as_deref(),
             &cancel,
+            view.as_ref(),
         );
         ended.store(true, Ordering::SeqCst);
         r
@@ -134,5 +157,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             expected.join(", ")
         );
     }
-    Ok(super::fly::exit_code(&report.outcome, ok))
+    // Decided before the view lingers: the Ctrl-C that ends the lingering is no part of it.
+    let code = super::fly::exit_code(&report.outcome, ok);
+    if let Some(v) = &view {
+        super::view::linger(v, &cancel, &report.outcome);
+    }
+    Ok(code)
 }

@@ -15,7 +15,10 @@ use hopdrone::pilot::{
     Event, FlightConfig, FlightReport, FrameOutcome, Mission, Observer, Outcome,
 };
 use hopdrone::video::source::{Frame, FrameSource};
+use hopdrone::view::{About, View};
 use image::{Rgb, RgbImage};
+
+use super::view::Tee;
 
 #[derive(clap::Args, Debug)]
 #[command(
@@ -48,21 +51,31 @@ pub struct Args {
     #[arg(long)]
     pub record: Option<PathBuf>,
     #[command(flatten)]
+    pub view: super::view::ViewArgs,
+    #[command(flatten)]
     pub detector: super::detector::DetectorArgs,
 }
 
 /// Flies the mission over `link`, printing a live transcript (and recording if asked) and the
-/// summary.
+/// summary; with a view, the browser watches too.
 pub fn run_flight(
     mission: &Mission,
     link: &Link,
     flight: &FlightConfig,
     record: Option<&Path>,
     cancel: &AtomicBool,
+    view: Option<&View>,
 ) -> anyhow::Result<FlightReport> {
-    let mut observer = Transcript::new(record)?;
+    let mut transcript = Transcript::new(record)?;
+    let mut observer = Tee {
+        first: &mut transcript,
+        view: view.map(View::observer),
+    };
     let report = link.fly(mission, cancel, flight, &mut observer)?;
     print_summary(&report, link);
+    if let Some(v) = view {
+        v.report(&report);
+    }
     Ok(report)
 }
 
@@ -80,17 +93,28 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     cfg.client.low_battery_percent = args.min_battery;
     let cancel =
         hopdrone::pilot::flight::ctrl_c_flag().context("installing the signal handlers")?;
+    let about = About::flight(&format!("fly {drone}"), &mission, &flight, args.min_battery);
+    let view = super::view::start(&args.view, about, cancel.clone())?;
     let link = Link::open(&cfg)?;
     println!(
         "flying mission '{}' ({} patterns) with the drone at {drone}; Ctrl-C lands",
         mission.name,
         mission.patterns.len()
     );
-    let report = run_flight(&mission, &link, &flight, args.record.as_deref(), &cancel)?;
-    Ok(exit_code(
-        &report.outcome,
-        report.outcome == Outcome::Landed,
-    ))
+    let report = run_flight(
+        &mission,
+        &link,
+        &flight,
+        args.record.as_deref(),
+        &cancel,
+        view.as_ref(),
+    )?;
+    // Decided before the view lingers: the Ctrl-C that ends the lingering is no part of it.
+    let code = exit_code(&report.outcome, report.outcome == Outcome::Landed);
+    if let Some(v) = &view {
+        super::view::linger(v, &cancel, &report.outcome);
+    }
+    Ok(code)
 }
 
 /// 0 when the flight did what it should (`ok`), 3 after a failed landing (whatever else

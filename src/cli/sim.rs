@@ -4,13 +4,15 @@
 use std::net::IpAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::Context;
 use hopdrone::pilot::Mission;
 use hopdrone::tello::sim::record::{EventKind, Record};
 use hopdrone::tello::sim::{Scenario, SimConfig, Simulator};
+use hopdrone::view::{About, View};
 
 #[derive(clap::Args, Debug)]
 #[command(
@@ -51,6 +53,10 @@ pub struct Args {
     /// Stop after this many seconds (0 = until Ctrl-C).
     #[arg(long, default_value_t = 0.0)]
     pub duration: f64,
+    /// The view shows the simulator's camera, state and transcript; its LAND sends the
+    /// simulated drone 'stop' and 'land' (the simulator keeps running).
+    #[command(flatten)]
+    pub view: super::view::ViewArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -93,7 +99,19 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         )),
         ..SimConfig::default()
     };
+    let land = Arc::new(AtomicBool::new(false));
+    let view = super::view::start(
+        &args.view,
+        About::simulator("sim", hopdrone::view::sim::LAND_MEANS),
+        land.clone(),
+    )?;
+    let seen_by_camera = scenario.clone();
     let sim = Simulator::start(cfg, scenario)?;
+    let _camera = match &view {
+        Some(v) => hopdrone::view::sim::start_camera(v, sim.camera_feed(), &seen_by_camera)
+            .context("starting the view's camera")?,
+        None => None,
+    };
     println!(
         "simulated Tello on {} (state to port {}, video to port {}); Ctrl-C to stop",
         sim.command_addr(),
@@ -107,10 +125,20 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         && (args.duration <= 0.0 || start.elapsed().as_secs_f64() < args.duration)
     {
         std::thread::sleep(Duration::from_millis(50));
-        shown = print_new(&sim.record(), shown);
+        shown = print_new(&sim.record(), shown, view.as_ref());
+        if let Some(v) = &view {
+            hopdrone::view::sim::status(v, &sim.status());
+            if land.swap(false, Ordering::SeqCst) {
+                let drone = sim.command_addr();
+                std::thread::spawn(move || match hopdrone::view::sim::land(drone) {
+                    Ok(()) => println!("view: LAND: the simulated drone is landing"),
+                    Err(e) => println!("view: LAND: {e}"),
+                });
+            }
+        }
     }
     let rec = sim.shutdown();
-    print_new(&rec, shown);
+    print_new(&rec, shown, view.as_ref());
     if let Some(path) = &args.record {
         std::fs::write(path, rec.to_json())
             .with_context(|| format!("cannot write the record to {}", path.display()))?;
@@ -119,11 +147,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Prints the events after the first `shown`; returns how many have been shown.
-fn print_new(rec: &Record, shown: usize) -> usize {
+/// Prints the events after the first `shown` (and hands them to the view's transcript);
+/// returns how many have been shown.
+fn print_new(rec: &Record, shown: usize, view: Option<&View>) -> usize {
     for e in &rec.events[shown.min(rec.events.len())..] {
         if let Some(line) = describe(&e.kind) {
             println!("{:8.2}  {line}", e.t);
+            if let Some(v) = view {
+                hopdrone::view::sim::line(v, e.t, &line);
+            }
         }
     }
     rec.events.len()
