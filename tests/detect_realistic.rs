@@ -97,6 +97,12 @@ fn sensor() -> Realism {
     }
 }
 
+/// Frame `s` (0..12) of the design comparison: 960×720, four markers, blur σ 0.5–1 px.
+fn design_frame(grid: GridSize, ppc: f32, s: u64) -> RenderedScene {
+    let blur = 0.5 + (s % 3) as f32 * 0.25;
+    small_scene(960, 720, grid, ppc, 4, blur, sensor(), 100 + s)
+}
+
 /// Recall and time of each small-marker search design on renders (`--ignored --nocapture`):
 /// the measurement behind the default `small_search`.
 #[test]
@@ -151,18 +157,7 @@ fn compare_small_marker_search_designs() {
         for ppc in [2.0f32, 2.5, 3.0, 4.0] {
             let frames: Vec<RenderedScene> = (0..12u64)
                 .into_par_iter()
-                .map(|s| {
-                    small_scene(
-                        960,
-                        720,
-                        grid,
-                        ppc,
-                        4,
-                        0.5 + (s % 3) as f32 * 0.25,
-                        sensor(),
-                        100 + s,
-                    )
-                })
+                .map(|s| design_frame(grid, ppc, s))
                 .collect();
             for (name, cfg) in &designs {
                 let det = Detector::new(DetectorConfig {
@@ -217,7 +212,7 @@ fn diagnose_small_marker_misses() {
     let prm = DecodeParams::from_config(&cfg);
     for s in 0..12u64 {
         let blur = 0.5 + (s % 3) as f32 * 0.25;
-        let r = small_scene(960, 720, grid, ppc, 4, blur, sensor(), 100 + s);
+        let r = design_frame(grid, ppc, s);
         let (d, _, trace) = det.detect_traced(&r.image);
         for t in r.markers.iter().filter(|t| t.visible) {
             if d.iter().any(|x| compare(x, t).is_some()) {
@@ -279,16 +274,7 @@ fn write_realistic_frames() {
         let det = Detector::new(DetectorConfig::for_grid(grid));
         for ppc in [3.0f32] {
             for s in 0..12u64 {
-                let r = small_scene(
-                    960,
-                    720,
-                    grid,
-                    ppc,
-                    4,
-                    0.5 + (s % 3) as f32 * 0.25,
-                    sensor(),
-                    100 + s,
-                );
+                let r = design_frame(grid, ppc, s);
                 let d = det.detect(&r.image);
                 let c = count(&d, &r);
                 if c.1 < c.0 || c.2 > 0 {

@@ -116,7 +116,7 @@ fn the_demo_detects_with_the_files_settings() {
     let (_, readable) = demo_with(
         "readable.toml",
         "decimate = 1\nsmall_search = \"off\"\ngrid = { rows = 6, cols = 6 }\n",
-        "6",
+        "10",
     );
     assert!(readable.contains(" saw 'takeoff'"), "{readable}");
     assert!(readable.contains("FIRE 'takeoff'"), "{readable}");

@@ -292,6 +292,17 @@ impl DetectorConfig {
                 self.refine_samples
             ));
         }
+        if self.deblur_sigmas.len() > 16
+            || self
+                .deblur_sigmas
+                .iter()
+                .any(|v| !(v.is_finite() && (0.0..=2.0).contains(v)))
+        {
+            return bad(format!(
+                "deblur_sigmas must hold at most 16 blurs of 0 to 2 cells (got {:?})",
+                self.deblur_sigmas
+            ));
+        }
         if !(1..=9).contains(&self.patch_samples) {
             return bad(format!(
                 "patch_samples must be 1 to 9 (got {})",
@@ -371,6 +382,16 @@ mod tests {
             DetectorConfig::from_toml("grid = { rows = 2, cols = 6 }"),
             Err(ConfigError::Invalid(_))
         ));
+        for bad in [
+            "deblur_sigmas = [0.0, -0.5]",
+            "deblur_sigmas = [nan]",
+            "deblur_sigmas = [3.0]",
+        ] {
+            assert!(
+                matches!(DetectorConfig::from_toml(bad), Err(ConfigError::Invalid(_))),
+                "{bad}"
+            );
+        }
         let e = DetectorConfig::from_toml("min_margin = 0.2\ndecimate = \"two\"");
         assert!(
             matches!(&e, Err(ConfigError::Value { key, .. }) if key == "decimate"),

@@ -145,15 +145,23 @@ impl Homography {
 mod tests {
     use super::*;
 
-    #[test]
-    fn maps_the_four_points_exactly_and_inverts() {
+    /// A skewed quad and the homography from a 12×12 rectangle to it.
+    fn skewed() -> ([Vec2; 4], Homography) {
         let quad = [
             Vec2::new(100.2, 50.5),
             Vec2::new(400.7, 80.1),
             Vec2::new(380.0, 420.3),
             Vec2::new(90.9, 300.0),
         ];
-        let h = Homography::from_rect_to_quad(12.0, 12.0, &quad).unwrap();
+        (
+            quad,
+            Homography::from_rect_to_quad(12.0, 12.0, &quad).unwrap(),
+        )
+    }
+
+    #[test]
+    fn maps_the_four_points_exactly_and_inverts() {
+        let (quad, h) = skewed();
         let src = [(0.0, 0.0), (12.0, 0.0), (12.0, 12.0), (0.0, 12.0)];
         for (i, (x, y)) in src.iter().enumerate() {
             let p = h.project(DVec2::new(*x, *y));
@@ -170,13 +178,7 @@ mod tests {
 
     #[test]
     fn jacobian_matches_finite_differences() {
-        let quad = [
-            Vec2::new(100.2, 50.5),
-            Vec2::new(400.7, 80.1),
-            Vec2::new(380.0, 420.3),
-            Vec2::new(90.9, 300.0),
-        ];
-        let h = Homography::from_rect_to_quad(12.0, 12.0, &quad).unwrap();
+        let (_, h) = skewed();
         for (x, y) in [(0.0, 0.0), (3.5, 7.25), (11.0, 2.0)] {
             let (p, jx, jy) = h.project_with_jacobian(x, y);
             assert!(p.distance(h.project_f32(x, y)) < 1e-3);

@@ -493,23 +493,31 @@ mod tests {
     use super::*;
     use crate::tello::sim::scenario::{BackgroundSpec, MarkerSpec};
 
-    #[test]
-    fn a_marker_ahead_is_in_the_middle_of_the_view() {
-        let mut sc = Scenario::builtin();
-        sc.markers = vec![MarkerSpec {
+    /// A 20 cm marker `m` of `bits` at `position`, facing a drone at the start (yaw 180°).
+    fn facing_the_start(bits: String, position: [f64; 3]) -> MarkerSpec {
+        MarkerSpec {
             name: "m".into(),
-            bits: Some("1".repeat(50) + &"0".repeat(50)),
+            bits: Some(bits),
             rows: None,
             cols: None,
             size_m: 0.2,
-            position: [0.0, 1.0, 0.85],
+            position,
             yaw_deg: 180.0,
             pitch_deg: 0.0,
             roll_deg: 0.0,
             quiet_cells: 2,
             show_after: None,
             hide_after: None,
-        }];
+        }
+    }
+
+    #[test]
+    fn a_marker_ahead_is_in_the_middle_of_the_view() {
+        let mut sc = Scenario::builtin();
+        sc.markers = vec![facing_the_start(
+            "1".repeat(50) + &"0".repeat(50),
+            [0.0, 1.0, 0.85],
+        )];
         let v = WorldView::new(&sc, VideoSettings::default());
         // Drone at 0.8 m + 5 cm camera, facing +y (yaw 0): the marker is straight ahead.
         let truths = v.scene(&Pose::new(0.0, 0.0, 0.8, 0.0), 0).truths();
@@ -543,20 +551,7 @@ mod tests {
         let mut sc = Scenario::builtin();
         sc.background = BackgroundSpec::Clutter;
         sc.camera.realistic = true;
-        sc.markers = vec![MarkerSpec {
-            name: "m".into(),
-            bits: Some("1100".repeat(25)),
-            rows: None,
-            cols: None,
-            size_m: 0.2,
-            position: [0.3, 2.5, 0.85],
-            yaw_deg: 180.0,
-            pitch_deg: 0.0,
-            roll_deg: 0.0,
-            quiet_cells: 2,
-            show_after: None,
-            hide_after: None,
-        }];
+        sc.markers = vec![facing_the_start("1100".repeat(25), [0.3, 2.5, 0.85])];
         let real = WorldView::new(&sc, VideoSettings::default());
         let pose = Pose::new(0.0, 0.0, 0.8, 0.0);
         let (a, b) = (real.frame(&pose, 0), real.frame(&pose, 1));
