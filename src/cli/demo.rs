@@ -50,6 +50,8 @@ pub struct Args {
     /// keeps showing the result until Ctrl-C.
     #[command(flatten)]
     pub view: super::view::ViewArgs,
+    #[command(flatten)]
+    pub detector: super::detector::DetectorArgs,
 }
 
 /// One demo flight's result.
@@ -68,7 +70,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         None if course => Scenario::course(),
         None => Scenario::builtin(),
     };
-    let camera = Camera::from_arg(&args.camera)?;
+    let flight = FlightConfig {
+        camera: Camera::from_arg(&args.camera)?,
+        detector: args.detector.load()?,
+        ..FlightConfig::default()
+    };
     let cancel =
         hopdrone::pilot::flight::ctrl_c_flag().context("installing the signal handlers")?;
     if !(args.time_scale.is_finite() && (0.01..=100.0).contains(&args.time_scale)) {
@@ -86,10 +92,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let about = About::flight(
         "demo",
         &mission,
-        &FlightConfig {
-            camera,
-            ..FlightConfig::default()
-        },
+        &flight,
         ClientConfig::default().low_battery_percent,
     );
     let view = super::view::start(&args.view, about, cancel.clone())?;
@@ -97,7 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         &mission,
         scenario,
         course,
-        camera,
+        &flight,
         &args,
         &cancel,
         view.as_ref(),
@@ -115,14 +118,14 @@ fn fly_demo(
     mission: &Mission,
     scenario: Scenario,
     course: bool,
-    camera: Camera,
+    flight: &FlightConfig,
     args: &Args,
     cancel: &std::sync::Arc<AtomicBool>,
     view: Option<&View>,
 ) -> anyhow::Result<(Option<Outcome>, ExitCode)> {
     let nobody = || (None, super::fly::exit_code(&Outcome::Cancelled, false));
     if mission.name != "course" || args.scenario.is_some() {
-        let Some(f) = fly_once(mission, scenario, camera, args, cancel, view, true)? else {
+        let Some(f) = fly_once(mission, scenario, flight, args, cancel, view, true)? else {
             return Ok(nobody());
         };
         if course {
@@ -135,7 +138,7 @@ fn fly_demo(
     let Some(blind) = fly_once(
         &Mission::course_blind(),
         scenario.clone(),
-        camera,
+        flight,
         args,
         cancel,
         view,
@@ -148,7 +151,7 @@ fn fly_demo(
         let code = super::fly::exit_code(&blind.report.outcome, false);
         return Ok((Some(blind.report.outcome), code));
     }
-    let Some(guided) = fly_once(mission, scenario, camera, args, cancel, view, false)? else {
+    let Some(guided) = fly_once(mission, scenario, flight, args, cancel, view, false)? else {
         return Ok(nobody());
     };
     println!("--- course: where the drone ended against where it should be ---");
@@ -195,7 +198,7 @@ fn print_course_end(label: &str, record: &Record) -> Option<f64> {
 fn fly_once(
     mission: &Mission,
     mut scenario: Scenario,
-    camera: Camera,
+    flight: &FlightConfig,
     args: &Args,
     cancel: &std::sync::Arc<AtomicBool>,
     view: Option<&View>,
@@ -226,10 +229,6 @@ fn fly_once(
     // The time limit counts from the start of the flight, not from the wait for a browser.
     let limit = Duration::from_secs_f64(args.timeout);
     let ended = AtomicBool::new(false);
-    let flight = FlightConfig {
-        camera,
-        ..FlightConfig::default()
-    };
     let report = std::thread::scope(|s| {
         s.spawn(|| {
             let start = Instant::now();
@@ -245,7 +244,7 @@ fn fly_once(
         let r = run_flight(
             mission,
             &demo.link,
-            &flight,
+            flight,
             args.record.as_deref(),
             cancel,
             view,

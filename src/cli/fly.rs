@@ -57,6 +57,8 @@ pub struct Args {
     /// ('hopdrone calibrate' writes one).
     #[arg(long, value_name = "FILE.toml|tello", default_value = "tello")]
     pub camera: String,
+    #[command(flatten)]
+    pub detector: super::detector::DetectorArgs,
 }
 
 /// Flies the mission over `link`, printing a live transcript (and recording if asked) and the
@@ -86,6 +88,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let drone = super::tello::parse_drone(&args.drone)?;
     let mission = super::mission::load(args.mission.as_deref())?;
     let camera = hopdrone::camera::Camera::from_arg(&args.camera)?;
+    let flight = FlightConfig {
+        camera,
+        detector: args.detector.load()?,
+        ..FlightConfig::default()
+    };
     let mut cfg = LinkConfig::for_drone(drone);
     cfg.listen = args.listen;
     cfg.state_port = args.state_port;
@@ -93,10 +100,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     cfg.client.low_battery_percent = args.min_battery;
     let cancel =
         hopdrone::pilot::flight::ctrl_c_flag().context("installing the signal handlers")?;
-    let flight = FlightConfig {
-        camera,
-        ..FlightConfig::default()
-    };
     let about = About::flight(&format!("fly {drone}"), &mission, &flight, args.min_battery);
     let view = super::view::start(&args.view, about, cancel.clone())?;
     let link = Link::open(&cfg)?;

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod calibrate;
 pub mod demo;
 pub mod detect;
+pub mod detector;
 pub mod experiment;
 pub mod fly;
 pub mod mission;

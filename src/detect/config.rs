@@ -3,7 +3,24 @@
 //! Sizes are fractions of the image (or of the marker's cell) rather than pixels, so that one
 //! configuration serves a 320×240 thumbnail and a 960×720 Tello frame alike.
 
+use super::refine::EdgeEstimator;
 use crate::grid::GridSize;
+
+/// How markers too small for the decimated search are looked for (nothing to do when the frame
+/// is searched at full resolution anyway).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SmallSearch {
+    /// Not at all.
+    Off,
+    /// A full-resolution pass over the whole frame when the decimated one finds nothing.
+    Fallback,
+    /// A full-resolution pass over the whole frame, always (two scales).
+    Full,
+    /// Full-resolution passes over windows around the dark regions of the decimated search that
+    /// are the size of a small marker.
+    Windows,
+}
 
 /// All detector parameters. `Default` is the configuration every test and benchmark uses.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -13,12 +30,20 @@ pub struct DetectorConfig {
     pub grid: GridSize,
 
     /// Stage 1. Quad search runs on an image shrunk by this integer factor (box average);
-    /// decoding and corner refinement always use the full image. `1` disables it.
-    /// Default `2` (4× fewer pixels to threshold and trace; markers down to ~48 px still found).
-    /// Images smaller than `decimate_min_side` pixels are never decimated.
+    /// decoding and corner refinement always use the full image. `1` searches at full
+    /// resolution; `0` (the default) chooses: full resolution for frames of at most
+    /// `full_res_max_px` pixels, 2 above (4× fewer pixels to threshold and trace; the small-marker
+    /// search finds what decimation hides).
     pub decimate: u32,
-    /// Images whose shorter side is below this are searched at full resolution. Default 240.
-    pub decimate_min_side: u32,
+    /// With `decimate = 0`, frames of at most this many pixels are searched at full resolution.
+    /// Default 350 000 (640×480 and smaller): such a frame costs no more at full resolution than
+    /// a decimated 1280×960 one, and at full resolution nothing is lost to decimation.
+    pub full_res_max_px: u32,
+    /// How markers too small for the decimated search are found. Default `windows`.
+    pub small_search: SmallSearch,
+    /// Markers under this many full-resolution pixels per cell are looked for again by the
+    /// small-marker search. Default 4.
+    pub small_max_cell_px: f32,
 
     /// Stage 2. Side of the adaptive-threshold window as a fraction of the shorter image side
     /// (at the search resolution), rounded to an odd number of pixels, at least 3. Default 0.04
@@ -37,9 +62,10 @@ pub struct DetectorConfig {
 
     /// Stage 4. Douglas–Peucker tolerance as a fraction of the contour's perimeter. Default 0.03.
     pub polygon_epsilon_frac: f32,
-    /// Smallest accepted quad side as a fraction of the longer image side. Default 0.02
-    /// (19 px of a 960-wide frame; a 12×12-cell marker needs ≥ 4 px per cell to decode anyway).
-    pub min_side_frac: f32,
+    /// Smallest accepted quad side in full-resolution pixels per cell (border included, so a
+    /// 6×6 marker of side `8·min_cell_px`). Default 1.0: below one pixel per cell no cell can be
+    /// read at all, and anything larger than that may be a marker.
+    pub min_cell_px: f32,
     /// Largest accepted quad area as a fraction of the image area. Default 0.95.
     pub max_area_frac: f32,
     /// Largest accepted ratio of the longest to the shortest quad side. Default 4
@@ -47,12 +73,19 @@ pub struct DetectorConfig {
     pub max_side_ratio: f32,
     /// Minimum number of hole contours (white regions) directly inside a candidate. Default 1.
     pub min_children: usize,
+    /// Candidates with fewer search-image pixels per cell than this need no hole: the white
+    /// cells of a small blurred marker merge with the dark ones. Default 3.
+    pub children_min_cell_px: f32,
 
     /// Stage 5. Edge points are searched along each side's normal up to this fraction of a cell
     /// on either side of the first estimate. Default 0.6.
     pub refine_search_cells: f32,
-    /// Refinement passes: 1, or 2 to re-search close to the first pass's lines (a little more
-    /// accurate under heavy blur, ~40 % more refinement time). Default 1.
+    /// How each profile across a side locates the edge. Default `gradient`.
+    pub refine_edge: EdgeEstimator,
+    /// Refinement passes: 1, or 2 to re-search close to the first pass's lines. Default 2: the
+    /// second, narrow search (0.3 cell) keeps the neighbouring edges of a small marker out of
+    /// the profile (real photos 263 → 265 of 274 read, two more of the small tags), for about
+    /// 40 % more refinement time.
     pub refine_passes: usize,
     /// Edge points sampled per side (spread over its middle 80 %). Default 24.
     pub refine_samples: usize,
@@ -74,9 +107,18 @@ pub struct DetectorConfig {
     /// Require a white quiet zone just outside the black border (the marker format has ≥ 1 cell).
     /// It stops dark rectangles such as a television from being read. Default `true`.
     pub require_quiet_zone: bool,
+    /// Fraction of the quiet-zone cells that must read light; the rest (the darkest) may be
+    /// anything and are left out of the light level's fit. Default 0.9: a marker at the edge of
+    /// a box, or with a shadow across its white ring, keeps most of the ring; a television's
+    /// surroundings are dark all round.
+    pub quiet_min_light: f32,
     /// The rarer colour among the data cells must have at least this many cells: a plain dark
     /// rectangle (all black) or a picture frame (all white) is not a marker. Default 1.
     pub min_minority_cells: usize,
+    /// Blurs (Gaussian σ in cells, border cells' width) whose mixing of neighbouring cells is
+    /// tried undone before the cells are read; the one that makes the border and quiet-zone cells
+    /// most uniform wins, `0` meaning "as sampled".
+    pub deblur_sigmas: Vec<f32>,
 
     /// Stage 8. Two detections are one marker when their corners are closer on average than this
     /// fraction of the smaller marker's mean side. Default 0.25.
@@ -87,19 +129,23 @@ impl Default for DetectorConfig {
     fn default() -> Self {
         DetectorConfig {
             grid: GridSize::DEFAULT,
-            decimate: 2,
-            decimate_min_side: 240,
+            decimate: 0,
+            full_res_max_px: 350_000,
+            small_search: SmallSearch::Windows,
+            small_max_cell_px: 4.0,
             threshold_window_frac: 0.04,
             threshold_offset: 10.0,
             threshold_min_std: 5.0,
             canny: false,
             polygon_epsilon_frac: 0.03,
-            min_side_frac: 0.02,
+            min_cell_px: 1.0,
             max_area_frac: 0.95,
             max_side_ratio: 4.0,
             min_children: 1,
+            children_min_cell_px: 3.0,
             refine_search_cells: 0.6,
-            refine_passes: 1,
+            refine_edge: EdgeEstimator::Gradient,
+            refine_passes: 2,
             refine_samples: 24,
             refine_min_inliers: 0.5,
             patch_half_cells: 0.25,
@@ -107,13 +153,165 @@ impl Default for DetectorConfig {
             min_contrast: 20.0,
             min_margin: 0.25,
             require_quiet_zone: true,
+            quiet_min_light: 0.9,
             min_minority_cells: 1,
+            deblur_sigmas: vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65],
             merge_frac: 0.25,
         }
     }
 }
 
+/// Why a detector configuration file was refused.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ConfigError {
+    #[error("not valid TOML: {0}")]
+    Toml(String),
+    /// A known setting with a value of the wrong type.
+    #[error("'{key}': {message}")]
+    Value { key: String, message: String },
+    #[error(
+        "unknown detector setting{} {}: the known ones are listed by `hopdrone detect --show-config`",
+        if .0.len() == 1 { "" } else { "s" },
+        .0.iter().map(|k| format!("'{k}'")).collect::<Vec<_>>().join(", ")
+    )]
+    UnknownKeys(Vec<String>),
+    #[error("{0}")]
+    Invalid(String),
+}
+
 impl DetectorConfig {
+    /// Reads a configuration from TOML: any subset of the fields, the rest at their defaults.
+    /// Unknown keys are an error that names every one of them (a misspelt setting must not be
+    /// silently ignored), and so are values outside their range (see [`validate`](Self::validate)).
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let line = e
+                .span()
+                .map(|r| text[..r.start.min(text.len())].lines().count().max(1));
+            ConfigError::Toml(match line {
+                Some(l) => format!("line {l}: {}", e.message()),
+                None => e.message().to_string(),
+            })
+        })?;
+        let known = toml::Table::try_from(DetectorConfig::default())
+            .map_err(|e| ConfigError::Toml(e.to_string()))?;
+        let unknown: Vec<String> = table
+            .keys()
+            .filter(|k| !known.contains_key(*k))
+            .cloned()
+            .collect();
+        if !unknown.is_empty() {
+            return Err(ConfigError::UnknownKeys(unknown));
+        }
+        let cfg: DetectorConfig = table.clone().try_into().map_err(|e: toml::de::Error| {
+            // serde's message names the type, not the setting: find the setting that fails alone.
+            let alone = |k: &String, v: &toml::Value| {
+                let t = toml::Table::from_iter([(k.clone(), v.clone())]);
+                t.try_into::<DetectorConfig>().is_err()
+            };
+            match table.iter().find(|(k, v)| alone(k, v)) {
+                Some((k, _)) => ConfigError::Value {
+                    key: k.clone(),
+                    message: e.message().to_string(),
+                },
+                None => ConfigError::Toml(e.message().to_string()),
+            }
+        })?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// The configuration as TOML, every field present (what `--show-config` prints; reading it
+    /// back with [`from_toml`](Self::from_toml) gives the same configuration).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Checks that every field is in a range the detector can work with.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |m: String| Err(ConfigError::Invalid(m));
+        if GridSize::new(self.grid.rows, self.grid.cols).is_err() {
+            return bad(format!(
+                "grid {} is not supported: rows and cols must be {} to {}",
+                self.grid,
+                GridSize::MIN_SIDE,
+                GridSize::MAX_SIDE
+            ));
+        }
+        let fields: [(&str, f32, f32, f32); 12] = [
+            (
+                "threshold_window_frac",
+                self.threshold_window_frac,
+                0.001,
+                1.0,
+            ),
+            ("threshold_offset", self.threshold_offset, 0.0, 255.0),
+            ("threshold_min_std", self.threshold_min_std, 0.0, 255.0),
+            ("polygon_epsilon_frac", self.polygon_epsilon_frac, 0.0, 0.5),
+            ("max_area_frac", self.max_area_frac, 0.0, 1.0),
+            ("max_side_ratio", self.max_side_ratio, 1.0, 100.0),
+            ("refine_search_cells", self.refine_search_cells, 0.0, 10.0),
+            ("refine_min_inliers", self.refine_min_inliers, 0.0, 1.0),
+            ("patch_half_cells", self.patch_half_cells, 0.0, 0.5),
+            ("min_margin", self.min_margin, 0.0, 1.0),
+            ("quiet_min_light", self.quiet_min_light, 0.0, 1.0),
+            ("merge_frac", self.merge_frac, 0.0, 10.0),
+        ];
+        for (name, v, lo, hi) in fields {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return bad(format!("{name} must be {lo} to {hi} (got {v})"));
+            }
+        }
+        if !(self.min_cell_px.is_finite() && (0.0..=1000.0).contains(&self.min_cell_px)) {
+            return bad(format!(
+                "min_cell_px must be 0 to 1000 (got {})",
+                self.min_cell_px
+            ));
+        }
+        if !(self.min_contrast.is_finite() && (0.0..=255.0).contains(&self.min_contrast)) {
+            return bad(format!(
+                "min_contrast must be 0 to 255 (got {})",
+                self.min_contrast
+            ));
+        }
+        if self.decimate > 16 {
+            return bad(format!(
+                "decimate must be 0 (automatic) to 16 (got {})",
+                self.decimate
+            ));
+        }
+        if !(1..=2).contains(&self.refine_passes) {
+            return bad(format!(
+                "refine_passes must be 1 or 2 (got {})",
+                self.refine_passes
+            ));
+        }
+        if !(2..=256).contains(&self.refine_samples) {
+            return bad(format!(
+                "refine_samples must be 2 to 256 (got {})",
+                self.refine_samples
+            ));
+        }
+        if self.deblur_sigmas.len() > 16
+            || self
+                .deblur_sigmas
+                .iter()
+                .any(|v| !(v.is_finite() && (0.0..=2.0).contains(v)))
+        {
+            return bad(format!(
+                "deblur_sigmas must hold at most 16 blurs of 0 to 2 cells (got {:?})",
+                self.deblur_sigmas
+            ));
+        }
+        if !(1..=9).contains(&self.patch_samples) {
+            return bad(format!(
+                "patch_samples must be 1 to 9 (got {})",
+                self.patch_samples
+            ));
+        }
+        Ok(())
+    }
+
     /// The default configuration for another grid size.
     pub fn for_grid(grid: GridSize) -> Self {
         DetectorConfig {
@@ -124,8 +322,12 @@ impl DetectorConfig {
 
     /// The decimation factor actually used for an image of this size.
     pub fn effective_decimate(&self, width: u32, height: u32) -> u32 {
-        let d = self.decimate.max(1);
-        if d == 1 || width.min(height) < self.decimate_min_side || width.min(height) / d < 8 {
+        let d = match self.decimate {
+            0 if width as u64 * height as u64 <= self.full_res_max_px as u64 => 1,
+            0 => 2,
+            n => n,
+        };
+        if width.min(height) / d < 8 {
             1
         } else {
             d
@@ -141,12 +343,69 @@ mod tests {
     fn small_images_are_not_decimated() {
         let c = DetectorConfig::default();
         assert_eq!(c.effective_decimate(960, 720), 2);
+        assert_eq!(c.effective_decimate(4000, 3000), 2);
+        assert_eq!(c.effective_decimate(640, 480), 1);
         assert_eq!(c.effective_decimate(200, 150), 1);
         let one = DetectorConfig {
-            decimate: 0,
+            decimate: 1,
             ..Default::default()
         };
         assert_eq!(one.effective_decimate(960, 720), 1);
+        let three = DetectorConfig {
+            decimate: 3,
+            ..Default::default()
+        };
+        assert_eq!(three.effective_decimate(960, 720), 3);
+        assert_eq!(three.effective_decimate(30, 20), 1);
+    }
+
+    #[test]
+    fn toml_names_every_unknown_key_and_checks_ranges() {
+        let e = DetectorConfig::from_toml("decimate = 1\nthreshhold_offset = 3\nfoo = 2\n");
+        assert_eq!(
+            e,
+            Err(ConfigError::UnknownKeys(vec![
+                "foo".to_string(),
+                "threshhold_offset".to_string()
+            ]))
+        );
+        let msg = e.unwrap_err().to_string();
+        assert!(
+            msg.contains("'foo'") && msg.contains("'threshhold_offset'"),
+            "{msg}"
+        );
+        assert!(matches!(
+            DetectorConfig::from_toml("min_margin = 3.0"),
+            Err(ConfigError::Invalid(_))
+        ));
+        assert!(matches!(
+            DetectorConfig::from_toml("grid = { rows = 2, cols = 6 }"),
+            Err(ConfigError::Invalid(_))
+        ));
+        for bad in [
+            "deblur_sigmas = [0.0, -0.5]",
+            "deblur_sigmas = [nan]",
+            "deblur_sigmas = [3.0]",
+        ] {
+            assert!(
+                matches!(DetectorConfig::from_toml(bad), Err(ConfigError::Invalid(_))),
+                "{bad}"
+            );
+        }
+        let e = DetectorConfig::from_toml("min_margin = 0.2\ndecimate = \"two\"");
+        assert!(
+            matches!(&e, Err(ConfigError::Value { key, .. }) if key == "decimate"),
+            "{e:?}"
+        );
+        let e = DetectorConfig::from_toml("decimate = 1\nmin_margin =\n");
+        assert!(
+            matches!(&e, Err(ConfigError::Toml(m)) if m.starts_with("line 2")),
+            "{e:?}"
+        );
+        let c = DetectorConfig::from_toml("grid = { rows = 6, cols = 6 }\ndecimate = 1").unwrap();
+        assert_eq!((c.grid.rows, c.decimate), (6, 1));
+        let d = DetectorConfig::default();
+        assert_eq!(DetectorConfig::from_toml(&d.to_toml()), Ok(d));
     }
 
     #[test]

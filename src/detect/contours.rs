@@ -1,23 +1,47 @@
-//! Stage 3: border following with hierarchy (Suzuki–Abe, via `imageproc`).
+//! Stage 3: border following with hierarchy (Suzuki–Abe, via `imageproc::contours`).
 //!
 //! The hierarchy says which white regions lie directly inside a dark region, so a marker's
 //! "children" (its white cells) are counted exactly, not guessed from centroids inside a bounding
 //! box as the original system did (which let a television with many shapes win).
+//!
+//! This module is a thin adapter: imageproc traces, and the set adds the child counts and the
+//! traced image's size that the quad and small-blob searches need.
 
 use image::GrayImage;
-use imageproc::contours::{BorderType, Contour};
+pub use imageproc::contours::BorderType;
+use imageproc::contours::Contour;
+use imageproc::point::Point;
 
-/// Contours of the binary image plus, for each, how many contours have it as parent.
+/// Every border of a binary image and, for each, how many borders have it as parent.
 #[derive(Debug, Default, Clone)]
 pub struct ContourSet {
-    /// As `imageproc` returns them (points are pixel indices, `parent` indexes this vector).
+    /// As imageproc returns them (points are pixel indices in tracing order, `parent` indexes
+    /// this vector).
     pub contours: Vec<Contour<i32>>,
-    /// `children[i]` = number of contours whose `parent` is `i`.
+    /// `children[i]` = number of borders whose parent is `i`.
     pub children: Vec<usize>,
+    /// Size of the binary image traced.
+    pub width: usize,
+    pub height: usize,
 }
 
 impl ContourSet {
-    /// Number of contours nested exactly `depth` levels inside contour `i` (1 = direct children).
+    /// Number of borders.
+    pub fn len(&self) -> usize {
+        self.contours.len()
+    }
+
+    /// Whether the image had no foreground.
+    pub fn is_empty(&self) -> bool {
+        self.contours.is_empty()
+    }
+
+    /// The points of border `i`.
+    pub fn points_of(&self, i: usize) -> &[Point<i32>] {
+        &self.contours[i].points
+    }
+
+    /// Number of borders nested exactly `depth` levels inside border `i` (1 = direct children).
     /// The Canny path needs depth 2: an edge ring's only direct child is its own inside.
     pub fn descendants_at(&self, i: usize, depth: usize) -> usize {
         match depth {
@@ -45,20 +69,28 @@ impl ContourSet {
 
 /// Traces every border of the foreground (non-zero) regions of `binary` and counts children.
 pub fn find_contours(binary: &GrayImage) -> ContourSet {
-    let contours: Vec<Contour<i32>> = if binary.width() == 0 || binary.height() == 0 {
+    let mut set = ContourSet::default();
+    find_contours_into(binary, &mut set);
+    set
+}
+
+/// [`find_contours`] into a reused set (its child counts keep their allocation; imageproc
+/// allocates the borders).
+pub fn find_contours_into(binary: &GrayImage, set: &mut ContourSet) {
+    let (w, h) = (binary.width() as usize, binary.height() as usize);
+    (set.width, set.height) = (w, h);
+    set.contours = if w == 0 || h == 0 {
         Vec::new()
     } else {
         imageproc::contours::find_contours(binary)
     };
-    let mut children = vec![0usize; contours.len()];
-    for c in &contours {
+    set.children.clear();
+    set.children.resize(set.contours.len(), 0);
+    for c in &set.contours {
         if let Some(p) = c.parent {
-            if let Some(n) = children.get_mut(p) {
-                *n += 1;
-            }
+            set.children[p] += 1;
         }
     }
-    ContourSet { contours, children }
 }
 
 /// The paper's Canny step, kept for comparison: edges of the binary image (foreground = edge).
@@ -100,17 +132,14 @@ mod tests {
     fn canny_ring_children_are_two_levels_down() {
         let edges = canny_edges(&ring_with_holes(3));
         let set = find_contours(&edges);
-        let best = set
-            .outer()
-            .max_by_key(|&i| set.contours[i].points.len())
-            .unwrap();
+        let best = set.outer().max_by_key(|&i| set.points_of(i).len()).unwrap();
         assert!(set.descendants_at(best, 2) >= 3);
     }
 
     #[test]
     fn empty_and_tiny_images() {
-        assert!(find_contours(&GrayImage::new(0, 0)).contours.is_empty());
-        assert!(find_contours(&GrayImage::new(0, 7)).contours.is_empty());
+        assert!(find_contours(&GrayImage::new(0, 0)).is_empty());
+        assert!(find_contours(&GrayImage::new(0, 7)).is_empty());
         let one = GrayImage::from_raw(1, 1, vec![255]).unwrap();
         let _ = find_contours(&one);
         assert_eq!(canny_edges(&one).dimensions(), (1, 1));

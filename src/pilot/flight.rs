@@ -51,6 +51,9 @@ pub struct FlightConfig {
     pub camera: Camera,
     /// How `approach`, `align` and `center` measure and fly.
     pub approach: ApproachConfig,
+    /// Detector settings (`--detector FILE.toml`); `None` for the defaults. The grid always
+    /// comes from the mission's patterns.
+    pub detector: Option<crate::detect::DetectorConfig>,
 }
 
 /// Where [`FlightConfig::inject_panic`] panics.
@@ -76,6 +79,7 @@ impl Default for FlightConfig {
             inject_panic: None,
             camera: Camera::tello_calibrated(),
             approach: ApproachConfig::default(),
+            detector: None,
         }
     }
 }
@@ -317,9 +321,19 @@ pub fn fly(
     config: &FlightConfig,
     observer: &mut dyn Observer,
 ) -> Result<FlightReport, FlightError> {
-    let perception = Perception::new(mission)
-        .map_err(|e| FlightError::Perception(e.to_string()))?
-        .with_camera(config.camera);
+    let perception = match &config.detector {
+        Some(d) => Perception::with_configs(
+            mission,
+            crate::detect::DetectorConfig {
+                grid: mission.patterns.size,
+                ..d.clone()
+            },
+            Default::default(),
+        ),
+        None => Perception::new(mission),
+    }
+    .map_err(|e| FlightError::Perception(e.to_string()))?
+    .with_camera(config.camera);
     let feed = PoseFeed::new();
     client.attach_telemetry(state.telemetry());
     // Whatever happens below, a panic that unwinds out of this function lands first.

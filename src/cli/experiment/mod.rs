@@ -13,6 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 pub mod capacity;
 pub mod false_accept;
 pub mod noise;
+pub mod photos;
 pub mod pose;
 pub mod range;
 
@@ -26,6 +27,8 @@ pub enum Command {
     FalseAccept(false_accept::Args),
     /// Recall radius and cost over neurons, patterns and iterations.
     Capacity(capacity::Args),
+    /// The detector on the real photographs of testdata/realphotos, scored against their truth.
+    Photos(photos::Args),
     /// Pose accuracy against distance and viewing angle on rendered Tello frames.
     Pose(pose::Args),
 }
@@ -36,6 +39,7 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
         Command::Noise(a) => noise::run(a),
         Command::FalseAccept(a) => false_accept::run(a),
         Command::Capacity(a) => capacity::run(a),
+        Command::Photos(a) => photos::run(a),
         Command::Pose(a) => pose::run(a),
     }
 }
