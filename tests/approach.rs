@@ -513,3 +513,71 @@ fn align_faces_the_card_and_center_puts_it_on_the_axis_under_drift() {
     }
     assert_eq!(checked, 6);
 }
+
+/// The view shows what the pose gives: a sighting of a card whose size the mission knows
+/// reaches `/api/state` with its distance and bearing, through the view's own observer and
+/// HTTP server (a real client on loopback).
+#[test]
+fn the_view_shows_each_sightings_distance_and_bearing() {
+    use hopdrone::pilot::{FlightConfig, Observer};
+    use hopdrone::view::{About, View, ViewConfig};
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    let (mission, pattern) = mission();
+    let world = WorldView::new(&scenario(&mission), VideoSettings::default());
+    let from = Pose::new(-0.2, MARKER[1] - 2.0, 0.8, 0.0);
+    let img = world.frame(&from, 0);
+    let mut perception = Perception::new(&mission)
+        .unwrap()
+        .with_camera(Camera::tello());
+    let out = perception.observe(&img);
+    let truth = (0.2f64.powi(2) + 2.0f64.powi(2)).sqrt();
+    let about = About::flight("test", &mission, &FlightConfig::default(), 15);
+    let view = View::start(
+        ViewConfig::at("127.0.0.1:0".parse().unwrap()),
+        about,
+        Arc::new(AtomicBool::new(false)),
+    )
+    .unwrap();
+    let mut observer = view.observer();
+    let frame = hopdrone::video::Frame {
+        index: 7,
+        image: img,
+        arrived: std::time::Instant::now(),
+    };
+    observer.frame(&frame, &out);
+    let agent: ureq::Agent = ureq::Agent::config_builder()
+        .timeout_global(Some(Duration::from_secs(20)))
+        .build()
+        .into();
+    let name = mission.patterns.patterns[pattern].name.clone();
+    let mut seen = None;
+    for _ in 0..100 {
+        let body = agent
+            .get(&format!("{}api/state", view.url()))
+            .call()
+            .unwrap()
+            .body_mut()
+            .read_to_string()
+            .unwrap();
+        let state: serde_json::Value = serde_json::from_str(&body).unwrap();
+        if state["frame"]["frame"] == 7 {
+            seen = Some(state["frame"]["sightings"].clone());
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let sightings = seen.expect("the frame reaches /api/state");
+    let card = sightings
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == name.as_str())
+        .expect("the card is recognised on the page");
+    let d = card["pose"]["distance_m"].as_f64().expect("a distance");
+    let bearing = card["pose"]["bearing_deg"].as_f64().expect("a bearing");
+    assert!((d - truth).abs() < 0.02 * truth, "{d} vs {truth}");
+    // The card stands at x = 0 and the drone at x = -0.2: it is to the right.
+    let want = 0.2f64.atan2(2.0).to_degrees();
+    assert!((bearing - want).abs() < 1.0, "{bearing} vs {want}");
+}
