@@ -18,8 +18,11 @@ use hopdrone::video::sps::{parse_sps, MAX_SIDE};
 use hopdrone::video::{Decoder, FrameAssembler};
 use image::GrayImage;
 
+/// A fuzz target: takes any bytes, must never panic.
+pub type Target = fn(&[u8]);
+
 /// Every target by name, for replaying a folder of inputs.
-pub const TARGETS: [(&str, fn(&[u8])); 11] = [
+pub const TARGETS: [(&str, Target); 11] = [
     ("nal_splitter", nal_splitter),
     ("sps_parse", sps_parse),
     ("frame_assembler", frame_assembler),
@@ -93,7 +96,11 @@ pub fn frame_assembler(data: &[u8]) {
     let mut k = head as usize;
     while off < rest.len() {
         k = k.wrapping_mul(31).wrapping_add(7);
-        let len = if k % 3 == 0 { 1460 } else { 1 + k % 1460 };
+        let len = if k.is_multiple_of(3) {
+            1460
+        } else {
+            1 + k % 1460
+        };
         let end = (off + len).min(rest.len());
         if datagrams {
             a.push_datagram(&rest[off..end], now);

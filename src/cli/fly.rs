@@ -275,7 +275,7 @@ impl Observer for Transcript {
 
     fn frame(&mut self, frame: &Frame, outcome: &FrameOutcome) {
         let Some(dir) = &self.dir else { return };
-        let interesting = !outcome.sightings.is_empty() || frame.index % 15 == 0;
+        let interesting = !outcome.sightings.is_empty() || frame.index.is_multiple_of(15);
         if !interesting || self.saved >= MAX_RECORDED {
             return;
         }
