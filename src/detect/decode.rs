@@ -274,6 +274,10 @@ struct Layout {
 /// Smallest cell (pixels, shorter axis) on which some quiet-zone cells may be dark.
 const QUIET_SPARE_MIN_CELL_PX: f32 = 3.0;
 
+/// Worst-cell margin past which [`decode`] stops trying further deblurs: every cell is then at
+/// least this fraction of half the contrast from the split.
+const CERTAIN_MARGIN: f32 = 0.5;
+
 impl Layout {
     fn new(size: GridSize, h: &Homography) -> Layout {
         let (w, hh) = (size.cols as i32 + 2, size.rows as i32 + 2);
@@ -427,6 +431,11 @@ pub fn decode(
             }
         }
         best = better(best, r);
+        // A reading whose least certain cell is this far from the split is settled: deblurring
+        // sharpens it further but does not change a bit.
+        if matches!(&best, Ok(d) if d.margin >= CERTAIN_MARGIN) {
+            return best;
+        }
     }
     // Blur differs along the marker's two axes (motion, astigmatism, a tilt): with the
     // tentative bits every cell's colour is known, so the pair of blurs that best predicts the
