@@ -431,9 +431,9 @@ pub fn decode(
             }
         }
         best = better(best, r);
-        // A reading whose least certain cell is this far from the split is settled: deblurring
-        // sharpens it further but does not change a bit.
-        if matches!(&best, Ok(d) if d.margin >= CERTAIN_MARGIN) {
+        // A reading whose least certain cell is this far from the split is settled (a marker,
+        // or cells all of one colour): deblurring sharpens it further but does not change a bit.
+        if reached.is_some_and(|(m, _, _)| m >= CERTAIN_MARGIN) {
             return best;
         }
     }
