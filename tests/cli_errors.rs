@@ -314,3 +314,16 @@ fn every_experiment_refuses_bad_output_paths_before_the_work() {
     assert_eq!(checked, 8);
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn the_scene_experiments_name_a_marker_size_or_frame_count_out_of_range() {
+    let mut checked = 0;
+    for exp in ["range", "pose"] {
+        let e = fails(&["experiment", exp, "--marker-size", "9"], 1);
+        has(&e, &["--marker-size", "between 0 and 5 metres", "9"]);
+        let e = fails(&["experiment", exp, "--frames", "0"], 1);
+        has(&e, &["--frames", "1 to 10000", "0"]);
+        checked += 2;
+    }
+    assert_eq!(checked, 4);
+}

@@ -36,15 +36,7 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let plot_ext = a.out.check()?.map(|f| f.extension());
-    if !(a.marker_size.is_finite() && a.marker_size > 0.0 && a.marker_size <= 5.0) {
-        bail!(
-            "--marker-size must be between 0 and 5 metres (got {})",
-            a.marker_size
-        );
-    }
-    if a.frames == 0 || a.frames > 10_000 {
-        bail!("--frames must be 1 to 10000 (got {})", a.frames);
-    }
+    super::check_scene(a.marker_size, a.frames)?;
     if !(a.noise.is_finite() && (0.0..=100.0).contains(&a.noise)) {
         bail!("--noise must be 0 to 100 (got {})", a.noise);
     }
