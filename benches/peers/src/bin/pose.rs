@@ -188,11 +188,15 @@ const ESTIMATORS: [&str; 2] = ["hopdrone", "apriltag3"];
 const SOURCES: [&str; 3] = ["detected", "noisy corners", "own detector"];
 const OWN: usize = 2;
 
-fn run(cfg: &PoseConfig) -> Vec<Trial> {
-    let n = cfg.points().len();
-    let jobs: Vec<(usize, usize)> = (0..n)
+/// Every (point, frame) of the experiment, for one parallel pass.
+fn jobs(cfg: &PoseConfig) -> Vec<(usize, usize)> {
+    (0..cfg.points().len())
         .flat_map(|p| (0..cfg.frames).map(move |f| (p, f)))
-        .collect();
+        .collect()
+}
+
+fn run(cfg: &PoseConfig) -> Vec<Trial> {
+    let jobs = jobs(cfg);
     let size = cfg.size();
     jobs.par_iter()
         .map_init(
@@ -238,10 +242,7 @@ fn run(cfg: &PoseConfig) -> Vec<Trial> {
 
 /// The same scenes with a tag36h11 tag, each estimator on its own detector's corners.
 fn run_tags(cfg: &PoseConfig, codes: &[String]) -> Vec<Trial> {
-    let n = cfg.points().len();
-    let jobs: Vec<(usize, usize)> = (0..n)
-        .flat_map(|p| (0..cfg.frames).map(move |f| (p, f)))
-        .collect();
+    let jobs = jobs(cfg);
     let size = cfg.size();
     jobs.par_iter()
         .map_init(
