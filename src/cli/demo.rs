@@ -64,10 +64,9 @@ struct Flown {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mission = super::mission::load(args.mission.as_deref())?;
-    let course = mission.name == "course" || mission.name == "course-blind";
     let scenario = match &args.scenario {
         Some(p) => Scenario::load(p)?,
-        None if course => Scenario::course(),
+        None if is_course(&mission) => Scenario::course(),
         None => Scenario::builtin(),
     };
     let flight = FlightConfig {
@@ -96,15 +95,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         ClientConfig::default().low_battery_percent,
     );
     let view = super::view::start(&args.view, about, cancel.clone())?;
-    let (outcome, code) = fly_demo(
-        &mission,
-        scenario,
-        course,
-        &flight,
-        &args,
-        &cancel,
-        view.as_ref(),
-    )?;
+    let (outcome, code) = fly_demo(&mission, scenario, &flight, &args, &cancel, view.as_ref())?;
     // Decided before the view lingers: the Ctrl-C that ends the lingering is no part of it.
     if let (Some(v), Some(outcome)) = (&view, &outcome) {
         super::view::linger(v, &cancel, outcome);
@@ -112,12 +103,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     Ok(code)
 }
 
+/// The built-in course, flown blind or with approach: its end is compared with where it should be.
+fn is_course(mission: &Mission) -> bool {
+    mission.name == "course" || mission.name == "course-blind"
+}
+
 /// The demo's flights: the mission once, or the course twice (blind, then approach) and compared.
 /// The outcome to show in the view (none when nobody opened it) and the exit code.
 fn fly_demo(
     mission: &Mission,
     scenario: Scenario,
-    course: bool,
     flight: &FlightConfig,
     args: &Args,
     cancel: &std::sync::Arc<AtomicBool>,
@@ -128,7 +123,7 @@ fn fly_demo(
         let Some(f) = fly_once(mission, scenario, flight, args, cancel, view, true)? else {
             return Ok(nobody());
         };
-        if course {
+        if is_course(mission) {
             print_course_end(&mission.name, &f.record);
         }
         let code = super::fly::exit_code(&f.report.outcome, f.ok);
