@@ -39,15 +39,27 @@ impl ThresholdScratch {
             *q -= v * v;
         }
     }
+    /// `add_row(add)` then `sub_row(sub)` in one pass.
+    fn slide(&mut self, add: &[u8], sub: &[u8]) {
+        let cols = self.col.iter_mut().zip(self.col_sq.iter_mut());
+        for ((c, q), (&a, &s)) in cols.zip(add.iter().zip(sub)) {
+            let (a, s) = (a as u32, s as u32);
+            *c = c.wrapping_add(a).wrapping_sub(s);
+            *q = q.wrapping_add(a * a).wrapping_sub(s * s);
+        }
+    }
     fn prefix(&mut self) {
         let (mut s, mut q) = (0u32, 0u32);
         self.cs[0] = 0;
         self.cq[0] = 0;
-        for (i, (&c, &cq)) in self.col.iter().zip(&self.col_sq).enumerate() {
+        // Zipped slices, not indices: no bounds checks in this serial loop (it was a third of
+        // the stage).
+        let sums = self.cs[1..].iter_mut().zip(self.cq[1..].iter_mut());
+        for ((o, oq), (&c, &cq)) in sums.zip(self.col.iter().zip(&self.col_sq)) {
             s = s.wrapping_add(c);
             q = q.wrapping_add(cq);
-            self.cs[i + 1] = s;
-            self.cq[i + 1] = q;
+            *o = s;
+            *oq = q;
         }
     }
 }
@@ -102,11 +114,12 @@ pub fn adaptive_threshold_into(
     for y in 1..hu - 1 {
         if y >= 2 {
             // Rows y0..y1 with y0 = max(0, y − r), y1 = min(h, y + r + 1).
-            if y + r < hu {
-                sc.add_row(row_of(y + r));
-            }
-            if y > r {
-                sc.sub_row(row_of(y - r - 1));
+            match (y + r < hu, y > r) {
+                // In the middle of the frame: one pass over the column sums, not two.
+                (true, true) => sc.slide(row_of(y + r), row_of(y - r - 1)),
+                (true, false) => sc.add_row(row_of(y + r)),
+                (false, true) => sc.sub_row(row_of(y - r - 1)),
+                (false, false) => {}
             }
         }
         sc.prefix();
@@ -136,19 +149,30 @@ pub fn adaptive_threshold_into(
             orow[x] = judge(x, x.saturating_sub(r), (x + r + 1).min(wu));
         }
         if xb > xa {
-            let n = (rows_n * (2 * r + 1) as i32) as f32;
+            let window_px = rows_n as usize * (2 * r + 1);
+            let n = window_px as f32;
             let (off_n, var_n2) = (off * n, min_var * n * n);
             let lo = &cs[xa - r..xb - r];
             let hi = &cs[xa + r + 1..xb + r + 1];
             let lq = &cq[xa - r..xb - r];
             let hq = &cq[xa + r + 1..xb + r + 1];
-            for (i, o) in orow[xa..xb].iter_mut().enumerate() {
-                let s = hi[i].wrapping_sub(lo[i]) as i32 as f32;
-                let q = hq[i].wrapping_sub(lq[i]) as f32;
-                let p = row[xa + i] as f32;
-                let dark = p * n + off_n < s;
-                let busy = q * n - s * s >= var_n2;
-                *o = ((dark & busy) as u8).wrapping_neg();
+            let rowp = &row[xa..xb];
+            let run = |o: &mut [u8], sq_to_f32: fn(u32) -> f32| {
+                for (i, o) in o.iter_mut().enumerate() {
+                    let s = hi[i].wrapping_sub(lo[i]) as i32 as f32;
+                    let q = sq_to_f32(hq[i].wrapping_sub(lq[i]));
+                    let p = rowp[i] as f32;
+                    let dark = p * n + off_n < s;
+                    let busy = q * n - s * s >= var_n2;
+                    *o = ((dark & busy) as u8).wrapping_neg();
+                }
+            };
+            // SSE2 converts i32 to f32 in one instruction and u32 in several (a fifth of the
+            // stage): a window's sum of squares fits an i32 up to 181×181 pixels.
+            if window_px * 255 * 255 <= i32::MAX as usize {
+                run(&mut orow[xa..xb], |v| v as i32 as f32);
+            } else {
+                run(&mut orow[xa..xb], |v| v as f32);
             }
         }
     }
