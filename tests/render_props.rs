@@ -16,6 +16,9 @@ fn shoelace(c: &[Vec2; 4]) -> f32 {
         / 2.0
 }
 
+/// Sub-samples per axis for the area property (the renderer's default is 4).
+const AA: u32 = 16;
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
@@ -35,15 +38,24 @@ proptest! {
             .angles(yaw, pitch, roll)
             .offset(ox * distance, oy * distance)
             .quiet(0);
-        let out = Scene::new().background(Background::Flat(255)).marker(m).render();
+        let mut scene = Scene::new().background(Background::Flat(255)).marker(m);
+        scene.antialias = AA;
+        let out = scene.render();
         let t = &out.markers[0];
         prop_assume!(t.visible);
         let dark: f64 = out.image.pixels().map(|p| (255 - p[0]) as f64 / 255.0).sum();
         let area = shoelace(&t.corners) as f64;
         let perimeter: f64 = (0..4).map(|i| t.corners[i].distance(t.corners[(i + 1) % 4]) as f64).sum();
         prop_assert!(area > 0.0, "clockwise corners have positive area in a y-down image");
+        // Sampling an edge pixel at AA×AA points misses at most 1/(2·AA) of its area per unit of
+        // edge length (per sub-column the sampled height is off by at most half a sub-row; the
+        // line's slope within the sub-column cancels), and 8-bit values round each of about two
+        // edge pixels per unit length by at most 1/510: the bound is (1/(2·AA) + 2/510)·perimeter.
+        // Edges aligned with the pixel grid reach it, so it cannot be much tighter (0.02 · P
+        // with AA = 4 failed once by 4 px²).
+        let bound = (0.5 / AA as f64 + 2.0 / 510.0) * perimeter + 1.0;
         prop_assert!(
-            (dark - area).abs() <= 0.02 * perimeter + 1.0,
+            (dark - area).abs() <= bound,
             "dark {dark:.2} vs area {area:.2} (perimeter {perimeter:.1})"
         );
     }
