@@ -3,6 +3,9 @@
 //! flies `approach 80` at each of them through the sequence runner. The end is measured on the
 //! simulator's true pose.
 
+mod common_cli;
+use common_cli::*;
+
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use hopdrone::camera::Camera;
@@ -122,16 +125,7 @@ fn ctrl_c_during_an_approach_lands_the_drone() {
 
 #[test]
 fn demo_mission_course_compares_blind_moves_with_approach() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-        .args(["demo", "--mission", "course", "--time-scale", "4"])
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{text}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let text = run_ok(hopdrone().args(["demo", "--mission", "course", "--time-scale", "4"]));
     // Both runs completed, then the comparison: each line says where it ended, where it
     // should be and how far off.
     assert_eq!(
@@ -152,14 +146,14 @@ fn demo_mission_course_compares_blind_moves_with_approach() {
     }
     assert!(text.contains("approach ended"), "{text}");
     // The built-in missions are listed by name, actions as text.
-    let show = std::process::Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+    let show = hopdrone()
         .args(["mission", "show", "course", "--json"])
         .output()
         .unwrap();
     let j: serde_json::Value = serde_json::from_slice(&show.stdout).unwrap();
     assert_eq!(j["patterns"][1]["commands"][0], "approach 80");
     assert_eq!(j["patterns"][1]["marker_size"], 0.2);
-    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+    let bad = hopdrone()
         .args(["mission", "show", "no-such-mission"])
         .output()
         .unwrap();

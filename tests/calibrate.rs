@@ -1,5 +1,8 @@
 //! Calibration on renders of a printed sheet seen through a known distorted camera.
 
+mod common_cli;
+use common_cli::*;
+
 use glam::{DMat3, DVec2, DVec3};
 use hopdrone::camera::Camera;
 use hopdrone::detect::calibrate::{
@@ -149,11 +152,7 @@ fn the_command_reads_the_sheet_render_wrote_and_writes_a_camera() {
         .arg(dir.join("calib.svg"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let desc = SheetDescription::from_toml(
         &std::fs::read_to_string(dir.join("calib.layout.toml")).unwrap(),
     )
@@ -190,11 +189,7 @@ fn the_command_reads_the_sheet_render_wrote_and_writes_a_camera() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert!(stdout.contains("RMS reprojection error"), "{stdout}");
     let cam = Camera::load(&cam_file).unwrap();
     assert!((cam.fx - truth.fx).abs() < 0.005 * truth.fx, "{cam:?}");

@@ -2,21 +2,13 @@
 //! exits with status 1 (2 for command-line usage, clap's convention). Each test runs the built
 //! binary. Network: loopback only; every drone address given is 127.0.0.1.
 
+mod common_cli;
+use common_cli::*;
+
 use std::net::UdpSocket;
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Child, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn hopdrone() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hopdrone-cli-errors-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Runs `args`, expects failure with `code`, and returns stderr.
 fn fails(args: &[&str], code: i32) -> String {

@@ -1,23 +1,14 @@
 //! `hopdrone detect` end to end: JSON format, folders in name order, bad files, debug images.
+
+mod common_cli;
+use common_cli::*;
 mod common_detect;
 use common_detect::*;
 
 use std::path::PathBuf;
-use std::process::Command;
 
 use glam::Vec2;
 use hopdrone::GridSize;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hopdrone-detect-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn hopdrone() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-}
 
 #[test]
 fn json_lines_for_a_folder_in_name_order_and_bad_files_reported() {
@@ -98,11 +89,7 @@ fn human_summary_grid_option_and_debug_images() {
         .arg(&img)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let stdout = String::from_utf8(out.stdout).unwrap();
     assert!(stdout.contains("1 marker in"), "{stdout}");
     assert!(stdout.contains("6x6"));
@@ -157,11 +144,7 @@ fn h264_files_are_read_frame_by_frame() {
         .arg(&clip)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
         .unwrap()
         .lines()

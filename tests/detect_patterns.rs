@@ -1,13 +1,10 @@
 //! `hopdrone detect --patterns`: each detection says which pattern it is, in which rotation, with
 //! corners from the printed top-left; markers that are no pattern say so.
 
-use std::process::Command;
+mod common_cli;
+use common_cli::*;
 
 use hopdrone::hopfield::PatternSet;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-}
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("hopdrone-detect-patterns-{}", std::process::id()));
@@ -16,11 +13,7 @@ fn tmp(name: &str) -> std::path::PathBuf {
 }
 
 fn json(out: &std::process::Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     serde_json::from_slice(&out.stdout).expect("one JSON object")
 }
 
@@ -35,7 +28,7 @@ fn recognised_markers_carry_pattern_rotation_and_printed_corners() {
     ] {
         let png = tmp(&format!("p{index}-{roll}.png"));
         let bits = set.patterns[index].grid.to_bit_string();
-        let scene = bin()
+        let scene = hopdrone()
             .args([
                 "render",
                 "scene",
@@ -49,7 +42,7 @@ fn recognised_markers_carry_pattern_rotation_and_printed_corners() {
             .output()
             .unwrap();
         let truth = json(&scene)["markers"][0]["corners"].clone();
-        let out = bin()
+        let out = hopdrone()
             .arg("detect")
             .arg(&png)
             .args(["--patterns", "builtin", "--json"])
@@ -79,13 +72,13 @@ fn recognised_markers_carry_pattern_rotation_and_printed_corners() {
 fn a_marker_that_is_no_pattern_has_null_fields() {
     let png = tmp("stranger.png");
     // Seeded random bits (the scene's default), far from every built-in pattern.
-    let scene = bin()
+    let scene = hopdrone()
         .args(["render", "scene", "--seed", "99", "-o"])
         .arg(&png)
         .output()
         .unwrap();
-    assert!(scene.status.success());
-    let out = bin()
+    succeeded(&scene);
+    let out = hopdrone()
         .arg("detect")
         .arg(&png)
         .args(["--patterns", "builtin", "--json"])
@@ -98,7 +91,7 @@ fn a_marker_that_is_no_pattern_has_null_fields() {
     assert!(d["rejected"].is_string());
     // Without --patterns the fields are absent.
     let plain = json(
-        &bin()
+        &hopdrone()
             .arg("detect")
             .arg(&png)
             .arg("--json")
@@ -111,12 +104,12 @@ fn a_marker_that_is_no_pattern_has_null_fields() {
 #[test]
 fn a_missing_pattern_file_is_a_clear_error() {
     let png = tmp("any.png");
-    bin()
+    hopdrone()
         .args(["render", "scene", "-o"])
         .arg(&png)
         .output()
         .unwrap();
-    let out = bin()
+    let out = hopdrone()
         .arg("detect")
         .arg(&png)
         .args(["--patterns", "/nonexistent/p.toml"])

@@ -2,14 +2,13 @@
 //! the file and the setting named; a good file's settings are the ones the flight detects with.
 //! Network: loopback only (the simulator of `demo`, and a silent socket standing in for a drone).
 
+mod common_cli;
+use common_cli::*;
+
 use std::net::UdpSocket;
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 use std::time::Duration;
-
-fn hopdrone() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-}
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hopdrone-fly-detector-{}", std::process::id()));

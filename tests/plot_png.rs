@@ -1,6 +1,7 @@
 //! `--plot x.png` writes a real PNG chart; other extensions fail before any work.
 
-use std::process::Command;
+mod common_cli;
+use common_cli::*;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("hopdrone-plot-png-{}-{name}", std::process::id()));
@@ -12,7 +13,7 @@ fn tmp(name: &str) -> std::path::PathBuf {
 fn noise_experiment_writes_a_png_chart() {
     let dir = tmp("noise");
     let (png, csv) = (dir.join("x.png"), dir.join("x.csv"));
-    let out = Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+    let out = hopdrone()
         .args([
             "experiment",
             "noise",
@@ -29,11 +30,7 @@ fn noise_experiment_writes_a_png_chart() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let img = image::open(&png).unwrap().to_rgb8();
     assert_eq!(img.dimensions(), (960, 600));
     let dark = img
@@ -48,7 +45,7 @@ fn noise_experiment_writes_a_png_chart() {
 #[test]
 fn unknown_plot_extension_is_refused_up_front() {
     let dir = tmp("gif");
-    let out = Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+    let out = hopdrone()
         .args([
             "experiment",
             "noise",

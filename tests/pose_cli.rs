@@ -1,24 +1,13 @@
 //! `hopdrone detect --marker-size/--camera` and `hopdrone calibrate` end to end.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common_cli;
+use common_cli::*;
 
 use glam::{DMat3, DVec3};
 use hopdrone::camera::Camera;
 use hopdrone::detect::lsq::rotation_angle_deg;
 use hopdrone::hopfield::PatternSet;
 use hopdrone::render::{MarkerPlacement, Scene};
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hopdrone-pose-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn hopdrone() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-}
 
 fn json_pose(line: &str) -> (DMat3, DVec3, serde_json::Value) {
     let v: serde_json::Value = serde_json::from_str(line).unwrap();
@@ -70,11 +59,7 @@ fn detect_adds_the_pose_in_the_printed_orientation_with_patterns() {
             .arg(&img)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&out);
         String::from_utf8(out.stdout).unwrap()
     };
     let (r, t, d) = json_pose(run(&["--patterns", "builtin"]).trim());

@@ -1,11 +1,9 @@
 //! `hopdrone render …` end to end: files written, sizes right, bad input refused with a clear error.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common_cli;
+use common_cli::*;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-}
+use std::path::PathBuf;
 
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hopdrone-render-cli-{}", std::process::id()));
@@ -22,7 +20,7 @@ fn bits100() -> String {
 #[test]
 fn marker_png_has_physical_size_and_exact_cells() {
     let out = tmp("m.png");
-    let o = bin()
+    let o = hopdrone()
         .args(["render", "marker", "--bits", &bits100(), "--grid", "10x10"])
         .args([
             "--size-mm",
@@ -36,7 +34,7 @@ fn marker_png_has_physical_size_and_exact_cells() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    succeeded(&o);
     // 60 mm at 200 dpi = 472.4 px over 12 cells → 39 px per cell; 14 cells with the quiet zone.
     let img = image::open(&out).unwrap().to_luma8();
     assert_eq!(img.dimensions(), (14 * 39, 14 * 39));
@@ -55,7 +53,7 @@ fn marker_png_has_physical_size_and_exact_cells() {
 #[test]
 fn marker_svg_is_in_millimetres() {
     let out = tmp("m.svg");
-    let o = bin()
+    let o = hopdrone()
         .args([
             "render",
             "marker",
@@ -68,7 +66,7 @@ fn marker_svg_is_in_millimetres() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    succeeded(&o);
     let svg = std::fs::read_to_string(&out).unwrap();
     // 120 mm over 12 border cells = 10 mm a cell; 16 cells with the default 2-cell quiet zone.
     assert!(svg.contains(r#"width="160.0000mm""#), "{svg}");
@@ -92,7 +90,7 @@ fn bad_bits_grid_and_format_are_refused_clearly() {
         ),
     ];
     for (args, want) in cases {
-        let o = bin()
+        let o = hopdrone()
             .args(["render", "marker"])
             .args(args)
             .arg("-o")
@@ -103,13 +101,13 @@ fn bad_bits_grid_and_format_are_refused_clearly() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(want), "{args:?}: {err}");
     }
-    let o = bin()
+    let o = hopdrone()
         .args(["render", "marker", "--bits", &"2".repeat(100), "-o"])
         .arg(tmp("bad.png"))
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&o.stderr).contains("only '0' and '1'"));
-    let o = bin()
+    let o = hopdrone()
         .args(["render", "marker", "--bits", &bits100(), "-o"])
         .arg(tmp("m.gif"))
         .output()
@@ -121,7 +119,7 @@ fn bad_bits_grid_and_format_are_refused_clearly() {
 #[test]
 fn scene_writes_a_frame_and_its_truth() {
     let out = tmp("frame.png");
-    let o = bin()
+    let o = hopdrone()
         .args([
             "render",
             "scene",
@@ -146,7 +144,7 @@ fn scene_writes_a_frame_and_its_truth() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    succeeded(&o);
     let img = image::open(&out).unwrap().to_luma8();
     assert_eq!(img.dimensions(), (960, 720));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -169,7 +167,7 @@ fn scene_refuses_bad_numbers_with_a_clear_error() {
         (&["--size", "5x5"][..], "16 to 8192 pixels"),
         (&["--offset", "1"][..], "write X,Y"),
     ] {
-        let o = bin()
+        let o = hopdrone()
             .args(["render", "scene"])
             .args(args)
             .arg("-o")

@@ -1,6 +1,9 @@
 //! Video pipeline tests on real encoded streams: openh264-encoded marker sequences (made here)
 //! and the x264 clips in testdata/. Network traffic stays on 127.0.0.1.
 
+mod common_cli;
+use common_cli::*;
+
 use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -1088,17 +1091,12 @@ fn the_build_script_and_the_linked_openh264_agree_on_its_assembly() {
 
 #[test]
 fn bench_decode_times_every_picture_of_a_clip() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hopdrone"))
-        .args(["bench", "decode", "--passes", "2", "--json"])
-        .arg(testdata("markers-main.h264"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = run_ok(
+        hopdrone()
+            .args(["bench", "decode", "--passes", "2", "--json"])
+            .arg(testdata("markers-main.h264")),
     );
-    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(r["pictures"], 24, "{r}");
     assert_eq!(
         (r["width"].as_u64(), r["height"].as_u64()),
@@ -1121,7 +1119,7 @@ fn bench_decode_times_every_picture_of_a_clip() {
     std::fs::create_dir_all(&dir).unwrap();
     let junk = dir.join("junk.h264");
     std::fs::write(&junk, b"not a video at all").unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hopdrone"))
+    let out = hopdrone()
         .args(["bench", "decode"])
         .arg(&junk)
         .output()
