@@ -157,3 +157,54 @@ pub fn tag36h11_by_id() -> Vec<String> {
         codes
     }
 }
+
+/// The command line of one of these tools: `--name value` options and flags. A mistake (an
+/// unknown option, a missing or unreadable value) prints what is wrong and the usage, and exits
+/// with status 2, never a panic.
+pub struct Args {
+    rest: std::iter::Skip<std::env::Args>,
+    tool: &'static str,
+    usage: &'static str,
+}
+
+impl Args {
+    /// The process's arguments; `usage` lists the options, e.g. `--frames N --seed S`.
+    pub fn new(tool: &'static str, usage: &'static str) -> Args {
+        Args {
+            rest: std::env::args().skip(1),
+            tool,
+            usage,
+        }
+    }
+
+    /// The next argument, if any.
+    #[allow(clippy::should_implement_trait)]
+    pub fn next(&mut self) -> Option<String> {
+        self.rest.next()
+    }
+
+    /// The value after option `name`.
+    pub fn value(&mut self, name: &str) -> String {
+        match self.rest.next() {
+            Some(v) => v,
+            None => self.fail(&format!("{name} needs a value")),
+        }
+    }
+
+    /// The value after option `name`, parsed (a number, usually).
+    pub fn parsed<T: std::str::FromStr>(&mut self, name: &str) -> T {
+        let v = self.value(name);
+        v.parse()
+            .unwrap_or_else(|_| self.fail(&format!("{name}: {v:?} is not a valid value")))
+    }
+
+    /// Exits: `arg` is not an option of this tool.
+    pub fn unknown(&self, arg: &str) -> ! {
+        self.fail(&format!("unknown argument {arg:?}"))
+    }
+
+    fn fail(&self, what: &str) -> ! {
+        eprintln!("{}: {what}; usage: {} {}", self.tool, self.tool, self.usage);
+        std::process::exit(2)
+    }
+}

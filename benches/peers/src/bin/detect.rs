@@ -21,7 +21,7 @@ use std::path::PathBuf;
 
 use hopdrone::detect::{Detector, DetectorConfig, StageTimes};
 use hopdrone::GridSize;
-use hopdrone_peers::{median, time, Found, Frame, Manifest, Record};
+use hopdrone_peers::{median, time, Args, Found, Frame, Manifest, Record};
 use image::GrayImage;
 
 trait Peer {
@@ -221,18 +221,17 @@ fn main() {
     let mut reps = 5;
     let mut only: Option<Vec<String>> = None;
     let mut stages = false;
-    let mut args = std::env::args().skip(1);
+    let mut args = Args::new(
+        "detect",
+        "[--manifest FILE] [--reps N] [--peers a,b] [--stages]",
+    );
     while let Some(a) = args.next() {
-        let mut val = || args.next().expect("an option needs a value");
         match a.as_str() {
-            "--manifest" => manifest = val().into(),
-            "--reps" => reps = val().parse().expect("--reps: a whole number"),
-            "--peers" => only = Some(val().split(',').map(String::from).collect()),
+            "--manifest" => manifest = args.value("--manifest").into(),
+            "--reps" => reps = args.parsed("--reps"),
+            "--peers" => only = Some(args.value("--peers").split(',').map(String::from).collect()),
             "--stages" => stages = true,
-            other => {
-                eprintln!("unknown argument {other:?}; use --manifest FILE --reps N --peers a,b");
-                std::process::exit(2);
-            }
+            other => args.unknown(other),
         }
     }
     // One thread for every peer, rayon users included.

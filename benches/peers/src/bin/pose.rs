@@ -39,7 +39,7 @@ use hopdrone::experiment::pose::{
     TrialOutcome, AMBIGUITY_MARGIN_DEG,
 };
 use hopdrone::{BitGrid, GridSize};
-use hopdrone_peers::tag36h11_by_id;
+use hopdrone_peers::{tag36h11_by_id, Args};
 use rayon::prelude::*;
 
 /// Marker → camera rotation and the marker's centre in the camera frame.
@@ -355,17 +355,13 @@ fn main() {
     let mut frames = 12;
     let mut seed = 1;
     let mut csv_path: Option<String> = None;
-    let mut args = std::env::args().skip(1);
+    let mut args = Args::new("pose", "[--frames N] [--seed S] [--csv PATH]");
     while let Some(a) = args.next() {
-        let mut val = |name: &str| {
-            args.next()
-                .unwrap_or_else(|| panic!("{name} needs a value (see the file's doc comment)"))
-        };
         match a.as_str() {
-            "--frames" => frames = val("--frames").parse().expect("--frames: a whole number"),
-            "--seed" => seed = val("--seed").parse().expect("--seed: a whole number"),
-            "--csv" => csv_path = Some(val("--csv")),
-            other => panic!("unknown argument {other:?}; use --frames N --seed S --csv PATH"),
+            "--frames" => frames = args.parsed("--frames"),
+            "--seed" => seed = args.parsed("--seed"),
+            "--csv" => csv_path = Some(args.value("--csv")),
+            other => args.unknown(other),
         }
     }
     let mut csv = String::from(

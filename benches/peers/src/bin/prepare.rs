@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use hopdrone::experiment::pose::PoseConfig;
 use hopdrone::{BitGrid, GridSize};
-use hopdrone_peers::{tag36h11_by_id, Frame, Manifest, Marker};
+use hopdrone_peers::{tag36h11_by_id, Args, Frame, Manifest, Marker};
 use rayon::prelude::*;
 
 fn find_files(dir: &Path, out: &mut BTreeMap<String, PathBuf>) {
@@ -103,17 +103,13 @@ fn main() {
     let mut photos = PathBuf::from("testdata/realphotos");
     let mut out = PathBuf::from("target/peers-frames");
     let mut frames = 1;
-    let mut args = std::env::args().skip(1);
+    let mut args = Args::new("prepare", "[--photos DIR] [--out DIR] [--frames N]");
     while let Some(a) = args.next() {
-        let mut val = || args.next().expect("an option needs a value");
         match a.as_str() {
-            "--photos" => photos = val().into(),
-            "--out" => out = val().into(),
-            "--frames" => frames = val().parse().expect("--frames: a whole number"),
-            other => {
-                eprintln!("unknown argument {other:?}; use --photos DIR --out DIR --frames N");
-                std::process::exit(2);
-            }
+            "--photos" => photos = args.value("--photos").into(),
+            "--out" => out = args.value("--out").into(),
+            "--frames" => frames = args.parsed("--frames"),
+            other => args.unknown(other),
         }
     }
     let truth_path = photos.join("truth.json");

@@ -18,7 +18,7 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
-use hopdrone_peers::{median, Found, Frame, Manifest, Marker, Record};
+use hopdrone_peers::{median, Args, Found, Frame, Manifest, Marker, Record};
 
 fn rotate(bits: &str, rows: usize, cols: usize) -> (String, usize, usize) {
     let b: Vec<char> = bits.chars().collect();
@@ -160,11 +160,12 @@ fn main() {
     let mut manifest = PathBuf::from("target/peers-frames/frames.json");
     let mut inputs = Vec::new();
     let mut per_photo = false;
-    let mut args = std::env::args().skip(1);
+    let mut args = Args::new("score", "[--manifest FILE] [--per-photo] RECORDS.jsonl...");
     while let Some(a) = args.next() {
         match a.as_str() {
-            "--manifest" => manifest = args.next().expect("--manifest FILE").into(),
+            "--manifest" => manifest = args.value("--manifest").into(),
             "--per-photo" => per_photo = true,
+            other if other.starts_with("--") => args.unknown(other),
             _ => inputs.push(PathBuf::from(a)),
         }
     }
