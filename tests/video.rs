@@ -920,41 +920,101 @@ fn x264_high_profile_clip_decodes_when_high_is_allowed() {
     );
 }
 
-/// FFmpeg's luma for every frame of a testdata clip: the CRC-32 column of
+/// FFmpeg's luma for every frame of a clip: the CRC-32 column of a `framehash` file such as
 /// `testdata/<clip>.luma-crc32` (made with `ffmpeg -threads 1 -i CLIP -vf extractplanes=y
-/// -f framehash -hash crc32`, see testdata/README.md).
-fn ffmpeg_luma_crc32(clip: &str) -> Vec<u32> {
-    let name = clip.replace(".h264", ".luma-crc32");
-    std::fs::read_to_string(testdata(&name))
-        .unwrap()
+/// -f framehash -hash crc32`, see testdata/README.md), with each plane's size.
+fn ffmpeg_luma_crc32_file(path: &Path) -> Vec<(usize, u32)> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .lines()
         .filter(|l| !l.starts_with('#'))
         .map(|l| {
             let f: Vec<&str> = l.split(',').map(str::trim).collect();
-            assert_eq!(f[4], "691200", "{name}: a 960x720 luma plane per line");
-            u32::from_str_radix(f[5], 16).unwrap()
+            (
+                f[4].parse().unwrap(),
+                u32::from_str_radix(f[5], 16).unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// FFmpeg's luma for every frame of a 960×720 testdata clip.
+fn ffmpeg_luma_crc32(clip: &str) -> Vec<u32> {
+    let name = clip.replace(".h264", ".luma-crc32");
+    ffmpeg_luma_crc32_file(&testdata(&name))
+        .into_iter()
+        .map(|(size, crc)| {
+            assert_eq!(size, 960 * 720, "{name}: a 960x720 luma plane per line");
+            crc
         })
         .collect()
 }
 
 /// Decodes a clip as the product does and compares each frame's luma with FFmpeg's, byte for
-/// byte (by CRC-32); returns the frames compared.
-fn assert_luma_matches_ffmpeg(clip: &str, options: DecoderOptions) -> usize {
-    let want = ffmpeg_luma_crc32(clip);
-    let mut src = H264FileSource::with_options(&testdata(clip), options).unwrap();
-    let mut n = 0;
+/// byte (by CRC-32); returns the frames compared. A failure lists every frame that differs and,
+/// for each, which of FFmpeg's frames (if any) it equals (a picture out of order).
+fn assert_luma_matches_ffmpeg_file(clip: &Path, crcs: &Path, options: DecoderOptions) -> usize {
+    let want = ffmpeg_luma_crc32_file(crcs);
+    let name = clip.display();
+    let mut src = H264FileSource::with_options(clip, options).unwrap();
+    let mut got = Vec::new();
     while let Some(f) = src.next_frame().unwrap() {
-        assert_eq!(f.image.dimensions(), (960, 720));
-        let got = crc32fast::hash(f.image.as_raw());
-        assert_eq!(
-            got, want[n],
-            "{clip} frame {n}: luma differs from FFmpeg's ({got:08x} vs {:08x})",
-            want[n]
-        );
-        n += 1;
+        let (w, h) = f.image.dimensions();
+        got.push(((w * h) as usize, crc32fast::hash(f.image.as_raw())));
     }
-    assert_eq!(n, want.len(), "{clip}: every frame FFmpeg decoded");
-    n
+    // Shown with --nocapture (scripts/compare-decode-luma.sh), to compare two builds' output.
+    for (n, (_, crc)) in got.iter().enumerate() {
+        eprintln!("luma-crc32 {n} {crc:08x}");
+    }
+    let differ: Vec<String> = got
+        .iter()
+        .zip(&want)
+        .enumerate()
+        .filter(|(_, (g, w))| g != w)
+        .map(|(n, (g, w))| {
+            let same_as = want.iter().position(|x| x == g);
+            format!(
+                "frame {n}: {:08x} vs {:08x} (FFmpeg's frame {same_as:?})",
+                g.1, w.1
+            )
+        })
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "{name}: {} of {} frames' luma differs from FFmpeg's: {}",
+        differ.len(),
+        got.len().min(want.len()),
+        differ.join("; ")
+    );
+    assert_eq!(got.len(), want.len(), "{name}: every frame FFmpeg decoded");
+    got.len()
+}
+
+/// The same for a testdata clip and its `.luma-crc32`.
+fn assert_luma_matches_ffmpeg(clip: &str, options: DecoderOptions) -> usize {
+    let crcs = testdata(&clip.replace(".h264", ".luma-crc32"));
+    assert_luma_matches_ffmpeg_file(&testdata(clip), &crcs, options)
+}
+
+/// Any clip against FFmpeg, by hand (used by scripts/compare-decode-luma.sh, e.g. for the
+/// 150-frame pan clips of docs/video.md, too big to commit): `HOPDRONE_LUMA_CLIP=clip.h264
+/// HOPDRONE_LUMA_CRC=clip.luma-crc32 [HOPDRONE_LUMA_HIGH=1] cargo test --release --test video
+/// -- --ignored decoded_luma_is_ffmpegs_on_a_clip_given_by_hand`.
+#[test]
+#[ignore = "needs a clip and FFmpeg's CRCs: scripts/compare-decode-luma.sh"]
+fn decoded_luma_is_ffmpegs_on_a_clip_given_by_hand() {
+    let var = |n: &str| {
+        std::env::var_os(n)
+            .map(PathBuf::from)
+            .unwrap_or_else(|| panic!("set {n} (see scripts/compare-decode-luma.sh)"))
+    };
+    let (clip, crcs) = (var("HOPDRONE_LUMA_CLIP"), var("HOPDRONE_LUMA_CRC"));
+    let options = DecoderOptions {
+        allow_high_profile: std::env::var_os("HOPDRONE_LUMA_HIGH").is_some(),
+    };
+    let n = assert_luma_matches_ffmpeg_file(&clip, &crcs, options);
+    assert!(n > 0, "{}: no frames", clip.display());
+    eprintln!("{}: all {n} frames' luma is FFmpeg's", clip.display());
 }
 
 #[test]
@@ -966,6 +1026,11 @@ fn decoded_luma_is_ffmpegs_exactly_on_every_x264_clip() {
         + assert_luma_matches_ffmpeg("markers-main.h264", DecoderOptions::default())
         + assert_luma_matches_ffmpeg("markers-high.h264", high);
     assert_eq!(frames, 3 * CLIP_FRAMES as usize);
+    // Weighted prediction with weights that are not the identity (x264 weightp=2 on a fade to
+    // and from black, x264 reports 78 % of P-frames weighted; testdata/README.md): the patched
+    // weighting of vendor/openh264-sys2.patch, pixel for pixel.
+    let fade = assert_luma_matches_ffmpeg("fade-main.h264", DecoderOptions::default());
+    assert_eq!(fade, 60);
 }
 
 #[test]
