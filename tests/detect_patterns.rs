@@ -13,7 +13,7 @@ fn tmp(name: &str) -> std::path::PathBuf {
 }
 
 fn json(out: &std::process::Output) -> serde_json::Value {
-    succeeded(&out);
+    succeeded(out);
     serde_json::from_slice(&out.stdout).expect("one JSON object")
 }
 
