@@ -919,8 +919,76 @@ fn x264_high_profile_clip_decodes_when_high_is_allowed() {
         "markers-high.h264",
         DecoderOptions {
             allow_high_profile: true,
+            ..Default::default()
         },
     );
+}
+
+/// Display positions of the I- and P-frames of `markers-bframes.h264` (x264's choice,
+/// `IBBBPBBBPBBP` twice; testdata/README.md): the pictures no B-frame decoding can touch.
+const BFRAMES_I_AND_P: [usize; 8] = [0, 4, 8, 11, 12, 16, 20, 23];
+
+#[test]
+fn x264_main_clip_with_b_frames_comes_out_in_display_order() {
+    // x264 Main with up to three B-frames between P-frames (b-pyramid): openh264 holds pictures
+    // until those shown before them are decoded. Every frame must come out, where it is shown:
+    // check_clip matches each frame's markers with the truth of its index.
+    check_clip("markers-bframes.h264", DecoderOptions::default());
+    // I- and P-frames are FFmpeg's to the byte; openh264's B pictures differ from FFmpeg's in
+    // a few pixels of some pictures (up to 62 of 691,200 here; docs/video.md), not counted.
+    let want = ffmpeg_luma_crc32("markers-bframes.h264");
+    let mut src = H264FileSource::open(&testdata("markers-bframes.h264")).unwrap();
+    let mut got = Vec::new();
+    while let Some(f) = src.next_frame().unwrap() {
+        got.push(crc32fast::hash(f.image.as_raw()));
+    }
+    assert_eq!(got.len(), want.len());
+    for &k in &BFRAMES_I_AND_P {
+        assert_eq!(got[k], want[k], "frame {k} (I or P) is FFmpeg's");
+    }
+    let b_exact = (0..got.len())
+        .filter(|k| !BFRAMES_I_AND_P.contains(k) && got[*k] == want[*k])
+        .count();
+    eprintln!(
+        "B pictures equal to FFmpeg's: {b_exact} of {}",
+        got.len() - BFRAMES_I_AND_P.len()
+    );
+}
+
+#[test]
+fn live_decoding_of_b_frames_loses_at_most_one_group_and_then_reorders() {
+    // The UDP path's decoder hands pictures out at once (no frame of delay, the Tello sends no
+    // B-frames). At the first B slice it drops pictures until the next IDR, counted as dropped,
+    // and from there lets openh264 reorder: no failure, and display order to the end.
+    let clip = std::fs::read(testdata("markers-bframes.h264")).unwrap();
+    let want = ffmpeg_luma_crc32("markers-bframes.h264");
+    let mut asm = FrameAssembler::stream();
+    asm.push_bytes(&clip, Instant::now());
+    asm.finish(Instant::now());
+    let mut dec = Decoder::new().unwrap();
+    let mut got = Vec::new();
+    while let Some(unit) = asm.pop() {
+        if let Some(img) = dec.decode_unit(&unit).unwrap() {
+            got.push(crc32fast::hash(img.as_raw()));
+        }
+    }
+    let held = dec.stats().held;
+    assert!(held > 0, "pictures held for display order at the end");
+    got.extend(dec.flush().iter().map(|img| crc32fast::hash(img.as_raw())));
+    let s = dec.stats().clone();
+    assert_eq!((s.failed, s.held), (0, 0), "{s:?}");
+    assert_eq!(got.len() as u64 + s.dropped, want.len() as u64, "{s:?}");
+    eprintln!("live: {} pictures out, {} dropped", got.len(), s.dropped);
+    assert!(
+        s.dropped > 0 && s.dropped <= 12,
+        "at most the first group: {s:?}"
+    );
+    assert!(s.last_error.unwrap_or_default().contains("B-frames"));
+    // The pictures from the second IDR (shown 12th) on are the last ones, in display order.
+    let tail = &got[got.len() - 12..];
+    for &k in BFRAMES_I_AND_P.iter().filter(|&&k| k >= 12) {
+        assert_eq!(tail[k - 12], want[k], "frame {k} in its place");
+    }
 }
 
 /// FFmpeg's luma for every frame of a clip: the CRC-32 column of a `framehash` file such as
@@ -1014,6 +1082,7 @@ fn decoded_luma_is_ffmpegs_on_a_clip_given_by_hand() {
     let (clip, crcs) = (var("HOPDRONE_LUMA_CLIP"), var("HOPDRONE_LUMA_CRC"));
     let options = DecoderOptions {
         allow_high_profile: std::env::var_os("HOPDRONE_LUMA_HIGH").is_some(),
+        ..Default::default()
     };
     let n = assert_luma_matches_ffmpeg_file(&clip, &crcs, options);
     assert!(n > 0, "{}: no frames", clip.display());
@@ -1024,6 +1093,7 @@ fn decoded_luma_is_ffmpegs_on_a_clip_given_by_hand() {
 fn decoded_luma_is_ffmpegs_exactly_on_every_x264_clip() {
     let high = DecoderOptions {
         allow_high_profile: true,
+        ..Default::default()
     };
     let frames = assert_luma_matches_ffmpeg("markers-baseline.h264", DecoderOptions::default())
         + assert_luma_matches_ffmpeg("markers-main.h264", DecoderOptions::default())

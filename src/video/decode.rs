@@ -12,8 +12,18 @@
 //!   complaint, so the check has to be ours), malformed ones (absurd sizes, truncated) are dropped;
 //! - when a picture fails to decode (a lost datagram), later pictures are dropped until the next
 //!   IDR, so every frame handed out decoded cleanly.
+//!
+//! B-frames (Main and High streams from files, never the Tello's) come out of openh264 in display
+//! order, later than they go in: openh264 holds pictures until the ones shown before them have
+//! been decoded. A held picture is not a failure, and [`Decoder::flush`] hands out what is still
+//! held at the end of a stream. Live decoding asks openh264 to hand each picture out at once
+//! (no frame of latency) until the stream shows a B slice, then drops pictures until the next
+//! IDR and reorders from there (at most one group of pictures, once); files are decoded for
+//! display order from the start ([`DecoderOptions::display_order`]). openh264's B pictures are
+//! not always FFmpeg's to the pixel (a few pixels per picture on x264 clips, docs/video.md).
 
 use image::GrayImage;
+use openh264::decoder::{DecodeOptions, Flush};
 
 use super::assemble::AccessUnit;
 use super::nal::{nal_type, split_all, Nal, START_CODE};
@@ -27,6 +37,11 @@ pub struct DecoderOptions {
     /// [`VideoError::UnsupportedProfile`]). openh264 0.9 decoded the x264 High clip in testdata/
     /// bit-exactly (same luma as ffmpeg); the Tello itself sends Main, so this is opt-in.
     pub allow_high_profile: bool,
+    /// Let openh264 hold pictures until they can be handed out in display order, from the first
+    /// picture on (files: B-frames in the right order, at the cost of one picture of delay on
+    /// Main streams, which openh264 buffers even without B-frames). Off (live video), pictures
+    /// are handed out as soon as they are decoded until the first B slice is seen.
+    pub display_order: bool,
 }
 
 /// What happened to the pictures fed so far.
@@ -38,6 +53,8 @@ pub struct DecoderStats {
     pub decoded: u64,
     /// Pictures openh264 rejected (corrupt or missing data).
     pub failed: u64,
+    /// Pictures decoded and held by openh264 for display order (B-frames), not yet handed out.
+    pub held: u64,
     /// Pictures not fed: before the first IDR, or after a failure until the next IDR.
     pub dropped: u64,
     /// NAL units thrown away: malformed, unsupported or not needed (SEI, delimiters, …).
@@ -64,6 +81,11 @@ pub struct Decoder {
     buf: Vec<u8>,
     stats: DecoderStats,
     options: DecoderOptions,
+    /// A B slice has been seen: openh264 reorders, so pictures are not flushed out early.
+    reordering: bool,
+    /// The latest SPS and PPS (Annex-B), to prime a fresh openh264.
+    last_sps: Vec<u8>,
+    last_pps: Vec<u8>,
 }
 
 impl std::fmt::Debug for Decoder {
@@ -97,6 +119,9 @@ impl Decoder {
             buf: Vec::with_capacity(256 * 1024),
             stats: DecoderStats::default(),
             options,
+            reordering: false,
+            last_sps: Vec::new(),
+            last_pps: Vec::new(),
         })
     }
 
@@ -140,6 +165,7 @@ impl Decoder {
         let mut has_slice = false;
         let mut has_idr = false;
         let mut params_start_over = false;
+        let mut b_starts = false;
         for nal in nals {
             let p = nal.payload();
             if p.len() < 2 || p[0] & 0x80 != 0 {
@@ -156,6 +182,7 @@ impl Decoder {
                         }
                         self.sps = Some(info);
                         self.have_sps = true;
+                        self.last_sps = nal.annex_b().to_vec();
                     }
                     Err(e @ VideoError::UnsupportedProfile { .. }) => {
                         // Nothing of this stream may reach openh264 until a supported SPS.
@@ -181,8 +208,15 @@ impl Decoder {
                         continue;
                     }
                     self.have_pps = true;
+                    self.last_pps = nal.annex_b().to_vec();
                 }
-                nal_type::SLICE => has_slice = true,
+                nal_type::SLICE => {
+                    has_slice = true;
+                    if !self.reordering && slice_type(p) == Some(SLICE_TYPE_B) {
+                        self.reordering = true;
+                        b_starts = true;
+                    }
+                }
                 nal_type::IDR => {
                     has_slice = true;
                     has_idr = true;
@@ -199,6 +233,26 @@ impl Decoder {
             // A new picture size: the old references are useless.
             self.waiting_for_idr = true;
         }
+        if b_starts && !self.options.display_order {
+            // Live decoding handed pictures out at once, flushing openh264's display-order
+            // queue, which B-frames need intact (after such flushes openh264 runs out of
+            // picture buffers): a fresh openh264, primed with the parameter sets, reordering
+            // from the next IDR.
+            self.waiting_for_idr = true;
+            self.stats.last_error =
+                Some("the stream has B-frames: decoding in display order from the next IDR".into());
+            match openh264::decoder::Decoder::new() {
+                Ok(fresh) => {
+                    self.inner = fresh;
+                    let primed = [self.last_sps.as_slice(), self.last_pps.as_slice()].concat();
+                    if !primed.is_empty() {
+                        let no_flush = DecodeOptions::new().flush_after_decode(Flush::NoFlush);
+                        let _ = self.inner.decode_with_options(&primed, no_flush);
+                    }
+                }
+                Err(e) => self.stats.last_error = Some(format!("restarting openh264: {e}")),
+            }
+        }
 
         if self.waiting_for_idr {
             let ready = has_idr && self.have_sps && self.have_pps;
@@ -209,7 +263,10 @@ impl Decoder {
                 // Keep the parameter sets so the decoder is primed for the coming IDR.
                 self.buf = keep_parameter_sets(&self.buf);
                 if !self.buf.is_empty() {
-                    let _ = self.inner.decode(&self.buf);
+                    // Parameter sets only: no picture can come of them, and a flush here would
+                    // take out (and lose) a picture held for display order.
+                    let no_flush = DecodeOptions::new().flush_after_decode(Flush::NoFlush);
+                    let _ = self.inner.decode_with_options(&self.buf, no_flush);
                 }
                 return Ok(None);
             }
@@ -224,11 +281,24 @@ impl Decoder {
         }
 
         let started = std::time::Instant::now();
-        let decoded = self.inner.decode(&self.buf);
+        let hold = self.reordering || self.options.display_order;
+        // Flushing after each call (the crate's default) hands out a picture openh264 holds for
+        // display order before the ones shown ahead of it: only without B-frames.
+        let flush = if hold { Flush::NoFlush } else { Flush::Flush };
+        let decoded = self
+            .inner
+            .decode_with_options(&self.buf, DecodeOptions::new().flush_after_decode(flush));
         let call = started.elapsed();
         let result = match decoded {
             Ok(Some(yuv)) => {
                 let img = luma_to_gray(&yuv);
+                if has_slice && hold {
+                    // This unit's picture joins the held ones; an older one came out.
+                    self.stats.held += 1;
+                }
+                if self.stats.held > 0 {
+                    self.stats.held -= 1;
+                }
                 match img {
                     Some(img) => {
                         self.stats.decoded += 1;
@@ -240,6 +310,10 @@ impl Decoder {
                         Ok(None)
                     }
                 }
+            }
+            Ok(None) if has_slice && hold => {
+                self.stats.held += 1;
+                Ok(None)
             }
             Ok(None) => {
                 if has_slice {
@@ -260,6 +334,27 @@ impl Decoder {
         result
     }
 
+    /// Hands out, in display order, the pictures openh264 still holds (B-frames, or the one
+    /// picture of delay of [`DecoderOptions::display_order`]): call it at the end of a stream.
+    pub fn flush(&mut self) -> Vec<GrayImage> {
+        let mut out = Vec::new();
+        match self.inner.flush_remaining() {
+            Ok(pictures) => {
+                for yuv in &pictures {
+                    if let Some(img) = luma_to_gray(yuv) {
+                        out.push(img);
+                    }
+                }
+            }
+            Err(e) => self.stats.last_error = Some(format!("flushing the decoder: {e}")),
+        }
+        let lost = self.stats.held.saturating_sub(out.len() as u64);
+        self.stats.decoded += out.len() as u64;
+        self.stats.failed += lost;
+        self.stats.held = 0;
+        out
+    }
+
     fn fail(&mut self, why: String) {
         self.stats.failed += 1;
         self.stats.last_error = Some(why);
@@ -277,6 +372,55 @@ fn keep_parameter_sets(buf: &[u8]) -> Vec<u8> {
         }
     }
     out
+}
+
+/// `slice_type % 5` of a B slice.
+const SLICE_TYPE_B: u32 = 1;
+
+/// `slice_type % 5` of a slice NAL unit (header byte included): the second exp-Golomb code of
+/// the slice header, after `first_mb_in_slice`. `None` when the unit ends first.
+fn slice_type(payload: &[u8]) -> Option<u32> {
+    // The two codes fit in the first bytes; drop emulation-prevention bytes (00 00 03) there.
+    let mut rbsp = [0u8; 16];
+    let (mut n, mut zeros) = (0, 0);
+    for &b in payload.iter().skip(1).take(24) {
+        if zeros >= 2 && b == 3 {
+            zeros = 0;
+            continue;
+        }
+        zeros = if b == 0 { zeros + 1 } else { 0 };
+        rbsp[n] = b;
+        n += 1;
+        if n == rbsp.len() {
+            break;
+        }
+    }
+    let mut bit = 0usize;
+    let mut read_ue = || -> Option<u32> {
+        let mut lead = 0;
+        loop {
+            if bit >= 8 * n || lead > 31 {
+                return None;
+            }
+            let b = (rbsp[bit / 8] >> (7 - bit % 8)) & 1;
+            bit += 1;
+            if b == 1 {
+                break;
+            }
+            lead += 1;
+        }
+        let mut v: u64 = 0;
+        for _ in 0..lead {
+            if bit >= 8 * n {
+                return None;
+            }
+            v = (v << 1) | ((rbsp[bit / 8] >> (7 - bit % 8)) & 1) as u64;
+            bit += 1;
+        }
+        u32::try_from((1u64 << lead) - 1 + v).ok()
+    };
+    read_ue()?;
+    read_ue().map(|t| t % 5)
 }
 
 /// Copies the luma plane, row by row because of the stride.

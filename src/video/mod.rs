@@ -30,8 +30,8 @@ pub use source::{Frame, FrameSource, H264FileSource, ImageSource, UdpConfig, Udp
 pub enum VideoError {
     #[error(
         "the stream uses the H.264 {name} profile (profile_idc {profile_idc}), which is not \
-         supported; re-encode it as Baseline or Main without B-frames \
-         (e.g. ffmpeg -i IN -c:v libx264 -profile:v main -bf 0 -f h264 OUT.h264)"
+         supported; re-encode it as Baseline or Main \
+         (e.g. ffmpeg -i IN -c:v libx264 -profile:v main -f h264 OUT.h264)"
     )]
     UnsupportedProfile { profile_idc: u8, name: &'static str },
     #[error("malformed sequence parameter set ({0}); the stream is corrupt or not H.264")]

@@ -74,7 +74,9 @@ pub struct H264FileSource {
     assembler: FrameAssembler,
     decoder: Decoder,
     chunk: Vec<u8>,
-    pictures: u64,
+    /// Pictures the decoder still held at the end of the file, with their indices.
+    flushed: std::collections::VecDeque<(u64, GrayImage)>,
+    flushed_once: bool,
     done: bool,
 }
 
@@ -84,8 +86,14 @@ impl H264FileSource {
         Self::with_options(path, DecoderOptions::default())
     }
 
-    /// Opens a file with explicit decoder options.
+    /// Opens a file with explicit decoder options. A file is always decoded for display order
+    /// ([`DecoderOptions::display_order`]): its B-frames come out where they are shown, and the
+    /// pictures still held at its end are handed out after the last unit.
     pub fn with_options(path: &Path, options: DecoderOptions) -> Result<Self, VideoError> {
+        let options = DecoderOptions {
+            display_order: true,
+            ..options
+        };
         let file = File::open(path).map_err(|source| VideoError::Io {
             path: path.to_path_buf(),
             source,
@@ -96,7 +104,8 @@ impl H264FileSource {
             assembler: FrameAssembler::stream(),
             decoder: Decoder::with_options(options)?,
             chunk: vec![0; 64 * 1024],
-            pictures: 0,
+            flushed: Default::default(),
+            flushed_once: false,
             done: false,
         })
     }
@@ -105,21 +114,28 @@ impl H264FileSource {
 impl FrameSource for H264FileSource {
     fn next_frame(&mut self) -> Result<Option<Frame>, VideoError> {
         loop {
+            if let Some((index, image)) = self.flushed.pop_front() {
+                return Ok(Some(Frame {
+                    index,
+                    image,
+                    arrived: Instant::now(),
+                }));
+            }
             if self.done {
                 return Ok(None);
             }
             if let Some(unit) = self.assembler.pop() {
-                let index = self.pictures;
-                if unit.has_picture() {
-                    self.pictures += 1;
-                }
                 match self.decoder.decode_unit(&unit) {
                     Ok(Some(image)) => {
+                        // In display order: the pictures handed out before this one, and the
+                        // ones dropped or lost (so a gap in the indices shows a loss).
+                        let s = self.decoder.stats();
+                        let index = s.decoded - 1 + s.dropped + s.failed;
                         return Ok(Some(Frame {
                             index,
                             image,
                             arrived: Instant::now(),
-                        }))
+                        }));
                     }
                     Ok(None) => continue,
                     Err(e) => {
@@ -130,6 +146,13 @@ impl FrameSource for H264FileSource {
                 }
             }
             match self.file.as_mut() {
+                None if !self.flushed_once => {
+                    self.flushed_once = true;
+                    let s = self.decoder.stats();
+                    let first = s.decoded + s.dropped + s.failed;
+                    let held = self.decoder.flush();
+                    self.flushed.extend((first..).zip(held));
+                }
                 None => {
                     self.done = true;
                 }
