@@ -80,6 +80,17 @@ pub fn run(a: DecodeArgs) -> anyhow::Result<ExitCode> {
                 n += 1;
             }
         }
+        // Pictures openh264 still holds for display order (B-frames), not timed.
+        n += decoder.flush().len() as u64;
+        let s = decoder.stats();
+        if pass == 0 && (s.dropped > 0 || s.failed > 0) {
+            eprintln!(
+                "note: {} of the pictures were dropped and {} failed, not timed ({})",
+                s.dropped,
+                s.failed,
+                s.last_error.as_deref().unwrap_or("no reason given")
+            );
+        }
         if n == 0 {
             anyhow::bail!(
                 "'{}' holds no decodable picture ({:?}): is it an Annex-B H.264 stream?",
