@@ -380,47 +380,13 @@ const SLICE_TYPE_B: u32 = 1;
 /// `slice_type % 5` of a slice NAL unit (header byte included): the second exp-Golomb code of
 /// the slice header, after `first_mb_in_slice`. `None` when the unit ends first.
 fn slice_type(payload: &[u8]) -> Option<u32> {
-    // The two codes fit in the first bytes; drop emulation-prevention bytes (00 00 03) there.
-    let mut rbsp = [0u8; 16];
-    let (mut n, mut zeros) = (0, 0);
-    for &b in payload.iter().skip(1).take(24) {
-        if zeros >= 2 && b == 3 {
-            zeros = 0;
-            continue;
-        }
-        zeros = if b == 0 { zeros + 1 } else { 0 };
-        rbsp[n] = b;
-        n += 1;
-        if n == rbsp.len() {
-            break;
-        }
-    }
-    let mut bit = 0usize;
-    let mut read_ue = || -> Option<u32> {
-        let mut lead = 0;
-        loop {
-            if bit >= 8 * n || lead > 31 {
-                return None;
-            }
-            let b = (rbsp[bit / 8] >> (7 - bit % 8)) & 1;
-            bit += 1;
-            if b == 1 {
-                break;
-            }
-            lead += 1;
-        }
-        let mut v: u64 = 0;
-        for _ in 0..lead {
-            if bit >= 8 * n {
-                return None;
-            }
-            v = (v << 1) | ((rbsp[bit / 8] >> (7 - bit % 8)) & 1) as u64;
-            bit += 1;
-        }
-        u32::try_from((1u64 << lead) - 1 + v).ok()
-    };
-    read_ue()?;
-    read_ue().map(|t| t % 5)
+    use h264_reader::rbsp::{decode_nal, BitRead, BitReader};
+    // Both codes lie in the first bytes: only those are unescaped, not the whole slice.
+    let head = &payload[..payload.len().min(32)];
+    let rbsp = decode_nal(head).ok()?;
+    let mut bits = BitReader::new(&*rbsp);
+    bits.read_ue("first_mb_in_slice").ok()?;
+    bits.read_ue("slice_type").ok().map(|t| t % 5)
 }
 
 /// Copies the luma plane, row by row because of the stride.
@@ -506,5 +472,30 @@ impl Openh264Build {
             );
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slice_type_reads_the_second_code_of_the_slice_header() {
+        // NAL header 0x01, then first_mb_in_slice = 0 ("1") and slice_type as ue(v).
+        let cases: [(&[u8], Option<u32>); 6] = [
+            (&[0x01, 0b1_010_1000], Some(1)), // B (1)
+            (&[0x01, 0b1_00111_10], Some(1)), // B for every slice of the picture (6)
+            (&[0x01, 0b1_1_100000], Some(0)), // P (0)
+            (&[0x01, 0b1_011_1000], Some(2)), // I (2)
+            (&[0x01, 0b0000_0001], None),     // first_mb_in_slice runs out
+            (&[0x01], None),                  // nothing after the header
+        ];
+        for (nal, want) in cases {
+            assert_eq!(slice_type(nal), want, "{nal:02x?}");
+        }
+        // An emulation-prevention byte inside the codes is dropped first (a first_mb_in_slice
+        // of 23 leading zeros): read as data, the 03 would give a P slice instead.
+        let escaped = [0x01, 0x00, 0x00, 0x03, 0x01, 0xff, 0xff, 0x00, 0x11];
+        assert_eq!(slice_type(&escaped), Some(1));
     }
 }
