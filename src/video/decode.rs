@@ -480,6 +480,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::unusual_byte_groupings)] // the bits grouped by header field
     fn slice_type_reads_the_second_code_of_the_slice_header() {
         // NAL header 0x01, then first_mb_in_slice = 0 ("1") and slice_type as ue(v).
         let cases: [(&[u8], Option<u32>); 6] = [
