@@ -292,12 +292,10 @@ impl Decoder {
         let result = match decoded {
             Ok(Some(yuv)) => {
                 let img = luma_to_gray(&yuv);
-                if has_slice && hold {
-                    // This unit's picture joins the held ones; an older one came out.
-                    self.stats.held += 1;
-                }
-                if self.stats.held > 0 {
-                    self.stats.held -= 1;
+                if !(has_slice && hold) {
+                    // A held picture came out and none joined (with a picture held, one joins
+                    // and one leaves: the count stays).
+                    self.stats.held = self.stats.held.saturating_sub(1);
                 }
                 match img {
                     Some(img) => {
