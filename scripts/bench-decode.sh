@@ -11,7 +11,7 @@
 #   HOPDRONE=path/to/hopdrone scripts/bench-decode.sh    (default: target/release/hopdrone, built)
 #   NONASM=path/to/hopdrone-without-nasm scripts/bench-decode.sh   (adds that build's figure)
 #   BEFORE=path/to/hopdrone-before-a-change scripts/bench-decode.sh  (likewise, e.g. a build of
-#     the unpatched openh264: scripts/vendor-openh264.sh --pristine, build, copy the binary)
+#     the unpatched openh264: scripts/vendor.sh openh264-sys2 --pristine, build, copy the binary)
 #   CLIP=other.h264 scripts/bench-decode.sh   (e.g. the weightp=0 clip of make-decode-clip.sh)
 # Needs: ffmpeg (Debian: apt-get install ffmpeg), python3.
 set -euo pipefail
