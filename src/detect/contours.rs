@@ -5,7 +5,11 @@
 //! box as the original system did (which let a television with many shapes win).
 //!
 //! This module is a thin adapter: imageproc traces, and the set adds the child counts and the
-//! traced image's size that the quad and small-blob searches need.
+//! traced image's size that the quad and small-blob searches need. The imageproc built here is
+//! the published 0.27.0 with one patch to `find_contours` (`vendor/imageproc.patch`): the same
+//! borders, order and parents, checked point for point against the published function by
+//! `tests/imageproc_contours.rs`, in well under half the time (docs/detection.md, "What is
+//! patched in imageproc, and why").
 
 use image::GrayImage;
 pub use imageproc::contours::BorderType;

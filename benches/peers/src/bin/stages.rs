@@ -4,16 +4,23 @@
 //! figures behind "Where hopdrone's time goes" in docs/peers.md and the Speed section of
 //! docs/detection.md.
 //!
+//! Border following is also timed with imageproc 0.27.0's `find_contours` as published (before
+//! vendor/imageproc.patch; the oracle of `tests/imageproc_contours.rs`, included here by path),
+//! calls alternating with the patched one on the same binary image, so the two see the same load.
+//!
 //! `benches/peers/target/release/stages [--manifest FILE] [--set NAME] [--reps N]`
 //! (defaults: the manifest `scripts/bench-peers.sh` writes, `render-10x10`, 50 calls).
 //! CPU time of the process, median over `reps` calls per frame, then the median over frames.
 
 use std::path::PathBuf;
 
+#[path = "../../../../tests/imageproc_published/mod.rs"]
+mod imageproc_published;
+
 use hopdrone::detect::contours::find_contours;
 use hopdrone::detect::{decimate, threshold, DetectorConfig};
 use hopdrone::GridSize;
-use hopdrone_peers::{median, time, Args, Manifest};
+use hopdrone_peers::{cpu_ms, median, time, Args, Manifest};
 use image::GrayImage;
 
 fn main() {
@@ -35,6 +42,7 @@ fn main() {
     });
     let dir = manifest.parent().unwrap_or(std::path::Path::new("."));
     let (mut thr, mut con, mut empty) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut patched, mut published) = (Vec::new(), Vec::new());
     let (mut borders, mut points, mut long_points) = (0usize, 0usize, 0usize);
     let mut frames = 0usize;
     for f in m.frames.iter().filter(|f| f.set == set) {
@@ -69,6 +77,13 @@ fn main() {
         thr.push(t);
         let (c, _, set_) = time(reps, || find_contours(&binary));
         con.push(c);
+        let (a, b) = alternate(
+            reps,
+            || find_contours(&binary).len(),
+            || imageproc_published::find_contours_with_threshold(&binary, 0).len(),
+        );
+        patched.push(a);
+        published.push(b);
         let blank = GrayImage::new(binary.width(), binary.height());
         let (e, _, _) = time(reps, || find_contours(&blank));
         empty.push(e);
@@ -92,10 +107,31 @@ fn main() {
     println!("border following               {:.3}", median(&mut con));
     println!("  on an empty image that size  {:.3}", median(&mut empty));
     println!("  per border point             {per_point_ns:.0} ns (mean over the set)");
+    let (a, b) = (median(&mut patched), median(&mut published));
+    println!(
+        "border following, alternating: patched {a:.3}, imageproc 0.27.0 as published {b:.3} ({:.2}x less time)",
+        b / a
+    );
     println!(
         "borders per frame {:.0}, points per frame {:.0}, {:.0} % of them in borders of 200 points or more",
         borders as f64 / frames as f64,
         points as f64 / frames as f64,
         100.0 * long_points as f64 / points.max(1) as f64
     );
+}
+
+/// Median CPU ms of `f` and of `g` over `reps` calls each, one call of each in turn (after one
+/// warm-up call each), so that both see the same load.
+fn alternate<A, B>(reps: usize, mut f: impl FnMut() -> A, mut g: impl FnMut() -> B) -> (f64, f64) {
+    std::hint::black_box((f(), g()));
+    let (mut tf, mut tg) = (Vec::new(), Vec::new());
+    for _ in 0..reps.max(1) {
+        let c = cpu_ms();
+        std::hint::black_box(f());
+        tf.push(cpu_ms() - c);
+        let c = cpu_ms();
+        std::hint::black_box(g());
+        tg.push(cpu_ms() - c);
+    }
+    (median(&mut tf), median(&mut tg))
 }
