@@ -4,8 +4,13 @@
 # AprilTag 3 (the `apriltag` crate's bundled C), kornia-apriltag and locus-core, on the same
 # grey frames: rendered 960x720 Tello frames and the real photos. Prints a markdown table.
 #
-# Usage (from anywhere): scripts/bench-peers.sh [--reps N] [--frames N] [--pose] [--pose-frames N]
+# Usage (from anywhere): scripts/bench-peers.sh [--reps N] [--rounds N] [--frames N] [--pose]
+#                    [--pose-frames N]
 #   --reps N         timed calls per frame and peer after one warm-up (default 5)
+#   --rounds N       run every peer N times, the Rust peers and OpenCV in turn, and keep each
+#                    frame's fastest median per peer (default 1). On a shared machine a burst of
+#                    load can hit one peer's run and not the other's; the best of a few rounds
+#                    takes it out of both alike.
 #   --frames N       rendered frames per (distance, angle) point, 96 points (default 1)
 #   --pose           also run hopdrone's pose against AprilTag's estimate_tag_pose
 #                    (benches/peers/src/bin/pose.rs; CSV in benches/peers/target/frames/pose.csv)
@@ -21,17 +26,23 @@ root=$PWD
 peers=benches/peers
 out=$peers/target/frames
 reps=5
+rounds=1
 frames=1
 pose=0
 pose_frames=6
 while [[ $# -gt 0 ]]; do
     case $1 in
         --reps) reps=$2; shift 2 ;;
+        --rounds) rounds=$2; shift 2 ;;
         --frames) frames=$2; shift 2 ;;
         --pose) pose=1; shift ;;
         --pose-frames) pose_frames=$2; shift 2 ;;
         *) echo "bench-peers: unknown argument $1 (see the usage at the top of $0)" >&2; exit 2 ;;
     esac
+done
+
+for n in "$reps" "$rounds" "$frames"; do
+    [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "bench-peers: --reps, --rounds and --frames take a whole number from 1 (got $n)" >&2; exit 2; }
 done
 
 photos=${PHOTOS:-testdata/realphotos}
@@ -58,16 +69,38 @@ mkdir -p "$out"
 rm -f "$out"/*.jsonl
 "$bin/prepare" --photos "$photos" --out "$out" --frames "$frames"
 load0=$(cut -d' ' -f1-3 /proc/loadavg)
-RAYON_NUM_THREADS=1 "$bin/detect" --manifest "$out/frames.json" --reps "$reps" > "$out/rust.jsonl"
-"$venv/bin/python" $peers/aruco.py --manifest "$out/frames.json" --reps "$reps" > "$out/aruco.jsonl"
+for ((round = 1; round <= rounds; round++)); do
+    RAYON_NUM_THREADS=1 "$bin/detect" --manifest "$out/frames.json" --reps "$reps" > "$out/rust.$round.jsonl"
+    "$venv/bin/python" $peers/aruco.py --manifest "$out/frames.json" --reps "$reps" > "$out/aruco.$round.jsonl"
+done
+# Each frame's fastest round per peer (the detections are the same in every round: kept from
+# the first).
+for side in rust aruco; do
+    "$venv/bin/python" - "$out/$side.jsonl" "$out"/$side.[0-9]*.jsonl <<'PY'
+import json, sys
+best = {}
+for path in sys.argv[2:]:
+    for line in open(path):
+        r = json.loads(line)
+        key = (r["peer"], r["set"], r["file"])
+        if key in best:
+            for t in ("cpu_ms", "wall_ms"):
+                best[key][t] = min(best[key][t], r[t])
+        else:
+            best[key] = r
+with open(sys.argv[1], "w") as out:
+    for r in best.values():
+        out.write(json.dumps(r) + "\n")
+PY
+done
 load1=$(cut -d' ' -f1-3 /proc/loadavg)
 
 echo "## Peers: detection, one thread each"
 echo
-echo "Command: \`scripts/bench-peers.sh --reps $reps --frames $frames\` ($(date -u +%F), commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?'))."
+echo "Command: \`scripts/bench-peers.sh --reps $reps --rounds $rounds --frames $frames\` ($(date -u +%F), commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?'))."
 echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load average $load0 before and $load1 after."
 echo "Versions: OpenCV $("$venv/bin/python" -c 'import cv2; print(cv2.__version__)'), apriltag 0.4 (AprilTag 3 C), kornia-apriltag 0.2, locus-core 0.10."
-echo "Times: CPU time of the process during one call (one thread), median of $reps calls after a warm-up; ms/frame is the median over frames. Ratios: hopdrone's times on the same frames."
+echo "Times: CPU time of the process during one call (one thread), median of $reps calls after a warm-up (the fastest of $rounds such medians, the peers' runs alternating); ms/frame is the median over frames. Ratios: hopdrone's times on the same frames."
 "$bin/score" --manifest "$out/frames.json" --per-photo "$out/rust.jsonl" "$out/aruco.jsonl"
 
 if [[ $pose == 1 ]]; then
