@@ -17,12 +17,16 @@ use hopdrone::video::nal::{split_all, NalSplitter};
 use hopdrone::video::sps::{parse_sps, MAX_SIDE};
 use hopdrone::video::{Decoder, FrameAssembler};
 use image::GrayImage;
+use imageproc::contours::Contour;
+
+#[path = "../tests/imageproc_published/mod.rs"]
+mod imageproc_published;
 
 /// A fuzz target: takes any bytes, must never panic.
 pub type Target = fn(&[u8]);
 
 /// Every target by name, for replaying a folder of inputs.
-pub const TARGETS: [(&str, Target); 11] = [
+pub const TARGETS: [(&str, Target); 12] = [
     ("nal_splitter", nal_splitter),
     ("sps_parse", sps_parse),
     ("frame_assembler", frame_assembler),
@@ -34,6 +38,7 @@ pub const TARGETS: [(&str, Target); 11] = [
     ("mission_toml", mission_toml),
     ("scenario_toml", scenario_toml),
     ("detect", detect),
+    ("contours", contours),
 ];
 
 /// The Annex-B splitter fed arbitrary bytes in arbitrary pieces, as UDP delivers them. First
@@ -251,5 +256,36 @@ pub fn detect(data: &[u8]) {
     let img = GrayImage::from_raw(w, h, buf).expect("buffer sized to w*h");
     for d in DET.get_or_init(Detector::default).detect(&img) {
         assert!(d.corners.iter().all(|c| c.is_finite()), "{d:?}");
+    }
+}
+
+/// imageproc's `find_contours` as built here (patched: vendor/imageproc.patch) against the
+/// published function (tests/imageproc_published/): the same borders, in the same order, with
+/// the same types and parents, on any image at any threshold. First bytes: width and height
+/// (each 1..=64), the threshold; then the pixels, repeated to fill the image.
+pub fn contours(data: &[u8]) {
+    if data.len() < 3 {
+        return;
+    }
+    let (w, h, t) = (
+        u32::from(data[0] % 64) + 1,
+        u32::from(data[1] % 64) + 1,
+        data[2],
+    );
+    let px = &data[3..];
+    let n = (w * h) as usize;
+    let buf: Vec<u8> = if px.is_empty() {
+        vec![0; n]
+    } else {
+        px.iter().copied().cycle().take(n).collect()
+    };
+    let img = GrayImage::from_raw(w, h, buf).expect("buffer sized to w*h");
+    let want = imageproc_published::find_contours_with_threshold(&img, t);
+    let got: Vec<Contour<i32>> = imageproc::contours::find_contours_with_threshold(&img, t);
+    assert_eq!(got.len(), want.len(), "number of borders");
+    for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+        assert_eq!(g.border_type, w.border_type, "border {i}: type");
+        assert_eq!(g.parent, w.parent, "border {i}: parent");
+        assert_eq!(g.points, w.points, "border {i}: points");
     }
 }

@@ -115,6 +115,12 @@ put("detect", "marker-80", bytes([80, 80]) + bytes(img))
 put("detect", "empty", b"\x00\x00")
 put("detect", "line", b"\x03\x01\x00\xff\x80")
 
+# Border following (patched against published imageproc): the marker's top-left 64x64 (width
+# and height bytes are taken mod 64, plus 1), thresholded at 127, and a 3x1 line.
+crop = bytes(img[y * n * cell + x] for y in range(64) for x in range(64))
+put("contours", "marker-64", bytes([63, 63, 127]) + crop)
+put("contours", "line", b"\x02\x00\x00\xff\x00\xff")
+
 # The built-in mission and scenario as the binary prints them (HOPDRONE=path, default the
 # release build; skipped with a note when it cannot print them).
 import subprocess
