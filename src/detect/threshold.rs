@@ -131,22 +131,51 @@ pub fn adaptive_threshold_into(
         orow[0] = 0;
         orow[wu - 1] = 0;
         let rows_n = (y1 - y0) as i32;
-        let judge = |x: usize, x0: usize, x1: usize| -> u8 {
-            let n = rows_n * (x1 - x0) as i32;
-            let s = cs[x1].wrapping_sub(cs[x0]) as i32;
-            let q = cq[x1].wrapping_sub(cq[x0]) as f32;
-            let p = row[x] as i32;
-            // p < mean − offset, and var·n² = q·n − s² ≥ min_std²·n².
-            let dark = ((p * n) as f32 + off * n as f32) < (s as f32);
-            let nf = n as f32;
-            let busy = q * nf - (s as f32) * (s as f32) >= min_var * nf * nf;
-            ((dark & busy) as u8).wrapping_neg()
-        };
-        // Columns whose window fits horizontally: one pixel count, a loop that vectorises.
+        // Columns whose window fits horizontally: xa..xb, one pixel count, a loop that
+        // vectorises (below). In the others the frame cuts the window: x0 = max(0, x − r) and
+        // x1 = min(w, x + r + 1). They are all the columns in the small-marker search's windows,
+        // which are as wide as the threshold window, and tested one by one they made those
+        // windows cost three times as much per pixel as the frame. Split where a cut starts or
+        // stops (x = r + 1, x = w − r − 1), each run has one end fixed and the other moving with
+        // x, so its sums are contiguous slices: loops the compiler can unroll.
         let xa = (r + 1).min(wu - 1);
         let xb = wu.saturating_sub(r + 1).max(xa);
-        for x in (1..xa).chain(xb..wu - 1) {
-            orow[x] = judge(x, x.saturating_sub(r), (x + r + 1).min(wu));
+        for xs in [1..xa, xb..wu - 1] {
+            let (a, b) = (xs.start, xs.end);
+            let (m1, m2) = ((r + 1).clamp(a, b), wu.saturating_sub(r + 1).clamp(a, b));
+            for run in [a..m1.min(m2), m1.min(m2)..m1.max(m2), m1.max(m2)..b] {
+                if run.is_empty() {
+                    continue;
+                }
+                // A run below xa starts at x ≤ r; one from xb ends its window at the frame.
+                let left_cut = run.start <= r;
+                let right_cut = run.start + r + 1 >= wu;
+                debug_assert!(left_cut || right_cut, "{run:?} lies in {xa}..{xb}");
+                let (o, p) = (&mut orow[run.clone()], &row[run.clone()]);
+                let (sw, qw) = (cs[wu], cq[wu]);
+                if left_cut && right_cut {
+                    // x0 = 0, x1 = w: the whole row.
+                    let sums = run.map(|_| (sw, qw, wu));
+                    judge_cut(o, p, sums, rows_n, off, min_var);
+                } else if left_cut {
+                    // x0 = 0 (and cs[0] = 0), x1 = x + r + 1.
+                    let (hs, hq) = (&cs[run.start + r + 1..], &cq[run.start + r + 1..]);
+                    let sums = hs
+                        .iter()
+                        .zip(hq)
+                        .zip(run)
+                        .map(|((&s, &q), x)| (s, q, x + r + 1));
+                    judge_cut(o, p, sums, rows_n, off, min_var);
+                } else {
+                    // x0 = x − r, x1 = w.
+                    let (ls, lq) = (&cs[run.start - r..], &cq[run.start - r..]);
+                    let sums =
+                        ls.iter().zip(lq).zip(run).map(|((&s, &q), x)| {
+                            (sw.wrapping_sub(s), qw.wrapping_sub(q), wu + r - x)
+                        });
+                    judge_cut(o, p, sums, rows_n, off, min_var);
+                }
+            }
         }
         if xb > xa {
             let window_px = rows_n as usize * (2 * r + 1);
@@ -175,6 +204,28 @@ pub fn adaptive_threshold_into(
                 run(&mut orow[xa..xb], |v| v as f32);
             }
         }
+    }
+}
+
+/// Marks the pixels of `out` (grey levels `row`) whose threshold window the frame cuts, from each
+/// one's box sum, box sum of squares and number of window columns (`sums`, wrapping as the
+/// prefix sums do), with the test of the rest of the frame in its original integer-first order.
+fn judge_cut(
+    out: &mut [u8],
+    row: &[u8],
+    sums: impl Iterator<Item = (u32, u32, usize)>,
+    rows_n: i32,
+    off: f32,
+    min_var: f32,
+) {
+    for ((o, &p), (s, q, cols)) in out.iter_mut().zip(row).zip(sums) {
+        let n = rows_n * cols as i32;
+        let (s, q, p) = (s as i32, q as f32, p as i32);
+        // p < mean − offset, and var·n² = q·n − s² ≥ min_std²·n².
+        let dark = ((p * n) as f32 + off * n as f32) < (s as f32);
+        let nf = n as f32;
+        let busy = q * nf - (s as f32) * (s as f32) >= min_var * nf * nf;
+        *o = ((dark & busy) as u8).wrapping_neg();
     }
 }
 
@@ -262,5 +313,55 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The frame-cut columns are judged in runs (`judge_cut`); every pixel must come out as the
+    /// per-pixel test in its integer-first order gives it, from exact box sums, on images
+    /// narrower and wider than the window (as the small-marker search's windows are).
+    #[test]
+    fn frame_cut_windows_give_the_per_pixel_test_exactly() {
+        let (off, min_std) = (10.0f32, 5.0f32);
+        let mut compared = 0;
+        for (w, h) in [
+            (3u32, 3u32),
+            (4, 9),
+            (9, 7),
+            (24, 30),
+            (38, 40),
+            (61, 17),
+            (120, 94),
+        ] {
+            let img = GrayImage::from_fn(w, h, |x, y| {
+                let v = (x * 53 + y * 197 + (x * y) % 31 + (x / 3) * 40) % 256;
+                image::Luma([v as u8])
+            });
+            for window in [3u32, 5, 15, w.max(h) | 1, 2 * w.max(h) + 1, 255] {
+                let b = adaptive_threshold(&img, window, off, min_std);
+                let r = (window.max(3) / 2) as i64;
+                let (wi, hi) = (w as i64, h as i64);
+                for y in 1..hi - 1 {
+                    for x in 1..wi - 1 {
+                        let (mut n, mut s, mut q) = (0i32, 0i32, 0u32);
+                        for yy in (y - r).max(0)..(y + r + 1).min(hi) {
+                            for xx in (x - r).max(0)..(x + r + 1).min(wi) {
+                                let v = img.get_pixel(xx as u32, yy as u32).0[0] as i32;
+                                n += 1;
+                                s += v;
+                                q += (v * v) as u32;
+                            }
+                        }
+                        let p = img.get_pixel(x as u32, y as u32).0[0] as i32;
+                        let dark = ((p * n) as f32 + off * n as f32) < (s as f32);
+                        let nf = n as f32;
+                        let var_n2 = min_std * min_std * nf * nf;
+                        let busy = q as f32 * nf - (s as f32) * (s as f32) >= var_n2;
+                        let got = b.get_pixel(x as u32, y as u32).0[0] == FOREGROUND;
+                        assert_eq!(got, dark && busy, "{w}x{h}, window {window}, ({x}, {y})");
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        assert!(compared > 50_000, "{compared} pixels");
     }
 }
