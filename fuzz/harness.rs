@@ -238,6 +238,17 @@ pub fn scenario_toml(data: &[u8]) {
     }
 }
 
+/// A `w×h` image of the bytes `px`, repeated to fill it (black when there are none).
+fn image_of(w: u32, h: u32, px: &[u8]) -> GrayImage {
+    let n = (w * h) as usize;
+    let buf: Vec<u8> = if px.is_empty() {
+        vec![0; n]
+    } else {
+        px.iter().copied().cycle().take(n).collect()
+    };
+    GrayImage::from_raw(w, h, buf).expect("buffer sized to w*h")
+}
+
 /// The detector on arbitrary small images: width and height from the first two bytes (0×0 up
 /// to 255×255), pixels from the rest (repeated; black when there is none).
 pub fn detect(data: &[u8]) {
@@ -245,15 +256,7 @@ pub fn detect(data: &[u8]) {
     if data.len() < 2 {
         return;
     }
-    let (w, h) = (data[0] as u32, data[1] as u32);
-    let px = &data[2..];
-    let n = (w * h) as usize;
-    let buf: Vec<u8> = if px.is_empty() {
-        vec![0; n]
-    } else {
-        px.iter().copied().cycle().take(n).collect()
-    };
-    let img = GrayImage::from_raw(w, h, buf).expect("buffer sized to w*h");
+    let img = image_of(data[0] as u32, data[1] as u32, &data[2..]);
     for d in DET.get_or_init(Detector::default).detect(&img) {
         assert!(d.corners.iter().all(|c| c.is_finite()), "{d:?}");
     }
@@ -272,14 +275,7 @@ pub fn contours(data: &[u8]) {
         u32::from(data[1] % 64) + 1,
         data[2],
     );
-    let px = &data[3..];
-    let n = (w * h) as usize;
-    let buf: Vec<u8> = if px.is_empty() {
-        vec![0; n]
-    } else {
-        px.iter().copied().cycle().take(n).collect()
-    };
-    let img = GrayImage::from_raw(w, h, buf).expect("buffer sized to w*h");
+    let img = image_of(w, h, &data[3..]);
     let want = imageproc_published::find_contours_with_threshold(&img, t);
     let got: Vec<Contour<i32>> = imageproc::contours::find_contours_with_threshold(&img, t);
     assert_eq!(got.len(), want.len(), "number of borders");
