@@ -27,9 +27,9 @@ pub fn decimate_into(src: &GrayImage, factor: u32, dst: &mut GrayImage) {
         // fixed-size chunks so that the compiler vectorises it (one output per step did not
         // vectorise: four times slower, measured).
         const N: usize = 16;
-        let average = |a: &[u8], b: &[u8], i: usize| {
-            let sum = a[2 * i] as u32 + a[2 * i + 1] as u32 + b[2 * i] as u32 + b[2 * i + 1] as u32;
-            ((sum + 2) >> 2) as u8
+        // The four pixels of output i from rows a and b.
+        let sum = |a: &[u8], b: &[u8], i: usize| {
+            a[2 * i] as u32 + a[2 * i + 1] as u32 + b[2 * i] as u32 + b[2 * i + 1] as u32
         };
         for y in 0..h as usize {
             let r0 = &s[2 * y * sw..][..2 * wu];
@@ -40,19 +40,16 @@ pub fn decimate_into(src: &GrayImage, factor: u32, dst: &mut GrayImage) {
             for ((o, a), b) in (&mut outs).zip(&mut tops).zip(&mut bottoms) {
                 // Sums first, then the outputs: two plain lane-wise loops over fixed sizes.
                 let mut sums = [0u32; N];
-                for (i, sum) in sums.iter_mut().enumerate() {
-                    *sum = a[2 * i] as u32
-                        + a[2 * i + 1] as u32
-                        + b[2 * i] as u32
-                        + b[2 * i + 1] as u32;
+                for (i, s) in sums.iter_mut().enumerate() {
+                    *s = sum(a, b, i);
                 }
-                for (o, sum) in o.iter_mut().zip(sums) {
-                    *o = ((sum + 2) >> 2) as u8;
+                for (o, s) in o.iter_mut().zip(sums) {
+                    *o = ((s + 2) >> 2) as u8;
                 }
             }
             let (a, b) = (tops.remainder(), bottoms.remainder());
             for (i, o) in outs.into_remainder().iter_mut().enumerate() {
-                *o = average(a, b, i);
+                *o = ((sum(a, b, i) + 2) >> 2) as u8;
             }
         }
         return;
