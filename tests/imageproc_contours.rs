@@ -22,8 +22,8 @@ mod imageproc_published;
 use imageproc_published::find_contours_with_threshold as reference_find_contours;
 
 /// Asserts that the patched and the published tracer agree on `image` at `threshold`; returns
-/// the number of border points compared.
-fn assert_same(what: &str, image: &GrayImage, threshold: u8) -> usize {
+/// the numbers of borders and of border points compared.
+fn assert_same(what: &str, image: &GrayImage, threshold: u8) -> (usize, usize) {
     let want = reference_find_contours(image, threshold);
     let got: Vec<Contour<i32>> = find_contours_with_threshold(image, threshold);
     assert_eq!(got.len(), want.len(), "{what}: number of borders");
@@ -34,7 +34,7 @@ fn assert_same(what: &str, image: &GrayImage, threshold: u8) -> usize {
         assert_eq!(g.points, w.points, "{what}: border {i} points");
         points += w.points.len();
     }
-    points
+    (want.len(), points)
 }
 
 /// xorshift64*: the random images must not depend on a crate's generator changing.
@@ -61,8 +61,8 @@ fn random_images_of_every_small_shape_trace_as_published() {
                 let img = GrayImage::from_fn(w, h, |_, _| {
                     Luma([if rng.below(100) < density { 255 } else { 0 }])
                 });
-                points += assert_same(&format!("{w}x{h} at {density} %"), &img, 0);
-                borders += reference_find_contours(&img, 0).len();
+                let (b, p) = assert_same(&format!("{w}x{h} at {density} %"), &img, 0);
+                (borders, points) = (borders + b, points + p);
                 images += 1;
             }
         }
@@ -79,12 +79,12 @@ fn random_images_of_every_small_shape_trace_as_published() {
             Luma([cell.next() as u8])
         });
         let threshold = [0u8, 1, 100, 127, 200, 254, 255][round % 7];
-        points += assert_same(
+        let (b, p) = assert_same(
             &format!("round {round}: {w}x{h}, blocks of {block}"),
             &img,
             threshold,
         );
-        borders += reference_find_contours(&img, threshold).len();
+        (borders, points) = (borders + b, points + p);
         images += 1;
     }
     println!("{images} random images, {borders} borders, {points} points: identical");
@@ -128,7 +128,7 @@ fn rendered_frames_and_real_photos_trace_as_published() {
             .seed(i as u64 + 1)
             .render();
         for img in [decimate(&r.image, 2), r.image.clone()] {
-            points += assert_same(&format!("render {i}"), &threshold(&img), 0);
+            points += assert_same(&format!("render {i}"), &threshold(&img), 0).1;
             images += 1;
         }
     }
@@ -145,7 +145,7 @@ fn rendered_frames_and_real_photos_trace_as_published() {
             .ceil()
             .max(1.0) as u32;
         let img = decimate(&img, factor);
-        points += assert_same(&photo.path, &threshold(&img), 0);
+        points += assert_same(&photo.path, &threshold(&img), 0).1;
         images += 1;
     }
     println!("{images} thresholded frames, {points} border points: identical");
