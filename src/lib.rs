@@ -7,7 +7,7 @@
 //! `experiment` measures the whole; `camera` is the lens model that `render`, `detect` and the
 //! simulator share. Only `pilot` knows every stage; each other module stands alone.
 //! `view` watches the pilot (or the simulator) from the outside and serves it to a browser;
-//! nothing depends on it.
+//! nothing depends on it. `simd` says which builds of the hot loops the CPU runs.
 
 pub mod camera;
 pub mod detect;
@@ -16,6 +16,7 @@ pub mod grid;
 pub mod hopfield;
 pub mod pilot;
 pub mod render;
+pub mod simd;
 pub mod tello;
 pub mod video;
 pub mod view;

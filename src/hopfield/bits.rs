@@ -21,27 +21,9 @@ pub fn hamming(a: &[u64], b: &[u64]) -> usize {
         .sum()
 }
 
-/// Whether this CPU runs the `popcnt`/AVX2 builds of the hot loops (detected once, cached).
-/// The crate is compiled for baseline x86-64, where `count_ones` is a dozen instructions.
-/// Setting `HOPDRONE_NO_SIMD=1` before the first call forces the portable builds (the tests use
-/// it to check that both give the same results).
-#[inline]
-pub fn simd() -> bool {
-    static SIMD: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *SIMD.get_or_init(|| {
-        if std::env::var_os("HOPDRONE_NO_SIMD").is_some_and(|v| v != "0") {
-            return false;
-        }
-        #[cfg(target_arch = "x86_64")]
-        {
-            std::is_x86_feature_detected!("popcnt") && std::is_x86_feature_detected!("avx2")
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            false
-        }
-    })
-}
+/// Whether this CPU runs the `popcnt`/AVX2 builds of the hot loops: see [`crate::simd`]. On
+/// baseline x86-64 `count_ones` is a dozen instructions.
+pub use crate::simd::enabled as simd;
 
 #[inline(always)]
 fn hamming_rows_impl(x: &[u64], rows: &[u64], wpp: usize, out: &mut [u32]) {
