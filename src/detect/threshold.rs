@@ -51,26 +51,17 @@ impl ThresholdScratch {
             *q = q.wrapping_add(a * a).wrapping_sub(s * s);
         }
     }
-    /// Prefix sums of the column sums, four at a time: each group of four is scanned in two
-    /// shifted adds and offset by the last sum so far. The one-at-a-time loop was 40 % of the
-    /// stage and bound by its chain of adds; this is the form that vectorises (SSE2, AVX2 and
-    /// NEON alike), and wrapping sums are the same in any order.
+    /// Prefix sums of the column sums, four at a time ([`scan_fours`]), then the few left over.
+    /// Wrapping sums are the same in any order.
     #[inline(always)]
     fn prefix(&mut self) {
         self.cs[0] = 0;
         self.cq[0] = 0;
         let n4 = self.col.len() / 4 * 4;
-        let (mut s, mut q) = ([0u32; 4], [0u32; 4]);
-        let outs = (self.cs[1..n4 + 1].chunks_exact_mut(4)).zip(self.cq[1..].chunks_exact_mut(4));
-        let ins = (self.col[..n4].chunks_exact(4)).zip(self.col_sq.chunks_exact(4));
-        for ((o, oq), (c, cq)) in outs.zip(ins) {
-            let c = add4(scan4(c.try_into().expect("chunk of 4")), s);
-            let cq = add4(scan4(cq.try_into().expect("chunk of 4")), q);
-            o.copy_from_slice(&c);
-            oq.copy_from_slice(&cq);
-            (s, q) = ([c[3]; 4], [cq[3]; 4]);
-        }
-        let (mut s, mut q) = (s[0], q[0]);
+        let (mut s, mut q) = scan_fours(
+            (&self.col[..n4], &mut self.cs[1..n4 + 1]),
+            (&self.col_sq[..n4], &mut self.cq[1..n4 + 1]),
+        );
         let sums = self.cs[n4 + 1..]
             .iter_mut()
             .zip(self.cq[n4 + 1..].iter_mut());
@@ -83,16 +74,53 @@ impl ThresholdScratch {
     }
 }
 
+/// Writes the inclusive prefix sums (wrapping) of two arrays of whole groups of four, and returns
+/// the two totals. A group is scanned in two shifted adds and offset by the total so far, so the
+/// chain of dependent adds is one per four values: the one-at-a-time loop was 40 % of the stage.
+/// On x86-64 this is written in SSE2 (the baseline): the compiler kept the portable form in
+/// vector registers for SSE2 but broke it into scalar adds in the AVX2 build.
 #[inline(always)]
-fn add4(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
-    std::array::from_fn(|i| a[i].wrapping_add(b[i]))
-}
-
-/// Inclusive prefix sums of four values (wrapping).
-#[inline(always)]
-fn scan4(v: [u32; 4]) -> [u32; 4] {
-    let a = add4(v, [0, v[0], v[1], v[2]]);
-    add4(a, [0, 0, a[0], a[1]])
+fn scan_fours(a: (&[u32], &mut [u32]), b: (&[u32], &mut [u32])) -> (u32, u32) {
+    let ((ia, oa), (ib, ob)) = (a, b);
+    let n = ia.len().min(oa.len()).min(ib.len()).min(ob.len()) / 4 * 4;
+    // SAFETY: SSE2 is part of x86-64's baseline; every load and store is of four values at
+    // i + 4 ≤ n, and no slice is shorter than n.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        use std::arch::x86_64::*;
+        let scan = |v: __m128i, carry: __m128i| {
+            let v = _mm_add_epi32(v, _mm_slli_si128::<4>(v));
+            _mm_add_epi32(_mm_add_epi32(v, _mm_slli_si128::<8>(v)), carry)
+        };
+        let (mut ca, mut cb) = (_mm_setzero_si128(), _mm_setzero_si128());
+        for i in (0..n).step_by(4) {
+            let va = scan(_mm_loadu_si128(ia.as_ptr().add(i).cast()), ca);
+            let vb = scan(_mm_loadu_si128(ib.as_ptr().add(i).cast()), cb);
+            _mm_storeu_si128(oa.as_mut_ptr().add(i).cast(), va);
+            _mm_storeu_si128(ob.as_mut_ptr().add(i).cast(), vb);
+            (ca, cb) = (_mm_shuffle_epi32::<0xFF>(va), _mm_shuffle_epi32::<0xFF>(vb));
+        }
+        (_mm_cvtsi128_si32(ca) as u32, _mm_cvtsi128_si32(cb) as u32)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let add4 = |a: [u32; 4], b: [u32; 4]| -> [u32; 4] {
+            std::array::from_fn(|i| a[i].wrapping_add(b[i]))
+        };
+        let scan4 = |v: [u32; 4], carry: u32| {
+            let v = add4(v, [0, v[0], v[1], v[2]]);
+            add4(add4(v, [0, 0, v[0], v[1]]), [carry; 4])
+        };
+        let (mut ca, mut cb) = (0u32, 0u32);
+        for i in (0..n).step_by(4) {
+            let va = scan4(ia[i..i + 4].try_into().expect("four"), ca);
+            let vb = scan4(ib[i..i + 4].try_into().expect("four"), cb);
+            oa[i..i + 4].copy_from_slice(&va);
+            ob[i..i + 4].copy_from_slice(&vb);
+            (ca, cb) = (va[3], vb[3]);
+        }
+        (ca, cb)
+    }
 }
 
 /// Window side in pixels for an image: `frac` of the shorter side, odd, between 3 and 255.
