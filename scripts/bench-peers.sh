@@ -7,10 +7,10 @@
 # Usage (from anywhere): scripts/bench-peers.sh [--reps N] [--rounds N] [--frames N] [--pose]
 #                    [--pose-frames N]
 #   --reps N         timed calls per frame and peer after one warm-up (default 5)
-#   --rounds N       run every peer N times, the Rust peers and OpenCV in turn, and keep each
-#                    frame's fastest median per peer (default 1). On a shared machine a burst of
-#                    load can hit one peer's run and not the other's; the best of a few rounds
-#                    takes it out of both alike.
+#   --rounds N       run every peer N times and keep each frame's fastest median per peer
+#                    (default 1). Within a round the peers take turns frame by frame (OpenCV,
+#                    then the Rust peers on the same frame), so a burst of load falls on both
+#                    sides of a ratio; the best of a few rounds takes out what is left.
 #   --frames N       rendered frames per (distance, angle) point, 96 points (default 1)
 #   --pose           also run hopdrone's pose against AprilTag's estimate_tag_pose
 #                    (benches/peers/src/bin/pose.rs; CSV in benches/peers/target/frames/pose.csv)
@@ -69,9 +69,12 @@ mkdir -p "$out"
 rm -f "$out"/*.jsonl
 "$bin/prepare" --photos "$photos" --out "$out" --frames "$frames"
 load0=$(cut -d' ' -f1-3 /proc/loadavg)
+# OpenCV and the Rust peers take turns frame by frame (aruco.py --paired drives detect --serve),
+# so that a spell of load falls on both sides of a ratio alike.
 for ((round = 1; round <= rounds; round++)); do
-    RAYON_NUM_THREADS=1 "$bin/detect" --manifest "$out/frames.json" --reps "$reps" > "$out/rust.$round.jsonl"
-    "$venv/bin/python" $peers/aruco.py --manifest "$out/frames.json" --reps "$reps" > "$out/aruco.$round.jsonl"
+    "$venv/bin/python" $peers/aruco.py --manifest "$out/frames.json" --reps "$reps" \
+        --paired "env RAYON_NUM_THREADS=1 '$bin/detect' --serve --manifest '$out/frames.json' --reps $reps" \
+        --rust-out "$out/rust.$round.jsonl" > "$out/aruco.$round.jsonl"
 done
 # Each frame's fastest round per peer (the detections are the same in every round: kept from
 # the first).
@@ -100,7 +103,7 @@ echo
 echo "Command: \`scripts/bench-peers.sh --reps $reps --rounds $rounds --frames $frames\` ($(date -u +%F), commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?'))."
 echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load average $load0 before and $load1 after."
 echo "Versions: OpenCV $("$venv/bin/python" -c 'import cv2; print(cv2.__version__)'), apriltag 0.4 (AprilTag 3 C), kornia-apriltag 0.2, locus-core 0.10."
-echo "Times: CPU time of the process during one call (one thread), median of $reps calls after a warm-up (the fastest of $rounds such medians, the peers' runs alternating); ms/frame is the median over frames. Ratios: hopdrone's times on the same frames."
+echo "Times: CPU time of the process during one call (one thread), median of $reps calls after a warm-up (the fastest of $rounds such medians; the peers take turns frame by frame); ms/frame is the median over frames. Ratios: hopdrone's times on the same frames."
 "$bin/score" --manifest "$out/frames.json" --per-photo "$out/rust.jsonl" "$out/aruco.jsonl"
 
 if [[ $pose == 1 ]]; then

@@ -10,13 +10,20 @@ AprilTag give them; how truth.json's OpenCV corners were made). Each frame is ti
 in memory (grey, loading excluded): one warm-up call and --reps timed calls, median CPU time
 of the process (time.process_time, as `detect` measures) and wall time.
 
-python aruco.py --manifest DIR/frames.json [--reps N]
+python aruco.py --manifest DIR/frames.json [--reps N] [--paired "CMD" --rust-out FILE]
+
+--paired runs CMD (`detect --serve ...`, see src/bin/detect.rs) beside it and, after OpenCV's
+turn on each frame of the manifest, has it run the Rust peers on the same frame, whose records
+go to FILE: the two sides take turns frame by frame, so that a spell of load on a shared machine
+falls on both alike.
 """
 
 import argparse
 import json
 import os
+import shlex
 import statistics
+import subprocess
 import sys
 import time
 
@@ -47,7 +54,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--manifest", default="target/peers-frames/frames.json")
     ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--paired", metavar="CMD")
+    ap.add_argument("--rust-out", metavar="FILE")
     args = ap.parse_args()
+    if (args.paired is None) != (args.rust_out is None):
+        sys.exit("aruco.py: --paired and --rust-out go together")
     with open(args.manifest) as f:
         m = json.load(f)
     base = os.path.dirname(args.manifest)
@@ -64,14 +75,34 @@ def main():
         name: {fam: cv2.aruco.ArucoDetector(d, params(subpix)) for fam, d in dictionaries.items()}
         for name, subpix in [("opencv-aruco", False), ("opencv-aruco-subpix", True)]
     }
+    server = rust_out = None
+    if args.paired:
+        server = subprocess.Popen(
+            shlex.split(args.paired), stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True
+        )
+        rust_out = open(args.rust_out, "w")
     for fr in m["frames"]:
-        if fr["family"] not in dictionaries:
-            continue
-        img = cv2.imread(os.path.join(base, fr["file"]), cv2.IMREAD_GRAYSCALE)
-        if img is None:
-            sys.exit(f"aruco.py: cannot read {fr['file']}")
-        for name, detectors in peers.items():
-            print(json.dumps(run(name, detectors[fr["family"]], fr, img, args.reps)))
+        if fr["family"] in dictionaries:
+            img = cv2.imread(os.path.join(base, fr["file"]), cv2.IMREAD_GRAYSCALE)
+            if img is None:
+                sys.exit(f"aruco.py: cannot read {fr['file']}")
+            for name, detectors in peers.items():
+                print(json.dumps(run(name, detectors[fr["family"]], fr, img, args.reps)))
+            sys.stdout.flush()
+        if server:
+            server.stdin.write(fr["file"] + "\n")
+            server.stdin.flush()
+            for line in server.stdout:
+                if line.strip() == "END":
+                    break
+                rust_out.write(line)
+            else:
+                sys.exit(f"aruco.py: {args.paired} stopped at {fr['file']}")
+    if server:
+        server.stdin.close()
+        rust_out.close()
+        if server.wait() != 0:
+            sys.exit(f"aruco.py: {args.paired} failed ({server.returncode})")
 
 
 def run(name, det, fr, img, reps):

@@ -12,9 +12,14 @@
 //!
 //! Each is timed on the grey frame already in memory (loading and conversion excluded), one
 //! warm-up call and `--reps` timed calls, interleaved frame by frame so that all see the same
-//! machine load. `detect --manifest DIR/frames.json [--reps N] [--peers a,b,…] [--stages]`
-//! (`--stages`: hopdrone's per-stage medians per set on stderr, from `Detector::detect_timed`,
-//! wall clock).
+//! machine load. `detect --manifest DIR/frames.json [--reps N] [--peers a,b,…] [--stages]
+//! [--serve]` (`--stages`: hopdrone's per-stage medians per set on stderr, from
+//! `Detector::detect_timed`, wall clock).
+//!
+//! `--serve` times no frame of its own accord: it reads frame file names (as the manifest gives
+//! them), one per line on stdin, runs every peer on each, and answers with its records and a
+//! line `END`. `aruco.py --paired` drives it, so that OpenCV and the Rust peers take turns frame
+//! by frame and a spell of load on this shared machine falls on both sides alike.
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
@@ -221,9 +226,10 @@ fn main() {
     let mut reps = 5;
     let mut only: Option<Vec<String>> = None;
     let mut stages = false;
+    let mut serve = false;
     let mut args = Args::new(
         "detect",
-        "[--manifest FILE] [--reps N] [--peers a,b] [--stages]",
+        "[--manifest FILE] [--reps N] [--peers a,b] [--stages] [--serve]",
     );
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -231,6 +237,7 @@ fn main() {
             "--reps" => reps = args.parsed("--reps"),
             "--peers" => only = Some(args.value("--peers").split(',').map(String::from).collect()),
             "--stages" => stages = true,
+            "--serve" => serve = true,
             other => args.unknown(other),
         }
     }
@@ -263,7 +270,7 @@ fn main() {
     if let Some(only) = &only {
         peers.retain(|p| only.iter().any(|o| o == p.name()));
     }
-    for f in &m.frames {
+    let run_frame = |peers: &mut Vec<Box<dyn Peer>>, f: &Frame| {
         let path = dir.join(&f.file);
         let img = image::open(&path)
             .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
@@ -284,6 +291,23 @@ fn main() {
                 };
                 println!("{}", serde_json::to_string(&rec).expect("serialise"));
             }
+        }
+    };
+    if serve {
+        use std::io::{BufRead, Write};
+        for line in std::io::stdin().lock().lines() {
+            let name = line.unwrap_or_else(|e| panic!("detect --serve: stdin: {e}"));
+            let Some(f) = m.frames.iter().find(|f| f.file == name.trim()) else {
+                eprintln!("detect --serve: no frame {name:?} in {}", manifest.display());
+                std::process::exit(2)
+            };
+            run_frame(&mut peers, f);
+            println!("END");
+            std::io::stdout().flush().expect("stdout");
+        }
+    } else {
+        for f in &m.frames {
+            run_frame(&mut peers, f);
         }
     }
     if let Some(log) = stage_log {
