@@ -22,35 +22,94 @@ pub struct ThresholdScratch {
     /// while a window holds fewer than 2³² / 255² pixels.
     cs: Vec<u32>,
     cq: Vec<u32>,
+    /// A row of zeros: the row added or taken away where the window reaches past the frame.
+    zeros: Vec<u8>,
+}
+
+/// Adds row `add`'s values and squares to the column sums and takes row `sub`'s away (a row of
+/// zeros stands for one outside the frame), in SSE2 or, in the AVX2 build (`wide`), AVX2.
+///
+/// Written with intrinsics because the compiler cannot tell that the sums do not overlap the
+/// image: as a plain loop it checked at run time, and the check failed (scalar code) whenever
+/// the allocator had put the sums just after the image, as it does in the detector. The stage
+/// then took twice as long there as on a copy of the same frame.
+#[inline(always)]
+fn update_columns(col: &mut [u32], col_sq: &mut [u32], add: &[u8], sub: &[u8], wide: bool) {
+    let n = col.len().min(col_sq.len()).min(add.len()).min(sub.len());
+    let (col, col_sq, add, sub) = (&mut col[..n], &mut col_sq[..n], &add[..n], &sub[..n]);
+    #[cfg(target_arch = "x86_64")]
+    let done = if wide {
+        // SAFETY: `wide` is passed only by the AVX2 build, which runs only where AVX2 is.
+        unsafe { update_columns_avx2(col, col_sq, add, sub) }
+    } else {
+        update_columns_sse2(col, col_sq, add, sub)
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let done = {
+        let _ = wide;
+        0
+    };
+    for i in done..n {
+        let (a, s) = (add[i] as u32, sub[i] as u32);
+        col[i] = col[i].wrapping_add(a).wrapping_sub(s);
+        col_sq[i] = col_sq[i].wrapping_add(a * a).wrapping_sub(s * s);
+    }
+}
+
+/// The first `n / 8 * 8` columns of [`update_columns`] in SSE2 (x86-64's baseline); returns how
+/// many it did. a² − s² is (a + s)·(a − s) in one 16-bit multiply-add per lane, exact (|·| <
+/// 2¹⁷), then added with wrapping as the scalar code does.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn update_columns_sse2(col: &mut [u32], col_sq: &mut [u32], add: &[u8], sub: &[u8]) -> usize {
+    use std::arch::x86_64::*;
+    let n8 = col.len() / 8 * 8;
+    // SAFETY: SSE2 is part of x86-64's baseline; every access is of columns i..i + 8 ≤ n8, and
+    // all four slices have at least n8 elements (update_columns cut them to one length).
+    unsafe {
+        let zero = _mm_setzero_si128();
+        for i in (0..n8).step_by(8) {
+            let a = _mm_unpacklo_epi8(_mm_loadl_epi64(add.as_ptr().add(i).cast()), zero);
+            let s = _mm_unpacklo_epi8(_mm_loadl_epi64(sub.as_ptr().add(i).cast()), zero);
+            for (half, a, s) in [
+                (0, _mm_unpacklo_epi16(a, zero), _mm_unpacklo_epi16(s, zero)),
+                (4, _mm_unpackhi_epi16(a, zero), _mm_unpackhi_epi16(s, zero)),
+            ] {
+                let pc = col.as_mut_ptr().add(i + half).cast::<__m128i>();
+                let pq = col_sq.as_mut_ptr().add(i + half).cast::<__m128i>();
+                let c = _mm_sub_epi32(_mm_add_epi32(_mm_loadu_si128(pc), a), s);
+                let d = _mm_madd_epi16(_mm_add_epi32(a, s), _mm_sub_epi32(a, s));
+                _mm_storeu_si128(pc, c);
+                _mm_storeu_si128(pq, _mm_add_epi32(_mm_loadu_si128(pq), d));
+            }
+        }
+    }
+    n8
+}
+
+/// [`update_columns_sse2`] eight lanes wide.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn update_columns_avx2(col: &mut [u32], col_sq: &mut [u32], add: &[u8], sub: &[u8]) -> usize {
+    use std::arch::x86_64::*;
+    let n8 = col.len() / 8 * 8;
+    // SAFETY: as in update_columns_sse2; AVX2 is enabled on this function.
+    unsafe {
+        for i in (0..n8).step_by(8) {
+            let a = _mm256_cvtepu8_epi32(_mm_loadl_epi64(add.as_ptr().add(i).cast()));
+            let s = _mm256_cvtepu8_epi32(_mm_loadl_epi64(sub.as_ptr().add(i).cast()));
+            let pc = col.as_mut_ptr().add(i).cast::<__m256i>();
+            let pq = col_sq.as_mut_ptr().add(i).cast::<__m256i>();
+            let c = _mm256_sub_epi32(_mm256_add_epi32(_mm256_loadu_si256(pc), a), s);
+            let d = _mm256_madd_epi16(_mm256_add_epi32(a, s), _mm256_sub_epi32(a, s));
+            _mm256_storeu_si256(pc, c);
+            _mm256_storeu_si256(pq, _mm256_add_epi32(_mm256_loadu_si256(pq), d));
+        }
+    }
+    n8
 }
 
 impl ThresholdScratch {
-    #[inline(always)]
-    fn add_row(&mut self, row: &[u8]) {
-        for ((c, q), &v) in self.col.iter_mut().zip(self.col_sq.iter_mut()).zip(row) {
-            let v = v as u32;
-            *c += v;
-            *q += v * v;
-        }
-    }
-    #[inline(always)]
-    fn sub_row(&mut self, row: &[u8]) {
-        for ((c, q), &v) in self.col.iter_mut().zip(self.col_sq.iter_mut()).zip(row) {
-            let v = v as u32;
-            *c -= v;
-            *q -= v * v;
-        }
-    }
-    /// `add_row(add)` then `sub_row(sub)` in one pass.
-    #[inline(always)]
-    fn slide(&mut self, add: &[u8], sub: &[u8]) {
-        let cols = self.col.iter_mut().zip(self.col_sq.iter_mut());
-        for ((c, q), (&a, &s)) in cols.zip(add.iter().zip(sub)) {
-            let (a, s) = (a as u32, s as u32);
-            *c = c.wrapping_add(a).wrapping_sub(s);
-            *q = q.wrapping_add(a * a).wrapping_sub(s * s);
-        }
-    }
     /// Prefix sums of the column sums, four at a time ([`scan_fours`]), then the few left over.
     /// Wrapping sums are the same in any order.
     #[inline(always)]
@@ -146,7 +205,7 @@ pub fn adaptive_threshold_into(
         // SAFETY: the CPU has AVX2 (checked just above).
         return unsafe { threshold_avx2(img, window, offset, min_std, scratch, out) };
     }
-    threshold_impl(img, window, offset, min_std, scratch, out)
+    threshold_impl(img, window, offset, min_std, scratch, out, false)
 }
 
 /// The threshold compiled for AVX2: eight pixels per instruction in the test and the column
@@ -162,7 +221,7 @@ fn threshold_avx2(
     scratch: &mut ThresholdScratch,
     out: &mut GrayImage,
 ) {
-    threshold_impl(img, window, offset, min_std, scratch, out)
+    threshold_impl(img, window, offset, min_std, scratch, out, true)
 }
 
 #[inline(always)]
@@ -173,6 +232,7 @@ fn threshold_impl(
     min_std: f32,
     scratch: &mut ThresholdScratch,
     out: &mut GrayImage,
+    wide: bool,
 ) {
     let (w, h) = img.dimensions();
     if out.dimensions() != (w, h) {
@@ -198,20 +258,19 @@ fn threshold_impl(
     sc.col_sq.resize(wu, 0);
     sc.cs.resize(wu + 1, 0);
     sc.cq.resize(wu + 1, 0);
+    sc.zeros.resize(wu, 0);
     let row_of = |y: usize| &px[y * wu..][..wu];
     // Window rows for output row 1: [0, min(h, r + 2)).
     for y in 0..(r + 2).min(hu) {
-        sc.add_row(row_of(y));
+        update_columns(&mut sc.col, &mut sc.col_sq, row_of(y), &sc.zeros, wide);
     }
     for y in 1..hu - 1 {
         if y >= 2 {
             // Rows y0..y1 with y0 = max(0, y − r), y1 = min(h, y + r + 1).
-            match (y + r < hu, y > r) {
-                // In the middle of the frame: one pass over the column sums, not two.
-                (true, true) => sc.slide(row_of(y + r), row_of(y - r - 1)),
-                (true, false) => sc.add_row(row_of(y + r)),
-                (false, true) => sc.sub_row(row_of(y - r - 1)),
-                (false, false) => {}
+            let add = if y + r < hu { row_of(y + r) } else { &sc.zeros };
+            let sub = if y > r { row_of(y - r - 1) } else { &sc.zeros };
+            if y + r < hu || y > r {
+                update_columns(&mut sc.col, &mut sc.col_sq, add, sub, wide);
             }
         }
         sc.prefix();
@@ -436,7 +495,7 @@ mod tests {
                     for (off, min_std) in [(0.0f32, 0.0f32), (10.0, 5.0), (3.5, 40.0)] {
                         let (mut a, mut b) = (GrayImage::new(0, 0), GrayImage::new(0, 0));
                         let mut sc = ThresholdScratch::default();
-                        threshold_impl(&img, window, off, min_std, &mut sc, &mut a);
+                        threshold_impl(&img, window, off, min_std, &mut sc, &mut a, false);
                         // SAFETY: AVX2 is present (checked above).
                         unsafe { threshold_avx2(&img, window, off, min_std, &mut sc, &mut b) };
                         assert!(
