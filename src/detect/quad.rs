@@ -102,6 +102,12 @@ pub fn fit_quad(points: &[Point<i32>], epsilon: f64) -> Option<[Vec2; 4]> {
         return None;
     }
     let p1 = imageproc::geometry::approximate_polygon_dp(&c1, eps, false);
+    // Each chain gives its end points and the corners between them; four corners in all need
+    // p1.len() + p2.len() = 6 with p2.len() ≥ 2. Clutter mostly fails here, before the second
+    // chain is simplified.
+    if p1.len() > 4 {
+        return None;
+    }
     let p2 = imageproc::geometry::approximate_polygon_dp(&c2, eps, false);
     let mut verts: Vec<Vec2> = Vec::with_capacity(4);
     for p in p1[..p1.len() - 1].iter().chain(&p2[..p2.len() - 1]) {
