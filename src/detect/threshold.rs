@@ -200,12 +200,27 @@ pub fn adaptive_threshold_into(
     scratch: &mut ThresholdScratch,
     out: &mut GrayImage,
 ) {
+    let job = Job {
+        img,
+        window,
+        offset,
+        min_std,
+    };
     #[cfg(target_arch = "x86_64")]
     if crate::simd::enabled() {
         // SAFETY: the CPU has AVX2 (checked just above).
-        return unsafe { threshold_avx2(img, window, offset, min_std, scratch, out) };
+        return unsafe { threshold_avx2(job, scratch, out) };
     }
-    threshold_impl(img, window, offset, min_std, scratch, out, false)
+    threshold_impl(job, scratch, out, false)
+}
+
+/// What [`adaptive_threshold_into`] was asked, passed on to its two builds.
+#[derive(Clone, Copy)]
+struct Job<'a> {
+    img: &'a GrayImage,
+    window: u32,
+    offset: f32,
+    min_std: f32,
 }
 
 /// The threshold compiled for AVX2: eight pixels per instruction in the test and the column
@@ -213,27 +228,18 @@ pub fn adaptive_threshold_into(
 /// float rounds as in the baseline build).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn threshold_avx2(
-    img: &GrayImage,
-    window: u32,
-    offset: f32,
-    min_std: f32,
-    scratch: &mut ThresholdScratch,
-    out: &mut GrayImage,
-) {
-    threshold_impl(img, window, offset, min_std, scratch, out, true)
+fn threshold_avx2(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayImage) {
+    threshold_impl(job, scratch, out, true)
 }
 
 #[inline(always)]
-fn threshold_impl(
-    img: &GrayImage,
-    window: u32,
-    offset: f32,
-    min_std: f32,
-    scratch: &mut ThresholdScratch,
-    out: &mut GrayImage,
-    wide: bool,
-) {
+fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayImage, wide: bool) {
+    let Job {
+        img,
+        window,
+        offset,
+        min_std,
+    } = job;
     let (w, h) = img.dimensions();
     if out.dimensions() != (w, h) {
         *out = GrayImage::new(w, h);
@@ -495,9 +501,15 @@ mod tests {
                     for (off, min_std) in [(0.0f32, 0.0f32), (10.0, 5.0), (3.5, 40.0)] {
                         let (mut a, mut b) = (GrayImage::new(0, 0), GrayImage::new(0, 0));
                         let mut sc = ThresholdScratch::default();
-                        threshold_impl(&img, window, off, min_std, &mut sc, &mut a, false);
+                        let job = Job {
+                            img: &img,
+                            window,
+                            offset: off,
+                            min_std,
+                        };
+                        threshold_impl(job, &mut sc, &mut a, false);
                         // SAFETY: AVX2 is present (checked above).
-                        unsafe { threshold_avx2(&img, window, off, min_std, &mut sc, &mut b) };
+                        unsafe { threshold_avx2(job, &mut sc, &mut b) };
                         assert!(
                             a == b,
                             "{w}x{h}, window {window}, offset {off}, std {min_std}"
