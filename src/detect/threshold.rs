@@ -224,8 +224,9 @@ struct Job<'a> {
 }
 
 /// The threshold compiled for AVX2: eight pixels per instruction in the test and the column
-/// sums, a third less time per frame than the SSE2 build, and the same bytes (no FMA, so every
-/// float rounds as in the baseline build).
+/// sums, about a quarter less time per frame than the SSE2 build (0.16 against 0.21–0.23 ms on
+/// a 480×360 search image in the detector), and the same bytes (no FMA, so every float rounds
+/// as in the baseline build).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn threshold_avx2(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayImage) {
@@ -473,14 +474,15 @@ mod tests {
         }
     }
 
-    /// The AVX2 build and the portable one give the same bytes, on images of every width modulo
-    /// the vector sizes, windows cut by the frame and not, and all the grey levels.
+    /// The AVX2 build and the baseline (SSE2) one give the same bytes, on images of every width
+    /// modulo the vector sizes, windows cut by the frame and not, and all the grey levels. (The
+    /// other tests check whichever build this CPU runs against exact box sums.)
     #[test]
-    fn avx2_and_portable_builds_give_the_same_binary_image() {
+    fn avx2_and_baseline_builds_give_the_same_binary_image() {
         #[cfg(target_arch = "x86_64")]
         {
             if !std::is_x86_feature_detected!("avx2") {
-                eprintln!("no AVX2 on this CPU: only the portable build runs");
+                eprintln!("no AVX2 on this CPU: only the baseline build runs");
                 return;
             }
             let mut compared = 0usize;
