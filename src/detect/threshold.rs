@@ -274,9 +274,10 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
     for y in 1..hu - 1 {
         if y >= 2 {
             // Rows y0..y1 with y0 = max(0, y − r), y1 = min(h, y + r + 1).
-            let add = if y + r < hu { row_of(y + r) } else { &sc.zeros };
-            let sub = if y > r { row_of(y - r - 1) } else { &sc.zeros };
-            if y + r < hu || y > r {
+            let add = (y + r < hu).then(|| row_of(y + r));
+            let sub = (y > r).then(|| row_of(y - r - 1));
+            if add.is_some() || sub.is_some() {
+                let (add, sub) = (add.unwrap_or(&sc.zeros), sub.unwrap_or(&sc.zeros));
                 update_columns(&mut sc.col, &mut sc.col_sq, add, sub, wide);
             }
         }
@@ -477,55 +478,53 @@ mod tests {
     /// The AVX2 build and the baseline (SSE2) one give the same bytes, on images of every width
     /// modulo the vector sizes, windows cut by the frame and not, and all the grey levels. (The
     /// other tests check whichever build this CPU runs against exact box sums.)
+    #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx2_and_baseline_builds_give_the_same_binary_image() {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if !std::is_x86_feature_detected!("avx2") {
-                eprintln!("no AVX2 on this CPU: only the baseline build runs");
-                return;
-            }
-            let mut compared = 0usize;
-            let mut foreground = 0usize;
-            for (w, h) in [
-                (3u32, 3u32),
-                (17, 9),
-                (33, 40),
-                (64, 31),
-                (101, 77),
-                (480, 360),
-            ] {
-                let img = GrayImage::from_fn(w, h, |x, y| {
-                    let v = (x * 53 + y * 197 + (x * y) % 31 + (x / 5) * 70 + (y / 7) * 90) % 256;
-                    image::Luma([v as u8])
-                });
-                for window in [3u32, 15, 29, w.max(h) | 1, 255] {
-                    for (off, min_std) in [(0.0f32, 0.0f32), (10.0, 5.0), (3.5, 40.0)] {
-                        let (mut a, mut b) = (GrayImage::new(0, 0), GrayImage::new(0, 0));
-                        let mut sc = ThresholdScratch::default();
-                        let job = Job {
-                            img: &img,
-                            window,
-                            offset: off,
-                            min_std,
-                        };
-                        threshold_impl(job, &mut sc, &mut a, false);
-                        // SAFETY: AVX2 is present (checked above).
-                        unsafe { threshold_avx2(job, &mut sc, &mut b) };
-                        assert!(
-                            a == b,
-                            "{w}x{h}, window {window}, offset {off}, std {min_std}"
-                        );
-                        compared += a.len();
-                        foreground += a.iter().filter(|&&v| v == FOREGROUND).count();
-                    }
+        if !std::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: only the baseline build runs");
+            return;
+        }
+        let mut compared = 0usize;
+        let mut foreground = 0usize;
+        for (w, h) in [
+            (3u32, 3u32),
+            (17, 9),
+            (33, 40),
+            (64, 31),
+            (101, 77),
+            (480, 360),
+        ] {
+            let img = GrayImage::from_fn(w, h, |x, y| {
+                let v = (x * 53 + y * 197 + (x * y) % 31 + (x / 5) * 70 + (y / 7) * 90) % 256;
+                image::Luma([v as u8])
+            });
+            for window in [3u32, 15, 29, w.max(h) | 1, 255] {
+                for (off, min_std) in [(0.0f32, 0.0f32), (10.0, 5.0), (3.5, 40.0)] {
+                    let (mut a, mut b) = (GrayImage::new(0, 0), GrayImage::new(0, 0));
+                    let mut sc = ThresholdScratch::default();
+                    let job = Job {
+                        img: &img,
+                        window,
+                        offset: off,
+                        min_std,
+                    };
+                    threshold_impl(job, &mut sc, &mut a, false);
+                    // SAFETY: AVX2 is present (checked above).
+                    unsafe { threshold_avx2(job, &mut sc, &mut b) };
+                    assert!(
+                        a == b,
+                        "{w}x{h}, window {window}, offset {off}, std {min_std}"
+                    );
+                    compared += a.len();
+                    foreground += a.iter().filter(|&&v| v == FOREGROUND).count();
                 }
             }
-            assert!(
-                compared > 2_000_000 && foreground > 100_000,
-                "{compared}, {foreground}"
-            );
         }
+        assert!(
+            compared > 2_000_000 && foreground > 100_000,
+            "{compared}, {foreground}"
+        );
     }
 
     /// The frame-cut columns are judged in runs (`judge_cut`); every pixel must come out as the
