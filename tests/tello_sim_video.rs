@@ -259,3 +259,69 @@ fn the_builtin_course_shows_the_right_marker_before_each_step() {
         assert!(t.side_px > 120.0, "'{name}' too small: {}", t.side_px);
     });
 }
+
+#[test]
+fn an_idr_leaves_at_least_once_a_second_when_frames_fall_behind() {
+    // 120 fps of 1920×1440 is more than rendering and encoding keep up with, so frames are
+    // dropped and an IDR period of 120 frames would last seconds: the clock must force them.
+    let video_rx = UdpSocket::bind("127.0.0.1:0").unwrap();
+    video_rx
+        .set_read_timeout(Some(Duration::from_millis(100)))
+        .unwrap();
+    let backend = RenderedVideo::new(VideoSettings {
+        width: 1920,
+        height: 1440,
+        ..VideoSettings::default()
+    });
+    let mut cfg = SimConfig::for_tests(1.0, 9);
+    cfg.video_port = video_rx.local_addr().unwrap().port();
+    cfg.fps = 120;
+    cfg.video = Some(backend.clone());
+    let sim = Simulator::start(cfg, Scenario::builtin()).unwrap();
+    let client = Client::connect(ClientConfig {
+        drone: sim.command_addr(),
+        bind: "127.0.0.1:0".parse().unwrap(),
+        keepalive: None,
+        ..ClientConfig::default()
+    })
+    .unwrap();
+    client.enter_sdk_mode().unwrap();
+    client.send_text("streamon").unwrap();
+
+    let mut asm = FrameAssembler::tello();
+    let mut buf = [0u8; 2048];
+    // (arrival, pictures since the previous IDR) of each IDR.
+    let mut idrs: Vec<(Instant, usize)> = Vec::new();
+    let mut since = 0usize;
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_millis(3500) {
+        if let Ok((n, _)) = video_rx.recv_from(&mut buf) {
+            asm.push_datagram(&buf[..n], Instant::now());
+            while let Some(u) = asm.pop() {
+                if u.is_idr() {
+                    idrs.push((u.arrived, since));
+                    since = 0;
+                } else if u.has_picture() {
+                    since += 1;
+                }
+            }
+        }
+    }
+    client.send_text("streamoff").unwrap();
+    let sent = backend.counters.frames.load(Ordering::Relaxed);
+    assert!(
+        sent < 120 * 3,
+        "{sent} frames in 3.5 s: the machine kept up, nothing to test"
+    );
+    assert!(idrs.len() >= 3, "{} IDRs in 3.5 s", idrs.len());
+    let gaps: Vec<f64> = idrs
+        .windows(2)
+        .map(|w| (w[1].0 - w[0].0).as_secs_f64())
+        .collect();
+    // One second plus the frame in the making (slow on a loaded machine) and delivery.
+    assert!(gaps.iter().all(|&g| g < 1.6), "gaps between IDRs {gaps:?}");
+    assert!(
+        idrs[1..].iter().all(|&(_, n)| n < 119),
+        "the clock, not the 120-frame period, made them: {idrs:?}"
+    );
+}

@@ -155,6 +155,9 @@ pub struct VideoCounters {
     pub work_us: AtomicU64,
 }
 
+/// Longest wall time between two IDR pictures, whatever the frame rate achieved.
+const IDR_PERIOD: Duration = Duration::from_secs(1);
+
 /// The real camera: render + encode + packetize. Use as `SimConfig::video`.
 #[derive(Debug, Default)]
 pub struct RenderedVideo {
@@ -217,6 +220,11 @@ impl VideoBackend for RenderedVideo {
                 let mut next = Instant::now();
                 let mut index: u64 = 0;
                 let mut held: Option<Vec<u8>> = None;
+                // The encoder's IDR period counts frames; when the CPU falls behind and frames
+                // are dropped, a second of wall time holds fewer of them, so the promise of an
+                // IDR at least once a second is kept by the clock too (after a lost datagram
+                // the receiver sees nothing until the next IDR).
+                let mut last_idr: Option<Instant> = None;
                 let latency = faults.latency();
                 while !st.load(Ordering::SeqCst) {
                     let now = Instant::now();
@@ -232,6 +240,9 @@ impl VideoBackend for RenderedVideo {
                     let t0 = Instant::now();
                     let (pose, shown) = ctx.feed.view();
                     let image = world.frame_shown(&pose, index, &shown);
+                    if last_idr.is_some_and(|t| t0 - t >= IDR_PERIOD) {
+                        encoder.force_idr();
+                    }
                     let encoded = match encoder.encode(&image) {
                         Ok(e) => e,
                         Err(e) => {
@@ -244,6 +255,7 @@ impl VideoBackend for RenderedVideo {
                         .fetch_add(t0.elapsed().as_micros() as u64, Ordering::Relaxed);
                     counters.frames.fetch_add(1, Ordering::Relaxed);
                     if encoded.is_idr {
+                        last_idr = Some(t0);
                         counters.idr_frames.fetch_add(1, Ordering::Relaxed);
                     }
                     index += 1;
