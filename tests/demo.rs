@@ -78,7 +78,13 @@ fn the_demo_mission_completes_with_each_command_once() {
 fn loss_and_delayed_replies_still_complete_and_nothing_is_sent_twice() {
     let mission = Mission::builtin();
     let mut scenario = Scenario::builtin();
-    scenario.faults.loss = 0.05;
+    // Video and telemetry lose 2 % of their datagrams. Not 5 %: a lost datagram spoils the
+    // pictures up to the next IDR, and with pictures of ~7 datagrams and key frames of ~20 in
+    // flight, 5 % left a third of the pictures decodable and, now and then on a loaded machine,
+    // three key frames in a row broken: 3 s without a picture, and the pilot rightly landed
+    // (`FlightConfig::video_timeout`) before the mission was done. Heavier loss is `bench
+    // chaos`'s, which asserts the landing, not the mission.
+    scenario.faults.loss = 0.02;
     scenario.faults.reply_delay_rate = 0.3;
     scenario.faults.reply_delay_ms = 300;
     let (report, landed, record, _) = run(&mission, scenario, None);
