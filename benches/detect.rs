@@ -1,7 +1,8 @@
 //! Detector speed on rendered 960×720 frames, single-threaded: one marker in view, and none;
 //! and the pose of one detection (`-- pose`).
 //! Prints the median of each stage over many runs, the mean CPU time per call with and without
-//! the small-marker search, then lets criterion time the whole call.
+//! the small-marker search (on the three frames, and summed over two sets of 40 clutter frames
+//! of other seeds, with and without a large marker), then lets criterion time the whole call.
 //! Quick run: `cargo bench --bench detect -- --warm-up-time 1 --measurement-time 3`.
 
 use std::time::Duration;
@@ -74,7 +75,11 @@ use hopdrone::experiment::thread_cpu_ns;
 /// Median CPU time per call (ms) of two detectors on one frame, their calls interleaved so that
 /// both see the same load (wall clock where the CPU clock is missing).
 fn paired_cpu_ms(a: &Detector, b: &Detector, img: &GrayImage) -> (f64, f64) {
-    const N: usize = 400;
+    paired_cpu_ms_n(a, b, img, 400)
+}
+
+/// [`paired_cpu_ms`] over `n` calls of each.
+fn paired_cpu_ms_n(a: &Detector, b: &Detector, img: &GrayImage, n: usize) -> (f64, f64) {
     let one = |det: &Detector| -> f64 {
         let t0 = thread_cpu_ns();
         let (_, tm) = det.detect_timed(img);
@@ -83,8 +88,8 @@ fn paired_cpu_ms(a: &Detector, b: &Detector, img: &GrayImage) -> (f64, f64) {
             _ => tm.total.as_secs_f64() * 1e3,
         }
     };
-    let (mut ta, mut tb) = (Vec::with_capacity(N), Vec::with_capacity(N));
-    for _ in 0..N {
+    let (mut ta, mut tb) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for _ in 0..n {
         ta.push(one(a));
         tb.push(one(b));
     }
@@ -93,6 +98,39 @@ fn paired_cpu_ms(a: &Detector, b: &Detector, img: &GrayImage) -> (f64, f64) {
         v[v.len() / 2]
     };
     (med(ta), med(tb))
+}
+
+/// Clutter frames per [`search_share`] set.
+const SHARE_FRAMES: u64 = 40;
+
+/// The small-marker search's extra CPU time over [`SHARE_FRAMES`] clutter frames (seeds of
+/// their own), with or without one 160 px marker: each frame's ratio, sorted, and the ratio of
+/// the sums.
+fn search_share(on: &Detector, off: &Detector, with_marker: bool) -> (Vec<f64>, f64) {
+    let (mut share, mut sum_on, mut sum_off) = (Vec::new(), 0.0, 0.0);
+    for seed in 0..SHARE_FRAMES {
+        let mut scene = Scene::new();
+        if with_marker {
+            scene = scene.marker(MarkerPlacement::facing(
+                grid(),
+                160.0,
+                Vec2::new(480.0, 360.0),
+                20.0,
+            ));
+        }
+        let img = scene
+            .background(Background::clutter())
+            .noise(3.0)
+            .seed(1000 + seed)
+            .render()
+            .image;
+        let (a, b) = paired_cpu_ms_n(on, off, &img, 60);
+        share.push(a / b - 1.0);
+        sum_on += a;
+        sum_off += b;
+    }
+    share.sort_by(f64::total_cmp);
+    (share, sum_on / sum_off - 1.0)
 }
 
 fn print_stages(name: &str, det: &Detector, img: &GrayImage, cpu: f64) {
@@ -150,6 +188,21 @@ fn bench(c: &mut Criterion) {
         println!(
             "{name}: the small-marker search costs {:+.1} % of CPU time",
             (r - 1.0) * 100.0
+        );
+    }
+    // Two frames are two draws of the clutter: one blob shaped like a quad more or less moves
+    // the share by several points. The same measure over many draws, with and without a
+    // large marker, none of them holding a small marker.
+    for with_marker in [true, false] {
+        let (share, mean) = search_share(&det, &off, with_marker);
+        println!(
+            "{} clutter frames {} a 160 px marker: the small-marker search costs {:+.1} % of the \
+             summed CPU time (per frame: median {:+.1} %, 90th percentile {:+.1} %)",
+            SHARE_FRAMES,
+            if with_marker { "with" } else { "without" },
+            mean * 100.0,
+            share[share.len() / 2] * 100.0,
+            share[share.len() * 9 / 10] * 100.0,
         );
     }
     let mut g = c.benchmark_group("detect_960x720");
