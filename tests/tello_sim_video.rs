@@ -26,6 +26,42 @@ fn pattern() -> BitGrid {
     BitGrid::new(GridSize::DEFAULT, bits).unwrap()
 }
 
+/// The test's video port on loopback, with a short read timeout for the receive loops.
+fn video_socket() -> UdpSocket {
+    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+    sock.set_read_timeout(Some(Duration::from_millis(100)))
+        .unwrap();
+    sock
+}
+
+/// A test simulator's settings (time scale `scale`), streaming `backend`'s camera at `fps` to
+/// `rx`.
+fn camera_config(
+    rx: &UdpSocket,
+    backend: &std::sync::Arc<RenderedVideo>,
+    scale: f64,
+    fps: u32,
+) -> SimConfig {
+    let mut cfg = SimConfig::for_tests(scale, 9);
+    cfg.video_port = rx.local_addr().unwrap().port();
+    cfg.fps = fps;
+    cfg.video = Some(backend.clone());
+    cfg
+}
+
+/// A client of `sim` in SDK mode, without keep-alive (the tests send all the commands).
+fn sdk_client(sim: &Simulator) -> Client {
+    let client = Client::connect(ClientConfig {
+        drone: sim.command_addr(),
+        bind: "127.0.0.1:0".parse().unwrap(),
+        keepalive: None,
+        ..ClientConfig::default()
+    })
+    .unwrap();
+    client.enter_sdk_mode().unwrap();
+    client
+}
+
 /// Receives datagrams until `frames` pictures have been assembled or `timeout` passes.
 fn receive(sock: &UdpSocket, frames: usize, timeout: Duration) -> (Vec<Vec<u8>>, Vec<Vec<u8>>) {
     let mut datagrams = Vec::new();
@@ -49,10 +85,7 @@ fn receive(sock: &UdpSocket, frames: usize, timeout: Duration) -> (Vec<Vec<u8>>,
 
 #[test]
 fn streamon_sends_decodable_h264_of_the_camera_view() {
-    let video_rx = UdpSocket::bind("127.0.0.1:0").unwrap();
-    video_rx
-        .set_read_timeout(Some(Duration::from_millis(100)))
-        .unwrap();
+    let video_rx = video_socket();
     let grid = pattern();
     let mut sc = Scenario::builtin();
     sc.camera.noise_sigma = 1.0;
@@ -71,10 +104,7 @@ fn streamon_sends_decodable_h264_of_the_camera_view() {
         hide_after: None,
     }];
     let backend = RenderedVideo::new(VideoSettings::default());
-    let mut cfg = SimConfig::for_tests(4.0, 9);
-    cfg.video_port = video_rx.local_addr().unwrap().port();
-    cfg.fps = 10;
-    cfg.video = Some(backend.clone());
+    let mut cfg = camera_config(&video_rx, &backend, 4.0, 10);
     // Receiving and decoding 25 frames between takeoff and the next move takes about 12
     // simulated seconds, and more on a loaded machine: no auto-land in the middle of it.
     cfg.auto_land_after = Duration::from_secs(600);
@@ -191,14 +221,7 @@ fn fly_the_course(mut sc: Scenario, check: &dyn Fn(&str, &MarkerTruth)) {
     assert!(sc.resolve_patterns(|_| Some(grid.clone())).is_empty());
     let view = hopdrone::tello::sim::video::WorldView::new(&sc, VideoSettings::default());
     let sim = Simulator::start(SimConfig::for_tests(50.0, 9), sc.clone()).unwrap();
-    let client = Client::connect(ClientConfig {
-        drone: sim.command_addr(),
-        bind: "127.0.0.1:0".parse().unwrap(),
-        keepalive: None,
-        ..ClientConfig::default()
-    })
-    .unwrap();
-    client.enter_sdk_mode().unwrap();
+    let client = sdk_client(&sim);
     // (marker expected in view, the commands it triggers): the built-in mission, so the course
     // and the mission cannot drift apart.
     let mission = hopdrone::pilot::Mission::builtin();
@@ -264,28 +287,15 @@ fn the_builtin_course_shows_the_right_marker_before_each_step() {
 fn an_idr_leaves_at_least_once_a_second_when_frames_fall_behind() {
     // 120 fps of 1920×1440 is more than rendering and encoding keep up with, so frames are
     // dropped and an IDR period of 120 frames would last seconds: the clock must force them.
-    let video_rx = UdpSocket::bind("127.0.0.1:0").unwrap();
-    video_rx
-        .set_read_timeout(Some(Duration::from_millis(100)))
-        .unwrap();
+    let video_rx = video_socket();
     let backend = RenderedVideo::new(VideoSettings {
         width: 1920,
         height: 1440,
         ..VideoSettings::default()
     });
-    let mut cfg = SimConfig::for_tests(1.0, 9);
-    cfg.video_port = video_rx.local_addr().unwrap().port();
-    cfg.fps = 120;
-    cfg.video = Some(backend.clone());
+    let cfg = camera_config(&video_rx, &backend, 1.0, 120);
     let sim = Simulator::start(cfg, Scenario::builtin()).unwrap();
-    let client = Client::connect(ClientConfig {
-        drone: sim.command_addr(),
-        bind: "127.0.0.1:0".parse().unwrap(),
-        keepalive: None,
-        ..ClientConfig::default()
-    })
-    .unwrap();
-    client.enter_sdk_mode().unwrap();
+    let client = sdk_client(&sim);
     client.send_text("streamon").unwrap();
 
     let mut asm = FrameAssembler::tello();
