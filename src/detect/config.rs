@@ -44,6 +44,10 @@ pub struct DetectorConfig {
     /// Markers under this many full-resolution pixels per cell are looked for again by the
     /// small-marker search. Default 4.
     pub small_max_cell_px: f32,
+    /// Skip, in the small-marker search, dark regions with nothing light well inside their
+    /// outline at full resolution: plain dark shapes, never a marker, whose white cells stay
+    /// light enough at 2 px per cell and blur σ ≤ 1 px (`blob.rs`). Default true.
+    pub small_require_light: bool,
 
     /// Stage 2. Side of the adaptive-threshold window as a fraction of the shorter image side
     /// (at the search resolution), rounded to an odd number of pixels, at least 3. Default 0.04
@@ -133,6 +137,7 @@ impl Default for DetectorConfig {
             full_res_max_px: 350_000,
             small_search: SmallSearch::Windows,
             small_max_cell_px: 4.0,
+            small_require_light: true,
             threshold_window_frac: 0.04,
             threshold_offset: 10.0,
             threshold_min_std: 5.0,

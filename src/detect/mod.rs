@@ -18,6 +18,7 @@
 //! Coordinates follow one convention everywhere: pixel (x, y) covers [x, x+1) × [y, y+1), its
 //! centre is (x + 0.5, y + 0.5). Corners are the outer corners of the black border.
 
+pub mod blob;
 pub mod calibrate;
 pub mod config;
 pub mod contours;
@@ -190,6 +191,7 @@ pub struct Scratch {
     roi: PassBuffers,
     roi_img: GrayImage,
     blobs: Vec<[u32; 4]>,
+    hull: blob::HullScratch,
     decode: decode::DecodeScratch,
 }
 
@@ -263,6 +265,7 @@ impl Detector {
             roi_img,
             decode: dec,
             blobs,
+            hull,
         } = s;
 
         // 1. Decimate.
@@ -317,7 +320,7 @@ impl Detector {
                     }
                 }
                 SmallSearch::Windows => {
-                    small_blobs(&main.contours, d, cfg, w, h, blobs);
+                    small_blobs(&main.contours, img, d, cfg, blobs, hull);
                     // Blobs that already gave a marker need no second look.
                     blobs.retain(|b| {
                         !found.iter().any(|det: &Detection| {
@@ -490,12 +493,13 @@ impl Detector {
 /// marker looked for and `small_max_cell_px` per cell.
 fn small_blobs(
     set: &contours::ContourSet,
+    img: &GrayImage,
     d: u32,
     cfg: &DetectorConfig,
-    w: u32,
-    h: u32,
     out: &mut Vec<[u32; 4]>,
+    hull: &mut blob::HullScratch,
 ) {
+    let (w, h) = img.dimensions();
     out.clear();
     let df = d as f32;
     let g = cfg.grid;
@@ -530,6 +534,9 @@ fn small_blobs(
             continue;
         }
         if area < 0.3 * bw * bh {
+            continue;
+        }
+        if cfg.small_require_light && !blob::light_inside(pts, img, d, y0, y1, hull) {
             continue;
         }
         // In full-resolution pixels, one search pixel of slack around.
