@@ -96,9 +96,13 @@ pub fn light_inside(
     let yb = ((centre(y1) - inset).floor() as i32 + 1).min(h);
     let (mut dark, mut outside, mut n) = (u8::MAX, 0u32, 0u32);
     s.spans.clear();
+    let (mut kl, mut kr) = (0, 0);
     for y in ya..yb {
         let yc = y as f32 + 0.5;
-        let (xl, xr) = (chain_x(&s.left, yc), chain_x(&s.right, yc));
+        let (xl, xr) = (
+            chain_x(&s.left, yc, &mut kl),
+            chain_x(&s.right, yc, &mut kr),
+        );
         outside += px((xl - out_at).floor() as i32, y) as u32 + px((xr + out_at) as i32, y) as u32;
         n += 2;
         let xa = ((xl + inset).ceil() as i32).max(0);
@@ -118,13 +122,14 @@ pub fn light_inside(
     if light <= dark as f32 {
         return true;
     }
-    let cut = dark as f32 + LIGHT_FRACTION * (light - dark as f32);
+    // A grey level is above the cut exactly when it is above the cut's integer part.
+    let cut = (dark as f32 + LIGHT_FRACTION * (light - dark as f32)) as u8;
     let mut light_px = 0;
     s.spans.iter().any(|&(y, xa, xb)| {
         let row = &img.as_raw()[y as usize * w as usize..][..w as usize];
         light_px += row[xa as usize..xb as usize]
             .iter()
-            .filter(|&&v| v as f32 > cut)
+            .filter(|&&v| v > cut)
             .count();
         light_px >= MIN_LIGHT_PX
     })
@@ -149,10 +154,14 @@ fn convex_chain(pts: &[(f32, f32)], side: f32, out: &mut Vec<(f32, f32)>) {
     }
 }
 
-/// The chain's x at height `y` (linear between its points; its end's x beyond them).
-fn chain_x(chain: &[(f32, f32)], y: f32) -> f32 {
-    for w in chain.windows(2) {
-        let (a, b) = (w[0], w[1]);
+/// The chain's x at height `y` (linear between its points; its end's x beyond them). The
+/// chain's y rise strictly and the rows are asked for in order, so the search goes on from the
+/// segment `k` where the last one ended.
+fn chain_x(chain: &[(f32, f32)], y: f32, k: &mut usize) -> f32 {
+    while *k + 2 < chain.len() && y > chain[*k + 1].1 {
+        *k += 1;
+    }
+    if let (Some(&a), Some(&b)) = (chain.get(*k), chain.get(*k + 1)) {
         if y >= a.1 && y <= b.1 {
             return if b.1 > a.1 {
                 a.0 + (b.0 - a.0) * (y - a.1) / (b.1 - a.1)
@@ -272,7 +281,14 @@ mod tests {
         // A right edge with a notch to the left.
         convex_chain(&[(9.0, 0.0), (5.0, 2.0), (9.0, 4.0)], 1.0, &mut out);
         assert_eq!(out, [(9.0, 0.0), (9.0, 4.0)]);
-        assert_eq!(chain_x(&out, 2.0), 9.0);
-        assert_eq!(chain_x(&[(0.0, 0.0), (4.0, 4.0)], 1.0), 1.0);
+        assert_eq!(chain_x(&out, 2.0, &mut 0), 9.0);
+        // Between points, before the first and after the last, asked in order.
+        let slope = [(0.0, 0.0), (4.0, 4.0), (4.0, 8.0)];
+        let mut k = 0;
+        let xs: Vec<f32> = [-1.0, 1.0, 4.0, 6.0, 9.0]
+            .iter()
+            .map(|&y| chain_x(&slope, y, &mut k))
+            .collect();
+        assert_eq!(xs, [0.0, 1.0, 4.0, 4.0, 4.0]);
     }
 }

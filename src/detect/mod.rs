@@ -507,33 +507,39 @@ fn small_blobs(
     let hi = cfg.small_max_cell_px * (g.rows.max(g.cols) + 2) as f32 / df;
     for i in set.outer() {
         let pts = set.points_of(i);
-        if (pts.len() as f32) < 2.0 * lo {
+        if pts.is_empty() || (pts.len() as f32) < 2.0 * lo {
             continue;
         }
-        let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
-        for p in pts {
-            x0 = x0.min(p.x);
-            y0 = y0.min(p.y);
-            x1 = x1.max(p.x);
-            y1 = y1.max(p.y);
+        // The area test below needs at least 0.3 of the bounding box, and the side from the area
+        // at most `hi`: a box over 0.3·hi² in area fails one of them. Every eighth point gives
+        // a box no larger than the whole one's, so most of the frame's large borders are ruled
+        // out from an eighth of their points.
+        let (sx0, sy0, sx1, sy1) = bounding_box(pts.iter().step_by(8));
+        if 0.3 * ((sx1 - sx0 + 1) as f32) * ((sy1 - sy0 + 1) as f32) > hi * hi {
+            continue;
         }
+        let (x0, y0, x1, y1) = bounding_box(pts.iter());
         let (bw, bh) = ((x1 - x0 + 1) as f32, (y1 - y0 + 1) as f32);
         let (small, big) = (bw.min(bh), bw.max(bh));
+        // A marker cut by the frame has no quiet zone to read. (The tests that need only the
+        // bounding box come first: most borders fail one of them, and the area costs a pass.)
+        let (sw, sh) = (set.width as i32, set.height as i32);
+        if small < 0.5 * lo
+            || big > cfg.max_side_ratio * small
+            || x0 <= 1
+            || y0 <= 1
+            || x1 + 2 >= sw
+            || y1 + 2 >= sh
+        {
+            continue;
+        }
         // The side from the area, which a roll does not change (a bounding box grows by √2);
         // the polygon through the border's pixel centres loses about half a pixel all round.
+        // And a marker at any angle covers at least half its bounding box (lines and slivers
+        // cover much less; hence 0.3 for the polygon through the pixel centres).
         let area = polygon_area(pts);
         let side = (area + 0.5 * pts.len() as f32 + 1.0).sqrt();
-        if small < 0.5 * lo || side > hi || big > cfg.max_side_ratio * small {
-            continue;
-        }
-        // A marker cut by the frame has no quiet zone to read; and a marker at any angle covers
-        // at least half its bounding box (lines and slivers cover much less; hence 0.3 for the
-        // polygon through the pixel centres).
-        let (sw, sh) = (set.width as i32, set.height as i32);
-        if x0 <= 1 || y0 <= 1 || x1 + 2 >= sw || y1 + 2 >= sh {
-            continue;
-        }
-        if area < 0.3 * bw * bh {
+        if side > hi || area < 0.3 * bw * bh {
             continue;
         }
         if cfg.small_require_light && !blob::light_inside(pts, img, d, y0, y1, hull) {
@@ -550,14 +556,26 @@ fn small_blobs(
     }
 }
 
+/// Smallest and largest x and y of the points, `(x0, y0, x1, y1)`.
+fn bounding_box<'a>(
+    pts: impl Iterator<Item = &'a imageproc::point::Point<i32>>,
+) -> (i32, i32, i32, i32) {
+    pts.fold(
+        (i32::MAX, i32::MAX, i32::MIN, i32::MIN),
+        |(x0, y0, x1, y1), p| (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y)),
+    )
+}
+
 /// Area enclosed by a closed chain of pixel positions (shoelace).
 fn polygon_area(pts: &[imageproc::point::Point<i32>]) -> f32 {
-    let n = pts.len();
-    let mut a = 0i64;
-    for i in 0..n {
-        let (p, q) = (pts[i], pts[(i + 1) % n]);
-        a += p.x as i64 * q.y as i64 - q.x as i64 * p.y as i64;
-    }
+    let cross = |p: &imageproc::point::Point<i32>, q: &imageproc::point::Point<i32>| {
+        p.x as i64 * q.y as i64 - q.x as i64 * p.y as i64
+    };
+    let (Some(first), Some(last)) = (pts.first(), pts.last()) else {
+        return 0.0;
+    };
+    // Consecutive pairs, then the closing one (no `% n` on every point).
+    let a = pts.windows(2).map(|w| cross(&w[0], &w[1])).sum::<i64>() + cross(last, first);
     (a.abs() as f32) / 2.0
 }
 
