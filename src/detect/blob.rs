@@ -5,8 +5,9 @@
 //! such regions in a busy scene are plain dark shapes. A marker never is: inside its black border
 //! it has at least `min_minority_cells` white cells (at least one), and at 2 px per cell under a
 //! blur of σ ≤ 1 px a lone white cell still rises about half-way from black to white (a 2×2 px
-//! square keeps erf(1/√2)² ≈ 0.47 of its contrast at its centre). So a region with no pixel a
-//! good part of the way up to its surroundings' level, well inside its outline, is skipped.
+//! square keeps erf(1/√2)² ≈ 0.47 of its contrast at its centre). So a region with fewer than
+//! two pixels a good part of the way up to its surroundings' level, well inside its outline, is
+//! skipped.
 //!
 //! The outline is the region's decimated border made convex (a marker is convex, and the
 //! blurred white cells next to its border notch the decimated outline), taken through the border
