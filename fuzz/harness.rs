@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use hopdrone::detect::Detector;
+use hopdrone::detect::{Detector, DetectorConfig};
 use hopdrone::hopfield::PatternSet;
 use hopdrone::pilot::Mission;
 use hopdrone::tello::sim::Scenario;
@@ -249,16 +249,29 @@ fn image_of(w: u32, h: u32, px: &[u8]) -> GrayImage {
     GrayImage::from_raw(w, h, buf).expect("buffer sized to w*h")
 }
 
-/// The detector on arbitrary small images: width and height from the first two bytes (0×0 up
-/// to 255×255), pixels from the rest (repeated; black when there is none).
+/// The detector on arbitrary small images, as configured by default and decimating: width and
+/// height from the first two bytes (0×0 up to 255×255), pixels from the rest (repeated; black
+/// when there is none).
 pub fn detect(data: &[u8]) {
+    // Fuzzed images are small enough to be searched at full resolution; the second detector
+    // decimates them anyway, so that the small-marker search (its gate, windows and their
+    // candidates) runs on them too.
     static DET: OnceLock<Detector> = OnceLock::new();
+    static DECIMATING: OnceLock<Detector> = OnceLock::new();
     if data.len() < 2 {
         return;
     }
     let img = image_of(data[0] as u32, data[1] as u32, &data[2..]);
-    for d in DET.get_or_init(Detector::default).detect(&img) {
-        assert!(d.corners.iter().all(|c| c.is_finite()), "{d:?}");
+    let decimating = DECIMATING.get_or_init(|| {
+        Detector::new(DetectorConfig {
+            decimate: 2,
+            ..Default::default()
+        })
+    });
+    for det in [DET.get_or_init(Detector::default), decimating] {
+        for d in det.detect(&img) {
+            assert!(d.corners.iter().all(|c| c.is_finite()), "{d:?}");
+        }
     }
 }
 
