@@ -300,3 +300,114 @@ fn write_realistic_frames() {
         }
     }
 }
+
+/// What the small-marker search's light gate (`small_require_light`, `src/detect/blob.rs`)
+/// costs in reads and saves in windows (`--ignored --nocapture`): 300 renders of one small
+/// marker (1.8–4.2 px per cell, yaw ±65°, pitch ±40°, blur σ ≤ 1 px, half through a 108° lens,
+/// clutter behind) read with the gate on and off, for markers of random bits and of one and two
+/// white cells. The figures docs/detection.md gives ("Speed").
+#[test]
+#[ignore]
+fn light_gate_sweep() {
+    let mut checked = 0;
+    for white in [None, Some(1), Some(2)] {
+        let rows: Vec<(bool, bool, usize, usize, String)> = (0..300u64)
+            .into_par_iter()
+            .map(|trial| gate_trial(trial, white))
+            .collect();
+        let read = |k: usize| {
+            rows.iter()
+                .filter(|r| if k == 0 { r.0 } else { r.1 })
+                .count()
+        };
+        let lost = rows.iter().filter(|r| r.1 && !r.0).count();
+        for r in rows.iter().filter(|r| r.1 && !r.0) {
+            println!("  lost: {}", r.4);
+        }
+        let (w_on, w_off) = rows.iter().fold((0, 0), |(a, b), r| (a + r.2, b + r.3));
+        println!(
+            "white cells {white:?}: read {} with the gate, {} without ({lost} lost); windows {w_on} against {w_off}",
+            read(0),
+            read(1)
+        );
+        assert!(
+            read(1) > 200,
+            "the sweep reads most markers without the gate"
+        );
+        assert!(w_on < w_off, "the gate skips windows");
+        if white.is_none() {
+            assert_eq!(lost, 0, "no marker of random bits is lost");
+        }
+        checked += rows.len();
+    }
+    assert_eq!(checked, 900);
+}
+
+/// One render of [`light_gate_sweep`]: (read with the gate, read without, windows with,
+/// windows without, what the marker was).
+fn gate_trial(trial: u64, white: Option<usize>) -> (bool, bool, usize, usize, String) {
+    let mut rng = ChaCha8Rng::seed_from_u64(trial ^ 0x5eed);
+    let (rows, cols) = if trial.is_multiple_of(3) {
+        (6, 6)
+    } else {
+        (10, 10)
+    };
+    let size = GridSize::new(rows, cols).unwrap();
+    let bits: Vec<bool> = match white {
+        None => (0..size.cells()).map(|_| rng.random::<bool>()).collect(),
+        Some(k) => {
+            let mut b = vec![false; size.cells()];
+            while b.iter().filter(|&&v| v).count() < k {
+                b[rng.random_range(0..size.cells())] = true;
+            }
+            b
+        }
+    };
+    let grid = hopdrone::BitGrid::new(size, bits).unwrap();
+    let f = if trial % 2 == 1 { 350.0 } else { 921.0 };
+    let cam = if trial % 2 == 1 {
+        Camera::pinhole(960, 720, f, f, 480.0, 360.0)
+    } else {
+        Camera::tello()
+    };
+    let px = rng.random_range(1.8..4.2) * (cols + 2) as f64;
+    let dist = f * 0.2 / px;
+    let (yaw, pitch) = (
+        rng.random_range(-65.0f64..65.0),
+        rng.random_range(-40.0f64..40.0),
+    );
+    // Pixels per cell across the marker's more foreshortened axis.
+    let across = px / (cols + 2) as f64 * yaw.to_radians().cos().min(pitch.to_radians().cos());
+    let what = format!(
+        "trial {trial}, {rows}x{cols}, {:.1} px per cell head-on, {across:.1} across its tilt (yaw {yaw:.0}°, pitch {pitch:.0}°)",
+        px / (cols + 2) as f64
+    );
+    let marker = MarkerPlacement::at_distance(grid.clone(), 0.2, dist)
+        .angles(yaw, pitch, rng.random_range(-180.0..180.0))
+        .offset(
+            rng.random_range(-0.35..0.35) * dist * 960.0 / f,
+            rng.random_range(-0.3..0.3) * dist * 720.0 / f,
+        );
+    let img = Scene::new()
+        .camera(cam)
+        .marker(marker)
+        .background(Background::clutter())
+        .noise(2.0)
+        .blur(rng.random_range(0.0..1.0))
+        .seed(trial)
+        .render()
+        .image;
+    let read = |gate: bool| {
+        let cfg = DetectorConfig {
+            small_require_light: gate,
+            ..DetectorConfig::for_grid(size)
+        };
+        let (dets, _, trace) = Detector::new(cfg).detect_traced(&img);
+        let ok = dets
+            .iter()
+            .any(|d| (0..4).any(|k| d.bits == grid.rotated(k)));
+        (ok, trace.windows.len())
+    };
+    let ((on, w_on), (off, w_off)) = (read(true), read(false));
+    (on, off, w_on, w_off, what)
+}
