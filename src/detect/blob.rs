@@ -91,6 +91,7 @@ pub fn light_inside(
         return true;
     }
     let px = |x: i32, y: i32| img.get_pixel(x.clamp(0, w - 1) as u32, y.clamp(0, h - 1) as u32)[0];
+    let row_of = |y: u32| &img.as_raw()[y as usize * w as usize..][..w as usize];
     let inset = 0.5 * df + 1.0;
     let out_at = 2.0 * df;
     let ya = ((centre(y0) + inset).ceil() as i32).max(0);
@@ -109,8 +110,7 @@ pub fn light_inside(
         let xa = ((xl + inset).ceil() as i32).max(0);
         let xb = ((xr - inset).floor() as i32 + 1).min(w);
         if xa < xb {
-            let row = &img.as_raw()[y as usize * w as usize..][..w as usize];
-            dark = row[xa as usize..xb as usize]
+            dark = row_of(y as u32)[xa as usize..xb as usize]
                 .iter()
                 .fold(dark, |a, &v| a.min(v));
             s.spans.push((y as u32, xa as u32, xb as u32));
@@ -127,8 +127,7 @@ pub fn light_inside(
     let cut = (dark as f32 + LIGHT_FRACTION * (light - dark as f32)) as u8;
     let mut light_px = 0;
     s.spans.iter().any(|&(y, xa, xb)| {
-        let row = &img.as_raw()[y as usize * w as usize..][..w as usize];
-        light_px += row[xa as usize..xb as usize]
+        light_px += row_of(y)[xa as usize..xb as usize]
             .iter()
             .filter(|&&v| v > cut)
             .count();
