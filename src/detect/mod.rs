@@ -178,6 +178,7 @@ pub struct Candidate {
 struct PassBuffers {
     threshold: threshold::ThresholdScratch,
     binary: GrayImage,
+    traced: GrayImage,
     contours: contours::ContourSet,
 }
 
@@ -280,7 +281,7 @@ impl Detector {
         // 2–4. Threshold, contours, quads on the search image.
         let win =
             threshold::window_size(search.width(), search.height(), cfg.threshold_window_frac);
-        let quads = self.quads_in(search, d, win, main, &mut times);
+        let quads = self.quads_in(search, d, win, None, main, &mut times);
         if let Some(tr) = trace.as_deref_mut() {
             tr.decimate = d;
             tr.search = search.clone();
@@ -311,7 +312,7 @@ impl Detector {
                 SmallSearch::Fallback | SmallSearch::Full => {
                     if cfg.small_search == SmallSearch::Full || found.is_empty() {
                         let full_win = threshold::window_size(w, h, cfg.threshold_window_frac);
-                        let qs = self.quads_in(img, 1, full_win, roi, &mut times);
+                        let qs = self.quads_in(img, 1, full_win, None, roi, &mut times);
                         for q in &qs {
                             self.try_candidate(
                                 img, q.corners, 1, &prm, dec, &mut found, &mut times, &mut trace,
@@ -343,8 +344,17 @@ impl Detector {
                         let rx1 = (x1 + pad).min(w);
                         let ry1 = (y1 + pad).min(h);
                         crop_into(img, rx0, ry0, rx1 - rx0, ry1 - ry0, roi_img);
-                        let qs = self.quads_in(roi_img, 1, (side + 2 * pad) | 1, roi, &mut times);
-                        let origin = Vec2::new(rx0 as f32, ry0 as f32);
+                        // Borders are followed only in the blob's box and a little beyond
+                        // (`TRACE_SLACK_PX`), where its marker's border must lie; the margin is
+                        // for the threshold's mean alone.
+                        let k = TRACE_SLACK_PX;
+                        let (tx0, ty0) =
+                            (x0.saturating_sub(k).max(rx0), y0.saturating_sub(k).max(ry0));
+                        let (tx1, ty1) = ((x1 + k).min(rx1), (y1 + k).min(ry1));
+                        let rect = [tx0 - rx0, ty0 - ry0, tx1 - rx0, ty1 - ry0];
+                        let win = (side + 2 * pad) | 1;
+                        let qs = self.quads_in(roi_img, 1, win, Some(rect), roi, &mut times);
+                        let origin = Vec2::new(tx0 as f32, ty0 as f32);
                         for q in &qs {
                             let c = q.corners.map(|p| p + origin);
                             let m = c.iter().copied().sum::<Vec2>() / 4.0;
@@ -376,12 +386,15 @@ impl Detector {
         (out, times)
     }
 
-    /// Threshold, contours and quad candidates of one search image at decimation `d`.
+    /// Threshold, contours and quad candidates of one search image at decimation `d`; borders
+    /// followed only within `trace_rect` (`[x0, y0, x1, y1)` of `search`) when given, and the
+    /// quads' corners then relative to its corner.
     fn quads_in(
         &self,
         search: &GrayImage,
         d: u32,
         win: u32,
+        trace_rect: Option<[u32; 4]>,
         b: &mut PassBuffers,
         times: &mut StageTimes,
     ) -> Vec<quad::Quad> {
@@ -401,7 +414,12 @@ impl Detector {
         times.threshold += t.elapsed();
 
         let t = Instant::now();
-        contours::find_contours_into(&b.binary, &mut b.contours);
+        if let Some([tx0, ty0, tx1, ty1]) = trace_rect {
+            crop_into(&b.binary, tx0, ty0, tx1 - tx0, ty1 - ty0, &mut b.traced);
+            contours::find_contours_into(&b.traced, &mut b.contours);
+        } else {
+            contours::find_contours_into(&b.binary, &mut b.contours);
+        }
         times.contours += t.elapsed();
 
         let t = Instant::now();
@@ -487,6 +505,15 @@ impl Detector {
         }
     }
 }
+
+/// How far beyond a small-marker blob's box (which already reaches a search pixel past the
+/// decimated region) borders are followed in its window. The marker's own border is within it:
+/// the decimated and the windowed thresholds place an edge at most a pixel or so apart. The
+/// window's wider margin, its quiet zone and what lies beyond, serves the threshold's mean; its
+/// borders, clutter cut by the window, cost time and never make the marker's quad. (At 1 px one
+/// of the 300 markers of random bits of `light_gate_sweep` is lost; at 2 and 3 px all its
+/// 900 markers read as before.)
+const TRACE_SLACK_PX: u32 = 2;
 
 /// Full-resolution boxes `[x0, y0, x1, y1)` around the dark regions of a decimated search whose
 /// size is that of a marker too small for the decimated search to read: between the smallest
