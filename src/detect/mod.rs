@@ -436,7 +436,14 @@ impl Detector {
             epsilon_frac: cfg.polygon_epsilon_frac,
             child_depth: if cfg.canny { 2 } else { 1 },
         };
-        let quads = quad::quad_candidates(&b.contours, &lim);
+        let mut quads = quad::quad_candidates(&b.contours, &lim);
+        if trace_rect.is_some() {
+            // A region reaching the traced rectangle's edge goes on beyond it: the cut made its
+            // straight side, and a marker's border, inside the rectangle with its quiet zone
+            // around it, never reaches the edge.
+            let set = &b.contours;
+            quads.retain(|q| !reaches_edge(set.points_of(q.contour), set.width, set.height));
+        }
         times.quads += t.elapsed();
         times.candidates += quads.len();
         quads
@@ -508,12 +515,14 @@ impl Detector {
 
 /// How far beyond a small-marker blob's box (which already reaches a search pixel past the
 /// decimated region) borders are followed in its window. The marker's own border is within it:
-/// the decimated and the windowed thresholds place an edge at most a pixel or so apart. The
-/// window's wider margin, its quiet zone and what lies beyond, serves the threshold's mean; its
-/// borders, clutter cut by the window, cost time and never make the marker's quad. (At 1 px one
-/// of the 300 markers of random bits of `light_gate_sweep` is lost; at 2 and 3 px all its
-/// 900 markers read as before.)
-const TRACE_SLACK_PX: u32 = 2;
+/// the decimated and the windowed thresholds place an edge a pixel or two apart. The window's
+/// wider margin, its quiet zone and what lies beyond, serves the threshold's mean; its borders,
+/// clutter cut by the window, cost time and never make the marker's quad. Quads reaching the
+/// rectangle's edge are dropped (`quads_in`), so the slack must also leave the marker's border a
+/// pixel clear of it. In `light_gate_sweep`: at 1 px, and at 2 px with the edge rule, one of the
+/// 300 markers of random bits is lost; at 2 px without the rule and at 3 and 4 px with it, all
+/// 900 markers read as before.
+const TRACE_SLACK_PX: u32 = 3;
 
 /// Full-resolution boxes `[x0, y0, x1, y1)` around the dark regions of a decimated search whose
 /// size is that of a marker too small for the decimated search to read: between the smallest
@@ -581,6 +590,13 @@ fn small_blobs(
             (to_full(y1 + 2)).min(h),
         ]);
     }
+}
+
+/// Whether a border has a pixel in the outermost row or column of a `w × h` image.
+fn reaches_edge(pts: &[imageproc::point::Point<i32>], w: usize, h: usize) -> bool {
+    let (w, h) = (w as i32, h as i32);
+    pts.iter()
+        .any(|p| p.x == 0 || p.y == 0 || p.x == w - 1 || p.y == h - 1)
 }
 
 /// Smallest and largest x and y of the points, `(x0, y0, x1, y1)`.

@@ -32,3 +32,70 @@ fn reorder_and_rotate_to_print() {
     assert_eq!((p.rows, p.cols), (4, 6));
     assert_eq!(p.corners[0], c[1]);
 }
+
+/// A small-marker window follows borders only in a rectangle around its blob: a dark bar that
+/// runs on past the rectangle is cut into a quad-shaped region by it, which is not taken for a
+/// candidate, while a square lying wholly inside it with light around is.
+#[test]
+fn quads_cut_by_the_traced_rectangle_are_dropped() {
+    let det = Detector::default();
+    let mut img = GrayImage::from_pixel(60, 60, image::Luma([200]));
+    // The bar: x 6..20, y 6..52. The square: x 32..50, y 20..38.
+    for y in 0..60 {
+        for x in 0..60 {
+            if ((6..20).contains(&x) && (6..52).contains(&y))
+                || ((32..50).contains(&x) && (20..38).contains(&y))
+            {
+                img.put_pixel(x, y, image::Luma([40]));
+            }
+        }
+    }
+    let quads = |rect: Option<[u32; 4]>| {
+        let mut b = PassBuffers::default();
+        let mut times = StageTimes::default();
+        det.quads_in(&img, 1, 61, rect, &mut b, &mut times)
+    };
+    let centre = |q: &quad::Quad| q.corners.iter().copied().sum::<Vec2>() / 4.0;
+    // The whole image: the bar and the square are both quads.
+    let whole = quads(None);
+    assert_eq!(whole.len(), 2, "{whole:?}");
+    // Rows 10..48 only: the bar reaches the rectangle's top and bottom and is dropped; the
+    // square is kept, its corners relative to the rectangle.
+    let cut = quads(Some([0, 10, 60, 48]));
+    assert_eq!(cut.len(), 1, "{cut:?}");
+    let c = centre(&cut[0]) + Vec2::new(0.0, 10.0);
+    assert!(c.distance(Vec2::new(41.0, 29.0)) < 1.0, "{c}");
+    // The rule is the edge alone: a rectangle leaving the bar's ends a pixel of background
+    // inside it keeps the bar.
+    let mut short = img.clone();
+    for y in (0..12).chain(46..60) {
+        for x in 6..20 {
+            short.put_pixel(x, y, image::Luma([200]));
+        }
+    }
+    let mut b = PassBuffers::default();
+    let kept = det.quads_in(
+        &short,
+        1,
+        61,
+        Some([0, 10, 60, 48]),
+        &mut b,
+        &mut StageTimes::default(),
+    );
+    assert_eq!(kept.len(), 2, "{kept:?}");
+}
+
+#[test]
+fn reaches_edge_is_any_pixel_on_the_outermost_ring() {
+    let p = |x, y| imageproc::point::Point::new(x, y);
+    let inside = [p(1, 1), p(8, 1), p(8, 5), p(1, 5)];
+    assert!(!reaches_edge(&inside, 10, 7));
+    let cases = [p(0, 3), p(3, 0), p(9, 3), p(3, 6)];
+    for e in cases {
+        let mut pts = inside.to_vec();
+        pts.push(e);
+        assert!(reaches_edge(&pts, 10, 7), "{e:?}");
+    }
+    assert!(!reaches_edge(&[], 10, 7));
+    assert_eq!(cases.len(), 4);
+}
