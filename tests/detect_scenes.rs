@@ -306,7 +306,8 @@ fn full_resolution_search_reads_the_same() {
 
 /// The original system's two false positives are considered and rejected, for the right reason:
 /// the white sheet around each marker (its "border" is white) and the television without a
-/// marker (its surroundings are not a white quiet zone, or its edge cells are not all dark).
+/// marker (its edge cells are not all dark, its surroundings not a white quiet zone, or its
+/// smeared icons leave cells too close to the split to read).
 #[test]
 fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
     use hopdrone::detect::Reject;
@@ -343,7 +344,12 @@ fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
         "white sheets rejected for their light border: {paper:?}"
     );
 
+    // The television itself, the screen and its bezel (40–55 % of the frame wide), is a
+    // candidate in every frame, and what rejects it is one of the checks a marker passes: a
+    // dark border, a light quiet zone, enough contrast, cells clear of the split (its smeared
+    // icons). The frames' other candidates (clutter) are not counted.
     let mut tv = HashMap::new();
+    let mut screens = 0;
     for seed in 0..10u64 {
         let r = Scene::new()
             .background(Background::TvDistractor)
@@ -352,16 +358,28 @@ fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
             .render();
         let (dets, _, trace) = det.detect_traced(&r.image);
         assert!(dets.is_empty(), "tv seed {seed}");
-        tally(&trace, &mut tv);
+        let min_side = 0.3 * r.image.width() as f32;
+        for c in &trace.candidates {
+            let q = c.refined;
+            let side = (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0;
+            if side >= min_side {
+                screens += 1;
+                if let Err(e) = c.outcome {
+                    *tv.entry(e).or_insert(0) += 1;
+                }
+            }
+        }
     }
     let count = |r: Reject| tv.get(&r).copied().unwrap_or(0);
-    let tvs = count(Reject::BorderNotDark)
-        + count(Reject::QuietZoneNotLight)
-        + count(Reject::LowContrast);
     println!("paper {paper:?} tv {tv:?}");
-    assert!(
-        tvs >= 5,
-        "televisions rejected by the border checks: {tv:?}"
+    assert!(screens >= 10, "every television is a candidate: {screens}");
+    let by_checks = count(Reject::BorderNotDark)
+        + count(Reject::QuietZoneNotLight)
+        + count(Reject::LowContrast)
+        + count(Reject::LowMargin);
+    assert_eq!(
+        by_checks, screens,
+        "televisions rejected by the border, quiet-zone, contrast and margin checks: {tv:?}"
     );
 }
 
