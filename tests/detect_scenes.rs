@@ -359,6 +359,7 @@ fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
         let (dets, _, trace) = det.detect_traced(&r.image);
         assert!(dets.is_empty(), "tv seed {seed}");
         let min_side = 0.3 * r.image.width() as f32;
+        let before = screens;
         for c in &trace.candidates {
             let q = c.refined;
             let side = (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0;
@@ -369,10 +370,14 @@ fn white_sheet_and_tv_quads_are_rejected_by_the_border_checks() {
                 }
             }
         }
+        assert!(
+            screens > before,
+            "tv seed {seed}: the screen is a candidate"
+        );
     }
     let count = |r: Reject| tv.get(&r).copied().unwrap_or(0);
     println!("paper {paper:?} tv {tv:?}");
-    assert!(screens >= 10, "every television is a candidate: {screens}");
+    assert!(screens >= 10, "ten screens: {screens}");
     let by_checks = count(Reject::BorderNotDark)
         + count(Reject::QuietZoneNotLight)
         + count(Reject::LowContrast)

@@ -519,9 +519,9 @@ impl Detector {
 /// wider margin, its quiet zone and what lies beyond, serves the threshold's mean; its borders,
 /// clutter cut by the window, cost time and never make the marker's quad. Quads reaching the
 /// rectangle's edge are dropped (`quads_in`), so the slack must also leave the marker's border a
-/// pixel clear of it. In `light_gate_sweep`: at 1 px, and at 2 px with the edge rule, one of the
-/// 300 markers of random bits is lost; at 2 px without the rule and at 3 and 4 px with it, all
-/// 900 markers read as before.
+/// pixel clear of it. In `light_gate_sweep` (with this constant changed): at 1 px, and at 2 px
+/// with the edge rule, one of the 300 markers of random bits is lost; at 2 px without the rule
+/// and at 3 and 4 px with it, all 900 markers read as before.
 const TRACE_SLACK_PX: u32 = 3;
 
 /// Full-resolution boxes `[x0, y0, x1, y1)` around the dark regions of a decimated search whose

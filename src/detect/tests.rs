@@ -50,11 +50,11 @@ fn quads_cut_by_the_traced_rectangle_are_dropped() {
             }
         }
     }
-    let quads = |rect: Option<[u32; 4]>| {
+    let quads_of = |img: &GrayImage, rect: Option<[u32; 4]>| {
         let mut b = PassBuffers::default();
-        let mut times = StageTimes::default();
-        det.quads_in(&img, 1, 61, rect, &mut b, &mut times)
+        det.quads_in(img, 1, 61, rect, &mut b, &mut StageTimes::default())
     };
+    let quads = |rect| quads_of(&img, rect);
     let centre = |q: &quad::Quad| q.corners.iter().copied().sum::<Vec2>() / 4.0;
     // The whole image: the bar and the square are both quads.
     let whole = quads(None);
@@ -73,15 +73,7 @@ fn quads_cut_by_the_traced_rectangle_are_dropped() {
             short.put_pixel(x, y, image::Luma([200]));
         }
     }
-    let mut b = PassBuffers::default();
-    let kept = det.quads_in(
-        &short,
-        1,
-        61,
-        Some([0, 10, 60, 48]),
-        &mut b,
-        &mut StageTimes::default(),
-    );
+    let kept = quads_of(&short, Some([0, 10, 60, 48]));
     assert_eq!(kept.len(), 2, "{kept:?}");
 }
 
