@@ -311,27 +311,23 @@ fn write_realistic_frames() {
 fn light_gate_sweep() {
     let mut checked = 0;
     for white in [None, Some(1), Some(2)] {
-        let rows: Vec<(bool, bool, usize, usize, String)> = (0..300u64)
+        let rows: Vec<GateTrial> = (0..300u64)
             .into_par_iter()
             .map(|trial| gate_trial(trial, white))
             .collect();
-        let read = |k: usize| {
-            rows.iter()
-                .filter(|r| if k == 0 { r.0 } else { r.1 })
-                .count()
-        };
-        let lost = rows.iter().filter(|r| r.1 && !r.0).count();
-        for r in rows.iter().filter(|r| r.1 && !r.0) {
-            println!("  lost: {}", r.4);
+        let read_on = rows.iter().filter(|r| r.read_on).count();
+        let read_off = rows.iter().filter(|r| r.read_off).count();
+        let lost = rows.iter().filter(|r| r.read_off && !r.read_on).count();
+        for r in rows.iter().filter(|r| r.read_off && !r.read_on) {
+            println!("  lost: {}", r.what);
         }
-        let (w_on, w_off) = rows.iter().fold((0, 0), |(a, b), r| (a + r.2, b + r.3));
+        let w_on: usize = rows.iter().map(|r| r.windows_on).sum();
+        let w_off: usize = rows.iter().map(|r| r.windows_off).sum();
         println!(
-            "white cells {white:?}: read {} with the gate, {} without ({lost} lost); windows {w_on} against {w_off}",
-            read(0),
-            read(1)
+            "white cells {white:?}: read {read_on} with the gate, {read_off} without ({lost} lost); windows {w_on} against {w_off}",
         );
         assert!(
-            read(1) > 200,
+            read_off > 200,
             "the sweep reads most markers without the gate"
         );
         assert!(w_on < w_off, "the gate skips windows");
@@ -343,9 +339,18 @@ fn light_gate_sweep() {
     assert_eq!(checked, 900);
 }
 
-/// One render of [`light_gate_sweep`]: (read with the gate, read without, windows with,
-/// windows without, what the marker was).
-fn gate_trial(trial: u64, white: Option<usize>) -> (bool, bool, usize, usize, String) {
+/// What one render of [`light_gate_sweep`] gave with the light gate on and off.
+struct GateTrial {
+    read_on: bool,
+    read_off: bool,
+    windows_on: usize,
+    windows_off: usize,
+    /// The marker and its view, to name a lost one.
+    what: String,
+}
+
+/// One render of [`light_gate_sweep`].
+fn gate_trial(trial: u64, white: Option<usize>) -> GateTrial {
     let mut rng = ChaCha8Rng::seed_from_u64(trial ^ 0x5eed);
     let (rows, cols) = if trial.is_multiple_of(3) {
         (6, 6)
@@ -409,5 +414,11 @@ fn gate_trial(trial: u64, white: Option<usize>) -> (bool, bool, usize, usize, St
         (ok, trace.windows.len())
     };
     let ((on, w_on), (off, w_off)) = (read(true), read(false));
-    (on, off, w_on, w_off, what)
+    GateTrial {
+        read_on: on,
+        read_off: off,
+        windows_on: w_on,
+        windows_off: w_off,
+        what,
+    }
 }

@@ -352,8 +352,8 @@ impl Detector {
                             (x0.saturating_sub(k).max(rx0), y0.saturating_sub(k).max(ry0));
                         let (tx1, ty1) = ((x1 + k).min(rx1), (y1 + k).min(ry1));
                         let rect = [tx0 - rx0, ty0 - ry0, tx1 - rx0, ty1 - ry0];
-                        let win = (side + 2 * pad) | 1;
-                        let qs = self.quads_in(roi_img, 1, win, Some(rect), roi, &mut times);
+                        let roi_win = (side + 2 * pad) | 1;
+                        let qs = self.quads_in(roi_img, 1, roi_win, Some(rect), roi, &mut times);
                         let origin = Vec2::new(tx0 as f32, ty0 as f32);
                         for q in &qs {
                             let c = q.corners.map(|p| p + origin);
