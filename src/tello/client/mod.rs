@@ -1,0 +1,430 @@
+//! The SDK client: one UDP socket, one command in flight, replies matched with care.
+//!
+//! Replies carry no request id, so a late `ok` of a timed-out command looks exactly like the
+//! answer to the next one. The client therefore keeps one command in flight and remembers every
+//! command whose reply may still arrive (a timed-out or abandoned command, the extra attempts of
+//! a retried read or setting): a reply that such a command could have caused is taken as its
+//! late answer, oldest first, and before a new command is sent the client waits until no
+//! remembered reply could be mistaken for its answer. A reply is accepted only if its kind fits
+//! the command ([`Reply::fits`]). The socket is `connect()`ed to the drone, so the system drops
+//! datagrams from anyone else. Movements are never re-sent: a timeout is reported instead of
+//! risking a second move (the Python client re-sends on timeout).
+//!
+//! With telemetry attached ([`Client::attach_telemetry`]) a move whose reply has not come while
+//! the drone shows no motion for `lost_move_after` (5 s) is reported as lost, well before the
+//! drone's own 15-second auto-land, and a `land` is confirmed by the height falling to zero even
+//! when its reply is lost.
+//!
+//! A keep-alive thread sends a harmless read while the drone is airborne and idle, so the
+//! drone's 15-second auto-land never triggers by accident, and lands when the battery is low.
+//!
+//! The safety path, [`Client::land_safely`], runs one landing at a time (a second caller waits
+//! for the first and shares its result), is never cut short by another abort, retries `land`
+//! while the drone may be airborne and the link lives (up to 30 s), and from its first moment
+//! the client refuses to take off or move again.
+
+use std::net::{SocketAddr, UdpSocket};
+use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+use super::command::{Command, Query};
+use super::reply::Reply;
+use super::state::{State, Telemetry};
+
+mod config;
+mod error;
+mod exchange;
+mod keepalive;
+mod landing;
+
+pub use config::{ClientConfig, DEFAULT_DRONE};
+pub use error::TelloError;
+use exchange::{Io, Wait};
+use keepalive::keepalive_loop;
+use landing::Landing;
+
+/// Telemetry older than this no longer says whether the link lives (the flight loop's default
+/// telemetry timeout).
+const LINK_ALIVE: Duration = Duration::from_secs(3);
+
+/// Counters of what the client saw, for logs and tests.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ClientStats {
+    pub sent: u64,
+    /// Datagrams from any address other than the drone's. The socket is connected to the
+    /// drone, so the system drops them before they reach the client: this stays 0.
+    pub foreign: u64,
+    /// Replies thrown away because they answered an earlier command or did not fit.
+    pub stale_replies: u64,
+    pub keepalives: u64,
+    /// Moves and take-offs reported lost because the telemetry showed no motion.
+    pub lost_moves: u64,
+    /// `land` attempts of the safety path.
+    pub land_attempts: u64,
+}
+
+struct Inner {
+    cfg: ClientConfig,
+    socket: UdpSocket,
+    local: SocketAddr,
+    io: Mutex<Io>,
+    airborne: AtomicBool,
+    /// Last known battery %, −1 when unknown.
+    battery: AtomicI32,
+    last_activity: Mutex<Instant>,
+    abort: AtomicBool,
+    /// Bumped by every safety landing and emergency: a command that was waiting for its turn
+    /// when one began is dropped instead of being sent after it.
+    epoch: AtomicU64,
+    /// Set by the first safety landing: from then on nothing takes off or moves again.
+    grounded: AtomicBool,
+    /// Held for the whole of a safety landing, so that only one runs at a time.
+    landing: Mutex<Landing>,
+    telemetry: Mutex<Option<Telemetry>>,
+    /// When the last datagram from the drone arrived.
+    last_heard: Mutex<Option<Instant>>,
+    stop: AtomicBool,
+    sent: AtomicU64,
+    stale: AtomicU64,
+    keepalives: AtomicU64,
+    lost_moves: AtomicU64,
+    land_attempts: AtomicU64,
+    low_battery_landed: AtomicBool,
+}
+
+/// A connection to one drone. Cheap to clone; clones share the socket, so a signal handler
+/// can land while the main thread waits for a movement.
+#[derive(Clone)]
+pub struct Client {
+    inner: Arc<Inner>,
+}
+
+impl Client {
+    /// Binds the command socket, connects it to the drone (so only the drone's datagrams reach
+    /// it) and starts the keep-alive thread. Sends nothing.
+    pub fn connect(cfg: ClientConfig) -> Result<Client, TelloError> {
+        let addr = cfg.bind;
+        let bind_err = move |source| TelloError::Bind { addr, source };
+        let socket = UdpSocket::bind(cfg.bind).map_err(bind_err)?;
+        socket.connect(cfg.drone).map_err(bind_err)?;
+        let local = socket.local_addr().map_err(bind_err)?;
+        let inner = Arc::new(Inner {
+            io: Mutex::new(Io {
+                speed_cm_s: cfg.assumed_speed_cm_s,
+                outstanding: Vec::new(),
+                last: None,
+                stash: None,
+            }),
+            cfg,
+            socket,
+            local,
+            airborne: AtomicBool::new(false),
+            battery: AtomicI32::new(-1),
+            last_activity: Mutex::new(Instant::now()),
+            abort: AtomicBool::new(false),
+            epoch: AtomicU64::new(0),
+            grounded: AtomicBool::new(false),
+            landing: Mutex::new(Landing::default()),
+            telemetry: Mutex::new(None),
+            last_heard: Mutex::new(None),
+            stop: AtomicBool::new(false),
+            sent: AtomicU64::new(0),
+            stale: AtomicU64::new(0),
+            keepalives: AtomicU64::new(0),
+            lost_moves: AtomicU64::new(0),
+            land_attempts: AtomicU64::new(0),
+            low_battery_landed: AtomicBool::new(false),
+        });
+        if let Some(every) = inner.cfg.keepalive {
+            let weak = Arc::downgrade(&inner);
+            std::thread::Builder::new()
+                .name("tello-keepalive".into())
+                .spawn(move || keepalive_loop(weak, every))
+                .map_err(bind_err)?;
+        }
+        Ok(Client { inner })
+    }
+
+    pub fn config(&self) -> &ClientConfig {
+        &self.inner.cfg
+    }
+
+    /// The local address of the command socket.
+    pub fn local_addr(&self) -> SocketAddr {
+        self.inner.local
+    }
+
+    /// Lets the client watch the drone's telemetry: a lost move is then noticed from the
+    /// absence of motion, a lost `land` reply from the height, and a safety landing retries
+    /// while the drone is seen airborne. [`crate::pilot::fly`] attaches its listener.
+    pub fn attach_telemetry(&self, telemetry: Telemetry) {
+        *lock(&self.inner.telemetry) = Some(telemetry);
+    }
+
+    /// Sends one command and waits for its reply: `Ok` or a value. A drone error is
+    /// [`TelloError::Refused`]. `rc` returns `Reply::Ok` at once without waiting (it has no
+    /// reply). Out-of-range commands are refused before anything is sent, and so is every
+    /// take-off or move once a safety landing has begun.
+    pub fn send(&self, cmd: &Command) -> Result<Reply, TelloError> {
+        cmd.validate()?;
+        if matches!(cmd, Command::Emergency) {
+            // Never queued behind the command in flight.
+            return self.emergency().map(|r| r.unwrap_or(Reply::Ok));
+        }
+        let inner = &self.inner;
+        if matches!(cmd, Command::Takeoff) || is_flight_motion(cmd) {
+            if let Some(percent) = self.battery_below_limit() {
+                let threshold = inner.cfg.low_battery_percent;
+                if inner.airborne.load(Ordering::SeqCst) {
+                    tracing::warn!(
+                        "battery {percent} % below {threshold} %: landing instead of '{cmd}'"
+                    );
+                    inner.low_battery_landed.store(true, Ordering::SeqCst);
+                    let _ = self.land_safely();
+                }
+                return Err(TelloError::LowBattery { percent, threshold });
+            }
+        }
+        let epoch = inner.epoch.load(Ordering::SeqCst);
+        let mut io = inner.lock_io();
+        let flies = matches!(cmd, Command::Takeoff | Command::Rc { .. }) || is_flight_motion(cmd);
+        if inner.epoch.load(Ordering::SeqCst) != epoch
+            || (flies && inner.grounded.load(Ordering::SeqCst))
+        {
+            return Err(TelloError::Aborted {
+                command: cmd.to_string(),
+            });
+        }
+        let result = inner.transact(&mut io, cmd, false);
+        drop(io);
+        if let (Command::Read(Query::Battery), Ok(reply)) = (cmd, &result) {
+            if let Some(n) = reply.number() {
+                inner.battery.store(n as i32, Ordering::SeqCst);
+            }
+        }
+        result
+    }
+
+    /// Parses and sends wire text (the CLI and mission files use it).
+    pub fn send_text(&self, text: &str) -> Result<Reply, TelloError> {
+        let cmd: Command = text.parse()?;
+        self.send(&cmd)
+    }
+
+    /// Enters SDK mode; needed before anything else.
+    pub fn enter_sdk_mode(&self) -> Result<(), TelloError> {
+        self.send(&Command::Command).map(|_| ())
+    }
+
+    pub fn takeoff(&self) -> Result<(), TelloError> {
+        self.send(&Command::Takeoff).map(|_| ())
+    }
+
+    pub fn land(&self) -> Result<(), TelloError> {
+        self.send(&Command::Land).map(|_| ())
+    }
+
+    /// Reads a value (with retries).
+    pub fn query(&self, q: Query) -> Result<String, TelloError> {
+        match self.send(&Command::Read(q))? {
+            Reply::Value(v) => Ok(v),
+            other => Ok(other.to_string()),
+        }
+    }
+
+    /// Battery percentage (also remembered for the low-battery check).
+    pub fn battery(&self) -> Result<i32, TelloError> {
+        let cmd = Command::Read(Query::Battery);
+        let reply = self.send(&cmd)?;
+        reply
+            .number()
+            .map(|n| n as i32)
+            .ok_or_else(|| TelloError::Refused {
+                command: cmd.to_string(),
+                reply,
+            })
+    }
+
+    /// Joystick input; sent at once, never waits.
+    pub fn rc(&self, a: i32, b: i32, c: i32, d: i32) -> Result<(), TelloError> {
+        self.send(&Command::Rc { a, b, c, d }).map(|_| ())
+    }
+
+    /// Motors off at once (the drone falls). Does not wait for the in-flight command and does
+    /// not need a reply; a reply that comes within a second is returned.
+    pub fn emergency(&self) -> Result<Option<Reply>, TelloError> {
+        let inner = &self.inner;
+        inner.epoch.fetch_add(1, Ordering::SeqCst);
+        inner.grounded.store(true, Ordering::SeqCst);
+        inner.abort.store(true, Ordering::SeqCst);
+        let text = Command::Emergency.to_string();
+        // Send first, without the lock: the in-flight command may be a long movement.
+        inner.send_datagram(&text)?;
+        inner.airborne.store(false, Ordering::SeqCst);
+        tracing::warn!("emergency sent: motors off");
+        let mut io = inner.lock_io();
+        inner.abort.store(false, Ordering::SeqCst);
+        if let Some(r) = io.stash.take() {
+            return Ok(Some(r));
+        }
+        match inner.wait_reply(&mut io, &Command::Emergency, Duration::from_secs(1), true) {
+            Ok(Wait::Reply(r)) => Ok(Some(r)),
+            _ => Ok(None),
+        }
+    }
+
+    /// Stops whatever command is in flight (it returns [`TelloError::Aborted`]) without
+    /// landing: a signal handler calls this so that the main thread can land.
+    pub fn interrupt(&self) {
+        let inner = &self.inner;
+        inner.epoch.fetch_add(1, Ordering::SeqCst);
+        inner.abort.store(true, Ordering::SeqCst);
+        let io = inner.lock_io();
+        inner.abort.store(false, Ordering::SeqCst);
+        drop(io);
+    }
+
+    /// Whether the client believes the drone is flying (set on takeoff, cleared on land and
+    /// emergency; a takeoff that timed out counts as flying, to stay on the safe side).
+    pub fn is_airborne(&self) -> bool {
+        self.inner.airborne.load(Ordering::SeqCst)
+    }
+
+    /// Overrides what the client believes (e.g. after reading the state).
+    pub fn set_airborne(&self, airborne: bool) {
+        self.inner.airborne.store(airborne, Ordering::SeqCst);
+    }
+
+    /// Whether a safety landing (or an emergency) has begun: the client refuses every take-off
+    /// and move from then on.
+    pub fn is_grounded(&self) -> bool {
+        self.inner.grounded.load(Ordering::SeqCst)
+    }
+
+    /// Whether a safety landing gave up (the drone may still be flying).
+    pub fn landing_failed(&self) -> bool {
+        lock(&self.inner.landing).failed.is_some()
+    }
+
+    /// Feeds telemetry to the low-battery check. Returns `LowBattery` when the battery is below
+    /// the limit while airborne; landing is the caller's decision (the flight loop has one
+    /// landing path for every reason).
+    pub fn observe_state(&self, state: &State) -> Result<(), TelloError> {
+        if let Some(b) = state.bat {
+            self.inner.battery.store(b, Ordering::SeqCst);
+        }
+        match self.battery_below_limit() {
+            Some(percent) if self.is_airborne() => Err(TelloError::LowBattery {
+                percent,
+                threshold: self.inner.cfg.low_battery_percent,
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// Lands when the last known battery is below the limit while airborne.
+    pub fn check_battery(&self) -> Result<(), TelloError> {
+        if let Some(percent) = self.battery_below_limit() {
+            if self.is_airborne() {
+                self.inner.low_battery_landed.store(true, Ordering::SeqCst);
+                self.land_safely()?;
+            }
+            return Err(TelloError::LowBattery {
+                percent,
+                threshold: self.inner.cfg.low_battery_percent,
+            });
+        }
+        Ok(())
+    }
+
+    /// Last known battery % (from `battery?` replies or observed state).
+    pub fn last_battery(&self) -> Option<i32> {
+        let b = self.inner.battery.load(Ordering::SeqCst);
+        (b >= 0).then_some(b)
+    }
+
+    /// Whether the client has landed the drone because of a low battery.
+    pub fn landed_for_low_battery(&self) -> bool {
+        self.inner.low_battery_landed.load(Ordering::SeqCst)
+    }
+
+    pub fn stats(&self) -> ClientStats {
+        let i = &self.inner;
+        ClientStats {
+            sent: i.sent.load(Ordering::Relaxed),
+            foreign: 0,
+            stale_replies: i.stale.load(Ordering::Relaxed),
+            keepalives: i.keepalives.load(Ordering::Relaxed),
+            lost_moves: i.lost_moves.load(Ordering::Relaxed),
+            land_attempts: i.land_attempts.load(Ordering::Relaxed),
+        }
+    }
+
+    /// The last known battery, when it is below the low-battery limit (a battery at exactly
+    /// the limit may still fly).
+    pub fn battery_below_limit(&self) -> Option<i32> {
+        self.last_battery()
+            .filter(|&b| b < self.inner.cfg.low_battery_percent as i32)
+    }
+}
+
+impl Drop for Inner {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::SeqCst);
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // A panic elsewhere must not stop us from landing: take the data anyway.
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Movements that need battery; `land`, `stop` and `emergency` are always allowed.
+fn is_flight_motion(cmd: &Command) -> bool {
+    cmd.is_movement()
+}
+
+impl Inner {
+    fn lock_io(&self) -> MutexGuard<'_, Io> {
+        lock(&self.io)
+    }
+
+    fn touch(&self) {
+        *lock(&self.last_activity) = Instant::now();
+    }
+
+    fn telemetry(&self) -> Option<Telemetry> {
+        lock(&self.telemetry).clone()
+    }
+
+    /// What telemetry younger than `fresh` says about the drone being in the air.
+    fn telemetry_airborne(&self, fresh: Duration) -> Option<bool> {
+        let t = self.telemetry()?.latest()?;
+        if t.arrived.elapsed() > fresh {
+            return None;
+        }
+        t.state.airborne()
+    }
+
+    /// Sends one datagram on the connected socket. An ICMP error left over from an earlier
+    /// datagram (the drone's port was closed for a moment) is reported on the next send; one
+    /// more try tells it from a real failure.
+    fn send_datagram(&self, text: &str) -> Result<(), TelloError> {
+        let err = |source| TelloError::Send {
+            command: text.to_string(),
+            drone: self.cfg.drone,
+            source,
+        };
+        match self.socket.send(text.as_bytes()) {
+            Ok(_) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => {
+                self.socket.send(text.as_bytes()).map_err(err)?;
+            }
+            Err(e) => return Err(err(e)),
+        }
+        self.sent.fetch_add(1, Ordering::Relaxed);
+        self.touch();
+        Ok(())
+    }
+}
