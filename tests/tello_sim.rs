@@ -239,9 +239,11 @@ fn auto_lands_after_the_scaled_15_seconds() {
         .find(|e| matches!(e.kind, EventKind::AutoLand { .. }))
         .expect("auto-land recorded")
         .t;
+    // The take-off's event is stamped by a clock read a few microseconds after the tick that
+    // ended the motion, from which the idle time counts.
     let idle = auto - took_off;
     assert!(
-        (15.0..16.5).contains(&idle),
+        (14.999..16.5).contains(&idle),
         "auto-land after {idle} s simulated"
     );
     // The drone is down and refuses moves.
