@@ -15,7 +15,8 @@
 //! - the drone on the ground at the end of every run, landed by the pilot (never by the
 //!   drone's own auto-land), and no failed landing;
 //! - nothing but `land` after a refused `land`;
-//! - no command while another is in flight (`stop` and `emergency` excepted: they cut a move);
+//! - no command while another is in flight (`stop`, `emergency` and `land` excepted: the safety
+//!   path's, which cut a move short or repeat a landing);
 //! - no panic escapes [`super::fly`].
 
 use std::collections::BTreeMap;
@@ -507,11 +508,10 @@ pub fn check_record(record: &Record, mission: &Mission, fired: &[String]) -> Vec
                         ));
                     }
                 }
-                // `stop`, `emergency` and a `land` into a movement cut it short on purpose (the
-                // safety path); a `land` into a landing would not.
-                let cuts = matches!(text.as_str(), "stop" | "emergency")
-                    || (text == "land"
-                        && moving.as_deref().is_some_and(|m| !m.starts_with("land")));
+                // `stop`, `emergency` and `land` are the safety path's: the first two cut a
+                // movement short on purpose, and a `land` sent again while neither its reply nor
+                // telemetry has come is harmless (a landing drone refuses it and goes on down).
+                let cuts = matches!(text.as_str(), "stop" | "emergency" | "land");
                 let is_rc =
                     parse_unchecked(text).is_ok_and(|c| c.class() == CommandClass::Joystick);
                 if let Some(m) = &moving {

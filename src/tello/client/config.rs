@@ -43,16 +43,25 @@ pub struct ClientConfig {
     pub keepalive_command: Command,
     /// Land by itself when the battery (from replies or state) falls below this (%).
     pub low_battery_percent: u8,
-    /// How long [`Client::land_safely`] keeps retrying `land` while the drone may be airborne.
+    /// How long [`Client::land_safely`](super::Client::land_safely) keeps trying to land while
+    /// the drone may be airborne: a hard deadline from the first landing request.
     pub landing_retry_for: Duration,
-    /// Pause between two `land` attempts.
+    /// `land` is sent again when neither its reply nor telemetry has come for this long, and
+    /// this long after a refusal (a second `land` is harmless, unlike a second move).
     pub land_retry_pause: Duration,
+    /// When the safety `stop` got no reply at all within `safety_stop_timeout`, its reply (and
+    /// the cut-short move's) may still come this long after it was sent, and is not taken for
+    /// `land`'s: a link whose replies lag more than a second must not end a landing early.
+    pub landing_late_reply: Duration,
     /// Timeout of the `stop` sent before a safety landing (its answer is not needed).
     pub safety_stop_timeout: Duration,
     /// With telemetry attached, a move (or take-off) whose reply has not come is taken as lost
     /// after this long without motion in the telemetry. Must be well inside the drone's 15 s
     /// auto-land; `Duration::ZERO` turns the check off.
     pub lost_move_after: Duration,
+    /// For tests and `bench chaos` only: the first send of each of these commands (wire text,
+    /// e.g. `stop`) fails as if the network were unreachable. Empty in every real flight.
+    pub fail_first_send: Vec<String>,
 }
 
 impl Default for ClientConfig {
@@ -75,6 +84,8 @@ impl Default for ClientConfig {
             land_retry_pause: Duration::from_millis(500),
             safety_stop_timeout: Duration::from_secs(1),
             lost_move_after: Duration::from_secs(5),
+            landing_late_reply: Duration::from_secs(5),
+            fail_first_send: Vec::new(),
         }
     }
 }

@@ -110,12 +110,16 @@ pub(super) fn moved(a: &State, b: &State) -> bool {
     let speed = [b.vgx, b.vgy, b.vgz]
         .iter()
         .any(|v| v.is_some_and(|v| v != 0));
+    // The values come from the network: i64 arithmetic cannot overflow on any two i32s.
     let dh = match (a.h, b.h) {
-        (Some(x), Some(y)) => (x - y).abs() >= 3,
+        (Some(x), Some(y)) => (i64::from(x) - i64::from(y)).abs() >= 3,
         _ => false,
     };
     let dyaw = match (a.yaw, b.yaw) {
-        (Some(x), Some(y)) => ((x - y).rem_euclid(360)).min((y - x).rem_euclid(360)) >= 3,
+        (Some(x), Some(y)) => {
+            let d = (i64::from(x) - i64::from(y)).rem_euclid(360);
+            d.min(360 - d) >= 3
+        }
         _ => false,
     };
     speed || dh || dyaw
@@ -146,7 +150,7 @@ impl Inner {
         let timeout = self.cfg.timeout_for(cmd, io.speed_cm_s);
         if matches!(cmd, Command::Takeoff) {
             // From here on the drone may be flying, whatever the reply.
-            self.airborne.store(true, Ordering::SeqCst);
+            self.set_belief(true);
         }
         let mut sent = 0u32;
         let outcome = loop {
@@ -176,7 +180,7 @@ impl Inner {
                     break Ok(reply);
                 }
                 Ok(Wait::Grounded) => {
-                    self.airborne.store(false, Ordering::SeqCst);
+                    self.set_belief(false);
                     break Ok(Reply::Ok);
                 }
                 Ok(Wait::Lost(after)) => {
@@ -219,8 +223,7 @@ impl Inner {
         match reply {
             Reply::Ok | Reply::Value(_) => {
                 match cmd {
-                    Command::Land => self.airborne.store(false, Ordering::SeqCst),
-                    Command::Emergency => self.airborne.store(false, Ordering::SeqCst),
+                    Command::Land | Command::Emergency => self.set_belief(false),
                     Command::Speed(s) => io.speed_cm_s = *s,
                     _ => {}
                 }
@@ -228,8 +231,11 @@ impl Inner {
             }
             Reply::Error(_) | Reply::UnknownCommand(_) => {
                 if matches!(cmd, Command::Takeoff) {
-                    // A refused takeoff leaves the drone on the ground.
-                    self.airborne.store(false, Ordering::SeqCst);
+                    // A refused takeoff usually leaves the drone on the ground, but an `error`
+                    // can also be a late answer to something else while the drone rises: the
+                    // safety path checks the telemetry before it trusts the belief.
+                    self.set_belief(false);
+                    *lock(&self.takeoff_refused) = Some(Instant::now());
                 }
                 Err(TelloError::Refused {
                     command: cmd.to_string(),

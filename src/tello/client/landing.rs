@@ -1,12 +1,26 @@
-//! The safety path: one landing at a time, never cut short, retried while the drone may fly.
+//! The safety path: one landing at a time, never cut short, and not given up before its deadline.
+//!
+//! A landing is `stop` (hover, so that `land` is accepted), then `land`, sent again whenever
+//! neither its reply nor telemetry has come for `land_retry_pause` (half a second), after a
+//! refusal, and when fresh telemetry shows no motion for half the lost-move window (the `land`
+//! was lost). A second `land` is harmless, unlike a second move. A failed send is one more
+//! attempt, never the end. The landing ends only when
+//! - a reply that answers *this* `land` arrives: a late answer to the safety `stop` or to an
+//!   earlier command is claimed by that command first (when the stop got no reply within its
+//!   wait, it stays remembered for `landing_late_reply`), and an `ok` while fresh telemetry
+//!   still shows the drone in the air counts only once the telemetry agrees; or
+//! - fresh telemetry shows the drone on the ground; or
+//! - the deadline passes: `landing_retry_for` (30 s) from the first landing request, whoever
+//!   made it, however long the link has been silent.
 
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-use super::exchange::Wait;
-use super::{lock, Client, Inner, Io, TelloError, LINK_ALIVE};
+use super::exchange::{moved, Outstanding};
+use super::{lock, Client, Inner, Io, TelloError, STATE_FRESH};
 use crate::tello::command::Command;
 use crate::tello::reply::Reply;
+use crate::tello::state::State;
 
 /// Whether the safety path is running or has given up.
 #[derive(Debug, Default)]
@@ -15,16 +29,25 @@ pub(super) struct Landing {
     pub(super) failed: Option<(u32, Duration, String)>,
 }
 
+/// Telemetry this soon after the first `land` cannot yet show the drone down because of it.
+const GROUND_AFTER: Duration = Duration::from_millis(300);
+
+/// Telemetry that has not come for this long (or the retry pause, if longer) is not coming:
+/// the drone's packets are 0.1 s apart.
+const TELEMETRY_GAP: Duration = Duration::from_millis(300);
+
+/// How long after a take-off answered `error` the drone may still be seen rising.
+const TAKEOFF_DOUBT: Duration = Duration::from_secs(2);
+
 impl Client {
-    /// The safety path: from now on refuse every take-off and move, abandon the command in
-    /// flight, hover, and land. `land` is retried (every `land_retry_pause`) while the drone may
-    /// be airborne and the link lives, for up to `landing_retry_for`; with telemetry attached,
-    /// a drone seen on the ground counts as landed. Only one landing runs at a time: a second
-    /// call waits for the first and returns its result, and after a landing gave up every call
-    /// reports [`TelloError::LandingFailed`] again. Run it on any error, on a signal and on low
-    /// battery. Sends nothing when the drone is known to be on the ground.
+    /// The safety path (see the module docs): from now on refuse every take-off and move,
+    /// abandon the command in flight, hover, and land. Only one landing runs at a time: a
+    /// second call waits for the first and returns its result, and after a landing gave up
+    /// every call reports [`TelloError::LandingFailed`] again. Run it on any error, on a signal
+    /// and on low battery. Sends nothing when the drone is known to be on the ground.
     pub fn land_safely(&self) -> Result<(), TelloError> {
         let inner = &self.inner;
+        let requested = *lock(&inner.landing_requested).get_or_insert_with(Instant::now);
         inner.grounded.store(true, Ordering::SeqCst);
         // Abandon the command in flight before queueing for the landing lock, so that a landing
         // already waiting for it is not held up either.
@@ -41,88 +64,292 @@ impl Client {
         }
         let mut io = inner.lock_io();
         inner.abort.store(false, Ordering::SeqCst);
-        if !self.is_airborne() {
+        if !inner.may_need_landing() {
+            *lock(&inner.landing_requested) = None;
             return Ok(());
         }
         tracing::warn!("landing (safety path)");
-        let started = Instant::now();
-        // After a `land` (refused, or unanswered while the drone may be descending) nothing but
-        // `land` goes out: no movement can be running, and a stop could cut a landing short.
-        if io.last != Some(Command::Land) {
-            inner.safety_stop(&mut io)?;
-        } else if io
-            .outstanding
-            .iter()
-            .any(|o| o.command == "land" && o.until > Instant::now())
-        {
-            // The land we abandoned may still be flying: let it finish rather than send another
-            // into it.
-            let timeout = inner.cfg.timeout_for(&Command::Land, io.speed_cm_s);
-            match inner.wait_reply(&mut io, &Command::Land, timeout, true) {
-                Ok(Wait::Reply(Reply::Ok)) | Ok(Wait::Grounded) => {
-                    inner.airborne.store(false, Ordering::SeqCst);
-                    return Ok(());
-                }
-                other => tracing::info!(
-                    "the abandoned land did not finish ({}); landing again",
-                    match other {
-                        Ok(Wait::Reply(r)) => r.to_string(),
-                        Ok(Wait::Lost(_)) => "no motion".into(),
-                        Ok(_) => "no reply".into(),
-                        Err(e) => e.to_string(),
-                    }
-                ),
+        let deadline = requested + inner.cfg.landing_retry_for;
+        let result = inner.land_until(&mut io, deadline);
+        *lock(&inner.landing_requested) = None;
+        match result {
+            Ok(()) => {
+                inner.set_belief(false);
+                Ok(())
             }
-        }
-        let deadline = started + inner.cfg.landing_retry_for;
-        let mut attempts = 0u32;
-        loop {
-            attempts += 1;
-            inner.land_attempts.fetch_add(1, Ordering::Relaxed);
-            let err = match inner.transact(&mut io, &Command::Land, true) {
-                Ok(_) => return Ok(()),
-                Err(e) => e,
-            };
-            tracing::warn!("land attempt {attempt}: {err}", attempt = attempts);
-            let seen = inner.telemetry_airborne(LINK_ALIVE);
-            if seen == Some(false) {
-                tracing::info!("the telemetry shows the drone on the ground: landed");
-                inner.airborne.store(false, Ordering::SeqCst);
-                return Ok(());
-            }
-            // The link lives while the drone answers or its telemetry keeps coming.
-            let heard = lock(&inner.last_heard).is_some_and(|t| t.elapsed() < LINK_ALIVE);
-            let alive = heard || seen.is_some();
-            let now = Instant::now();
-            if !alive || now + inner.cfg.land_retry_pause >= deadline {
-                let after = now - started;
-                let last = if alive {
-                    err.to_string()
-                } else {
-                    format!("{err}; no reply and no telemetry: the link is lost")
-                };
+            Err((attempts, last)) => {
+                let after = requested.elapsed();
                 landing.failed = Some((attempts, after, last.clone()));
                 tracing::error!("landing failed after {attempts} attempts: {last}");
-                return Err(TelloError::LandingFailed {
+                Err(TelloError::LandingFailed {
                     attempts,
                     after,
                     last,
-                });
+                })
             }
-            std::thread::sleep(inner.cfg.land_retry_pause);
         }
     }
 }
 
+/// What the landing loop knows about the `land`s it sent.
+struct Attempts {
+    /// `land` datagrams that left.
+    sent: u32,
+    /// Replies taken as answers to them.
+    answered: u32,
+    /// When the newest `land` left, and the first.
+    last: Option<Instant>,
+    first: Option<Instant>,
+    /// When the newest one was refused, or a send failed: the next waits a pause from then.
+    setback: Option<Instant>,
+    /// The newest telemetry handled, the packet motion is measured from, and the last motion.
+    seen: Option<Instant>,
+    reference: Option<State>,
+    last_motion: Instant,
+    /// An `ok` while fresh telemetry still showed the drone in the air.
+    unconfirmed_ok: Option<Instant>,
+    last_error: String,
+}
+
 impl Inner {
+    /// Whether the safety path has anything to do: the drone may be airborne, or a take-off was
+    /// just answered `error` and the telemetry (when attached) shows it rising within a
+    /// moment, as a take-off that went ahead regardless would.
+    fn may_need_landing(&self) -> bool {
+        if self.airborne() {
+            return true;
+        }
+        let refused = *lock(&self.takeoff_refused);
+        let (Some(at), Some(telemetry)) = (refused, self.telemetry()) else {
+            return false;
+        };
+        let until = at + TAKEOFF_DOUBT;
+        while Instant::now() < until {
+            if self.airborne() {
+                return true;
+            }
+            // A packet that left well after the refusal and still shows the drone down.
+            if telemetry.latest().is_some_and(|t| {
+                t.arrived > at + Duration::from_secs(1) && t.state.airborne() == Some(false)
+            }) {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        self.airborne()
+    }
+
+    /// Stop, then land until a reply answers a `land`, fresh telemetry shows the drone down, or
+    /// `deadline`. On failure: the `land` attempts made and the last error.
+    fn land_until(&self, io: &mut Io, deadline: Instant) -> Result<(), (u32, String)> {
+        let pause = self.cfg.land_retry_pause;
+        // A drone that got `land` starts down at once: half the lost-move window is plenty, and
+        // a landing that follows a lost move and a lost stop must still beat the auto-land.
+        let still_window = self.cfg.lost_move_after / 2;
+        let telemetry = self.telemetry();
+        let now = Instant::now();
+        let mut a = Attempts {
+            sent: 0,
+            answered: 0,
+            last: None,
+            first: None,
+            setback: None,
+            seen: None,
+            reference: None,
+            last_motion: now,
+            unconfirmed_ok: None,
+            last_error: "no reply to 'land'".into(),
+        };
+        // After a `land` (refused, or unanswered while the drone may be descending) nothing but
+        // `land` goes out: no movement can be running, and a stop could cut a landing short.
+        // The abandoned `land` counts as the first attempt, just sent.
+        let mut stop_needed = io.last != Some(Command::Land);
+        if !stop_needed
+            && io
+                .outstanding
+                .iter()
+                .any(|o| o.command == "land" && o.until > now)
+        {
+            a.last = Some(now);
+            a.first = Some(now);
+        }
+        let mut buf = [0u8; 2048];
+        loop {
+            let now = Instant::now();
+            if now >= deadline {
+                self.remember_unanswered(io, &a);
+                return Err((a.sent, a.last_error));
+            }
+            if now >= self.next_land(&a, pause, still_window, now) {
+                if stop_needed {
+                    match self.safety_stop(io) {
+                        Ok(()) => stop_needed = false,
+                        // Land anyway: a hovering drone takes it, a moving one refuses it and
+                        // the next attempt tries the stop again first.
+                        Err(e) => tracing::warn!("safety stop: {e}; landing anyway"),
+                    }
+                }
+                match self.send_datagram("land") {
+                    Ok(()) => {
+                        let t = Instant::now();
+                        a.sent += 1;
+                        self.land_attempts.fetch_add(1, Ordering::Relaxed);
+                        io.last = Some(Command::Land);
+                        a.last = Some(t);
+                        a.first.get_or_insert(t);
+                        a.setback = None;
+                        a.reference = None;
+                        a.last_motion = t;
+                        tracing::debug!("> land (safety, attempt {})", a.sent);
+                    }
+                    Err(e) => {
+                        tracing::warn!("land attempt: {e}");
+                        a.last_error = e.to_string();
+                        a.setback = Some(Instant::now());
+                    }
+                }
+            }
+            if let Some(t) = telemetry.as_ref().and_then(|t| t.latest()) {
+                if a.seen.is_none_or(|s| t.arrived > s) {
+                    a.seen = Some(t.arrived);
+                    // Down after a `land` left; right after the first, only once the drone
+                    // has refused it (a drone on the ground does) or a moment has passed.
+                    let down = t.state.airborne() == Some(false)
+                        && a.first.is_some_and(|f| {
+                            t.arrived > f && (a.setback.is_some() || now - f >= GROUND_AFTER)
+                        });
+                    if down {
+                        tracing::info!("the telemetry shows the drone on the ground: landed");
+                        self.remember_unanswered(io, &a);
+                        return Ok(());
+                    }
+                    if a.last.is_some_and(|l| t.arrived > l) {
+                        match &a.reference {
+                            Some(r) if !moved(r, &t.state) => {}
+                            _ => {
+                                if a.reference.is_some() || moved(&State::default(), &t.state) {
+                                    a.last_motion = t.arrived;
+                                }
+                                a.reference = Some(t.state.clone());
+                            }
+                        }
+                    }
+                }
+                if a.unconfirmed_ok.is_some_and(|at| now - at > STATE_FRESH) {
+                    a.unconfirmed_ok = None;
+                    self.stale.fetch_add(1, Ordering::Relaxed);
+                    tracing::warn!("an 'ok' to 'land' came while the telemetry shows the drone in the air: taken as a late reply to something else");
+                }
+            }
+            let next = self.next_land(&a, pause, still_window, now).min(deadline);
+            let slice = next
+                .saturating_duration_since(now)
+                .clamp(Duration::from_millis(1), Duration::from_millis(50));
+            let _ = self.socket.set_read_timeout(Some(slice));
+            match self.socket.recv(&mut buf) {
+                Ok(n) => {
+                    self.heard();
+                    let reply = Reply::parse(&buf[..n]);
+                    if let Some(o) = io.claim(&reply, Instant::now(), Some("land")) {
+                        self.stale.fetch_add(1, Ordering::Relaxed);
+                        tracing::info!("reply '{reply}' taken as the late answer to '{}', not to 'land'", o.command);
+                        continue;
+                    }
+                    if a.last.is_none() || !reply.fits(&Command::Land) {
+                        self.stale.fetch_add(1, Ordering::Relaxed);
+                        tracing::info!("reply '{reply}' cannot answer 'land': dropped");
+                        continue;
+                    }
+                    a.answered += 1;
+                    match reply {
+                        Reply::Ok => {
+                            let in_air = telemetry
+                                .as_ref()
+                                .and_then(|t| t.latest())
+                                .filter(|t| t.arrived.elapsed() < STATE_FRESH)
+                                .and_then(|t| t.state.airborne());
+                            if in_air == Some(true) {
+                                a.unconfirmed_ok.get_or_insert(Instant::now());
+                                continue;
+                            }
+                            tracing::debug!("< ok (land)");
+                            self.touch();
+                            self.remember_unanswered(io, &a);
+                            return Ok(());
+                        }
+                        other => {
+                            tracing::warn!("land attempt {}: refused: {other}", a.sent);
+                            a.last_error = format!("the drone refused 'land': {other}");
+                            a.setback = Some(Instant::now());
+                        }
+                    }
+                }
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                    ) => {}
+                // ICMP "port unreachable" from an earlier send, or the network gone for a
+                // moment: neither ends the landing.
+                Err(e) => {
+                    if e.kind() != std::io::ErrorKind::ConnectionRefused {
+                        a.last_error = format!("socket error while landing: {e}");
+                    }
+                    std::thread::sleep(slice);
+                }
+            }
+        }
+    }
+
+    /// When the next `land` goes out: at once when none has; a pause after a refusal or a failed
+    /// send; while telemetry keeps coming, when it has shown no motion for `still_window`;
+    /// otherwise a pause after the newest `land`, or after the newest telemetry packet once it
+    /// stops coming.
+    fn next_land(
+        &self,
+        a: &Attempts,
+        pause: Duration,
+        still_window: Duration,
+        now: Instant,
+    ) -> Instant {
+        if let Some(s) = a.setback {
+            return s + pause;
+        }
+        let Some(last) = a.last else {
+            return now;
+        };
+        if a.unconfirmed_ok.is_some() {
+            // The telemetry decides within a second; another `land` would not help.
+            return last.max(now) + pause;
+        }
+        let gap = pause.max(TELEMETRY_GAP);
+        match a.seen.filter(|&t| t > last) {
+            Some(t) if now.saturating_duration_since(t) < gap => a.last_motion + still_window,
+            Some(t) => t + gap,
+            None => last + pause,
+        }
+    }
+
+    /// The `land`s whose replies have not come may still answer: remembered like any other
+    /// unanswered command, so that their late replies are not taken for a later command's.
+    fn remember_unanswered(&self, io: &mut Io, a: &Attempts) {
+        let until = Instant::now() + self.cfg.late_reply_grace;
+        for _ in a.answered..a.sent {
+            io.outstanding.push(Outstanding::new(&Command::Land, until));
+        }
+    }
+
     /// The safety path's `stop`: makes a moving drone hover so that `land` is accepted. Its
     /// answer is not needed, but it makes the drone answer the movement it cut short (if the
     /// firmware does), so the replies that come within `safety_stop_timeout` (up to one for the
-    /// stop and one per remembered command) are all taken as those answers. After that no
-    /// remembered reply is expected: `land` then gets its own.
-    fn safety_stop(&self, io: &mut Io) -> Result<(), TelloError> {
+    /// stop and one per remembered command) are all taken as those answers. When none comes,
+    /// the stop and the commands it cut short are remembered for `landing_late_reply`: on a link
+    /// whose replies lag, their answers are still on the way and must not be taken for
+    /// `land`'s. Otherwise what has not answered is remembered for the usual grace.
+    pub(super) fn safety_stop(&self, io: &mut Io) -> Result<(), TelloError> {
         self.drain(io);
-        let text = Command::Stop.to_string();
+        let stop = Command::Stop;
+        let text = stop.to_string();
         self.send_datagram(&text)?;
         io.last = Some(Command::Stop);
         tracing::debug!("> {text} (safety)");
@@ -131,6 +358,7 @@ impl Inner {
         let mut expected = 1 + io.outstanding.iter().filter(|o| !o.value).count();
         let deadline = now + self.cfg.safety_stop_timeout;
         let mut buf = [0u8; 2048];
+        let mut answered = 0;
         while expected > 0 {
             let now = Instant::now();
             if now >= deadline {
@@ -145,11 +373,19 @@ impl Inner {
                 tracing::debug!("< {reply} (after the safety stop)");
                 if !matches!(reply, Reply::Value(_)) {
                     expected -= 1;
+                    answered += 1;
                 }
             }
         }
-        // What has not answered yet may still: keep it for the grace period after the stop.
-        let until = now + self.cfg.late_reply_grace;
+        let until = if answered == 0 {
+            io.outstanding.push(Outstanding::new(
+                &stop,
+                now + self.cfg.landing_late_reply,
+            ));
+            now + self.cfg.landing_late_reply
+        } else {
+            now + self.cfg.late_reply_grace
+        };
         for o in io.outstanding.iter_mut().filter(|o| o.motion) {
             o.until = o.until.max(until);
         }

@@ -19,9 +19,10 @@
 //! drone's 15-second auto-land never triggers by accident, and lands when the battery is low.
 //!
 //! The safety path, [`Client::land_safely`], runs one landing at a time (a second caller waits
-//! for the first and shares its result), is never cut short by another abort, retries `land`
-//! while the drone may be airborne and the link lives (up to 30 s), and from its first moment
-//! the client refuses to take off or move again.
+//! for the first and shares its result), is never cut short by another abort, sends `land`
+//! again until a reply that answers it or the telemetry shows the drone down (a failed send is
+//! one more attempt), gives up only at its deadline (30 s from the first request), and from its
+//! first moment the client refuses to take off or move again.
 
 use std::net::{SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU64, Ordering};
@@ -44,10 +45,6 @@ use exchange::{Io, Wait};
 use keepalive::keepalive_loop;
 use landing::Landing;
 
-/// Telemetry older than this no longer says whether the link lives (the flight loop's default
-/// telemetry timeout).
-const LINK_ALIVE: Duration = Duration::from_secs(3);
-
 /// Counters of what the client saw, for logs and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ClientStats {
@@ -69,7 +66,19 @@ struct Inner {
     socket: UdpSocket,
     local: SocketAddr,
     io: Mutex<Io>,
+    /// The client's belief that the drone is flying; read it through [`Inner::airborne`], which
+    /// lets fresh telemetry overrule it.
     airborne: AtomicBool,
+    /// When the belief last changed: telemetry older than that cannot overrule it.
+    belief_at: Mutex<Instant>,
+    /// The first request of the landing now running (or about to): its hard deadline counts
+    /// from here, whoever asks again while it runs.
+    landing_requested: Mutex<Option<Instant>>,
+    /// When a take-off was last answered `error`: the drone may be rising anyway, so the safety
+    /// path looks at the telemetry before it believes the drone is down.
+    takeoff_refused: Mutex<Option<Instant>>,
+    /// `fail_first_send` commands whose first send has already been failed.
+    failed_sends: Mutex<Vec<String>>,
     /// Last known battery %, −1 when unknown.
     battery: AtomicI32,
     last_activity: Mutex<Instant>,
@@ -120,6 +129,10 @@ impl Client {
             socket,
             local,
             airborne: AtomicBool::new(false),
+            belief_at: Mutex::new(Instant::now()),
+            landing_requested: Mutex::new(None),
+            takeoff_refused: Mutex::new(None),
+            failed_sends: Mutex::new(Vec::new()),
             battery: AtomicI32::new(-1),
             last_activity: Mutex::new(Instant::now()),
             abort: AtomicBool::new(false),
@@ -176,7 +189,7 @@ impl Client {
         if matches!(cmd, Command::Takeoff) || is_flight_motion(cmd) {
             if let Some(percent) = self.battery_below_limit() {
                 let threshold = inner.cfg.low_battery_percent;
-                if inner.airborne.load(Ordering::SeqCst) {
+                if inner.airborne() {
                     tracing::warn!(
                         "battery {percent} % below {threshold} %: landing instead of '{cmd}'"
                     );
@@ -261,7 +274,7 @@ impl Client {
         let text = Command::Emergency.to_string();
         // Send first, without the lock: the in-flight command may be a long movement.
         inner.send_datagram(&text)?;
-        inner.airborne.store(false, Ordering::SeqCst);
+        inner.set_belief(false);
         tracing::warn!("emergency sent: motors off");
         let mut io = inner.lock_io();
         inner.abort.store(false, Ordering::SeqCst);
@@ -285,15 +298,18 @@ impl Client {
         drop(io);
     }
 
-    /// Whether the client believes the drone is flying (set on takeoff, cleared on land and
-    /// emergency; a takeoff that timed out counts as flying, to stay on the safe side).
+    /// Whether the drone may be flying. The client's belief is set on take-off (also one that
+    /// timed out or was answered `error`: the drone may have risen anyway) and cleared by a
+    /// landing or an emergency; with telemetry attached, a fresh packet showing the drone in
+    /// the air (height above 0 or ToF above the ground's) overrules a belief that it is down, so
+    /// the flight loop and the keep-alive land a drone that took off against an `error`.
     pub fn is_airborne(&self) -> bool {
-        self.inner.airborne.load(Ordering::SeqCst)
+        self.inner.airborne()
     }
 
     /// Overrides what the client believes (e.g. after reading the state).
     pub fn set_airborne(&self, airborne: bool) {
-        self.inner.airborne.store(airborne, Ordering::SeqCst);
+        self.inner.set_belief(airborne);
     }
 
     /// Whether a safety landing (or an emergency) has begun: the client refuses every take-off
@@ -380,6 +396,11 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
+/// How new telemetry must be to overrule the airborne belief, and how long after a change of
+/// belief packets are still ignored (they may have left the drone before the change).
+const STATE_FRESH: Duration = Duration::from_secs(1);
+const BELIEF_SETTLE: Duration = Duration::from_millis(300);
+
 /// Movements that need battery; `land`, `stop` and `emergency` are always allowed.
 fn is_flight_motion(cmd: &Command) -> bool {
     cmd.is_movement()
@@ -398,13 +419,34 @@ impl Inner {
         lock(&self.telemetry).clone()
     }
 
-    /// What telemetry younger than `fresh` says about the drone being in the air.
-    fn telemetry_airborne(&self, fresh: Duration) -> Option<bool> {
-        let t = self.telemetry()?.latest()?;
-        if t.arrived.elapsed() > fresh {
-            return None;
+    /// The airborne belief, overruled by fresh telemetry showing the drone in the air (see
+    /// [`Client::is_airborne`]); the belief follows the evidence.
+    fn airborne(&self) -> bool {
+        if self.airborne.load(Ordering::SeqCst) {
+            return true;
         }
-        t.state.airborne()
+        let Some(t) = self.telemetry().and_then(|t| t.latest()) else {
+            return false;
+        };
+        let since = *lock(&self.belief_at);
+        let evidence = t.arrived.elapsed() < STATE_FRESH
+            && t.arrived > since + BELIEF_SETTLE
+            && t.state.airborne() == Some(true);
+        if evidence {
+            tracing::warn!(
+                "the telemetry shows the drone in the air (height {} cm, ToF {} cm) though the client believed it down: taken as airborne",
+                t.state.h.unwrap_or(0),
+                t.state.tof.unwrap_or(0)
+            );
+            self.set_belief(true);
+        }
+        evidence
+    }
+
+    fn set_belief(&self, airborne: bool) {
+        let mut at = lock(&self.belief_at);
+        self.airborne.store(airborne, Ordering::SeqCst);
+        *at = Instant::now();
     }
 
     /// Sends one datagram on the connected socket. An ICMP error left over from an earlier
@@ -416,6 +458,16 @@ impl Inner {
             drone: self.cfg.drone,
             source,
         };
+        if self.cfg.fail_first_send.iter().any(|c| c == text) {
+            let mut failed = lock(&self.failed_sends);
+            if !failed.iter().any(|c| c == text) {
+                failed.push(text.to_string());
+                tracing::warn!("'{text}': send failed on purpose (fail_first_send)");
+                return Err(err(std::io::Error::from(
+                    std::io::ErrorKind::NetworkUnreachable,
+                )));
+            }
+        }
         match self.socket.send(text.as_bytes()) {
             Ok(_) => {}
             Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => {
