@@ -742,3 +742,44 @@ fn a_held_pattern_does_not_block_one_that_may_fly() {
     assert_eq!(fired, ["takeoff", "forward"]);
     assert_eq!(motion(&rig), ["takeoff", "forward 60", "stop", "land"]);
 }
+
+#[test]
+fn a_failed_send_of_the_safety_stop_does_not_stop_the_landing() {
+    let rig = Rig::with(Scenario::builtin(), |c| c.fail_first_send = vec!["stop".into()]);
+    let cancel = AtomicBool::new(false);
+    let (report, landings, m) = take_off_then(&rig, &Rig::config(), &cancel, || {
+        std::thread::sleep(Duration::from_millis(200));
+        cancel.store(true, Ordering::SeqCst);
+    });
+    assert_eq!(report.outcome, Outcome::Cancelled);
+    assert_eq!(landings, ["cancelled"]);
+    // The stop never left; the land did, and the drone is down.
+    assert_eq!(m, ["takeoff", "land"]);
+    assert!(rig.sim.record().any(|k| matches!(k, EventKind::Landed { .. })));
+    assert_eq!(rig.client.stats().land_attempts, 1);
+}
+
+#[test]
+fn a_drone_that_rises_against_a_takeoff_error_is_landed() {
+    let mut scenario = Scenario::builtin();
+    scenario.faults.takeoff_error_but_rises = true;
+    let rig = Rig::new(scenario);
+    let mission = Mission::builtin();
+    rig.show(Some(marker_frame(&mission, "takeoff")));
+    let cancel = AtomicBool::new(false);
+    let report = rig.fly(&mission, &cancel, &mut |_| {});
+    assert!(
+        matches!(&report.outcome, Outcome::Aborted(w) if w.contains("refused 'takeoff'")),
+        "{:?}",
+        report.outcome
+    );
+    assert!(rig.sim.wait_until(Duration::from_secs(5), |st| !st.flying));
+    let rec = rig.sim.record();
+    assert!(rec.any(|k| matches!(k, EventKind::TookOff { .. })), "it rose");
+    assert!(rec.any(|k| matches!(k, EventKind::Landed { .. })), "and was landed");
+    assert!(!rec.any(|k| matches!(k, EventKind::AutoLand { .. })));
+    let m = motion(&rig);
+    assert_eq!(m.first().map(String::as_str), Some("takeoff"));
+    assert!(m.iter().any(|c| c == "land"), "{m:?}");
+    assert_eq!(m.iter().filter(|c| *c == "takeoff").count(), 1, "{m:?}");
+}

@@ -559,3 +559,93 @@ fn state_packet_loss_is_injected() {
         "{half} of {all} with 50 % loss"
     );
 }
+
+/// The `land` datagrams the simulator received (lost ones included), with their simulated times.
+fn land_times(rec: &hopdrone::tello::sim::Record) -> Vec<f64> {
+    rec.events
+        .iter()
+        .filter(|e| match &e.kind {
+            EventKind::Received { text, .. } | EventKind::CommandLost { text, .. } => {
+                text == "land"
+            }
+            _ => false,
+        })
+        .map(|e| e.t)
+        .collect()
+}
+
+/// Takes off with telemetry attached, then stops the telemetry (its listener goes away, so the
+/// newest packet only grows old): what a state port that stops mid-flight looks like to the
+/// client.
+fn up_then_state_stops(s: &Simulator, listener: StateListener, late_s: f64) -> Client {
+    // Timeouts longer than the replies' lag, as the defaults are for a real Tello: a timeout
+    // shorter than the lag would have the client take one command's late reply for the next's.
+    let late = Duration::from_secs_f64(late_s);
+    let c = Client::connect(ClientConfig {
+        reply_timeout: late * 2 + Duration::from_secs(1),
+        takeoff_land_timeout: late * 2 + Duration::from_secs(3),
+        late_reply_grace: Duration::from_secs(1),
+        ..client(s).config().clone()
+    })
+    .unwrap();
+    c.attach_telemetry(listener.telemetry());
+    c.enter_sdk_mode().unwrap();
+    c.takeoff().unwrap();
+    assert!(s.status().flying);
+    drop(listener);
+    std::thread::sleep(Duration::from_millis(600));
+    c
+}
+
+#[test]
+fn with_the_state_stopped_a_lost_land_is_sent_again_within_a_second() {
+    let scale = 5.0;
+    let l = listener();
+    let mut scenario = exact();
+    scenario.faults.lose_first = vec!["land".into()];
+    let s = sim(scale, l.local_addr().port(), scenario);
+    let c = up_then_state_stops(&s, l, 0.0);
+    c.land_safely().unwrap();
+    assert!(s.wait_until(Duration::from_secs(5), |st| !st.flying));
+    let rec = s.record();
+    assert!(rec.any(|k| matches!(k, EventKind::CommandLost { text, .. } if text == "land")));
+    let lands = land_times(&rec);
+    assert!(lands.len() >= 2, "{lands:?}");
+    // The first was lost; the second left within a second of it (real time).
+    let gap = (lands[1] - lands[0]) / scale;
+    assert!(
+        (0.3..1.0).contains(&gap),
+        "second land {gap:.2} s after the first"
+    );
+    assert!(rec.any(|k| matches!(k, EventKind::Landed { .. })));
+    assert!(!rec.any(|k| matches!(k, EventKind::AutoLand { .. })));
+}
+
+#[test]
+fn with_replies_late_and_no_state_the_landing_ends_only_once_the_drone_is_down() {
+    // Every reply 1.5 s late, no telemetry, the first land lost: the safety stop's late `ok`
+    // must not pass for land's.
+    let scale = 5.0;
+    let l = listener();
+    let mut scenario = exact();
+    scenario.faults.lose_first = vec!["land".into()];
+    scenario.faults.reply_delay_rate = 1.0;
+    scenario.faults.reply_delay_ms = 1500;
+    let s = sim(scale, l.local_addr().port(), scenario);
+    let c = up_then_state_stops(&s, l, 1.5);
+    let t0 = Instant::now();
+    c.land_safely().unwrap();
+    let took = t0.elapsed();
+    let status = s.status();
+    assert!(
+        !status.flying,
+        "land_safely returned after {took:?} with the drone still in the air"
+    );
+    let rec = s.record();
+    let lands = land_times(&rec);
+    assert!(lands.len() >= 2, "{lands:?}");
+    assert!(rec.any(|k| matches!(k, EventKind::Landed { .. })));
+    // Counted: the stop's reply was taken as such, and the landing needed more than its 1.5 s.
+    assert!(c.stats().stale_replies >= 1, "{:?}", c.stats());
+    assert!(took > Duration::from_millis(1500), "{took:?}");
+}

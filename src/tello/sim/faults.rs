@@ -45,6 +45,10 @@ pub struct FaultSpec {
     /// The drone refuses the first this many `land` commands (`error`), as a real one does now
     /// and then (no valid IMU, not joystick).
     pub refuse_land: u32,
+    /// The first `takeoff` is answered `error` at once, yet the drone takes off: what a late
+    /// `error` of an earlier command, or a firmware glitch, looks like to the client. The pilot
+    /// must land a drone that rose against an `error`.
+    pub takeoff_error_but_rises: bool,
     /// Old firmware: SDK 2.0 additions (`go`, `curve`, `jump`, `mon`, `moff`, `mdirection`,
     /// `ap`, `sdk?`, `sn?`) are answered `unknown command: …`.
     pub old_firmware: bool,
@@ -70,6 +74,7 @@ impl Default for FaultSpec {
             move_loss: 0.0,
             lose_first: Vec::new(),
             refuse_land: 0,
+            takeoff_error_but_rises: false,
             old_firmware: false,
             video_stalls: Vec::new(),
             state_stalls: Vec::new(),

@@ -180,6 +180,8 @@ struct World {
     drift: Drift,
     /// `land` commands refused so far (the `refuse_land` fault).
     lands_refused: u32,
+    /// Whether the `takeoff_error_but_rises` fault has answered its take-off.
+    takeoff_misanswered: bool,
 }
 
 fn lock(w: &Mutex<World>) -> MutexGuard<'_, World> {
@@ -261,6 +263,7 @@ impl Simulator {
             faults: Faults::new(&scenario.faults, scenario.seed, Stream::Replies),
             drift: Drift::new(&scenario.drift, scenario.seed),
             lands_refused: 0,
+            takeoff_misanswered: false,
         }));
         {
             let mut w = lock(&world);

@@ -234,7 +234,13 @@ impl World {
                     let from_pose = self.pose_at(now);
                     let path = path_for(&cmd, from_pose, d.takeoff_height_m).expect("path");
                     let dur = cmd.expected_duration(self.speed_cm_s);
-                    self.start_motion(MotionKind::Takeoff, text.to_string(), path, dur, Some(from));
+                    let mut reply_to = Some(from);
+                    if self.scenario.faults.takeoff_error_but_rises && !self.takeoff_misanswered {
+                        self.takeoff_misanswered = true;
+                        self.reply(from, "error");
+                        reply_to = None;
+                    }
+                    self.start_motion(MotionKind::Takeoff, text.to_string(), path, dur, reply_to);
                 }
             }
             Command::Land => {
