@@ -52,8 +52,14 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    restore_sigpipe();
     let cli = Cli::parse();
+    // A flight outlives its terminal: a closed pipe or terminal must end the output, never the
+    // process (the drone would be left in the air). Every other command stops quietly on a
+    // closed pipe, as Unix tools do (`hopdrone … | head`).
+    match cli.command {
+        Command::Fly(_) | Command::Demo(_) => outlive_the_terminal(),
+        _ => restore_sigpipe(),
+    }
     cli::init_logging(cli.verbose, cli.quiet);
     let result = match cli.command {
         Command::Demo(a) => cli::demo::run(a),
@@ -68,12 +74,28 @@ fn main() -> ExitCode {
         Command::Mission(c) => cli::mission::run(c),
         Command::Bench(c) => cli::bench::run(c),
     };
-    match result {
+    let code = match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {}", cli::error_chain(&e));
+            cli::console::err().line(format!("error: {}", cli::error_chain(&e)));
             ExitCode::from(cli::EXIT_FAILURE)
         }
+    };
+    // What is queued reaches a live terminal; a paused or closed one does not hold the exit.
+    cli::console::finish(std::time::Duration::from_secs(2));
+    code
+}
+
+/// For commands that fly: a write to a closed pipe fails (EPIPE) instead of killing the process,
+/// and a background process that writes to its terminal is not stopped (SIGTTOU), so the
+/// output can fail but the landing cannot be cut short.
+fn outlive_the_terminal() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any other thread exists; SIG_IGN is a valid
+    // disposition for both signals.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_IGN);
+        libc::signal(libc::SIGTTOU, libc::SIG_IGN);
     }
 }
 

@@ -745,7 +745,9 @@ fn a_held_pattern_does_not_block_one_that_may_fly() {
 
 #[test]
 fn a_failed_send_of_the_safety_stop_does_not_stop_the_landing() {
-    let rig = Rig::with(Scenario::builtin(), |c| c.fail_first_send = vec!["stop".into()]);
+    let rig = Rig::with(Scenario::builtin(), |c| {
+        c.fail_first_send = vec!["stop".into()]
+    });
     let cancel = AtomicBool::new(false);
     let (report, landings, m) = take_off_then(&rig, &Rig::config(), &cancel, || {
         std::thread::sleep(Duration::from_millis(200));
@@ -755,7 +757,10 @@ fn a_failed_send_of_the_safety_stop_does_not_stop_the_landing() {
     assert_eq!(landings, ["cancelled"]);
     // The stop never left; the land did, and the drone is down.
     assert_eq!(m, ["takeoff", "land"]);
-    assert!(rig.sim.record().any(|k| matches!(k, EventKind::Landed { .. })));
+    assert!(rig
+        .sim
+        .record()
+        .any(|k| matches!(k, EventKind::Landed { .. })));
     assert_eq!(rig.client.stats().land_attempts, 1);
 }
 
@@ -775,8 +780,14 @@ fn a_drone_that_rises_against_a_takeoff_error_is_landed() {
     );
     assert!(rig.sim.wait_until(Duration::from_secs(5), |st| !st.flying));
     let rec = rig.sim.record();
-    assert!(rec.any(|k| matches!(k, EventKind::TookOff { .. })), "it rose");
-    assert!(rec.any(|k| matches!(k, EventKind::Landed { .. })), "and was landed");
+    assert!(
+        rec.any(|k| matches!(k, EventKind::TookOff { .. })),
+        "it rose"
+    );
+    assert!(
+        rec.any(|k| matches!(k, EventKind::Landed { .. })),
+        "and was landed"
+    );
     assert!(!rec.any(|k| matches!(k, EventKind::AutoLand { .. })));
     let m = motion(&rig);
     assert_eq!(m.first().map(String::as_str), Some("takeoff"));

@@ -149,11 +149,11 @@ fn fly_demo(
     let Some(guided) = fly_once(mission, scenario, flight, args, cancel, view, false)? else {
         return Ok(nobody());
     };
-    println!("--- course: where the drone ended against where it should be ---");
+    crate::say!("--- course: where the drone ended against where it should be ---");
     let b = print_course_end("blind moves", &blind.record);
     let g = print_course_end("approach", &guided.record);
     if let (Some(b), Some(g)) = (b, g) {
-        println!(
+        crate::say!(
             "approach ended {:.0} cm from the target, blind moves {:.0} cm",
             g * 100.0,
             b * 100.0
@@ -174,7 +174,7 @@ fn print_course_end(label: &str, record: &Record) -> Option<f64> {
     let want: Pose = Scenario::course_end();
     let d = (end.x - want.x).hypot(end.y - want.y);
     let yaw = wrap_deg(end.yaw_deg - want.yaw_deg).abs();
-    println!(
+    crate::say!(
         "{label:>12}: ended at x {:.2} y {:.2} yaw {:.0}°; should be at x {:.2} y {:.2} yaw {:.0}°: {:.1} cm, {:.1}° off",
         end.x,
         end.y,
@@ -206,7 +206,7 @@ fn fly_once(
         ..DemoConfig::default()
     };
     let demo = Demo::start(scenario, &cfg)?;
-    println!(
+    crate::say!(
         "demo: simulated Tello on {} (time ×{}, {} fps); mission '{}'",
         demo.sim.command_addr(),
         args.time_scale,
@@ -214,9 +214,9 @@ fn fly_once(
         mission.name
     );
     if let (Some(v), true) = (view, wait) {
-        println!("view: the mission starts when the page opens (Ctrl-C quits)");
+        crate::say!("view: the mission starts when the page opens (Ctrl-C quits)");
         if !v.wait_for_viewer(cancel) {
-            println!("no browser opened the view; nothing flew");
+            crate::say!("no browser opened the view; nothing flew");
             demo.finish();
             return Ok(None);
         }
@@ -229,7 +229,7 @@ fn fly_once(
             let start = Instant::now();
             while !ended.load(Ordering::SeqCst) {
                 if start.elapsed() >= limit {
-                    println!("demo: no end after {:.0} s: landing", limit.as_secs_f64());
+                    crate::say!("demo: no end after {:.0} s: landing", limit.as_secs_f64());
                     cancel.store(true, Ordering::SeqCst);
                     break;
                 }
@@ -253,7 +253,7 @@ fn fly_once(
             .with_context(|| format!("writing the simulator record to {}", p.display()))?;
     }
     let flown = record.motion_commands();
-    println!("simulator flew: {}", flown.join(", "));
+    crate::say!("simulator flew: {}", flown.join(", "));
     // Guided actions fly what they measure: such a mission is complete when every bound
     // pattern fired, in order; any other when the simulator flew exactly its commands.
     let guided = mission
@@ -277,7 +277,7 @@ fn fly_once(
         (flown == expected, expected.join(", "))
     };
     if let Some((end, nominal)) = record.final_poses() {
-        println!(
+        crate::say!(
             "ended at x {:.2} y {:.2} yaw {:.0}°; the commands say x {:.2} y {:.2} yaw {:.0}° (drift: {:.0} cm, {:.1}°)",
             end.x,
             end.y,
@@ -291,9 +291,9 @@ fn fly_once(
     }
     let ok = report.outcome == Outcome::Landed && completed && landed;
     if ok {
-        println!("mission completed and landed");
+        crate::say!("mission completed and landed");
     } else {
-        println!(
+        crate::say!(
             "mission NOT completed: {}, landed {landed}; expected: {expected}",
             report.outcome,
         );

@@ -1,6 +1,5 @@
 //! `hopdrone fly`: fly a Tello (or a simulator) with a mission. `demo` reuses all of this.
 
-use std::io::Write;
 use std::net::IpAddr;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -8,15 +7,11 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use anyhow::Context;
-use hopdrone::hopfield::Recognition;
 use hopdrone::pilot::flight::median_p95;
 use hopdrone::pilot::link::{Link, LinkConfig};
-use hopdrone::pilot::{
-    Event, FlightConfig, FlightReport, FrameOutcome, Mission, Observer, Outcome,
-};
-use hopdrone::video::source::{Frame, FrameSource};
+use hopdrone::pilot::{FlightConfig, FlightReport, Mission, Outcome, Transcript};
+use hopdrone::video::source::FrameSource;
 use hopdrone::view::{About, View};
-use image::{Rgb, RgbImage};
 
 use super::view::Tee;
 
@@ -71,13 +66,22 @@ pub fn run_flight(
     cancel: &AtomicBool,
     view: Option<&View>,
 ) -> anyhow::Result<FlightReport> {
-    let mut transcript = Transcript::new(record)?;
+    let mut transcript = Transcript::new(super::console::out().clone());
+    if let Some(dir) = record {
+        transcript = transcript
+            .recording(dir)
+            .with_context(|| format!("recording into {}", dir.display()))?;
+    }
     let mut observer = Tee {
         first: &mut transcript,
         view: view.map(View::observer),
     };
     let report = link.fly(mission, cancel, flight, &mut observer)?;
-    print_summary(&report, link);
+    print_summary(&report, link, &transcript);
+    if record.is_some() {
+        // The folder holds what was queued before the process moves on (at most a few s).
+        transcript.flush(Duration::from_secs(5));
+    }
     if let Some(v) = view {
         v.report(&report);
     }
@@ -103,7 +107,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let about = About::flight(&format!("fly {drone}"), &mission, &flight, args.min_battery);
     let view = super::view::start(&args.view, about, cancel.clone())?;
     let link = Link::open(&cfg)?;
-    println!(
+    crate::say!(
         "flying mission '{}' ({} patterns) with the drone at {drone}; Ctrl-C lands",
         mission.name,
         mission.patterns.len()
@@ -146,176 +150,65 @@ fn ms(d: Duration) -> String {
     format!("{:.1} ms", d.as_secs_f64() * 1e3)
 }
 
-/// The run summary: what fired, how fast, how much memory.
-pub fn print_summary(report: &FlightReport, link: &Link) {
-    println!("--- summary ---");
-    println!("outcome: {}", report.outcome);
-    println!("frames processed: {}", report.frames);
+/// The run summary: what fired, how fast, how much memory; into the transcript (and its
+/// recording).
+pub fn print_summary(report: &FlightReport, link: &Link, t: &Transcript) {
+    t.line("--- summary ---");
+    t.line(format!("outcome: {}", report.outcome));
+    t.line(format!("frames processed: {}", report.frames));
     let fired: Vec<String> = report
         .fired
         .iter()
         .map(|(f, n)| format!("{n} (frame {f})"))
         .collect();
-    println!(
+    t.line(format!(
         "fired: {}",
         if fired.is_empty() {
             "nothing".into()
         } else {
             fired.join(", ")
         }
-    );
+    ));
     if let Some((m, p)) = median_p95(&report.latencies) {
-        println!("frame-to-command latency: median {}, p95 {}", ms(m), ms(p));
+        t.line(format!(
+            "frame-to-command latency: median {}, p95 {}",
+            ms(m),
+            ms(p)
+        ));
     }
     if let Some((m, p)) = report.processing_summary() {
         let share = m.as_secs_f64() / (1.0 / 30.0) * 100.0;
-        println!(
+        t.line(format!(
             "processing per frame (detect + recognise + pose): median {}, p95 {} ({share:.0} % of a 33 ms frame)",
             ms(m),
             ms(p)
-        );
+        ));
     }
     let v = link.video.stats();
-    println!(
+    t.line(format!(
         "video: {} decoded, {} failed, {} dropped, {} skipped (newer frame came first)",
         v.decoder.decoded, v.decoder.failed, v.decoder.dropped, v.skipped
-    );
+    ));
     let c = link.client.stats();
-    println!(
+    t.line(format!(
         "commands: {} sent, {} keep-alives, {} stale replies drained",
         c.sent, c.keepalives, c.stale_replies
-    );
+    ));
+    let (saved, busy) = t.recorded();
+    if saved + busy > 0 {
+        t.line(format!(
+            "recorded: {saved} frames ({busy} left out while the writer was busy)"
+        ));
+    }
     if let Some(rss) = report.peak_rss_bytes {
-        println!("peak memory: {:.1} MB", rss as f64 / 1e6);
+        t.line(format!("peak memory: {:.1} MB", rss as f64 / 1e6));
     }
-}
-
-/// Prints the live transcript; with a folder, also writes it there with annotated frames.
-pub struct Transcript {
-    dir: Option<PathBuf>,
-    log: Option<std::fs::File>,
-    saved: usize,
-}
-
-/// Frames written at most, so a long flight does not fill the disk.
-const MAX_RECORDED: usize = 600;
-
-impl Transcript {
-    pub fn new(dir: Option<&Path>) -> anyhow::Result<Transcript> {
-        let log = match dir {
-            Some(d) => {
-                std::fs::create_dir_all(d)
-                    .with_context(|| format!("creating the recording folder {}", d.display()))?;
-                Some(
-                    std::fs::File::create(d.join("transcript.txt"))
-                        .with_context(|| format!("writing into {}", d.display()))?,
-                )
-            }
-            None => None,
-        };
-        Ok(Transcript {
-            dir: dir.map(Path::to_path_buf),
-            log,
-            saved: 0,
-        })
+    let out = super::console::out();
+    if out.dropped() > 0 {
+        // Seen only if the output recovered; the count goes to the log either way.
+        tracing::warn!(
+            "{} transcript lines dropped (the output was blocked or closed)",
+            out.dropped()
+        );
     }
-
-    fn line(&mut self, s: String) {
-        println!("{s}");
-        if let Some(f) = &mut self.log {
-            let _ = writeln!(f, "{s}");
-        }
-    }
-}
-
-impl Observer for Transcript {
-    fn event(&mut self, e: &Event) {
-        let line = match e {
-            Event::Recognized {
-                frame,
-                name,
-                rotation,
-                distance,
-                votes,
-            } => format!(
-                "frame {frame:>5}  saw '{name}' (rotation {}°, {distance} bits off, {votes} votes)",
-                *rotation as u32 * 90
-            ),
-            Event::Rejected { frame, reason } => {
-                format!("frame {frame:>5}  marker rejected: {reason}")
-            }
-            Event::Fired {
-                frame,
-                name,
-                commands,
-            } => format!("frame {frame:>5}  FIRE '{name}': {}", commands.join(", ")),
-            Event::Held { frame, name, why } => {
-                format!("frame {frame:>5}  hold '{name}': {why}")
-            }
-            Event::Sent { command } => format!("             -> {command}"),
-            Event::Replied {
-                command,
-                reply,
-                took,
-            } => format!(
-                "             <- {command}: {reply} ({:.1} s)",
-                took.as_secs_f64()
-            ),
-            Event::Approach { text } => format!("             {text}"),
-            Event::Landing { why } => format!("LANDING: {why}"),
-            Event::Finished { outcome } => format!("finished: {outcome}"),
-        };
-        // Sightings repeat every frame; keep the transcript readable.
-        if matches!(e, Event::Recognized { votes, .. } if *votes > 1) {
-            tracing::debug!("{line}");
-            return;
-        }
-        self.line(line);
-    }
-
-    fn frame(&mut self, frame: &Frame, outcome: &FrameOutcome) {
-        let Some(dir) = &self.dir else { return };
-        let interesting = !outcome.sightings.is_empty() || frame.index.is_multiple_of(15);
-        if !interesting || self.saved >= MAX_RECORDED {
-            return;
-        }
-        let img = annotate(&frame.image, outcome);
-        let path = dir.join(format!("frame-{:06}.png", frame.index));
-        match img.save(&path) {
-            Ok(()) => self.saved += 1,
-            Err(e) => {
-                tracing::warn!("recording stopped: cannot write {}: {e}", path.display());
-                self.dir = None;
-            }
-        }
-    }
-}
-
-/// The frame in colour with each marker outlined: green when recognised (a dot on the printed
-/// top-left), red when rejected.
-pub fn annotate(gray: &image::GrayImage, outcome: &FrameOutcome) -> RgbImage {
-    let mut img = RgbImage::from_fn(gray.width(), gray.height(), |x, y| {
-        let v = gray.get_pixel(x, y).0[0];
-        Rgb([v, v, v])
-    });
-    for s in &outcome.sightings {
-        let colour = match s.recognition {
-            Recognition::Known { .. } => Rgb([0, 220, 0]),
-            Recognition::Unknown { .. } => Rgb([230, 0, 0]),
-        };
-        let c = s.detection.corners;
-        for i in 0..4 {
-            let (a, b) = (c[i], c[(i + 1) % 4]);
-            imageproc::drawing::draw_line_segment_mut(&mut img, (a.x, a.y), (b.x, b.y), colour);
-        }
-        if s.recognition.is_known() {
-            imageproc::drawing::draw_filled_circle_mut(
-                &mut img,
-                (c[0].x as i32, c[0].y as i32),
-                5,
-                colour,
-            );
-        }
-    }
-    img
 }

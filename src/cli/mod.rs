@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod calibrate;
+pub mod console;
 pub mod demo;
 pub mod detect;
 pub mod detector;
@@ -48,13 +49,14 @@ pub fn stop_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
 /// The last line of a run whose landing failed, on stderr after everything else, so that it
 /// cannot be missed.
 pub fn print_landing_failed(error: &str) {
-    use std::io::Write;
-    let _ = std::io::stdout().flush();
-    eprintln!("error: {error}");
-    eprintln!("{}", hopdrone::pilot::LANDING_FAILED);
+    // After everything queued for stdout, as far as a live terminal takes it.
+    console::out().flush(std::time::Duration::from_secs(1));
+    console::err().line(format!("error: {error}"));
+    console::err().line(hopdrone::pilot::LANDING_FAILED);
 }
 
-/// Logs go to stderr so that `--json` output on stdout stays clean.
+/// Logs go to stderr so that `--json` output on stdout stays clean, through a writer thread
+/// (`console`): a blocked stderr never blocks the flight loop.
 pub fn init_logging(verbose: u8, quiet: bool) {
     use tracing_subscriber::EnvFilter;
     let level = match (quiet, verbose) {
@@ -72,7 +74,7 @@ pub fn init_logging(verbose: u8, quiet: bool) {
     }
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
-        .with_writer(std::io::stderr)
+        .with_writer(console::LogWriter)
         .with_target(false)
         .try_init();
 }

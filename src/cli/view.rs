@@ -54,12 +54,12 @@ pub fn start(args: &ViewArgs, about: About, land: Arc<AtomicBool>) -> anyhow::Re
         return Ok(None);
     };
     let view = View::start(ViewConfig::at(addr), about, land)?;
-    println!("view: {}", view.url());
+    crate::say!("view: {}", view.url());
     if view.addr().ip().is_unspecified() {
-        println!("view: open it from another machine with this one's address in place of THIS-MACHINE ('hostname -I' lists them)");
+        crate::say!("view: open it from another machine with this one's address in place of THIS-MACHINE ('hostname -I' lists them)");
     }
     if view.token().is_some() {
-        println!(
+        crate::say!(
             "view: not on loopback, so every request needs this token (scripts: header 'Authorization: Bearer {}')",
             view.token().unwrap_or_default()
         );
@@ -77,7 +77,7 @@ pub fn linger(view: &View, cancel: &AtomicBool, outcome: &Outcome) {
     }
     // The flag landed the drone (or was never set); from here it means "quit".
     cancel.store(false, Ordering::SeqCst);
-    println!(
+    crate::say!(
         "view: still showing the flight at {}; Ctrl-C quits",
         view.url()
     );

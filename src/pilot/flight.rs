@@ -10,7 +10,7 @@
 //! than allowed, low battery and the airborne limit. A landing that fails ends in
 //! [`Outcome::LandingFailed`], never in success.
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -125,6 +125,11 @@ pub enum Event {
     Approach {
         text: String,
     },
+    /// Something the pilot should know that is no command: a refused Ctrl-Z, what the flight
+    /// is waiting for.
+    Notice {
+        text: String,
+    },
     /// The safety path started.
     Landing {
         why: String,
@@ -188,6 +193,18 @@ pub struct FlightReport {
 }
 
 impl FlightReport {
+    /// A flight that processed nothing yet, ending in `outcome`.
+    pub fn empty(outcome: Outcome) -> FlightReport {
+        FlightReport {
+            outcome,
+            frames: 0,
+            fired: Vec::new(),
+            latencies: Vec::new(),
+            processing: Histogram::new(),
+            peak_rss_bytes: peak_rss_bytes(),
+        }
+    }
+
     pub fn latency_summary(&self) -> Option<(Duration, Duration)> {
         median_p95(&self.latencies)
     }
@@ -338,9 +355,20 @@ pub fn fly(
     client.attach_telemetry(state.telemetry());
     // Whatever happens below, a panic that unwinds out of this function lands first.
     let guard = LandingGuard(client);
-    if config.start_link {
-        client.enter_sdk_mode()?;
-        client.send(&Command::StreamOn)?;
+    let started = if config.start_link {
+        start_link(client, cancel)
+    } else {
+        Ok(())
+    };
+    match started {
+        Ok(()) => {}
+        // Ctrl-C while `command` and `streamon` were still being tried: the drone is on the
+        // ground, and the flight ends at once.
+        Err(_) if cancel.load(Ordering::SeqCst) => {
+            std::mem::forget(guard);
+            return Ok(FlightReport::empty(Outcome::Cancelled));
+        }
+        Err(e) => return Err(e.into()),
     }
     let mut fl = Flight {
         mission,
@@ -352,14 +380,7 @@ pub fn fly(
         perception,
         runner: Runner::with_feed(feed.clone(), config.approach.clone()),
         feed,
-        report: FlightReport {
-            outcome: Outcome::Cancelled,
-            frames: 0,
-            fired: Vec::new(),
-            latencies: Vec::new(),
-            processing: Histogram::new(),
-            peak_rss_bytes: None,
-        },
+        report: FlightReport::empty(Outcome::Cancelled),
         pending_latency: None,
         started: Instant::now(),
         last_frame: None,
@@ -398,9 +419,51 @@ impl Drop for LandingGuard<'_> {
     fn drop(&mut self) {
         if std::thread::panicking() {
             if let Err(e) = self.0.land_safely() {
-                eprintln!("{LANDING_FAILED}: {e}");
+                // Never a print here: a failing write would panic again, inside a panic.
+                tracing::error!("{LANDING_FAILED}: {e}");
             }
         }
+    }
+}
+
+/// `command`, then `streamon` (each retried for up to 21 s when no drone answers), abandoned as
+/// soon as `cancel` is set: a watcher interrupts whatever is in flight until both are done.
+fn start_link(client: &Client, cancel: &AtomicBool) -> Result<(), TelloError> {
+    let done = AtomicBool::new(false);
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            while !done.load(Ordering::SeqCst) {
+                if cancel.load(Ordering::SeqCst) {
+                    client.interrupt();
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        });
+        let r = client
+            .enter_sdk_mode()
+            .and_then(|()| client.send(&Command::StreamOn).map(|_| ()));
+        done.store(true, Ordering::SeqCst);
+        r
+    })
+}
+
+/// Ctrl-Z: refused while the drone flies (a suspended pilot checks nothing while the keep-alive
+/// thread, stopped with it, no longer holds the drone either); on the ground, it suspends.
+fn suspend_unless_airborne(airborne: bool, observer: &mut dyn Observer) {
+    if airborne {
+        tracing::warn!("Ctrl-Z refused: the drone is airborne");
+        observer.event(&Event::Notice {
+            text: "Ctrl-Z (SIGTSTP) refused: the drone is airborne; Ctrl-C lands it".into(),
+        });
+        return;
+    }
+    observer.event(&Event::Notice {
+        text: "suspended on the ground (Ctrl-Z); 'fg' resumes".into(),
+    });
+    #[cfg(unix)]
+    // SAFETY: raise(2) with a valid signal; SIGSTOP stops the process as Ctrl-Z would have.
+    unsafe {
+        libc::raise(libc::SIGSTOP);
     }
 }
 
@@ -465,6 +528,9 @@ impl Flight<'_> {
             }
             let now = Instant::now();
             let airborne = client.is_airborne();
+            if suspend_requested() {
+                suspend_unless_airborne(airborne, observer);
+            }
             match (airborne, self.airborne_since) {
                 (true, None) => self.airborne_since = Some(now),
                 (false, Some(_)) if !self.runner.busy() => self.airborne_since = None,
@@ -801,14 +867,29 @@ fn report_sightings(
 }
 
 static CANCEL: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
-static SIGNAL: std::sync::OnceLock<Arc<std::sync::atomic::AtomicUsize>> =
-    std::sync::OnceLock::new();
+static SUSPEND: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
+/// The first reason the cancel flag was set: a signal's number, or [`REQUESTED`] (the view's
+/// LAND, [`request_landing`]). Later signals do not change it, so the exit code tells what
+/// ended the flight, not what came during its landing.
+static CAUSE: AtomicUsize = AtomicUsize::new(0);
+const REQUESTED: usize = usize::MAX;
 
-/// The process's cancel flag, set by SIGINT (Ctrl-C), SIGTERM and SIGHUP (a closed terminal):
-/// hand it to [`fly`]. Installed once per process; later calls return the same flag. Storing
-/// `true` in it from any thread (or calling [`request_landing`]) lands the drone exactly as a
-/// signal does. Once installed, these signals no longer end the process by themselves: a second
-/// Ctrl-C cannot cut a landing short (the landing gives up by itself after 30 s at most).
+/// The signals that land: Ctrl-C, SIGTERM, a closed terminal (SIGHUP), and Ctrl-\ (SIGQUIT,
+/// which would otherwise end the process with a core dump while the drone flies).
+const LANDING_SIGNALS: [i32; 4] = [
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGHUP,
+    signal_hook::consts::SIGQUIT,
+];
+
+/// The process's cancel flag, set by SIGINT (Ctrl-C), SIGTERM, SIGHUP (a closed terminal) and
+/// SIGQUIT: hand it to [`fly`]. Installed once per process; later calls return the same flag.
+/// Storing `true` in it from any thread (or calling [`request_landing`]) lands the drone exactly
+/// as a signal does. Once installed, these signals no longer end the process by themselves: a
+/// second Ctrl-C cannot cut a landing short (the landing gives up by itself after 30 s at most).
+/// Ctrl-Z (SIGTSTP) no longer suspends the process by itself either: the flight loop refuses it
+/// while the drone is airborne and suspends on the ground.
 pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, std::io::Error> {
     static INSTALL: std::sync::Mutex<()> = std::sync::Mutex::new(());
     let _once = INSTALL.lock().unwrap_or_else(|p| p.into_inner());
@@ -816,17 +897,20 @@ pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, std::io::Error> {
         return Ok(f.clone());
     }
     let flag = Arc::new(AtomicBool::new(false));
-    let which = Arc::new(std::sync::atomic::AtomicUsize::new(0));
-    for sig in [
-        signal_hook::consts::SIGINT,
-        signal_hook::consts::SIGTERM,
-        signal_hook::consts::SIGHUP,
-    ] {
-        // The number first, so that whoever sees the flag also sees which signal set it.
-        signal_hook::flag::register_usize(sig, which.clone(), sig as usize)?;
-        signal_hook::flag::register(sig, flag.clone())?;
+    for sig in LANDING_SIGNALS {
+        let f = flag.clone();
+        // SAFETY: the action does two atomic operations and nothing else, which is
+        // async-signal-safe. The cause first, so whoever sees the flag also sees its cause.
+        unsafe {
+            signal_hook::low_level::register(sig, move || {
+                let _ = CAUSE.compare_exchange(0, sig as usize, Ordering::SeqCst, Ordering::SeqCst);
+                f.store(true, Ordering::SeqCst);
+            })?;
+        }
     }
-    let _ = SIGNAL.set(which);
+    let suspend = Arc::new(AtomicBool::new(false));
+    signal_hook::flag::register(signal_hook::consts::SIGTSTP, suspend.clone())?;
+    let _ = SUSPEND.set(suspend);
     let _ = CANCEL.set(flag.clone());
     Ok(flag)
 }
@@ -836,6 +920,7 @@ pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, std::io::Error> {
 pub fn request_landing() -> bool {
     match ctrl_c_flag() {
         Ok(f) => {
+            note_landing_requested();
             f.store(true, Ordering::SeqCst);
             true
         }
@@ -843,11 +928,27 @@ pub fn request_landing() -> bool {
     }
 }
 
-/// The signal that set the cancel flag, if one did (2 = SIGINT, 15 = SIGTERM, 1 = SIGHUP), so
-/// that the program can exit with 128 + its number as shells expect.
+/// Records that a landing was asked for by the program (the view's LAND), not by a signal,
+/// unless something asked before: a Ctrl-C that follows then keeps the flight's exit code 1.
+pub fn note_landing_requested() {
+    let _ = CAUSE.compare_exchange(0, REQUESTED, Ordering::SeqCst, Ordering::SeqCst);
+}
+
+/// The signal that first set the cancel flag, if a signal did (2 = SIGINT, 15 = SIGTERM,
+/// 1 = SIGHUP, 3 = SIGQUIT), so that the program can exit with 128 + its number as shells
+/// expect. `None` when nothing did, or when a landing request came first.
 pub fn landing_signal() -> Option<i32> {
-    let n = SIGNAL.get()?.load(Ordering::SeqCst);
-    (n != 0).then_some(n as i32)
+    match CAUSE.load(Ordering::SeqCst) {
+        0 | REQUESTED => None,
+        n => Some(n as i32),
+    }
+}
+
+/// Whether Ctrl-Z (SIGTSTP) came since the last call.
+fn suspend_requested() -> bool {
+    SUSPEND
+        .get()
+        .is_some_and(|f| f.swap(false, Ordering::SeqCst))
 }
 
 #[cfg(test)]

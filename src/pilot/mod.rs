@@ -12,11 +12,13 @@ pub mod chaos;
 pub mod flight;
 pub mod perceive;
 pub mod sequence;
+pub mod transcript;
 
 pub use flight::{
     fly, Event, FlightConfig, FlightError, FlightReport, Histogram, InjectPanic, Observer, Outcome,
     LANDING_FAILED,
 };
 pub use perceive::{FrameOutcome, Perception, Sighting};
+pub use transcript::{LineSink, Transcript};
 pub mod demo;
 pub mod link;

@@ -600,7 +600,7 @@ impl Model {
                 }
                 once_per_run(&mut self.held_at, &format!("{name}\n{why}"), *frame)
             }
-            Event::Approach { .. } => true,
+            Event::Approach { .. } | Event::Notice { .. } => true,
             Event::Sent { command } => {
                 if let Some(s) = self.step_mut(command, "pending") {
                     s.state = "sent";

@@ -77,6 +77,10 @@ pub enum Message {
     Approach {
         text: String,
     },
+    /// Something the pilot should know that is no command (a refused Ctrl-Z).
+    Notice {
+        text: String,
+    },
     /// The safety path started (Ctrl-C, the LAND button, a failure).
     Landing {
         why: String,
@@ -149,6 +153,7 @@ pub fn from_event(e: &Event) -> Message {
             took_ms: ms(*took),
         },
         Event::Approach { text } => Message::Approach { text: text.clone() },
+        Event::Notice { text } => Message::Notice { text: text.clone() },
         Event::Landing { why } => Message::Landing { why: why.clone() },
         Event::Finished { outcome } => Message::Outcome {
             outcome: outcome.clone(),

@@ -252,7 +252,10 @@ impl Inner {
                     let reply = Reply::parse(&buf[..n]);
                     if let Some(o) = io.claim(&reply, Instant::now(), Some("land")) {
                         self.stale.fetch_add(1, Ordering::Relaxed);
-                        tracing::info!("reply '{reply}' taken as the late answer to '{}', not to 'land'", o.command);
+                        tracing::info!(
+                            "reply '{reply}' taken as the late answer to '{}', not to 'land'",
+                            o.command
+                        );
                         continue;
                     }
                     if a.last.is_none() || !reply.fits(&Command::Land) {
@@ -378,10 +381,8 @@ impl Inner {
             }
         }
         let until = if answered == 0 {
-            io.outstanding.push(Outstanding::new(
-                &stop,
-                now + self.cfg.landing_late_reply,
-            ));
+            io.outstanding
+                .push(Outstanding::new(&stop, now + self.cfg.landing_late_reply));
             now + self.cfg.landing_late_reply
         } else {
             now + self.cfg.late_reply_grace
