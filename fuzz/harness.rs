@@ -12,7 +12,8 @@ use hopdrone::detect::{Detector, DetectorConfig};
 use hopdrone::hopfield::PatternSet;
 use hopdrone::pilot::Mission;
 use hopdrone::tello::sim::Scenario;
-use hopdrone::tello::{Command, Reply, State};
+use hopdrone::tello::state::Telemetry;
+use hopdrone::tello::{Client, ClientConfig, Command, Reply, State};
 use hopdrone::video::nal::{split_all, NalSplitter};
 use hopdrone::video::sps::{parse_sps, MAX_SIDE};
 use hopdrone::video::{Decoder, FrameAssembler};
@@ -26,7 +27,7 @@ mod imageproc_published;
 pub type Target = fn(&[u8]);
 
 /// Every target by name, for replaying a folder of inputs.
-pub const TARGETS: [(&str, Target); 12] = [
+pub const TARGETS: [(&str, Target); 13] = [
     ("nal_splitter", nal_splitter),
     ("sps_parse", sps_parse),
     ("frame_assembler", frame_assembler),
@@ -39,6 +40,7 @@ pub const TARGETS: [(&str, Target); 12] = [
     ("scenario_toml", scenario_toml),
     ("detect", detect),
     ("contours", contours),
+    ("client_state", client_state),
 ];
 
 /// The Annex-B splitter fed arbitrary bytes in arbitrary pieces, as UDP delivers them. First
@@ -156,6 +158,62 @@ pub fn state_parse(data: &[u8]) {
             State::parse(wire.as_bytes()).is_ok(),
             "to_wire output does not parse: {wire:?}"
         );
+    }
+}
+
+/// The client's handling of telemetry, with any values the network can send: one state packet
+/// per line, each parsed, compared with the previous one for motion (the lost-move and landing
+/// checks), fed to a client's telemetry and its battery check, and the client asked whether the
+/// drone is airborne (fresh telemetry can overrule its belief). Every field is then also tried
+/// at the i32 extremes. A debug build (cargo fuzz's) checks every addition for overflow.
+pub fn client_state(data: &[u8]) {
+    use hopdrone::tello::state::TelemetryFeed;
+    static CLIENT: OnceLock<(Client, TelemetryFeed)> = OnceLock::new();
+    let (client, feed) = CLIENT.get_or_init(|| {
+        // Nothing is ever sent: the drone's address is loopback's discard port.
+        let client = Client::connect(ClientConfig {
+            drone: "127.0.0.1:9".parse().unwrap(),
+            bind: "127.0.0.1:0".parse().unwrap(),
+            keepalive: None,
+            ..ClientConfig::default()
+        })
+        .expect("a client on loopback");
+        let (telemetry, feed) = Telemetry::manual();
+        client.attach_telemetry(telemetry);
+        (client, feed)
+    });
+    let from = "127.0.0.1:8889".parse().unwrap();
+    let mut states: Vec<State> = data
+        .split(|&b| b == b'\n')
+        .filter_map(|l| State::parse(l).ok())
+        .collect();
+    for v in [i32::MIN, i32::MAX, -1, 0] {
+        let f = Some(v);
+        states.push(State {
+            h: f,
+            tof: f,
+            yaw: f,
+            pitch: f,
+            roll: f,
+            vgx: f,
+            vgy: f,
+            vgz: f,
+            bat: f,
+            templ: f,
+            temph: f,
+            time: f,
+            ..State::default()
+        });
+    }
+    for w in states.windows(2) {
+        let _ = (w[1].moved_since(&w[0]), w[0].moved_since(&w[1]));
+    }
+    for s in states {
+        let _ = s.airborne();
+        let _ = client.observe_state(&s);
+        feed.publish(s, from);
+        let _ = client.is_airborne();
+        let _ = client.battery_below_limit();
     }
 }
 

@@ -61,6 +61,16 @@ put("state_parse", "flying-pad",
 put("state_parse", "sdk1", "pitch:0;roll:0;yaw:0;vgx:0;vgy:0;vgz:0;templ:83;temph:85;tof:10;"
     "h:0;bat:90;baro:-50.42;time:0;agx:-7.00;agy:1.00;agz:-999.00;")
 
+# The client's telemetry handling: the packets above one per line, then values at the edges.
+put("client_state", "flight",
+    "tof:10;h:0;bat:51;yaw:0;\n"
+    "vgz:-1;tof:102;h:90;bat:47;yaw:-178;\n"
+    "tof:10;h:0;bat:14;yaw:178;\n")
+put("client_state", "extremes",
+    "h:80;tof:90;yaw:10;bat:50;\n"
+    "h:-2147483648;tof:2147483647;yaw:2147483647;bat:-2147483648;vgz:-2147483648;\n"
+    "h:0;tof:10;bat:14;\n")
+
 for i, r in enumerate(["ok", "error", "85\r\n", "error Motor stop", "unknown command: fwd",
                        "12s", "801mm", "pitch:0;roll:1;yaw:-3;", "10.2.0.3", "out of range",
                        "-45", "30~32C"]):

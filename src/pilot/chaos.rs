@@ -5,7 +5,9 @@
 //! Every run draws its faults from the run's seed (so a failing run repeats with
 //! `--seed S --first I --runs 1`): datagram loss on every port, lost and late replies,
 //! video and telemetry stalls, a battery sag, the go-over card shown again after its sequence,
-//! refused landings, lost moves, and SIGTERM or a panic at a random moment. Times are simulated
+//! refused landings, lost moves, replies later than the safety stop's wait while the telemetry
+//! stalls, a failed send, a transcript output that blocks or fails, and SIGTERM or a panic at a
+//! random moment. Times are simulated
 //! seconds; the client's and the loop's limits that model the drone's clock (auto-land,
 //! keep-alive, lost-move window, landing retries) are scaled by the time scale, the ones that
 //! guard real work (decoding, the video timeout) are not.
@@ -32,6 +34,7 @@ use super::demo::{Demo, DemoConfig};
 use super::flight::{FlightConfig, InjectPanic, Outcome};
 use super::mission::Mission;
 use super::sequence::panic_message;
+use super::transcript::{LineSink, Transcript};
 use crate::tello::command::{parse_unchecked, CommandClass};
 use crate::tello::sim::video::VideoSettings;
 use crate::tello::sim::{EventKind, Record, Scenario};
@@ -147,6 +150,21 @@ struct Draw {
     /// Simulated time of a SIGTERM.
     sigterm: Option<f64>,
     panic: Option<InjectPanic>,
+    /// Commands whose first send fails.
+    fail_send: Vec<String>,
+    /// What becomes of the transcript's output.
+    output: Output,
+}
+
+/// The transcript's output in a run: what a terminal or pipe can do to it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Output {
+    /// Writes go through.
+    Open,
+    /// Every write blocks until the run is over (a paused terminal, a reader that stopped).
+    Blocked,
+    /// Every write fails (a closed pipe or terminal).
+    Closed,
 }
 
 fn draw(seed: u64, cfg: &ChaosConfig) -> Draw {
@@ -254,12 +272,79 @@ fn draw(seed: u64, cfg: &ChaosConfig) -> Draw {
             InjectPanic::Sequence { nth, step }
         }
     });
+    // Drawn last, so that the draws above stay what they were for every seed.
+    if rng.random_bool(0.15) {
+        // Replies later than the safety stop's wait, while the telemetry stalls: the landing
+        // must not take the stop's late `ok` for land's.
+        let f = &mut scenario.faults;
+        f.reply_delay_rate = rng.random_range(0.6..1.0);
+        let sim_ms = rng.random_range(1200.0..3000.0);
+        f.reply_delay_ms = (sim_ms / k) as u64;
+        let stall = [rng.random_range(3.0..25.0), rng.random_range(3.0..10.0)];
+        f.state_stalls.push(stall);
+        faults.push((
+            "late replies, stale state",
+            format!(
+                "{:.0} % by {:.2} s; telemetry stalls at {:.1} s for {:.1} s",
+                f.reply_delay_rate * 100.0,
+                sim_ms / 1e3,
+                stall[0],
+                stall[1]
+            ),
+        ));
+    }
+    let mut fail_send = Vec::new();
+    if rng.random_bool(0.15) {
+        const SENDS: [&str; 5] = ["stop", "land", "takeoff", "forward 60", "battery?"];
+        let c = SENDS[rng.random_range(0..SENDS.len())];
+        fail_send.push(c.to_string());
+        faults.push(("failed send", format!("the first '{c}'")));
+    }
+    let output = match rng.random_range(0..10) {
+        0 => {
+            faults.push(("output blocked", "every transcript write blocks".into()));
+            Output::Blocked
+        }
+        1 => {
+            faults.push(("output closed", "every transcript write fails".into()));
+            Output::Closed
+        }
+        _ => Output::Open,
+    };
     Draw {
         scenario,
         faults,
         sag,
         sigterm,
         panic,
+        fail_send,
+        output,
+    }
+}
+
+/// The transcript's writer in a run: it keeps nothing, and blocks or fails as drawn. A blocked
+/// writer is released when `released` is set (the run is over), so that no thread outlives it.
+struct RunOutput {
+    mode: Output,
+    released: Arc<AtomicBool>,
+}
+
+impl std::io::Write for RunOutput {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self.mode {
+            Output::Open => Ok(buf.len()),
+            Output::Closed => Err(std::io::Error::from(std::io::ErrorKind::BrokenPipe)),
+            Output::Blocked => {
+                while !self.released.load(Ordering::SeqCst) {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                Ok(buf.len())
+            }
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
     }
 }
 
@@ -352,7 +437,10 @@ fn run_one(
                 bitrate_bps: 1_000_000,
                 ..VideoSettings::default()
             },
-            client: Some(client_config(cfg.time_scale)),
+            client: Some(ClientConfig {
+                fail_first_send: d.fail_send.clone(),
+                ..client_config(cfg.time_scale)
+            }),
         },
     ) {
         Ok(d) => d,
@@ -364,6 +452,15 @@ fn run_one(
     cancel.store(false, Ordering::SeqCst);
     let done = AtomicBool::new(false);
     let flight = flight_config(cfg.time_scale, d.panic);
+    let released = Arc::new(AtomicBool::new(false));
+    let mut transcript = Transcript::new(LineSink::spawn(
+        "chaos-transcript",
+        RunOutput {
+            mode: d.output,
+            released: released.clone(),
+        },
+        64,
+    ));
     let fly = std::thread::scope(|s| {
         s.spawn(|| {
             // The run's clock: the limit, the battery sag, the SIGTERM.
@@ -393,12 +490,12 @@ fn run_one(
             }
         });
         let r = catch_unwind(AssertUnwindSafe(|| {
-            demo.link
-                .fly(mission, cancel, &flight, &mut |_: &super::Event| {})
+            demo.link.fly(mission, cancel, &flight, &mut transcript)
         }));
         done.store(true, Ordering::SeqCst);
         r
     });
+    released.store(true, Ordering::SeqCst);
     match fly {
         Ok(Ok(report)) => {
             result.fired = report.fired.iter().map(|(_, n)| n.clone()).collect();

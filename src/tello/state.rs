@@ -191,6 +191,27 @@ impl State {
         }
     }
 
+    /// Whether this packet shows motion since `earlier`: any speed, or a change of height or
+    /// heading of 3 (cm, degrees) or more. The values come from the network, so the arithmetic
+    /// is done in i64, which no pair of i32s overflows.
+    pub fn moved_since(&self, earlier: &State) -> bool {
+        let speed = [self.vgx, self.vgy, self.vgz]
+            .iter()
+            .any(|v| v.is_some_and(|v| v != 0));
+        let dh = match (earlier.h, self.h) {
+            (Some(x), Some(y)) => (i64::from(x) - i64::from(y)).abs() >= 3,
+            _ => false,
+        };
+        let dyaw = match (earlier.yaw, self.yaw) {
+            (Some(x), Some(y)) => {
+                let d = (i64::from(x) - i64::from(y)).rem_euclid(360);
+                d.min(360 - d) >= 3
+            }
+            _ => false,
+        };
+        speed || dh || dyaw
+    }
+
     /// SDK 2.0 wire text (pad fields included when `mid` is set): what the simulator sends.
     pub fn to_wire(&self) -> String {
         let mut out = String::with_capacity(200);
@@ -312,6 +333,44 @@ impl Telemetry {
     /// The newest state, however old.
     pub fn latest(&self) -> Option<TimedState> {
         self.shared.latest.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// Telemetry fed by hand instead of by a socket of its own: what one state socket shared by
+    /// several drones hands each drone's client (sorted by sender), and what tests feed.
+    pub fn manual() -> (Telemetry, TelemetryFeed) {
+        let shared = Arc::new(Shared {
+            latest: Mutex::new(None),
+            packets: AtomicU64::new(0),
+            malformed: AtomicU64::new(0),
+            foreign: AtomicU64::new(0),
+            stop: AtomicBool::new(false),
+        });
+        (
+            Telemetry {
+                shared: shared.clone(),
+            },
+            TelemetryFeed { shared },
+        )
+    }
+}
+
+/// The writing end of [`Telemetry::manual`].
+#[derive(Clone)]
+pub struct TelemetryFeed {
+    shared: Arc<Shared>,
+}
+
+impl TelemetryFeed {
+    /// Makes `state` the newest packet, arrived now from `from`.
+    pub fn publish(&self, state: State, from: SocketAddr) {
+        self.shared.packets.fetch_add(1, Ordering::Relaxed);
+        if let Ok(mut l) = self.shared.latest.lock() {
+            *l = Some(TimedState {
+                state,
+                arrived: Instant::now(),
+                from,
+            });
+        }
     }
 }
 
@@ -596,5 +655,27 @@ mod tests {
             Some(12),
             "old state still readable"
         );
+    }
+
+    #[test]
+    fn motion_between_extreme_values_is_computed_without_overflow() {
+        let at = |h: i32, yaw: i32| State {
+            h: Some(h),
+            yaw: Some(yaw),
+            ..State::default()
+        };
+        let mut checked = 0;
+        for (a, b, moved) in [
+            (at(i32::MIN, 0), at(i32::MAX, 0), true),
+            (at(i32::MAX, 0), at(i32::MIN, 0), true),
+            (at(0, i32::MIN), at(0, i32::MAX), true),
+            (at(0, i32::MAX), at(0, i32::MAX), false),
+            (at(100, 359), at(101, 1), false),
+            (at(100, 358), at(100, 1), true),
+        ] {
+            assert_eq!(b.moved_since(&a), moved, "{a:?} -> {b:?}");
+            checked += 1;
+        }
+        assert_eq!(checked, 6);
     }
 }

@@ -105,24 +105,9 @@ pub(super) fn shows_motion(cmd: &Command) -> bool {
     cmd.is_movement() || matches!(cmd, Command::Takeoff | Command::Land)
 }
 
-/// Whether two state packets differ by motion: any speed, or a change of height or heading.
+/// Whether two state packets differ by motion ([`State::moved_since`]).
 pub(super) fn moved(a: &State, b: &State) -> bool {
-    let speed = [b.vgx, b.vgy, b.vgz]
-        .iter()
-        .any(|v| v.is_some_and(|v| v != 0));
-    // The values come from the network: i64 arithmetic cannot overflow on any two i32s.
-    let dh = match (a.h, b.h) {
-        (Some(x), Some(y)) => (i64::from(x) - i64::from(y)).abs() >= 3,
-        _ => false,
-    };
-    let dyaw = match (a.yaw, b.yaw) {
-        (Some(x), Some(y)) => {
-            let d = (i64::from(x) - i64::from(y)).rem_euclid(360);
-            d.min(360 - d) >= 3
-        }
-        _ => false,
-    };
-    speed || dh || dyaw
+    b.moved_since(a)
 }
 
 impl Inner {
