@@ -491,3 +491,387 @@ fn off_loopback_every_request_needs_the_printed_token() {
     // Nothing flew: Ctrl-C while the demo waits for a browser exits as any Ctrl-C does (130).
     assert_eq!(demo.interrupt(), 130);
 }
+
+// ---- The server's limits (docs/view.md, "The server's limits"): a stranger on the network
+// can neither grow the process nor hold it, and the page still serves meanwhile. ----
+
+/// Sends `request` on a new connection and reads the answer until the server closes it (true)
+/// or 10 s pass (false). A reset after the answer counts as closed.
+fn exchange(addr: &str, request: &[u8]) -> (String, bool) {
+    let mut s = TcpStream::connect(addr).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+    // The server may close (and reset) before it has read everything: that is its right.
+    let _ = s.write_all(request);
+    let mut got = Vec::new();
+    let mut buf = [0u8; 4096];
+    let closed = loop {
+        match s.read(&mut buf) {
+            Ok(0) => break true,
+            Ok(n) => got.extend_from_slice(&buf[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::ConnectionReset => break true,
+            Err(_) => break false,
+        }
+    };
+    (String::from_utf8_lossy(&got).into_owned(), closed)
+}
+
+/// The status of an HTTP/1.1 answer, 0 when there is none.
+fn status_of(answer: &str) -> u16 {
+    answer
+        .strip_prefix("HTTP/1.1 ")
+        .and_then(|r| r.get(..3))
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(0)
+}
+
+/// `VmRSS` and `VmHWM` (peak) of a process, in kB.
+fn memory_kb(pid: u32) -> (u64, u64) {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let field = |name: &str| -> u64 {
+        let line = status.lines().find(|l| l.starts_with(name)).unwrap();
+        line[name.len()..]
+            .trim()
+            .trim_end_matches("kB")
+            .trim()
+            .parse()
+            .unwrap()
+    };
+    (field("VmRSS:"), field("VmHWM:"))
+}
+
+/// Raises this process's soft limit on open files to at least `n` (within the hard limit).
+fn want_open_files(n: libc::rlim_t) {
+    let mut lim = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit/setrlimit with a valid resource and a pointer to an initialised rlimit.
+    unsafe {
+        assert_eq!(libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim), 0);
+        if lim.rlim_cur < n {
+            lim.rlim_cur = n.min(lim.rlim_max);
+            assert_eq!(libc::setrlimit(libc::RLIMIT_NOFILE, &lim), 0);
+        }
+    }
+    assert!(
+        lim.rlim_cur >= n,
+        "this test needs {n} open files; the hard limit is {}",
+        lim.rlim_max
+    );
+}
+
+#[test]
+fn a_64_mib_header_and_500_idle_connections_leave_the_view_small_and_serving() {
+    want_open_files(1200);
+    let demo = Demo::start("127.0.0.1:0", &[]);
+    let addr = demo.base.trim_start_matches("http://").to_string();
+    let pid = demo.child.id();
+    // The server's path is warm (a request served), then the peak is reset to now.
+    let (first, _) = exchange(
+        &addr,
+        b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n",
+    );
+    assert_eq!(status_of(&first), 200, "{first}");
+    std::fs::write(format!("/proc/{pid}/clear_refs"), "5").expect("the peak RSS can be reset");
+    let (rss_before, peak_before) = memory_kb(pid);
+    assert!(
+        peak_before <= rss_before + 64,
+        "peak reset: {peak_before} kB"
+    );
+
+    // 500 connections that say nothing.
+    let idle: Vec<TcpStream> = (0..500)
+        .map(|_| TcpStream::connect(&addr).expect("connect"))
+        .collect();
+
+    // A header of 64 MiB sent in 64 KiB chunks, read beside it.
+    let mut big = TcpStream::connect(&addr).unwrap();
+    let mut reader = big.try_clone().unwrap();
+    let answer = std::thread::spawn(move || {
+        reader
+            .set_read_timeout(Some(Duration::from_secs(20)))
+            .unwrap();
+        let mut got = Vec::new();
+        let mut buf = [0u8; 4096];
+        while let Ok(n) = reader.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            got.extend_from_slice(&buf[..n]);
+        }
+        String::from_utf8_lossy(&got).into_owned()
+    });
+    const TOTAL: usize = 64 << 20;
+    let chunk = vec![b'a'; 64 << 10];
+    let mut sent = 0;
+    let mut refused = false;
+    if big
+        .write_all(b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: ")
+        .is_ok()
+    {
+        while sent < TOTAL {
+            match big.write(&chunk) {
+                Ok(n) => sent += n,
+                Err(_) => {
+                    refused = true;
+                    break;
+                }
+            }
+        }
+    }
+    let (rss_after, peak_after) = memory_kb(pid);
+    let grown = peak_after.max(rss_after).saturating_sub(rss_before);
+    eprintln!(
+        "view under a 64 MiB header and 500 idle connections: RSS {rss_before} -> {rss_after} kB, peak {peak_after} kB (+{grown} kB), {sent} header bytes sent before the close"
+    );
+    assert!(grown < 8 * 1024, "the view grew by {grown} kB");
+    let answer = answer.join().unwrap();
+    assert_eq!(status_of(&answer), 431, "431 for the header: {answer:.200}");
+    assert!(
+        refused && sent < TOTAL / 4,
+        "the connection was closed well before the header's end: {sent} of {TOTAL} bytes sent"
+    );
+
+    // The page and the state still serve while the 500 are held.
+    let mut served = 0;
+    let mut state = agent().get(&demo.url("/api/state")).call().unwrap();
+    assert_eq!(state.status(), 200);
+    assert!(state
+        .body_mut()
+        .read_to_string()
+        .unwrap()
+        .contains("\"seq\""));
+    served += 1;
+    let mut page = agent().get(&demo.url("/")).call().unwrap();
+    assert_eq!(page.status(), 200);
+    assert!(page.body_mut().read_to_string().unwrap().contains("LAND"));
+    served += 1;
+    assert_eq!(served, 2);
+
+    // The idle ones were shed (503) or are still waiting: none was served, none is lost silently
+    // by this test.
+    let mut shed = 0;
+    let mut waiting = 0;
+    for mut s in idle {
+        s.set_nonblocking(true).unwrap();
+        let mut buf = [0u8; 512];
+        match s.read(&mut buf) {
+            Ok(n) if n > 0 => {
+                let text = String::from_utf8_lossy(&buf[..n]).into_owned();
+                assert_eq!(status_of(&text), 503, "{text}");
+                shed += 1;
+            }
+            Ok(_) => shed += 1,
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => waiting += 1,
+            Err(_) => shed += 1,
+        }
+    }
+    eprintln!("of the 500 idle connections: {shed} shed, {waiting} still waiting");
+    assert_eq!(shed + waiting, 500);
+}
+
+#[test]
+fn a_client_that_dribbles_its_headers_or_says_nothing_is_cut_off() {
+    let demo = Demo::start("127.0.0.1:0", &[]);
+    let addr = demo.base.trim_start_matches("http://").to_string();
+    let start = Instant::now();
+    let mut silent = TcpStream::connect(&addr).unwrap();
+    let mut slow = TcpStream::connect(&addr).unwrap();
+    slow.write_all(b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ")
+        .unwrap();
+    // One byte every 250 ms, for up to 15 s: slowloris, never idle long enough for a per-read
+    // timeout to fire.
+    let mut w = slow.try_clone().unwrap();
+    let dribbler = std::thread::spawn(move || {
+        let mut dribbled = 0;
+        for _ in 0..60 {
+            std::thread::sleep(Duration::from_millis(250));
+            if w.write_all(b"a").is_err() {
+                break;
+            }
+            dribbled += 1;
+        }
+        dribbled
+    });
+    let read_all = |s: &mut TcpStream| -> (String, Duration) {
+        s.set_read_timeout(Some(Duration::from_secs(12))).unwrap();
+        let mut got = Vec::new();
+        let mut buf = [0u8; 1024];
+        loop {
+            match s.read(&mut buf) {
+                Ok(0) => break,
+                Ok(n) => got.extend_from_slice(&buf[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::ConnectionReset => break,
+                Err(e) => panic!("not cut off within 12 s: {e}"),
+            }
+        }
+        (String::from_utf8_lossy(&got).into_owned(), start.elapsed())
+    };
+    let (answer, slow_after) = read_all(&mut slow);
+    let (quiet, silent_after) = read_all(&mut silent);
+    let dribbled = dribbler.join().unwrap();
+    eprintln!(
+        "slow client cut off after {slow_after:?} ({dribbled} bytes dribbled), silent one after {silent_after:?}"
+    );
+    let mut checked = 0;
+    assert_eq!(status_of(&answer), 408, "{answer}");
+    checked += 1;
+    assert!(
+        slow_after >= Duration::from_secs(4) && slow_after < Duration::from_secs(10),
+        "cut off at the 5 s header deadline, not before: {slow_after:?}"
+    );
+    checked += 1;
+    assert!(dribbled < 60, "the dribble was stopped: {dribbled} bytes");
+    checked += 1;
+    assert!(
+        quiet.is_empty() || status_of(&quiet) == 408,
+        "a silent client gets nothing or 408: {quiet}"
+    );
+    assert!(silent_after < Duration::from_secs(10), "{silent_after:?}");
+    checked += 1;
+    // Meanwhile, and after, the view serves.
+    assert_eq!(
+        agent()
+            .get(&demo.url("/api/state"))
+            .call()
+            .unwrap()
+            .status(),
+        200
+    );
+    checked += 1;
+    assert_eq!(checked, 5);
+}
+
+#[test]
+fn over_limit_and_malformed_requests_get_their_4xx_and_are_closed() {
+    let demo = Demo::start("127.0.0.1:0", &[]);
+    let addr = demo.base.trim_start_matches("http://").to_string();
+    let head = |lines: &str| format!("GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n{lines}\r\n");
+    let many: String = (0..65).map(|i| format!("X-N{i}: {i}\r\n")).collect();
+    let long = format!("X-Long: {}\r\n", "b".repeat(9 * 1024));
+    let body = format!(
+        "POST /api/land HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 2048\r\n\r\n{}",
+        "c".repeat(2048)
+    );
+    let cases: Vec<(&str, Vec<u8>, u16)> = vec![
+        ("65 headers", head(&many).into_bytes(), 431),
+        ("a 9 KiB header", head(&long).into_bytes(), 431),
+        ("a 2 KiB body to POST /api/land", body.into_bytes(), 413),
+        (
+            "a chunked body",
+            b"POST /api/land HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n"
+                .to_vec(),
+            411,
+        ),
+        (
+            "two Content-Lengths that differ",
+            b"POST /api/land HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 0\r\nContent-Length: 5\r\n\r\nhello"
+                .to_vec(),
+            400,
+        ),
+        (
+            "no HTTP version",
+            b"GET /api/state\r\nHost: 127.0.0.1\r\n\r\n".to_vec(),
+            400,
+        ),
+        (
+            "a space in the target",
+            b"GET /api/state x HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n".to_vec(),
+            400,
+        ),
+        (
+            "binary (a TLS hello)",
+            b"\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n".to_vec(),
+            400,
+        ),
+        (
+            "a header with no colon",
+            b"GET /api/state HTTP/1.1\r\nHost 127.0.0.1\r\n\r\n".to_vec(),
+            400,
+        ),
+        (
+            "a folded header",
+            b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-A: 1\r\n  2\r\n\r\n".to_vec(),
+            400,
+        ),
+        (
+            "two Hosts",
+            b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nHost: evil.example\r\n\r\n".to_vec(),
+            400,
+        ),
+        (
+            "HTTP/2's preface",
+            b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n".to_vec(),
+            505,
+        ),
+    ];
+    let mut checked = 0;
+    for (what, request, want) in &cases {
+        let (answer, closed) = exchange(&addr, request);
+        assert_eq!(status_of(&answer), *want, "{what}: {answer:.300}");
+        assert!(closed, "{what}: the connection is closed after the refusal");
+        checked += 1;
+    }
+    assert_eq!(checked, cases.len());
+
+    // Nothing refused reached the drone: the 413'd POST did not land it.
+    let state = get_json(&demo.url("/api/state"));
+    assert!(state["land"]["requested_t_ms"].is_null());
+    // A body within the limit passes the reader and meets the access rules (a foreign Origin).
+    let (answer, _) = exchange(
+        &addr,
+        b"POST /api/land HTTP/1.1\r\nHost: 127.0.0.1\r\nOrigin: http://evil.example\r\nContent-Length: 10\r\nConnection: close\r\n\r\n0123456789",
+    );
+    assert_eq!(status_of(&answer), 403, "{answer}");
+    // Two requests on one kept-alive connection, the second sent in the same write.
+    let (answer, closed) = exchange(
+        &addr,
+        b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\nGET /nowhere HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n",
+    );
+    assert_eq!(status_of(&answer), 200, "{answer:.200}");
+    assert!(
+        answer.contains("HTTP/1.1 404 Not Found\r\n"),
+        "the second answered too: {answer}"
+    );
+    assert!(closed);
+    checked += 3;
+    assert_eq!(checked, cases.len() + 3);
+}
+
+#[test]
+fn past_max_clients_a_request_gets_503_until_a_stream_ends() {
+    let demo = Demo::start("127.0.0.1:0", &[]);
+    let addr = demo.base.trim_start_matches("http://").to_string();
+    // 32 event streams (the default max_clients), each answered before the next is opened.
+    let mut streams = Vec::new();
+    for _ in 0..32 {
+        let mut s = TcpStream::connect(&addr).unwrap();
+        s.write_all(b"GET /events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+            .unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+        let mut buf = [0u8; 12];
+        s.read_exact(&mut buf).unwrap();
+        assert_eq!(&buf, b"HTTP/1.1 200");
+        streams.push(s);
+    }
+    let (answer, closed) = exchange(&addr, b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+    assert_eq!(status_of(&answer), 503, "{answer}");
+    assert!(answer.contains("too many clients"), "{answer}");
+    assert!(closed);
+    // One stream ends: its place is free once the server notices (its next write fails).
+    drop(streams.pop());
+    let t = Instant::now();
+    loop {
+        let (answer, _) = exchange(
+            &addr,
+            b"GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n",
+        );
+        if status_of(&answer) == 200 {
+            break;
+        }
+        assert_eq!(status_of(&answer), 503, "{answer}");
+        assert!(t.elapsed() < Duration::from_secs(20), "no place came free");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert_eq!(streams.len(), 31);
+}

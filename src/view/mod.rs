@@ -19,6 +19,7 @@
 //! A `POST` whose `Origin` is not the page's own is refused either way.
 
 mod camera;
+mod http;
 mod hub;
 mod json;
 mod observer;
@@ -52,7 +53,9 @@ pub struct ViewConfig {
     /// and none is needed on loopback.
     pub token: Option<String>,
     pub camera: CameraConfig,
-    /// Requests served at once (each stream counts while it runs); more get 503.
+    /// Requests served at once, each on a thread of its own (a stream counts while it runs);
+    /// more get 503. Connections still sending their request wait without a thread, under the
+    /// server's own limits (docs/view.md, "The server").
     pub max_clients: usize,
 }
 
@@ -190,8 +193,6 @@ impl View {
             (None, true) => None,
             (None, false) => Some(make_token()?),
         };
-        let server = tiny_http::Server::from_listener(listener, None)
-            .map_err(|e| ViewError::Start(e.to_string()))?;
         let start_err = |e: std::io::Error| ViewError::Start(e.to_string());
         let (cam, feed, jpeg_thread) = camera::start(cfg.camera).map_err(start_err)?;
         let (tx, rx) = mpsc::sync_channel::<Msg>(QUEUE);
@@ -212,7 +213,7 @@ impl View {
         );
         let http_thread = std::thread::Builder::new()
             .name("view-http".into())
-            .spawn(move || http.run(server))
+            .spawn(move || http.run(listener))
             .map_err(start_err)?;
         tracing::info!("view serving on {addr}");
         Ok(View {

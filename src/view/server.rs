@@ -1,19 +1,17 @@
-//! HTTP: tiny_http parses requests; every request is answered on a thread of its own, so a slow
-//! or stuck browser delays nobody but itself.
+//! What the view answers, and to whom. The bounded HTTP server (`http`) reads each request and
+//! runs it on a thread of its own, so a slow or stuck browser delays nobody but itself.
 //!
-//! The two streams (`/stream.mjpg`, `/events`) take the connection's writer and send a plain
-//! status line and headers themselves: tiny_http's own responses buffer their body in 8 KiB
-//! chunks and flush only at the end, which would hold server-sent events back indefinitely.
-//! They close the connection when done (`Connection: close`), so the body needs no framing.
+//! The two streams (`/stream.mjpg`, `/events`) write each part as it comes, each within the
+//! server's write deadline, and close the connection when done (`Connection: close`), so the
+//! body needs no framing.
 
 use std::io::Write;
-use std::net::{IpAddr, SocketAddr};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::net::{IpAddr, SocketAddr, TcpListener};
+use std::sync::atomic::Ordering;
 use std::sync::Arc;
 use std::time::Duration;
 
-use tiny_http::{Header, Method, Request, Response, Server};
-
+use super::http::{self, Conn, Method, Request};
 use super::hub::{Batch, Shared};
 use super::observer::Msg;
 
@@ -33,41 +31,23 @@ pub(crate) struct Http {
     pub shared: Arc<Shared>,
     pub access: Access,
     pub max_clients: usize,
-    active: Arc<AtomicUsize>,
 }
 
-/// Counts a running client thread; the count drops when the thread ends.
-struct Slot(Arc<AtomicUsize>);
-
-impl Drop for Slot {
-    fn drop(&mut self) {
-        self.0.fetch_sub(1, Ordering::SeqCst);
-    }
+/// A fixed answer that is not cached (a failed write means the client has gone: nothing to do).
+fn fixed(conn: &mut Conn, status: u16, content_type: &str, body: &str) {
+    let headers = [
+        ("Content-Type", content_type),
+        ("Cache-Control", "no-store"),
+    ];
+    let _ = conn.respond(status, &headers, body.as_bytes());
 }
 
-fn header(name: &str, value: &str) -> Header {
-    Header::from_bytes(name.as_bytes(), value.as_bytes()).expect("ASCII header")
+fn text(conn: &mut Conn, status: u16, body: &str) {
+    fixed(conn, status, "text/plain; charset=utf-8", body);
 }
 
-fn text(status: u16, body: &str) -> Response<std::io::Cursor<Vec<u8>>> {
-    Response::from_string(body)
-        .with_status_code(status)
-        .with_header(header("Content-Type", "text/plain; charset=utf-8"))
-        .with_header(header("Cache-Control", "no-store"))
-}
-
-fn json(status: u16, body: String) -> Response<std::io::Cursor<Vec<u8>>> {
-    Response::from_string(body)
-        .with_status_code(status)
-        .with_header(header("Content-Type", "application/json"))
-        .with_header(header("Cache-Control", "no-store"))
-}
-
-fn request_header<'a>(req: &'a Request, name: &'static str) -> Option<&'a str> {
-    req.headers()
-        .iter()
-        .find(|h| h.field.equiv(name))
-        .map(|h| h.value.as_str())
+fn json(conn: &mut Conn, status: u16, body: &str) {
+    fixed(conn, status, "application/json", body);
 }
 
 /// The path and its query parameters (`a=b&c`; values are not percent-decoded: the view's own
@@ -111,48 +91,21 @@ impl Http {
             shared,
             access,
             max_clients,
-            active: Arc::new(AtomicUsize::new(0)),
         }
     }
 
-    /// Accepts requests until the view stops.
-    pub fn run(self, server: Server) {
-        let me = Arc::new(self);
-        while !me.shared.stop.load(Ordering::SeqCst) {
-            let req = match server.recv_timeout(Duration::from_millis(200)) {
-                Ok(Some(r)) => r,
-                Ok(None) => continue,
-                Err(e) => {
-                    tracing::warn!("view: {e}");
-                    std::thread::sleep(Duration::from_millis(50));
-                    continue;
-                }
-            };
-            if me.active.fetch_add(1, Ordering::SeqCst) >= me.max_clients {
-                me.active.fetch_sub(1, Ordering::SeqCst);
-                let _ = req.respond(text(
-                    503,
-                    "too many clients of this view at once; close a tab and reload\n",
-                ));
-                continue;
-            }
-            let slot = Slot(me.active.clone());
-            let m = me.clone();
-            let spawned = std::thread::Builder::new()
-                .name("view-client".into())
-                .spawn(move || {
-                    let _slot = slot;
-                    m.handle(req);
-                });
-            if let Err(e) = spawned {
-                tracing::warn!("view: cannot start a client thread: {e}");
-            }
-        }
+    /// Serves requests until the view stops.
+    pub fn run(self, listener: TcpListener) {
+        let shared = self.shared.clone();
+        let max_clients = self.max_clients;
+        http::serve(listener, &shared.stop, max_clients, move |conn, req| {
+            self.handle(conn, req)
+        });
     }
 
     /// Refuses what the access rules refuse; `None` lets the request through.
     fn refuse(&self, req: &Request, params: &[(&str, &str)]) -> Option<(u16, &'static str)> {
-        let host = request_header(req, "Host").unwrap_or("");
+        let host = req.header("Host").unwrap_or("");
         if self.access.loopback && !host_is_literal(host) {
             return Some((
                 421,
@@ -161,9 +114,10 @@ impl Http {
         }
         if let Some(token) = &self.access.token {
             let given = param(params, "token")
-                .or_else(|| request_header(req, "X-Hopdrone-Token"))
+                .or_else(|| req.header("X-Hopdrone-Token"))
                 .or_else(|| {
-                    request_header(req, "Authorization").and_then(|a| a.strip_prefix("Bearer "))
+                    req.header("Authorization")
+                        .and_then(|a| a.strip_prefix("Bearer "))
                 });
             if !given.is_some_and(|g| same(g, token)) {
                 return Some((
@@ -172,14 +126,15 @@ impl Http {
                 ));
             }
         }
-        if *req.method() == Method::Post {
+        if req.method == Method::Post {
             // A page on another site may POST here from the pilot's browser; browsers say where
             // it came from. Scripts (no Origin) are let through on the token or loopback.
-            if let Some(origin) = request_header(req, "Origin") {
+            if let Some(origin) = req.header("Origin") {
                 if !same(origin, &format!("http://{host}")) {
                     return Some((403, "refused: this request came from another site\n"));
                 }
-            } else if request_header(req, "Sec-Fetch-Site")
+            } else if req
+                .header("Sec-Fetch-Site")
                 .is_some_and(|s| s != "same-origin" && s != "none")
             {
                 return Some((403, "refused: this request came from another site\n"));
@@ -188,34 +143,36 @@ impl Http {
         None
     }
 
-    fn handle(&self, req: Request) {
-        let url = req.url().to_string();
-        let (path, params) = split_url(&url);
-        if let Some((status, why)) = self.refuse(&req, &params) {
-            let _ = req.respond(text(status, why));
+    fn handle(&self, conn: &mut Conn, req: &Request) {
+        let (path, params) = split_url(&req.target);
+        if let Some((status, why)) = self.refuse(req, &params) {
+            text(conn, status, why);
             return;
         }
         let since = param(&params, "since").and_then(|s| s.parse::<u64>().ok());
         let after = param(&params, "after").and_then(|s| s.parse::<u64>().ok());
-        match (req.method(), path) {
+        match (req.method, path) {
             (Method::Get | Method::Head, "/") => {
                 self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                let _ = req.respond(
-                    Response::from_string(PAGE)
-                        .with_header(header("Content-Type", "text/html; charset=utf-8"))
-                        .with_header(header("Cache-Control", "no-store"))
-                        .with_header(header("X-Frame-Options", "DENY"))
-                        .with_header(header("Referrer-Policy", "no-referrer")),
+                let _ = conn.respond(
+                    200,
+                    &[
+                        ("Content-Type", "text/html; charset=utf-8"),
+                        ("Cache-Control", "no-store"),
+                        ("X-Frame-Options", "DENY"),
+                        ("Referrer-Policy", "no-referrer"),
+                    ],
+                    PAGE.as_bytes(),
                 );
             }
             (Method::Get, "/api/state") => {
                 // `?transcript=N`: at most the newest N entries (the page asks for none when it
                 // only refreshes the mission and the landing).
                 let entries = param(&params, "transcript").and_then(|s| s.parse().ok());
-                let _ = req.respond(json(200, self.shared.snapshot_json(entries)));
+                json(conn, 200, &self.shared.snapshot_json(entries));
             }
             (Method::Post, "/api/land") => {
-                let by = if request_header(&req, "Origin").is_some() {
+                let by = if req.header("Origin").is_some() {
                     "the browser"
                 } else {
                     "POST /api/land"
@@ -225,66 +182,74 @@ impl Http {
                 self.shared.land_requested.store(true, Ordering::SeqCst);
                 self.shared.land.store(true, Ordering::SeqCst);
                 tracing::warn!("view: landing requested by {by}");
-                let _ = req.respond(json(202, "{\"landing\":\"requested\"}".into()));
+                json(conn, 202, "{\"landing\":\"requested\"}");
             }
             (Method::Get, "/events") => {
                 self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                let resume = request_header(&req, "Last-Event-ID").and_then(|s| s.parse().ok());
-                self.events(req, resume.or(since));
+                let resume = req.header("Last-Event-ID").and_then(|s| s.parse().ok());
+                self.events(conn, resume.or(since));
             }
             (Method::Get, "/stream.mjpg") => {
                 self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                self.mjpeg(req);
+                self.mjpeg(conn);
             }
             (Method::Get, "/frame.jpg") => {
                 self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                self.frame(req, after.unwrap_or(0));
+                self.frame(conn, after.unwrap_or(0));
             }
             (_, "/" | "/api/state" | "/api/land" | "/events" | "/stream.mjpg" | "/frame.jpg") => {
-                let _ = req.respond(text(405, "method not allowed here\n"));
+                text(conn, 405, "method not allowed here\n");
             }
             _ => {
-                let _ = req.respond(text(
+                text(
+                    conn,
                     404,
                     "not found: the view serves /, /stream.mjpg, /frame.jpg, /events, /api/state and POST /api/land\n",
-                ));
+                );
             }
         }
     }
 
     /// The newest JPEG newer than `after` (waiting up to 2 s), or 204 when none came.
-    fn frame(&self, req: Request, after: u64) {
+    fn frame(&self, conn: &mut Conn, after: u64) {
         let camera = &self.shared.camera;
         camera.polled();
         match camera.wait_newer(after, Duration::from_secs(2)) {
             Some(j) => {
-                let resp = Response::from_data(j.bytes.clone())
-                    .with_header(header("Content-Type", "image/jpeg"))
-                    .with_header(header("Cache-Control", "no-store"))
-                    .with_header(header("X-Seq", &j.seq.to_string()))
-                    .with_header(header("X-Frame", &j.frame.to_string()))
-                    .with_header(header(
-                        "X-Source-Size",
-                        &format!("{}x{}", j.source_width, j.source_height),
-                    ));
-                if req.respond(resp).is_ok() {
+                let sent = conn.respond(
+                    200,
+                    &[
+                        ("Content-Type", "image/jpeg"),
+                        ("Cache-Control", "no-store"),
+                        ("X-Seq", &j.seq.to_string()),
+                        ("X-Frame", &j.frame.to_string()),
+                        (
+                            "X-Source-Size",
+                            &format!("{}x{}", j.source_width, j.source_height),
+                        ),
+                    ],
+                    &j.bytes,
+                );
+                if sent.is_ok() {
                     self.shared.jpegs_sent.fetch_add(1, Ordering::Relaxed);
                 }
             }
             None => {
-                let _ = req
-                    .respond(Response::empty(204).with_header(header("Cache-Control", "no-store")));
+                let _ = conn.respond(204, &[("Cache-Control", "no-store")], b"");
             }
         }
     }
 
-    fn mjpeg(&self, req: Request) {
+    fn mjpeg(&self, conn: &mut Conn) {
         let camera = self.shared.camera.clone();
         let _watching = camera.stream_guard();
-        let Some(mut w) = stream(req, "multipart/x-mixed-replace; boundary=hopdroneframe", "")
-        else {
+        if conn
+            .start_stream("multipart/x-mixed-replace; boundary=hopdroneframe", "")
+            .is_err()
+        {
             return;
-        };
+        }
+        let mut part = Vec::new();
         let mut last = 0;
         let mut sent_at = std::time::Instant::now();
         while !self.shared.stop.load(Ordering::SeqCst) {
@@ -299,17 +264,16 @@ impl Http {
                 None => continue,
             };
             last = j.seq;
-            let part = format!(
+            part.clear();
+            let _ = write!(
+                part,
                 "--hopdroneframe\r\nContent-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n\r\n",
                 j.bytes.len(),
                 j.frame
             );
-            let ok = w
-                .write_all(part.as_bytes())
-                .and_then(|_| w.write_all(&j.bytes))
-                .and_then(|_| w.write_all(b"\r\n"))
-                .and_then(|_| w.flush());
-            if ok.is_err() {
+            part.extend_from_slice(&j.bytes);
+            part.extend_from_slice(b"\r\n");
+            if conn.send(&part).is_err() {
                 return;
             }
             sent_at = std::time::Instant::now();
@@ -317,10 +281,13 @@ impl Http {
         }
     }
 
-    fn events(&self, req: Request, since: Option<u64>) {
-        let Some(mut w) = stream(req, "text/event-stream", "retry: 1000\n\n") else {
+    fn events(&self, conn: &mut Conn, since: Option<u64>) {
+        if conn
+            .start_stream("text/event-stream", "retry: 1000\n\n")
+            .is_err()
+        {
             return;
-        };
+        }
         let shared = &self.shared;
         // A cursor from the future (an id from before the server restarted) means "from now".
         let mut cursor = since.map_or(shared.seq(), |s| s.min(shared.seq()));
@@ -346,22 +313,11 @@ impl Http {
                 }
                 Batch::Idle => out.extend_from_slice(b": still here\n\n"),
             }
-            if w.write_all(&out).and_then(|_| w.flush()).is_err() {
+            if conn.send(&out).is_err() {
                 return;
             }
         }
     }
-}
-
-/// Takes the connection for a stream: writes the status line and headers (the body runs until
-/// the connection closes) and `first`; `None` when the client has already gone.
-fn stream(req: Request, content_type: &str, first: &str) -> Option<Box<dyn Write + Send>> {
-    let mut w = req.into_writer();
-    let head = format!(
-        "HTTP/1.1 200 OK\r\nContent-Type: {content_type}\r\nCache-Control: no-store\r\nConnection: close\r\nX-Accel-Buffering: no\r\n\r\n{first}"
-    );
-    w.write_all(head.as_bytes()).and_then(|_| w.flush()).ok()?;
-    Some(w)
 }
 
 /// Where the page is, for people: an unspecified bind address means "any of this machine's".
