@@ -409,6 +409,9 @@ struct Back {
     tx: mpsc::Sender<Kept>,
     /// One byte here wakes the loop from `poll`.
     wake: UnixStream,
+    /// The other end, held so that a late hand-back after the loop has ended never writes to a
+    /// socket without a reader (EPIPE, and SIGPIPE where its default action is restored).
+    _reader: UnixStream,
 }
 
 impl Back {
@@ -510,6 +513,13 @@ impl Waiting {
             Err(e) if would_block(&e) => return Next::Wait,
             Err(_) => return Next::Close,
         };
+        // Grown by doubling, but never past BUF_MAX (a plain `extend` would double to 16 KiB).
+        let need = self.buf.len() + n;
+        if need > self.buf.capacity() {
+            let target = (self.buf.capacity() * 2).max(need).clamp(512, BUF_MAX);
+            self.buf
+                .reserve_exact(target.saturating_sub(self.buf.len()));
+        }
         self.buf.extend_from_slice(&scratch[..n]);
         self.trim_start();
         if self.buf.is_empty() {
@@ -594,7 +604,12 @@ where
         wake_rx.set_nonblocking(true)?;
         wake_tx.set_nonblocking(true)?;
         let (tx, rx) = mpsc::channel();
-        Ok((wake_rx, Arc::new(Back { tx, wake: wake_tx }), rx))
+        let back = Back {
+            tx,
+            wake: wake_tx,
+            _reader: wake_rx.try_clone()?,
+        };
+        Ok((wake_rx, Arc::new(back), rx))
     };
     let (wake_rx, back, returned) = match setup() {
         Ok(s) => s,

@@ -143,7 +143,7 @@ pub struct ViewStats {
 }
 
 /// A running view. Dropping it stops the server (streams end; a client stuck in a write keeps
-/// only its own thread).
+/// only its own thread, for at most the server's 10 s write deadline).
 pub struct View {
     shared: Arc<Shared>,
     addr: SocketAddr,
