@@ -766,6 +766,7 @@ fn make_room(waiting: &mut Vec<Waiting>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     fn parse(bytes: &[u8]) -> Parsed {
         examine(bytes, &mut Scan::default())
@@ -945,5 +946,75 @@ mod tests {
         assert_eq!(r.unwrap_err().kind(), io::ErrorKind::TimedOut);
         assert!(took < Duration::from_secs(3), "{took:?}");
         drop(client);
+    }
+
+    /// What `examine` says of `bytes`, fed at once or in two reads cut at `cut`.
+    fn verdict(bytes: &[u8], cut: Option<usize>) -> String {
+        let mut scan = Scan::default();
+        if let Some(cut) = cut.filter(|c| *c < bytes.len()) {
+            match examine(&bytes[..cut], &mut scan) {
+                Parsed::More { .. } => {}
+                done => return format!("{done:?}"),
+            }
+        }
+        format!("{:?}", examine(bytes, &mut scan))
+    }
+
+    /// Pieces of requests, valid and not, and any byte.
+    fn piece() -> impl Strategy<Value = Vec<u8>> {
+        prop_oneof![
+            Just(b"GET /api/state HTTP/1.1".to_vec()),
+            Just(b"POST / HTTP/1.0".to_vec()),
+            Just(b"\r\n".to_vec()),
+            Just(b"\n".to_vec()),
+            Just(b"Host: 127.0.0.1".to_vec()),
+            Just(b"Content-Length: ".to_vec()),
+            Just(b"Transfer-Encoding: chunked".to_vec()),
+            Just(b"Expect: 100-continue".to_vec()),
+            Just(b": ".to_vec()),
+            Just(b" ".to_vec()),
+            "[0-9]{1,22}".prop_map(String::into_bytes),
+            "[A-Za-z-]{1,12}".prop_map(String::into_bytes),
+            any::<u8>().prop_map(|b| vec![b]),
+            proptest::collection::vec(any::<u8>(), 0..600),
+        ]
+    }
+
+    /// Anything a client sends gets a verdict, never a panic, and the same verdict however the
+    /// network cuts it; a request taken is within the limits. Counts each kind of verdict so
+    /// that it cannot pass on one kind alone.
+    #[test]
+    fn any_bytes_get_one_verdict_however_they_arrive() {
+        let request = (
+            prop_oneof![Just(&b""[..]), Just(&b"GET / HTTP/1.1\r\n"[..])],
+            proptest::collection::vec(piece(), 0..120),
+            prop_oneof![Just(&b""[..]), Just(&b"\r\n\r\n"[..])],
+            0usize..12_000,
+        );
+        let kinds = std::cell::RefCell::new([0usize; 3]);
+        let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(2000));
+        runner
+            .run(&request, |(start, pieces, end, cut)| {
+                let bytes = [start, &pieces.concat(), end].concat();
+                let whole = verdict(&bytes, None);
+                prop_assert_eq!(&whole, &verdict(&bytes, Some(cut)));
+                let kind = match examine(&bytes, &mut Scan::default()) {
+                    Parsed::More { .. } => 0,
+                    Parsed::Done(req, len) => {
+                        prop_assert!(len <= bytes.len() && len <= BUF_MAX);
+                        prop_assert!(req.headers.len() <= HEADERS_MAX);
+                        1
+                    }
+                    Parsed::Refused(_) => 2,
+                };
+                kinds.borrow_mut()[kind] += 1;
+                Ok(())
+            })
+            .unwrap();
+        let kinds = kinds.into_inner();
+        assert!(
+            kinds.iter().all(|k| *k >= 20),
+            "more, taken, refused: {kinds:?}"
+        );
     }
 }
