@@ -434,6 +434,38 @@ fn land_from_the_browser_lands_the_simulated_drone_mid_mission() {
     assert_eq!(demo.interrupt(), 1, "a cancelled mission is a failure");
 }
 
+/// The case: the page's LAND, then Ctrl-C while that landing runs. The landing is the
+/// page's, so the flight's exit code stays 1 (a signal's 130 would say Ctrl-C ended it).
+#[test]
+fn land_from_the_browser_then_ctrl_c_during_the_landing_keeps_exit_1() {
+    let demo = Demo::start("127.0.0.1:0", &["--time-scale", "2"]);
+    let url = demo.url("/events");
+    // Opening the event stream starts the mission; its events are not needed here.
+    std::thread::spawn(move || {
+        if let Ok(mut r) = agent().get(&url).call() {
+            let _ = std::io::copy(&mut r.body_mut().as_reader(), &mut std::io::sink());
+        }
+    });
+    demo.wait_for_line("             <- takeoff: ok", Duration::from_secs(60));
+    let landed = agent()
+        .post(&demo.url("/api/land"))
+        .header("Origin", &demo.base)
+        .send_empty()
+        .unwrap();
+    assert_eq!(landed.status(), 202);
+    // SAFETY: kill(2) on our own child's pid with a valid signal number.
+    unsafe {
+        libc::kill(demo.child.id() as i32, libc::SIGINT);
+    }
+    let verdict = demo.wait_for_line("mission NOT completed", Duration::from_secs(30));
+    assert!(verdict.contains("landed true"), "{verdict}");
+    let printed = demo.printed();
+    let landings = printed.iter().filter(|l| l.starts_with("LANDING:")).count();
+    assert_eq!(landings, 1, "one landing: {printed:#?}");
+    // The page keeps showing the flight; the second Ctrl-C quits with the flight's code.
+    assert_eq!(demo.interrupt(), 1, "the page landed it: {printed:#?}");
+}
+
 #[test]
 fn off_loopback_every_request_needs_the_printed_token() {
     // Bound to every interface so that a token is needed; connected to through 127.0.0.1 only.

@@ -180,6 +180,9 @@ impl Http {
                 // Said first, so that the transcript shows the request before the landing.
                 let _ = self.shared.tx.try_send(Msg::LandRequested(by.into()));
                 self.shared.land_requested.store(true, Ordering::SeqCst);
+                // The landing's cause, unless a signal came first: a Ctrl-C that follows keeps
+                // the flight's exit code 1, not 130.
+                crate::pilot::flight::note_landing_requested();
                 self.shared.land.store(true, Ordering::SeqCst);
                 tracing::warn!("view: landing requested by {by}");
                 json(conn, 202, "{\"landing\":\"requested\"}");
