@@ -1,5 +1,6 @@
 //! Experiments that reproduce and beat the paper's figures, written as CSV plus plots.
 
+pub mod envelope;
 pub mod photos;
 pub mod plot;
 pub mod pose;

@@ -11,6 +11,7 @@ use hopdrone::hopfield::PatternSet;
 use indicatif::{ProgressBar, ProgressStyle};
 
 pub mod capacity;
+pub mod envelope;
 pub mod false_accept;
 pub mod noise;
 pub mod photos;
@@ -27,10 +28,12 @@ pub enum Command {
     FalseAccept(false_accept::Args),
     /// Recall radius and cost over neurons, patterns and iterations.
     Capacity(capacity::Args),
-    /// The detector on the real photographs of testdata/realphotos, scored against their truth.
+    /// The detector on real photographs (testdata/realphotos, realphotos2), scored against their truth.
     Photos(photos::Args),
     /// Pose accuracy against distance and viewing angle on rendered Tello frames.
     Pose(pose::Args),
+    /// Recall against motion blur, defocus, card brightness and size, one at a time.
+    Envelope(envelope::Args),
 }
 
 pub fn run(command: Command) -> anyhow::Result<ExitCode> {
@@ -41,6 +44,7 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
         Command::Capacity(a) => capacity::run(a),
         Command::Photos(a) => photos::run(a),
         Command::Pose(a) => pose::run(a),
+        Command::Envelope(a) => envelope::run(a),
     }
 }
 
