@@ -11,7 +11,9 @@
 //! - A read *finds* a truth marker when its corners lie on the marker's (mean corner distance
 //!   under a quarter of the side, for the best of the eight corner orderings) and its bits are
 //!   the marker's printed bits in one of the four rotations.
-//! - A read on a truth marker with other bits is a *misread*: a false positive.
+//! - A read on a truth marker with other bits (in every rotation) is a *wrong read*, counted
+//!   apart from misses and from false positives: a wrong code is worse than a miss. A second
+//!   read of a found marker with its bits is a *duplicate*.
 //! - A read on no truth marker is a false positive unless its bits (in some rotation) are a
 //!   valid code of the photo's family (a real marker the references missed).
 //! - Corner error: per corner, after the best of the eight orderings (the references' winding
@@ -91,8 +93,12 @@ pub struct PhotoScore {
     /// Truth markers under [`SMALL_PX_PER_CELL`] and found among them.
     pub small: usize,
     pub small_found: usize,
-    /// Reads that are wrong (misreads and reads of no valid code).
+    /// Reads on a truth marker with other bits than its own (in every rotation).
+    pub wrong_reads: usize,
+    /// Reads on no truth marker whose bits are no valid code of the family.
     pub false_positives: usize,
+    /// Further reads of a found marker, with its bits.
+    pub duplicates: usize,
     /// Reads of a valid code where the truth has no marker (real markers both references missed).
     pub unlisted_valid: usize,
     /// Per-corner errors of the found markers, pixels.
@@ -114,7 +120,9 @@ impl PhotoScore {
         self.large_found += o.large_found;
         self.small += o.small;
         self.small_found += o.small_found;
+        self.wrong_reads += o.wrong_reads;
         self.false_positives += o.false_positives;
+        self.duplicates += o.duplicates;
         self.unlisted_valid += o.unlisted_valid;
         self.corner_errors.extend_from_slice(&o.corner_errors);
     }
@@ -154,6 +162,12 @@ struct JsonMarker {
     cols: usize,
     corners: [[f32; 2]; 4],
     side_px: f32,
+}
+
+/// True for AprilTag's own families (`tag36h11`, `tag16h5`, …), whose truth corners are
+/// AprilTag 3's: the photos where the corner error is held to AprilTag 3's corners.
+pub fn apriltag_family(family: &str) -> bool {
+    family.starts_with("tag")
 }
 
 /// Families whose truth corners come from OpenCV (pixel centres at integers).
@@ -288,14 +302,20 @@ impl PhotoSet {
             if used[i] {
                 continue;
             }
-            let on_truth = photo
+            let on = photo
                 .markers
                 .iter()
-                .any(|t| corner_match(&r.corners, &t.corners).0 < 0.25 * t.side_px);
-            if on_truth || !self.is_valid_code(&photo.family, &r.bits) {
-                s.false_positives += 1;
-            } else {
-                s.unlisted_valid += 1;
+                .filter(|t| corner_match(&r.corners, &t.corners).0 < 0.25 * t.side_px)
+                .min_by(|a, b| {
+                    corner_match(&r.corners, &a.corners)
+                        .0
+                        .total_cmp(&corner_match(&r.corners, &b.corners).0)
+                });
+            match on {
+                Some(t) if rotations(&t.bits).contains(&r.bits) => s.duplicates += 1,
+                Some(_) => s.wrong_reads += 1,
+                None if self.is_valid_code(&photo.family, &r.bits) => s.unlisted_valid += 1,
+                None => s.false_positives += 1,
             }
         }
         s
@@ -334,6 +354,71 @@ mod tests {
         assert_eq!(corner_match(&a, &c).0, 0.0);
         let d = a.map(|p| p + Vec2::new(0.3, 0.4));
         assert!((corner_match(&a, &d).0 - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn score_counts_wrong_reads_duplicates_and_false_positives_apart() {
+        let size = GridSize::new(4, 4).expect("4x4");
+        let bits = BitGrid::parse(size, "1000010000100001").expect("bits");
+        let corners = [0.0f32, 1.0, 2.0, 3.0].map(|i| {
+            let (s, c) = (i * std::f32::consts::FRAC_PI_2).sin_cos();
+            Vec2::new(100.0 + 30.0 * c, 100.0 + 30.0 * s)
+        });
+        let valid = BitGrid::parse(size, "1100110000000000").expect("bits");
+        let photo = Photo {
+            path: "p.png".into(),
+            grid: size,
+            family: "tag16h5".into(),
+            markers: vec![TruthMarker {
+                id: 1,
+                bits: bits.clone(),
+                corners,
+                side_px: 42.4,
+            }],
+        };
+        let set = PhotoSet {
+            dir: PathBuf::new(),
+            photos: vec![photo.clone()],
+            codes: [(
+                "tag16h5".to_string(),
+                [&bits, &valid]
+                    .iter()
+                    .flat_map(|g| rotations(g).map(|r| r.to_bit_string()))
+                    .collect(),
+            )]
+            .into_iter()
+            .collect(),
+        };
+        let read = |c: [Vec2; 4], b: &BitGrid| Read {
+            corners: c,
+            bits: b.clone(),
+        };
+        let away = corners.map(|c| c + Vec2::new(200.0, 0.0));
+        let mut other = bits.clone();
+        other.set(0, 1, true);
+        let s = set.score(
+            &photo,
+            &[
+                read(corners, &bits.rotated(1)),
+                read(corners, &bits),
+                read(corners, &other),
+                read(away, &valid),
+                read(away, &other),
+            ],
+        );
+        assert_eq!(s.found(), 1);
+        assert_eq!(
+            (
+                s.duplicates,
+                s.wrong_reads,
+                s.unlisted_valid,
+                s.false_positives
+            ),
+            (1, 1, 1, 1)
+        );
+        // A wrong read alone leaves the marker missed.
+        let s = set.score(&photo, &[read(corners, &other)]);
+        assert_eq!((s.found(), s.wrong_reads, s.missed.len()), (0, 1, 1));
     }
 
     #[test]

@@ -5,11 +5,12 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use hopdrone::detect::{Detector, DetectorConfig};
-use hopdrone::experiment::photos::{corner_match, PhotoScore, PhotoSet, Read};
+use hopdrone::experiment::photos::{apriltag_family, corner_match, PhotoScore, PhotoSet, Read};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Folder with truth.json, groups.txt and the photos.
+    /// Folder with truth.json, groups.txt and the photos (testdata/realphotos or
+    /// testdata/realphotos2).
     #[arg(default_value = "testdata/realphotos")]
     dir: PathBuf,
     /// Detector settings (TOML); the grid of each photo comes from groups.txt.
@@ -44,11 +45,12 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         base.validate()?;
     }
     let mut total = PhotoScore::default();
+    let mut apriltag = PhotoScore::default();
     let mut total_ms = 0.0;
     let mut stages = hopdrone::detect::StageTimes::default();
     println!(
-        "{:<42} {:>9} {:>5} {:>5} {:>4} {:>7} {:>8}",
-        "photo", "px/cell", "truth", "found", "fp", "med err", "ms"
+        "{:<42} {:>9} {:>5} {:>5} {:>5} {:>4} {:>7} {:>8}",
+        "photo", "px/cell", "truth", "found", "wrong", "fp", "med err", "ms"
     );
     for photo in &set.photos {
         let path = set.path_of(photo);
@@ -96,11 +98,12 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             format!("{lo:.1}-{hi:.1}")
         };
         println!(
-            "{:<42} {:>9} {:>5} {:>5} {:>4} {:>7} {:>8.2}",
+            "{:<42} {:>9} {:>5} {:>5} {:>5} {:>4} {:>7} {:>8.2}",
             photo.path,
             ppc,
             s.truth(),
             s.found(),
+            s.wrong_reads,
             s.false_positives,
             s.median_corner_error()
                 .map_or("-".to_string(), |e| format!("{e:.3}")),
@@ -173,11 +176,15 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             }
         }
         total.add(&s);
+        if apriltag_family(&photo.family) {
+            apriltag.add(&s);
+        }
     }
     let rate = |a: usize, b: usize| if b == 0 { 0.0 } else { a as f64 / b as f64 };
     println!(
         "total: {}/{} found ({:.3}); >= 2 px/cell {}/{} ({:.3}); < 2 px/cell {}/{} ({:.3}); \
-         false positives {}; unlisted valid {}; median corner error {}; {:.1} ms",
+         wrong reads {}; false positives {}; unlisted valid {}; median corner error {} \
+         (AprilTag families: {}); {:.1} ms",
         total.found(),
         total.truth(),
         rate(total.found(), total.truth()),
@@ -187,9 +194,13 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         total.small_found,
         total.small,
         rate(total.small_found, total.small),
+        total.wrong_reads,
         total.false_positives,
         total.unlisted_valid,
         total
+            .median_corner_error()
+            .map_or("-".to_string(), |e| format!("{e:.3} px")),
+        apriltag
             .median_corner_error()
             .map_or("-".to_string(), |e| format!("{e:.3} px")),
         total_ms
