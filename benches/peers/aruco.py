@@ -11,6 +11,12 @@ in memory (grey, loading excluded): one warm-up call and --reps timed calls, med
 of the process (time.process_time, as `detect` measures) and wall time.
 
 python aruco.py --manifest DIR/frames.json [--reps N] [--paired "CMD" --rust-out FILE]
+python aruco.py --codes FILE
+
+--codes writes DICT_6X6_250's codes in id order as a JSON list of bit strings (row-major data
+cells from the printed top-left, 1 = white), read off OpenCV's own drawing of each marker
+(generateImageMarker at one pixel per cell): the envelope's ArUco renders (`prepare
+--aruco-codes`).
 
 --paired runs CMD (`detect --serve ...`, see src/bin/detect.rs) beside it and, after OpenCV's
 turn on each frame of the manifest, has it run the Rust peers on the same frame, whose records
@@ -56,7 +62,20 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--paired", metavar="CMD")
     ap.add_argument("--rust-out", metavar="FILE")
+    ap.add_argument("--codes", metavar="FILE")
     args = ap.parse_args()
+    if args.codes:
+        d = cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_6X6_250)
+        codes = []
+        for i in range(250):
+            img = cv2.aruco.generateImageMarker(d, i, 8)
+            cells = img[1:7, 1:7] > 127
+            if img[0].any() or img[7].any() or img[:, 0].any() or img[:, 7].any():
+                sys.exit(f"aruco.py: DICT_6X6_250 id {i} has no black border")
+            codes.append("".join("1" if c else "0" for c in cells.ravel()))
+        with open(args.codes, "w") as f:
+            json.dump(codes, f)
+        return
     if (args.paired is None) != (args.rust_out is None):
         sys.exit("aruco.py: --paired and --rust-out go together")
     with open(args.manifest) as f:

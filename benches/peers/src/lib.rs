@@ -26,7 +26,8 @@ pub struct Marker {
 /// One grey frame and what it holds.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Frame {
-    /// `render-10x10`, `render-tag36h11` or `photos`.
+    /// `render-10x10`, `render-tag36h11`, `clutter-10x10`, `envelope-tag36h11`,
+    /// `envelope-aruco6x6` or `photos`.
     pub set: String,
     /// Grey PNG, relative to the manifest's folder.
     pub file: String,
@@ -39,6 +40,12 @@ pub struct Frame {
     pub cols: usize,
     /// Every marker a detector should find (for photos: what AprilTag 3 or OpenCV found).
     pub markers: Vec<Marker>,
+    /// Envelope frames: the swept condition (`hopdrone::experiment::envelope::Condition`'s
+    /// name) and its value; the other conditions are at their nominal values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -122,6 +129,19 @@ pub fn median(v: &mut [f64]) -> f64 {
     } else {
         (v[n / 2 - 1] + v[n / 2]) / 2.0
     }
+}
+
+/// The `q` quantile (0–1) of `v`, linear between the sorted values (NaN when empty): 0.5 is
+/// [`median`], 0.9 the 90th percentile.
+pub fn quantile(v: &mut [f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let at = q.clamp(0.0, 1.0) * (v.len() - 1) as f64;
+    let (i, t) = (at.floor() as usize, at.fract());
+    let j = (i + 1).min(v.len() - 1);
+    v[i] * (1.0 - t) + v[j] * t
 }
 
 /// tag36h11's codes in id order, as bit strings (row-major data cells, `1` = white), from

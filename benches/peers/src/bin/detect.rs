@@ -298,7 +298,10 @@ fn main() {
         for line in std::io::stdin().lock().lines() {
             let name = line.unwrap_or_else(|e| panic!("detect --serve: stdin: {e}"));
             let Some(f) = m.frames.iter().find(|f| f.file == name.trim()) else {
-                eprintln!("detect --serve: no frame {name:?} in {}", manifest.display());
+                eprintln!(
+                    "detect --serve: no frame {name:?} in {}",
+                    manifest.display()
+                );
                 std::process::exit(2)
             };
             run_frame(&mut peers, f);

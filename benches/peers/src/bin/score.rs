@@ -13,12 +13,19 @@
 //! hopdrone's times on exactly the frames that peer ran: the ratio of medians (the renders'
 //! target) and of totals (the photos' target).
 //!
-//! `score --manifest FILE [--per-photo] RECORDS.jsonl…` (`--per-photo`: a table per photo too).
+//! Envelope frames (`prepare`'s `envelope.json`) also get one table per condition: recall of each
+//! peer at each value, per family, with wrong reads and false positives where there are any;
+//! `--envelope-csv FILE` writes the same counts in `hopdrone experiment envelope`'s CSV columns
+//! (reader = `peer family`), which `hopdrone experiment envelope --overlay FILE` draws beside
+//! hopdrone's own curve.
+//!
+//! `score --manifest FILE [--per-photo] [--envelope-csv FILE] RECORDS.jsonl…` (`--per-photo`: a
+//! table per photo too).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
-use hopdrone_peers::{median, Args, Found, Frame, Manifest, Marker, Record};
+use hopdrone_peers::{median, quantile, Args, Found, Frame, Manifest, Marker, Record};
 
 fn rotate(bits: &str, rows: usize, cols: usize) -> (String, usize, usize) {
     let b: Vec<char> = bits.chars().collect();
@@ -114,7 +121,7 @@ struct Tally {
 fn score_frame(t: &mut Tally, codes: &Codes, frame: &Frame, rec: &Record) {
     let truth: &[Marker] = &frame.markers;
     let mut used = vec![false; rec.found.len()];
-    let rendered = frame.set != "photos";
+    let rendered = !frame.set.starts_with("photos");
     for m in truth {
         let (cx, cy) = centre(&m.corners);
         let tol = (0.3 * m.side_px).max(3.0);
@@ -160,11 +167,16 @@ fn main() {
     let mut manifest = PathBuf::from("target/peers-frames/frames.json");
     let mut inputs = Vec::new();
     let mut per_photo = false;
-    let mut args = Args::new("score", "[--manifest FILE] [--per-photo] RECORDS.jsonl...");
+    let mut envelope_csv: Option<PathBuf> = None;
+    let mut args = Args::new(
+        "score",
+        "[--manifest FILE] [--per-photo] [--envelope-csv FILE] RECORDS.jsonl...",
+    );
     while let Some(a) = args.next() {
         match a.as_str() {
             "--manifest" => manifest = args.value("--manifest").into(),
             "--per-photo" => per_photo = true,
+            "--envelope-csv" => envelope_csv = Some(args.value("--envelope-csv").into()),
             other if other.starts_with("--") => args.unknown(other),
             _ => inputs.push(PathBuf::from(a)),
         }
@@ -213,6 +225,9 @@ fn main() {
         "locus",
     ];
     let mut photo_cells: HashMap<(String, String), String> = HashMap::new();
+    // (condition, set, peer rank, peer) → value → tally, for the envelope's frames.
+    let mut envelope: BTreeMap<(String, String, usize, String), Vec<(f64, Tally)>> =
+        BTreeMap::new();
     for r in &records {
         let Some(frame) = frames.get(r.file.as_str()) else {
             eprintln!("score: {} is not in the manifest (stale records?)", r.file);
@@ -226,6 +241,19 @@ fn main() {
             .entry((r.set.clone(), rank, r.peer.clone()))
             .or_default();
         score_frame(t, &codes, frame, r);
+        if let (Some(c), Some(v)) = (&frame.condition, frame.value) {
+            let points = envelope
+                .entry((c.clone(), r.set.clone(), rank, r.peer.clone()))
+                .or_default();
+            let i = match points.iter().position(|(x, _)| *x == v) {
+                Some(i) => i,
+                None => {
+                    points.push((v, Tally::default()));
+                    points.len() - 1
+                }
+            };
+            score_frame(&mut points[i].1, &codes, frame, r);
+        }
         if frame.set == "photos" {
             let mut one = Tally::default();
             score_frame(&mut one, &codes, frame, r);
@@ -247,6 +275,9 @@ fn main() {
     let sets = [
         ("render-10x10", "rendered Tello frames, one 10×10 hopdrone marker (OpenCV given a dictionary of these codes)"),
         ("render-tag36h11", "rendered Tello frames, one tag36h11 tag (hopdrone reads it as a 6×6 grid)"),
+        ("clutter-10x10", "cluttered, noisy, blurred Tello frames, 2–4 10×10 hopdrone markers each, varied light (OpenCV given a dictionary of these codes)"),
+        ("envelope-tag36h11", "the envelope's frames, one tag36h11 tag each (all conditions together; per condition below)"),
+        ("envelope-aruco6x6", "the envelope's frames, one ArUco DICT_6X6_250 marker each (all conditions together; per condition below)"),
         ("photos", "real photos (each peer on the families it reads)"),
     ];
     for (set, title) in sets {
@@ -258,11 +289,13 @@ fn main() {
             continue;
         }
         println!("\n**{set}**: {title}\n");
-        println!("| peer | frames | markers | read | recall | FP | extra, valid code | corner error median px | median ms/frame | total ms | hopdrone ÷ peer, median | hopdrone ÷ peer, total |");
-        println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+        println!("| peer | frames | markers | read | recall | wrong | FP | extra, valid code | corner error median px | median ms/frame | p90 ms/frame | p90 ÷ median | total ms | hopdrone ÷ peer, median | hopdrone ÷ peer, p90 | hopdrone ÷ peer, total |");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for ((_, _, peer), t) in rows {
             let med = median(&mut t.ms);
+            let p90 = quantile(&mut t.ms, 0.9);
             let hmed = median(&mut t.hop_ms);
+            let hp90 = quantile(&mut t.hop_ms, 0.9);
             let ratio = |a: f64, b: f64| {
                 if peer == "hopdrone" {
                     "–".to_string()
@@ -271,24 +304,31 @@ fn main() {
                 }
             };
             println!(
-                "| {peer} | {} | {} | {} | {:.3} | {} | {} | {:.2} | {:.2} | {:.0} | {} | {} |",
+                "| {peer} | {} | {} | {} | {:.3} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.0} | {} | {} | {} |",
                 t.frames,
                 t.markers,
                 t.read,
                 t.read as f64 / t.markers.max(1) as f64,
-                t.wrong + t.fp_extra,
-                if set == "photos" {
+                t.wrong,
+                t.fp_extra,
+                if set.starts_with("photos") {
                     t.valid_extra.to_string()
                 } else {
                     "–".into()
                 },
                 median(&mut t.corner_err),
                 med,
+                p90,
+                p90 / med,
                 t.total_ms,
                 ratio(hmed, med),
+                ratio(hp90, p90),
                 ratio(t.hop_total_ms, t.total_ms),
             );
         }
+    }
+    if !envelope.is_empty() {
+        print_envelope(&envelope, envelope_csv.as_deref());
     }
     if per_photo {
         let peers: Vec<&str> = order
@@ -317,5 +357,89 @@ fn main() {
                 cells.join(" | ")
             );
         }
+    }
+}
+
+/// The envelope's tables, one per condition: a column per (family, peer), a row per value; and
+/// the same counts as CSV in `hopdrone experiment envelope`'s columns.
+fn print_envelope(
+    envelope: &BTreeMap<(String, String, usize, String), Vec<(f64, Tally)>>,
+    csv: Option<&std::path::Path>,
+) {
+    use hopdrone::experiment::envelope::{Condition, CSV_HEADER};
+    let mut text = format!("{CSV_HEADER}\n");
+    for c in Condition::ALL {
+        let cols: Vec<(&(String, String, usize, String), &Vec<(f64, Tally)>)> = envelope
+            .iter()
+            .filter(|((cond, _, _, _), _)| cond == c.name())
+            .collect();
+        if cols.is_empty() {
+            continue;
+        }
+        let family = |set: &str| set.trim_start_matches("envelope-").to_string();
+        let mut values: Vec<f64> = cols
+            .iter()
+            .flat_map(|(_, v)| v.iter().map(|(x, _)| *x))
+            .collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        let frames = cols[0].1.first().map_or(0, |(_, t)| t.frames);
+        println!(
+            "\n**Envelope: {}** ({}; {frames} frames per value and family; recall, then wrong reads (w) and false positives (fp) where any)\n",
+            c.name(),
+            c.label()
+        );
+        let head: Vec<String> = cols
+            .iter()
+            .map(|((_, set, _, peer), _)| format!("{peer} {}", family(set)))
+            .collect();
+        println!("| {} | {} |", c.name(), head.join(" | "));
+        println!("|---|{}", "---|".repeat(cols.len()));
+        for v in &values {
+            let cells: Vec<String> = cols
+                .iter()
+                .map(|(_, pts)| match pts.iter().find(|(x, _)| x == v) {
+                    None => "–".into(),
+                    Some((_, t)) => {
+                        let mut cell = format!("{:.2}", t.read as f64 / t.markers.max(1) as f64);
+                        if t.wrong > 0 {
+                            cell += &format!(", {} w", t.wrong);
+                        }
+                        if t.fp_extra > 0 {
+                            cell += &format!(", {} fp", t.fp_extra);
+                        }
+                        cell
+                    }
+                })
+                .collect();
+            println!("| {v} | {} |", cells.join(" | "));
+        }
+        for ((_, set, _, peer), pts) in cols {
+            for (v, t) in pts.iter() {
+                let mut errs = t.corner_err.clone();
+                let med = median(&mut errs);
+                text += &format!(
+                    "{peer} {},{},{v},{},{},{},{},{},,{:.4},,{}\n",
+                    family(set),
+                    c.name(),
+                    t.markers,
+                    t.read,
+                    t.wrong,
+                    t.markers - t.read - t.wrong.min(t.markers - t.read),
+                    t.fp_extra,
+                    t.read as f64 / t.markers.max(1) as f64,
+                    if med.is_finite() {
+                        format!("{med:.4}")
+                    } else {
+                        String::new()
+                    },
+                );
+            }
+        }
+    }
+    if let Some(path) = csv {
+        std::fs::write(path, text)
+            .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+        eprintln!("score: wrote {}", path.display());
     }
 }
