@@ -755,8 +755,8 @@ fn a_failed_send_of_the_safety_stop_does_not_stop_the_landing() {
     });
     assert_eq!(report.outcome, Outcome::Cancelled);
     assert_eq!(landings, ["cancelled"]);
-    // The stop never left; the land did, and the drone is down.
-    assert_eq!(m, ["takeoff", "land"]);
+    // The stop's first send failed; it was tried again before any land, and the drone is down.
+    assert_eq!(m, ["takeoff", "stop", "land"]);
     assert!(rig
         .sim
         .record()

@@ -4,7 +4,8 @@
 //! neither its reply nor telemetry has come for `land_retry_pause` (half a second), after a
 //! refusal, and when fresh telemetry shows no motion for half the lost-move window (the `land`
 //! was lost). A second `land` is harmless, unlike a second move. A failed send is one more
-//! attempt, never the end. The landing ends only when
+//! attempt, never the end (a failed `stop` is tried again before any `land`: after a `land`
+//! nothing else goes out). The landing ends only when
 //! - a reply that answers *this* `land` arrives: a late answer to the safety `stop` or to an
 //!   earlier command is claimed by that command first (when the stop got no reply within its
 //!   wait, it stays remembered for `landing_late_reply`), and an `ok` while fresh telemetry
@@ -184,9 +185,15 @@ impl Inner {
                 if stop_needed {
                     match self.safety_stop(io) {
                         Ok(()) => stop_needed = false,
-                        // Land anyway: a hovering drone takes it, a moving one refuses it and
-                        // the next attempt tries the stop again first.
-                        Err(e) => tracing::warn!("safety stop: {e}; landing anyway"),
+                        // Tried again after a pause, before any `land`: once a `land` is out,
+                        // nothing else may follow it (a stop could cut a landing short), and a
+                        // moving drone refuses `land`.
+                        Err(e) => {
+                            tracing::warn!("safety stop: {e}; trying again");
+                            a.last_error = e.to_string();
+                            a.setback = Some(Instant::now());
+                            continue;
+                        }
                     }
                 }
                 match self.send_datagram("land") {
