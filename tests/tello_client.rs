@@ -374,14 +374,26 @@ fn observed_state_reports_low_battery_and_the_caller_lands_once() {
     assert_eq!(peer.count("land"), 1);
 }
 
+/// A drone that never finishes `forward 500` by itself; a `stop` cuts it short and, as a Tello
+/// does, answers the cut move before the stop. Everything else is answered `ok` at once.
+fn endless_forward() -> Peer {
+    let mut moving = false;
+    Peer::start(Box::new(move |text, from, s| {
+        if text == "forward 500" {
+            moving = true;
+            return;
+        }
+        if text == "stop" && std::mem::take(&mut moving) {
+            s.send_to(b"ok", from).unwrap();
+        }
+        s.send_to(b"ok", from).unwrap();
+    }))
+}
+
 #[test]
 fn land_safely_abandons_a_movement_in_flight() {
     // The drone never finishes the move, but hovers and lands on request.
-    let peer = Peer::start(Box::new(|text, from, s| {
-        if text != "forward 500" {
-            s.send_to(b"ok", from).unwrap();
-        }
-    }));
+    let peer = endless_forward();
     let mut cfg = config(peer.addr);
     cfg.assumed_speed_cm_s = 10; // forward 500: 50 s timeout
     let c = Client::connect(cfg).unwrap();
@@ -404,11 +416,7 @@ fn land_safely_abandons_a_movement_in_flight() {
 #[test]
 fn a_command_waiting_its_turn_is_dropped_by_a_safety_landing() {
     // forward 500 never finishes; a second command waits behind it; then the safety landing.
-    let peer = Peer::start(Box::new(|text, from, s| {
-        if text != "forward 500" {
-            s.send_to(b"ok", from).unwrap();
-        }
-    }));
+    let peer = endless_forward();
     let mut cfg = config(peer.addr);
     cfg.assumed_speed_cm_s = 10;
     let c = Client::connect(cfg).unwrap();

@@ -349,13 +349,12 @@ impl Inner {
         }
     }
 
-    /// The safety path's `stop`: makes a moving drone hover so that `land` is accepted. Its
-    /// answer is not needed, but it makes the drone answer the movement it cut short (if the
-    /// firmware does), so the replies that come within `safety_stop_timeout` (up to one for the
-    /// stop and one per remembered command) are all taken as those answers. When none comes,
-    /// the stop and the commands it cut short are remembered for `landing_late_reply`: on a link
-    /// whose replies lag, their answers are still on the way and must not be taken for
-    /// `land`'s. Otherwise what has not answered is remembered for the usual grace.
+    /// The safety path's `stop`: makes a moving drone hover so that `land` is accepted. It also
+    /// makes the drone answer the movement it cut short, before the stop's own answer; so the
+    /// commands awaiting an `ok` (the remembered ones, oldest first, then the stop) are taken as
+    /// answered in that order by the replies that come within `safety_stop_timeout`. Those
+    /// still unanswered then may yet answer, on a link whose replies lag: they are remembered
+    /// for `landing_late_reply`, so that their late `ok` is not taken for `land`'s.
     pub(super) fn safety_stop(&self, io: &mut Io) -> Result<(), TelloError> {
         self.drain(io);
         let stop = Command::Stop;
@@ -365,11 +364,11 @@ impl Inner {
         tracing::debug!("> {text} (safety)");
         let now = Instant::now();
         io.forget_expired(now);
-        let mut expected = 1 + io.outstanding.iter().filter(|o| !o.value).count();
+        io.outstanding
+            .push(Outstanding::new(&stop, now + self.cfg.landing_late_reply));
         let deadline = now + self.cfg.safety_stop_timeout;
         let mut buf = [0u8; 2048];
-        let mut answered = 0;
-        while expected > 0 {
+        while io.outstanding.iter().any(|o| !o.value) {
             let now = Instant::now();
             if now >= deadline {
                 break;
@@ -381,20 +380,13 @@ impl Inner {
                 self.heard();
                 let reply = Reply::parse(&buf[..n]);
                 tracing::debug!("< {reply} (after the safety stop)");
-                if !matches!(reply, Reply::Value(_)) {
-                    expected -= 1;
-                    answered += 1;
+                if let Some(o) = io.claim(&reply, Instant::now(), None) {
+                    tracing::debug!("taken as the answer to '{}'", o.command);
                 }
             }
         }
-        let until = if answered == 0 {
-            io.outstanding
-                .push(Outstanding::new(&stop, now + self.cfg.landing_late_reply));
-            now + self.cfg.landing_late_reply
-        } else {
-            now + self.cfg.late_reply_grace
-        };
-        for o in io.outstanding.iter_mut().filter(|o| o.motion) {
+        let until = now + self.cfg.landing_late_reply;
+        for o in io.outstanding.iter_mut().filter(|o| !o.value) {
             o.until = o.until.max(until);
         }
         Ok(())
