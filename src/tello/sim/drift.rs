@@ -26,7 +26,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
-use super::pose::{BodyMove, Path};
+use super::pose::{BodyMove, Path, MAX_HEIGHT_M, MIN_HEIGHT_M};
 
 /// The `[drift]` table: how large each error may get. Zeros (or `enabled = false`) fly every
 /// move exactly, as tests that check exact poses need.
@@ -159,8 +159,7 @@ impl MoveError {
     pub fn fly(&self, path: &Path) -> Path {
         let mut flown = self.apply(path);
         for w in flown.waypoints.iter_mut().skip(1) {
-            w.z =
-                w.z.clamp(super::flight::MIN_HEIGHT_M, super::flight::MAX_HEIGHT_M);
+            w.z = w.z.clamp(MIN_HEIGHT_M, MAX_HEIGHT_M);
         }
         flown
     }

@@ -10,15 +10,10 @@ use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 
 use super::drift::MoveError;
-use super::pose::{path_for, Path, Pose};
+use super::pose::{path_for, Path, Pose, MAX_HEIGHT_M, MIN_HEIGHT_M};
 use super::record::EventKind;
 use super::World;
 use crate::tello::command::{parse_unchecked, Command};
-
-/// Lowest height a move may go down to (m).
-pub(super) const MIN_HEIGHT_M: f64 = 0.2;
-/// Highest height (m); the Tello's limit is about 30 m.
-pub(super) const MAX_HEIGHT_M: f64 = 30.0;
 
 #[derive(Clone, Copy)]
 pub(super) struct Clock {

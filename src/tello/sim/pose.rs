@@ -7,6 +7,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::tello::command::{Command, Direction};
 
+/// Lowest height a move may go down to (m). Here, below the flight model, the drift model and
+/// the scenario's checks, because all of them keep heights within these limits.
+pub(super) const MIN_HEIGHT_M: f64 = 0.2;
+/// Highest height (m); the Tello's limit is about 30 m.
+pub(super) const MAX_HEIGHT_M: f64 = 30.0;
+
 /// Position (m) and heading (degrees) of the drone.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -4,8 +4,8 @@
 use std::net::{SocketAddr, UdpSocket};
 use std::time::Instant;
 
-use super::flight::{MotionKind, MAX_HEIGHT_M, MIN_HEIGHT_M};
-use super::pose::{path_for, wrap_deg};
+use super::flight::MotionKind;
+use super::pose::{path_for, wrap_deg, MAX_HEIGHT_M, MIN_HEIGHT_M};
 use super::record::EventKind;
 use super::World;
 use crate::tello::command::{parse_unchecked, Command, CommandError, Direction, Query};

@@ -594,4 +594,32 @@ mod tests {
         }
         assert_eq!(read, 2);
     }
+
+    #[test]
+    fn from_each_course_stop_only_the_next_card_is_in_view() {
+        let mut s = Scenario::course();
+        s.validate().unwrap();
+        let g = BitGrid::filled(crate::grid::GridSize::DEFAULT, true);
+        assert!(s.resolve_patterns(|_| Some(g.clone())).is_empty());
+        let view = WorldView::new(&s, VideoSettings::default());
+        // Each stop before its card fires, with the index of the card that must be the only
+        // one in view (the take-off card is gone once airborne).
+        let stops = [
+            (Pose::new(0.0, 0.0, 0.8, 0.0), 1),
+            (Pose::new(0.0, 1.7, 0.8, 90.0), 2),
+            (Pose::new(1.7, 1.7, 0.8, 180.0), 3),
+            (Pose::new(1.7, 0.0, 0.8, -90.0), 4),
+        ];
+        for (pose, card) in stops {
+            let truths = view.scene(&pose, 0).truths();
+            let seen: Vec<usize> = (1..truths.len()).filter(|&i| truths[i].visible).collect();
+            assert_eq!(seen, [card], "{pose:?}");
+            // 2.5 m ahead, in the middle of the view.
+            assert!((truths[card].distance_m - 2.5).abs() < 0.01);
+        }
+        // Approached, the last card puts the drone back over the start.
+        let end = Scenario::course_end();
+        let land = &s.markers[4].position;
+        assert!(((end.x - land[0]) - 0.8).abs() < 1e-9 && (end.y - land[1]).abs() < 1e-9);
+    }
 }
