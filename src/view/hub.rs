@@ -13,11 +13,12 @@ use std::time::{Duration, Instant};
 use serde::Serialize;
 
 use super::camera::Camera;
-use super::json::{self, ms, Envelope, FrameJson, Message, SightingJson, SimJson, TelemetryJson};
-use super::observer::{FrameSummary, Msg};
+use super::json::{
+    self, ms, Envelope, FiredJson, FrameJson, Message, ReportJson, SightingJson, TelemetryJson,
+};
+use super::msg::{FrameSummary, Msg};
 use super::About;
-use crate::pilot::{Event, FlightReport};
-use crate::tello::state::State;
+use crate::pilot::Event;
 
 /// Events kept for clients that fall behind or reconnect (about 100 s of a 30 fps flight).
 const RING: usize = 4096;
@@ -224,50 +225,6 @@ pub(crate) fn run(shared: &Shared, rx: Receiver<Msg>) {
         }
         std::thread::sleep(POLL);
     }
-}
-
-/// The flight's summary, once it is over.
-#[derive(Debug, Clone, Serialize)]
-pub struct ReportJson {
-    pub outcome: String,
-    pub frames: u64,
-    pub fired: Vec<FiredJson>,
-    pub latency_median_ms: Option<f64>,
-    pub latency_p95_ms: Option<f64>,
-    pub processing_median_ms: Option<f64>,
-    pub processing_p95_ms: Option<f64>,
-}
-
-impl ReportJson {
-    pub fn of(r: &FlightReport) -> ReportJson {
-        let lat = r.latency_summary();
-        let pro = r.processing_summary();
-        ReportJson {
-            outcome: r.outcome.to_string(),
-            frames: r.frames,
-            fired: r
-                .fired
-                .iter()
-                .map(|(frame, name)| FiredJson {
-                    frame: *frame,
-                    name: name.clone(),
-                    t_ms: None,
-                })
-                .collect(),
-            latency_median_ms: lat.map(|l| ms(l.0)),
-            latency_p95_ms: lat.map(|l| ms(l.1)),
-            processing_median_ms: pro.map(|p| ms(p.0)),
-            processing_p95_ms: pro.map(|p| ms(p.1)),
-        }
-    }
-}
-
-#[derive(Debug, Clone, Serialize)]
-pub struct FiredJson {
-    pub frame: u64,
-    pub name: String,
-    /// When the view heard of it (ms since the view started).
-    pub t_ms: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -512,33 +469,11 @@ impl Model {
                 self.report = Some(r);
                 Vec::new()
             }
-            Msg::SimStatus(s) => {
+            Msg::SimTelemetry(t) => {
                 // The simulator outlives its landings: once down, LAND may be asked again.
-                if !s.flying && self.land.requested_t_ms.is_some() {
+                if t.sim.is_some_and(|s| !s.flying) && self.land.requested_t_ms.is_some() {
                     self.land = LandJson::default();
                 }
-                let p = s.pose;
-                let h = (p.z * 100.0).round() as i32;
-                let t = TelemetryJson {
-                    state: State {
-                        bat: Some(s.battery.ceil() as i32),
-                        h: Some(h),
-                        yaw: Some(p.yaw_deg.round() as i32),
-                        ..State::default()
-                    },
-                    airborne: Some(s.flying),
-                    sim: Some(SimJson {
-                        x: p.x,
-                        y: p.y,
-                        z: p.z,
-                        yaw_deg: p.yaw_deg,
-                        flying: s.flying,
-                        moving: s.moving,
-                        streaming: s.streaming,
-                        sim_time: s.sim_time,
-                    }),
-                    ..TelemetryJson::default()
-                };
                 self.telemetry_arrived = Some(now);
                 self.telemetry = Some(t.clone());
                 vec![(Message::Telemetry(t), false)]
@@ -807,7 +742,7 @@ mod tests {
             age: Duration::from_millis(5),
             detect: Duration::from_millis(2),
             recognize: Duration::from_micros(100),
-            sightings: vec![super::super::observer::SightingSummary {
+            sightings: vec![super::super::msg::SightingSummary {
                 corners: [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]],
                 known: Some(("turn".into(), 1, 2)),
                 reason: None,

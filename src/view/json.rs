@@ -8,7 +8,7 @@
 
 use serde::Serialize;
 
-use crate::pilot::Event;
+use crate::pilot::{Event, FlightReport};
 use crate::tello::state::State;
 
 /// Milliseconds as the page shows them: a tenth of a millisecond is plenty.
@@ -256,6 +256,50 @@ impl TelemetryJson {
             sim: None,
         }
     }
+}
+
+/// The flight's summary, once it is over.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReportJson {
+    pub outcome: String,
+    pub frames: u64,
+    pub fired: Vec<FiredJson>,
+    pub latency_median_ms: Option<f64>,
+    pub latency_p95_ms: Option<f64>,
+    pub processing_median_ms: Option<f64>,
+    pub processing_p95_ms: Option<f64>,
+}
+
+impl ReportJson {
+    pub fn of(r: &FlightReport) -> ReportJson {
+        let lat = r.latency_summary();
+        let pro = r.processing_summary();
+        ReportJson {
+            outcome: r.outcome.to_string(),
+            frames: r.frames,
+            fired: r
+                .fired
+                .iter()
+                .map(|(frame, name)| FiredJson {
+                    frame: *frame,
+                    name: name.clone(),
+                    t_ms: None,
+                })
+                .collect(),
+            latency_median_ms: lat.map(|l| ms(l.0)),
+            latency_p95_ms: lat.map(|l| ms(l.1)),
+            processing_median_ms: pro.map(|p| ms(p.0)),
+            processing_p95_ms: pro.map(|p| ms(p.1)),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FiredJson {
+    pub frame: u64,
+    pub name: String,
+    /// When the view heard of it (ms since the view started).
+    pub t_ms: Option<f64>,
 }
 
 #[cfg(test)]

@@ -22,6 +22,7 @@ mod camera;
 mod http;
 mod hub;
 mod json;
+mod msg;
 mod observer;
 mod server;
 pub mod sim;
@@ -39,7 +40,7 @@ pub use observer::ViewObserver;
 
 use crate::pilot::{FlightConfig, FlightReport, Mission};
 use hub::Shared;
-use observer::Msg;
+use msg::Msg;
 
 /// The address `--view` uses when given none: this machine only.
 pub const DEFAULT_ADDR: &str = "127.0.0.1:8080";
@@ -262,7 +263,7 @@ impl View {
 
     /// Adds the flight's summary to the state (`/api/state`'s `report`).
     pub fn report(&self, report: &FlightReport) {
-        self.publish(Msg::Report(hub::ReportJson::of(report)));
+        self.publish(Msg::Report(json::ReportJson::of(report)));
     }
 
     /// Whether LAND was asked for through the view (the page, Escape, `POST /api/land`).

@@ -8,77 +8,13 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::SyncSender;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use super::camera::Feed;
-use super::json::PoseJson;
-use crate::hopfield::Recognition;
-use crate::pilot::{Event, FrameOutcome, Observer, Sighting};
+use super::msg::{FrameSummary, Msg, SightingSummary};
+use crate::pilot::{Event, FrameOutcome, Observer};
 use crate::tello::state::TimedState;
 use crate::video::source::Frame;
-
-/// What the loop hands to the hub.
-pub(crate) enum Msg {
-    Event(Event),
-    Frame(FrameSummary),
-    Telemetry(TimedState),
-    /// The LAND button, Escape, or `POST /api/land`.
-    LandRequested(String),
-    Report(super::hub::ReportJson),
-    /// The simulator's state and its transcript lines (`sim --view`).
-    SimStatus(crate::tello::sim::SimStatus),
-    SimLine {
-        t: f64,
-        text: String,
-    },
-}
-
-/// One frame as the view needs it: no pixels (those go to the encoder), names shared.
-pub(crate) struct FrameSummary {
-    pub frame: u64,
-    pub processed: u64,
-    pub width: u32,
-    pub height: u32,
-    pub age: Duration,
-    pub detect: Duration,
-    pub recognize: Duration,
-    pub sightings: Vec<SightingSummary>,
-    pub candidate: Option<usize>,
-}
-
-pub(crate) struct SightingSummary {
-    pub corners: [[f32; 2]; 4],
-    /// (name, rotation in quarter turns, bits off) when recognised.
-    pub known: Option<(Arc<str>, u8, usize)>,
-    pub reason: Option<String>,
-    pub pose: Option<PoseJson>,
-}
-
-/// The marker's distance and bearing, when the mission gives its size (`pilot::Sighting::pose`).
-fn pose_of(s: &Sighting) -> Option<PoseJson> {
-    s.pose.as_ref().map(PoseJson::from)
-}
-
-impl SightingSummary {
-    fn of(s: &Sighting) -> SightingSummary {
-        let c = s.detection.corners;
-        let (known, reason) = match &s.recognition {
-            Recognition::Known {
-                name,
-                rotation,
-                distance,
-                ..
-            } => (Some((name.clone(), *rotation, *distance)), None),
-            Recognition::Unknown { reason } => (None, Some(reason.to_string())),
-        };
-        SightingSummary {
-            corners: c.map(|p| [p.x, p.y]),
-            known,
-            reason,
-            pose: pose_of(s),
-        }
-    }
-}
 
 /// The view's [`Observer`]: pass it to the flight (alone or beside the terminal transcript).
 pub struct ViewObserver {

@@ -13,7 +13,7 @@ use std::time::Duration;
 
 use super::http::{self, Conn, Method, Request};
 use super::hub::{Batch, Shared};
-use super::observer::Msg;
+use super::msg::Msg;
 
 /// The page: one file, no build step, nothing fetched from elsewhere.
 const PAGE: &str = include_str!("page.html");

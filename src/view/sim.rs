@@ -9,10 +9,12 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use super::observer::Msg;
+use super::json::{SimJson, TelemetryJson};
+use super::msg::Msg;
 use super::View;
 use crate::tello::sim::video::{VideoSettings, WorldView};
 use crate::tello::sim::{CameraFeed, Scenario, SimStatus};
+use crate::tello::state::State;
 use crate::tello::{Client, ClientConfig, TelloError};
 
 /// What the page says LAND does under `sim --view`.
@@ -81,7 +83,35 @@ pub fn start_camera(
 
 /// Publishes the simulator's state (as the page's telemetry).
 pub fn status(view: &View, s: &SimStatus) {
-    view.publish(Msg::SimStatus(s.clone()));
+    view.publish(Msg::SimTelemetry(telemetry_of(s)));
+}
+
+/// The simulator's state as the page's telemetry: battery, height and heading as a Tello's
+/// state packet gives them, and the simulator's own pose and flags beside them. Made here, so
+/// that the hub and the pilot's observer need nothing of the simulator.
+fn telemetry_of(s: &SimStatus) -> TelemetryJson {
+    let p = s.pose;
+    let h = (p.z * 100.0).round() as i32;
+    TelemetryJson {
+        state: State {
+            bat: Some(s.battery.ceil() as i32),
+            h: Some(h),
+            yaw: Some(p.yaw_deg.round() as i32),
+            ..State::default()
+        },
+        airborne: Some(s.flying),
+        sim: Some(SimJson {
+            x: p.x,
+            y: p.y,
+            z: p.z,
+            yaw_deg: p.yaw_deg,
+            flying: s.flying,
+            moving: s.moving,
+            streaming: s.streaming,
+            sim_time: s.sim_time,
+        }),
+        ..TelemetryJson::default()
+    }
 }
 
 /// Publishes one line of the simulator's transcript, at simulated time `t`.
