@@ -3,17 +3,17 @@
 //! (Per-stage speed is measured by criterion: `cargo bench --bench detect|hopfield|video|render`.)
 
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use hopdrone::pilot::demo::{Demo, DemoConfig};
 use hopdrone::pilot::flight::{median_p95, peak_rss_bytes};
-use hopdrone::pilot::{Event, FlightConfig, FlightReport, Mission, Observer};
+use hopdrone::pilot::{Event, Mission};
 use hopdrone::tello::sim::Scenario;
-use hopdrone::video::source::FrameSource;
 
 mod decode;
+pub(crate) mod flight;
+
+use flight::{fly, hover_scenario};
 
 #[derive(clap::Subcommand, Debug)]
 pub enum Command {
@@ -77,77 +77,6 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
-}
-
-/// Resident memory now (Linux `VmRSS`).
-fn rss_now() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
-    Some(line.split_whitespace().nth(1)?.parse::<u64>().ok()? * 1024)
-}
-
-pub(super) struct Phase {
-    pub(super) report: FlightReport,
-    pub(super) decode: Duration,
-    pub(super) decoded: u64,
-    sim_work_us: u64,
-    sim_frames: u64,
-    rss: Vec<(Duration, u64)>,
-}
-
-pub(super) fn fly(
-    mission: &Mission,
-    mut scenario: Scenario,
-    fps: u32,
-    limit: Option<Duration>,
-    observer: &mut dyn Observer,
-) -> anyhow::Result<Phase> {
-    Demo::resolve(mission, &mut scenario)?;
-    let demo = Demo::start(
-        scenario,
-        &DemoConfig {
-            time_scale: 1.0,
-            fps,
-            ..DemoConfig::default()
-        },
-    )?;
-    let cancel = AtomicBool::new(false);
-    let rss = Mutex::new(Vec::new());
-    let done = AtomicBool::new(false);
-    let report = std::thread::scope(|s| {
-        s.spawn(|| {
-            let start = Instant::now();
-            while !done.load(Ordering::SeqCst) {
-                if let Some(r) = rss_now() {
-                    rss.lock().unwrap().push((start.elapsed(), r));
-                }
-                if limit.is_some_and(|l| start.elapsed() > l) {
-                    cancel.store(true, Ordering::SeqCst);
-                }
-                std::thread::sleep(Duration::from_millis(500));
-            }
-        });
-        // The bench decides how long to hover: no airborne limit.
-        let cfg = FlightConfig {
-            max_airborne: None,
-            ..FlightConfig::default()
-        };
-        let r = demo.link.fly(mission, &cancel, &cfg, observer);
-        done.store(true, Ordering::SeqCst);
-        r
-    })?;
-    let v = demo.link.video.stats();
-    let c = &demo.camera.counters;
-    let phase = Phase {
-        report,
-        decode: v.decoder.busy,
-        decoded: v.decoder.decoded,
-        sim_work_us: c.work_us.load(Ordering::Relaxed),
-        sim_frames: c.frames.load(Ordering::Relaxed),
-        rss: rss.into_inner().unwrap(),
-    };
-    demo.finish();
-    Ok(phase)
 }
 
 fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
@@ -242,19 +171,6 @@ fn pilot(a: PilotArgs) -> anyhow::Result<ExitCode> {
         super::view::bench(addr, &mission, a.fps, a.hover_seconds, a.rounds)?;
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// Hovering in front of a marker bound to nothing: every frame is decoded, detected and
-/// recognised, nothing fires.
-pub(super) fn hover_scenario() -> Scenario {
-    let mut hover = Scenario::builtin();
-    let mut card = hover.markers[1].clone();
-    card.name = "spare-1".into();
-    card.hide_after = None;
-    hover.markers = vec![hover.markers[0].clone(), card];
-    // A long hover would otherwise drain the simulated battery into a (correct) safety landing.
-    hover.drone.drain_flying_per_min = 1.0;
-    hover
 }
 
 /// The suite injects panics on purpose and counts how each was landed; their messages and

@@ -25,7 +25,7 @@ use hopdrone::tello::state::TimedState;
 use hopdrone::video::source::Frame;
 use hopdrone::view::{About, View, ViewConfig, ViewObserver};
 
-use super::super::bench::{fly, hover_scenario, Phase};
+use crate::cli::bench::flight::{fly, hover_scenario, Phase};
 
 /// Wraps the view's observer (or nothing) and times every call the loop makes into it.
 struct Timed<'a> {
