@@ -16,6 +16,7 @@ pub mod grid;
 pub mod hopfield;
 pub mod pilot;
 pub mod render;
+pub mod rig;
 pub mod simd;
 pub mod tello;
 pub mod video;

@@ -9,8 +9,8 @@ use common_cli::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use hopdrone::camera::Camera;
-use hopdrone::pilot::demo::{Demo, DemoConfig};
 use hopdrone::pilot::{Event, FlightConfig, FlightReport, Mission, Outcome};
+use hopdrone::rig::demo::{Demo, DemoConfig};
 use hopdrone::tello::sim::pose::wrap_deg;
 use hopdrone::tello::sim::{Record, Scenario};
 

@@ -5,7 +5,7 @@
 
 use std::sync::atomic::AtomicBool;
 
-use hopdrone::pilot::chaos::{self, ChaosConfig};
+use hopdrone::rig::chaos::{self, ChaosConfig};
 
 #[test]
 fn twenty_chaos_runs_keep_every_safety_invariant() {

@@ -5,8 +5,8 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use hopdrone::grid::BitGrid;
-use hopdrone::pilot::demo::{expected_commands, Demo, DemoConfig};
 use hopdrone::pilot::{Event, FlightConfig, FlightReport, Mission, Outcome};
+use hopdrone::rig::demo::{expected_commands, Demo, DemoConfig};
 use hopdrone::tello::sim::scenario::{BackgroundSpec, MarkerSpec};
 use hopdrone::tello::sim::{Record, Scenario};
 use rand::{Rng, SeedableRng};
@@ -196,7 +196,7 @@ fn dropped_move_replies_never_make_a_move_fly_twice() {
     scenario.seed = 5;
     Demo::resolve(&mission, &mut scenario).unwrap();
     let cfg = DemoConfig {
-        client: Some(hopdrone::pilot::chaos::client_config(4.0)),
+        client: Some(hopdrone::rig::chaos::client_config(4.0)),
         ..config()
     };
     let demo = Demo::start(scenario, &cfg).unwrap();

@@ -10,8 +10,8 @@ use std::os::unix::process::CommandExt;
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
-use hopdrone::pilot::demo::Demo;
 use hopdrone::pilot::Mission;
+use hopdrone::rig::demo::Demo;
 use hopdrone::tello::sim::video::{RenderedVideo, VideoSettings};
 use hopdrone::tello::sim::{EventKind, Record, Scenario, SimConfig, Simulator};
 

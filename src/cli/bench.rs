@@ -191,7 +191,7 @@ fn quiet_injected_panics() {
 }
 
 fn chaos(a: ChaosArgs) -> anyhow::Result<ExitCode> {
-    use hopdrone::pilot::chaos::{self, ChaosConfig};
+    use hopdrone::rig::chaos::{self, ChaosConfig};
     if !(a.time_scale.is_finite() && (0.5..=50.0).contains(&a.time_scale)) {
         anyhow::bail!(
             "--time-scale must be between 0.5 and 50, got {}",

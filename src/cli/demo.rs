@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use hopdrone::camera::Camera;
-use hopdrone::pilot::demo::{expected_commands, Demo, DemoConfig};
 use hopdrone::pilot::{FlightConfig, FlightReport, Mission, Outcome};
+use hopdrone::rig::demo::{expected_commands, Demo, DemoConfig};
 use hopdrone::tello::sim::pose::wrap_deg;
 use hopdrone::tello::sim::{Pose, Record, Scenario};
 use hopdrone::tello::ClientConfig;

@@ -1,7 +1,7 @@
 //! Flying *to* a marker: `approach CM`, `align` and `center`, measured on the marker's pose.
 //!
 //! A blind move (`forward 60`) is off by what the drone's dead reckoning gets wrong (5–10 % on a
-//! Tello, see `tello::sim::drift`), and a course of them adds the errors up. A pose-guided action
+//! Tello; the simulator models it in its drift module), and a course of them adds the errors up. A pose-guided action
 //! measures instead, and keeps measuring:
 //!
 //! 1. **Measure**: the marker's pose in several fresh frames (taken after the last move has

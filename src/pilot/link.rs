@@ -74,8 +74,9 @@ impl Link {
         })
     }
 
-    /// Binds the state and video ports, accepting packets only from `drone_ip`.
-    pub(super) fn listen(
+    /// Binds the state and video ports, accepting packets only from `drone_ip` (also for the
+    /// in-process rig, `rig::demo`, which must bind them before the simulator starts sending).
+    pub(crate) fn listen(
         listen: IpAddr,
         state_port: u16,
         video_port: u16,

@@ -390,7 +390,7 @@ impl Mission {
     }
 
     /// The card course flown by the markers' poses, for the simulator's `course` scenario
-    /// (`tello::sim::Scenario::course`): take off, then at each of four cards stop 80 cm in
+    /// (its `Scenario::course`): take off, then at each of four cards stop 80 cm in
     /// front of it, centred and facing it, and turn 90° to the next; the fourth is `land`. Every
     /// pattern fires once; the cards are 0.2 m.
     pub fn course() -> Mission {

@@ -8,7 +8,6 @@ pub use vote::{VoteConfig, Voter};
 pub mod mission;
 
 pub use mission::{Action, Binding, Mission, MissionError};
-pub mod chaos;
 pub mod flight;
 pub mod perceive;
 pub mod sequence;
@@ -20,5 +19,4 @@ pub use flight::{
 };
 pub use perceive::{FrameOutcome, Perception, Sighting};
 pub use transcript::{LineSink, Transcript};
-pub mod demo;
 pub mod link;

@@ -5,8 +5,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use hopdrone::pilot::demo::{Demo, DemoConfig};
 use hopdrone::pilot::{FlightConfig, FlightReport, Mission, Observer};
+use hopdrone::rig::demo::{Demo, DemoConfig};
 use hopdrone::tello::sim::Scenario;
 use hopdrone::video::source::FrameSource;
 

@@ -19,7 +19,7 @@
 //! - nothing but `land` after a refused `land`;
 //! - no command while another is in flight (`stop`, `emergency` and `land` excepted: the safety
 //!   path's, which cut a move short or repeat a landing);
-//! - no panic escapes [`super::fly`].
+//! - no panic escapes [`crate::pilot::fly`].
 
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -31,10 +31,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::demo::{Demo, DemoConfig};
-use super::flight::{FlightConfig, InjectPanic, Outcome};
-use super::mission::Mission;
-use super::sequence::panic_message;
-use super::transcript::{LineSink, Transcript};
+use crate::pilot::flight::{FlightConfig, InjectPanic, Outcome};
+use crate::pilot::mission::Mission;
+use crate::pilot::sequence::panic_message;
+use crate::pilot::transcript::{LineSink, Transcript};
 use crate::tello::command::{parse_unchecked, CommandClass};
 use crate::tello::sim::video::VideoSettings;
 use crate::tello::sim::{EventKind, Record, Scenario};
@@ -56,7 +56,7 @@ pub struct ChaosConfig {
     /// A run that has not ended after this many simulated seconds is cancelled (and lands).
     pub run_limit_s: f64,
     /// Send a real SIGTERM to this process as one of the faults. Needs the cancel flag to be
-    /// [`super::flight::ctrl_c_flag`]'s, or the signal would end the process.
+    /// [`crate::pilot::flight::ctrl_c_flag`]'s, or the signal would end the process.
     pub sigterm: bool,
 }
 

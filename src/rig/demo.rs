@@ -1,13 +1,13 @@
 //! The whole loop on one machine: a simulated Tello on loopback (`tello::sim`) with its rendered
 //! camera, and the pilot's [`Link`] to it. What `hopdrone demo`, `bench pilot` and the end-to-end
-//! tests fly; the real drone's link ([`super::link`]) knows nothing of the simulator.
+//! tests fly; the real drone's link ([`crate::pilot::link`]) knows nothing of the simulator.
 
 use std::net::{IpAddr, Ipv4Addr};
 use std::sync::Arc;
 use std::time::Duration;
 
-use super::link::{Link, LinkConfig, LinkError};
-use super::mission::Mission;
+use crate::pilot::link::{Link, LinkConfig, LinkError};
+use crate::pilot::mission::Mission;
 use crate::tello::sim::video::{RenderedVideo, VideoSettings};
 use crate::tello::sim::{Record, Scenario, SimConfig, SimError, Simulator};
 use crate::tello::Client;
