@@ -10,14 +10,19 @@
 //! than allowed, low battery and the airborne limit. A landing that fails ends in
 //! [`Outcome::LandingFailed`], never in success.
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
+
+pub use super::report::{
+    median_p95, peak_rss_bytes, FlightReport, Histogram, Outcome, LANDING_FAILED,
+};
+pub use super::signals::{ctrl_c_flag, landing_signal, note_landing_requested, request_landing};
 
 use super::approach::{ApproachConfig, PoseFeed};
 use super::mission::{Action, Mission};
 use super::perceive::{FrameOutcome, Perception};
 use super::sequence::{panic_message, Progress, Runner, Step};
+use super::signals::suspend_requested;
 use crate::camera::Camera;
 use crate::hopfield::Recognition;
 use crate::tello::state::TimedState;
@@ -137,161 +142,6 @@ pub enum Event {
     Finished {
         outcome: String,
     },
-}
-
-/// Why a flight ended.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Outcome {
-    /// The mission's `land` ran and the drone is down.
-    Landed,
-    /// The cancel flag (a signal, or the caller): landed, or never left the ground.
-    Cancelled,
-    /// Landed by the safety path for this reason.
-    Aborted(String),
-    /// The safety path started for `why` and could not land: the drone may still be flying.
-    LandingFailed { why: String, error: String },
-}
-
-/// What a failed landing says, on the last line a user sees.
-pub const LANDING_FAILED: &str = "LANDING FAILED — the drone may still be flying";
-
-impl Outcome {
-    /// Whether the safety landing failed (the drone may still be flying).
-    pub fn landing_failed(&self) -> bool {
-        matches!(self, Outcome::LandingFailed { .. })
-    }
-}
-
-impl std::fmt::Display for Outcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Outcome::Landed => f.write_str("mission landed"),
-            Outcome::Cancelled => f.write_str("cancelled (landed if airborne)"),
-            Outcome::Aborted(why) => write!(f, "stopped: {why}"),
-            Outcome::LandingFailed { why, error } => {
-                write!(f, "{LANDING_FAILED} (landing because {why}: {error})")
-            }
-        }
-    }
-}
-
-/// The run summary.
-#[derive(Debug, Clone)]
-pub struct FlightReport {
-    pub outcome: Outcome,
-    pub frames: u64,
-    /// Patterns that fired, in order, with the frame that completed the vote.
-    pub fired: Vec<(u64, String)>,
-    /// From the arrival of the last datagram of the deciding frame to the first command of its
-    /// sequence leaving for the socket.
-    pub latencies: Vec<Duration>,
-    /// Detect + recognise per frame, as a fixed-size histogram: a long flight must not grow a
-    /// list by one entry per frame.
-    pub processing: Histogram,
-    /// Peak resident memory of the process, when the OS tells.
-    pub peak_rss_bytes: Option<u64>,
-}
-
-impl FlightReport {
-    /// A flight that processed nothing yet, ending in `outcome`.
-    pub fn empty(outcome: Outcome) -> FlightReport {
-        FlightReport {
-            outcome,
-            frames: 0,
-            fired: Vec::new(),
-            latencies: Vec::new(),
-            processing: Histogram::new(),
-            peak_rss_bytes: peak_rss_bytes(),
-        }
-    }
-
-    pub fn latency_summary(&self) -> Option<(Duration, Duration)> {
-        median_p95(&self.latencies)
-    }
-    pub fn processing_summary(&self) -> Option<(Duration, Duration)> {
-        self.processing.median_p95()
-    }
-}
-
-/// Durations counted in 10 µs buckets up to 100 ms (longer ones in the last bucket): median and
-/// 95th percentile at 10 µs resolution, in constant memory however long the flight.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Histogram {
-    buckets: Vec<u32>,
-    count: u64,
-}
-
-impl Histogram {
-    const BUCKET_US: u64 = 10;
-    const BUCKETS: usize = 10_000;
-
-    pub fn new() -> Self {
-        Histogram {
-            buckets: vec![0; Self::BUCKETS],
-            count: 0,
-        }
-    }
-
-    pub fn record(&mut self, d: Duration) {
-        let i = (d.as_micros() as u64 / Self::BUCKET_US).min(Self::BUCKETS as u64 - 1) as usize;
-        self.buckets[i] = self.buckets[i].saturating_add(1);
-        self.count += 1;
-    }
-
-    /// Adds another histogram's counts (e.g. two phases of a benchmark).
-    pub fn merge(&mut self, other: &Histogram) {
-        for (a, b) in self.buckets.iter_mut().zip(&other.buckets) {
-            *a = a.saturating_add(*b);
-        }
-        self.count += other.count;
-    }
-
-    pub fn count(&self) -> u64 {
-        self.count
-    }
-
-    /// The smallest bucket at or below which a fraction `q` of the samples lie, as its upper edge.
-    fn quantile(&self, q: f64) -> Duration {
-        let rank = ((q * self.count as f64).ceil() as u64).clamp(1, self.count);
-        let mut seen = 0u64;
-        for (i, &c) in self.buckets.iter().enumerate() {
-            seen += c as u64;
-            if seen >= rank {
-                return Duration::from_micros((i as u64 + 1) * Self::BUCKET_US);
-            }
-        }
-        Duration::from_micros(Self::BUCKETS as u64 * Self::BUCKET_US)
-    }
-
-    /// Median and 95th percentile (nearest rank, rounded up to the bucket's edge).
-    pub fn median_p95(&self) -> Option<(Duration, Duration)> {
-        (self.count > 0).then(|| (self.quantile(0.5), self.quantile(0.95)))
-    }
-}
-
-impl Default for Histogram {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-/// Median and 95th percentile (nearest rank).
-pub fn median_p95(values: &[Duration]) -> Option<(Duration, Duration)> {
-    if values.is_empty() {
-        return None;
-    }
-    let mut v = values.to_vec();
-    v.sort_unstable();
-    let rank = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-    Some((rank(0.5), rank(0.95)))
-}
-
-/// Peak resident set size of this process (Linux `VmHWM`).
-pub fn peak_rss_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
 }
 
 /// Errors before the flight could start; once airborne, problems end in a landing and an
@@ -866,127 +716,9 @@ fn report_sightings(
     }
 }
 
-static CANCEL: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
-static SUSPEND: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
-/// The first reason the cancel flag was set: a signal's number, or [`REQUESTED`] (the view's
-/// LAND, [`request_landing`]). Later signals do not change it, so the exit code tells what
-/// ended the flight, not what came during its landing.
-static CAUSE: AtomicUsize = AtomicUsize::new(0);
-const REQUESTED: usize = usize::MAX;
-
-/// The signals that land: Ctrl-C, SIGTERM, a closed terminal (SIGHUP), and Ctrl-\ (SIGQUIT,
-/// which would otherwise end the process with a core dump while the drone flies).
-const LANDING_SIGNALS: [i32; 4] = [
-    signal_hook::consts::SIGINT,
-    signal_hook::consts::SIGTERM,
-    signal_hook::consts::SIGHUP,
-    signal_hook::consts::SIGQUIT,
-];
-
-/// The process's cancel flag, set by SIGINT (Ctrl-C), SIGTERM, SIGHUP (a closed terminal) and
-/// SIGQUIT: hand it to [`fly`]. Installed once per process; later calls return the same flag.
-/// Storing `true` in it from any thread (or calling [`request_landing`]) lands the drone exactly
-/// as a signal does. Once installed, these signals no longer end the process by themselves: a
-/// second Ctrl-C cannot cut a landing short (the landing gives up by itself after 30 s at most).
-/// Ctrl-Z (SIGTSTP) no longer suspends the process by itself either: the flight loop refuses it
-/// while the drone is airborne and suspends on the ground.
-pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, std::io::Error> {
-    static INSTALL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    let _once = INSTALL.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some(f) = CANCEL.get() {
-        return Ok(f.clone());
-    }
-    let flag = Arc::new(AtomicBool::new(false));
-    for sig in LANDING_SIGNALS {
-        let f = flag.clone();
-        // SAFETY: the action does two atomic operations and nothing else, which is
-        // async-signal-safe. The cause first, so whoever sees the flag also sees its cause.
-        unsafe {
-            signal_hook::low_level::register(sig, move || {
-                let _ = CAUSE.compare_exchange(0, sig as usize, Ordering::SeqCst, Ordering::SeqCst);
-                f.store(true, Ordering::SeqCst);
-            })?;
-        }
-    }
-    let suspend = Arc::new(AtomicBool::new(false));
-    signal_hook::flag::register(signal_hook::consts::SIGTSTP, suspend.clone())?;
-    let _ = SUSPEND.set(suspend);
-    let _ = CANCEL.set(flag.clone());
-    Ok(flag)
-}
-
-/// Requests the same landing as Ctrl-C from any thread: sets the flag [`ctrl_c_flag`] returns
-/// (installing it if needed). Returns false only if the flag could not be installed.
-pub fn request_landing() -> bool {
-    match ctrl_c_flag() {
-        Ok(f) => {
-            note_landing_requested();
-            f.store(true, Ordering::SeqCst);
-            true
-        }
-        Err(_) => false,
-    }
-}
-
-/// Records that a landing was asked for by the program (the view's LAND), not by a signal,
-/// unless something asked before: a Ctrl-C that follows then keeps the flight's exit code 1.
-pub fn note_landing_requested() {
-    let _ = CAUSE.compare_exchange(0, REQUESTED, Ordering::SeqCst, Ordering::SeqCst);
-}
-
-/// The signal that first set the cancel flag, if a signal did (2 = SIGINT, 15 = SIGTERM,
-/// 1 = SIGHUP, 3 = SIGQUIT), so that the program can exit with 128 + its number as shells
-/// expect. `None` when nothing did, or when a landing request came first.
-pub fn landing_signal() -> Option<i32> {
-    match CAUSE.load(Ordering::SeqCst) {
-        0 | REQUESTED => None,
-        n => Some(n as i32),
-    }
-}
-
-/// Whether Ctrl-Z (SIGTSTP) came since the last call.
-fn suspend_requested() -> bool {
-    SUSPEND
-        .get()
-        .is_some_and(|f| f.swap(false, Ordering::SeqCst))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn median_and_p95_by_nearest_rank() {
-        let v: Vec<Duration> = (1..=100).map(Duration::from_millis).collect();
-        let (m, p) = median_p95(&v).unwrap();
-        assert_eq!(m, Duration::from_millis(50));
-        assert_eq!(p, Duration::from_millis(95));
-        assert_eq!(median_p95(&[]), None);
-        let one = [Duration::from_millis(7)];
-        assert_eq!(median_p95(&one), Some((one[0], one[0])));
-    }
-
-    #[test]
-    fn histogram_quantiles_match_the_sorted_samples_to_a_bucket() {
-        let mut h = Histogram::new();
-        assert_eq!(h.median_p95(), None);
-        let v: Vec<Duration> = (1..=1000).map(|i| Duration::from_micros(i * 7)).collect();
-        for d in &v {
-            h.record(*d);
-        }
-        let (m, p) = h.median_p95().unwrap();
-        let (em, ep) = median_p95(&v).unwrap();
-        let within = |a: Duration, b: Duration| a >= b && a - b <= Duration::from_micros(10);
-        assert!(within(m, em), "{m:?} vs {em:?}");
-        assert!(within(p, ep), "{p:?} vs {ep:?}");
-        let mut twice = h.clone();
-        twice.merge(&h);
-        assert_eq!(twice.count(), 2000);
-        assert_eq!(twice.median_p95(), h.median_p95());
-        // Beyond the range: counted in the last bucket, not lost.
-        h.record(Duration::from_secs(2));
-        assert_eq!(h.count(), 1001);
-    }
 
     fn healthy() -> Health {
         Health {
@@ -1087,16 +819,5 @@ mod tests {
             }),
             None
         );
-    }
-
-    #[test]
-    fn peak_rss_is_read_on_linux() {
-        if cfg!(target_os = "linux") {
-            let rss = peak_rss_bytes().expect("VmHWM on Linux");
-            assert!(
-                rss > 1024 * 1024,
-                "a test process uses more than 1 MiB: {rss}"
-            );
-        }
     }
 }

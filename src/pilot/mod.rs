@@ -10,7 +10,9 @@ pub mod mission;
 pub use mission::{Action, Binding, Mission, MissionError};
 pub mod flight;
 pub mod perceive;
+mod report;
 pub mod sequence;
+mod signals;
 pub mod transcript;
 
 pub use flight::{
