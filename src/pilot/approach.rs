@@ -37,7 +37,7 @@ use std::collections::VecDeque;
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
-use super::mission::Action;
+use super::action::Action;
 use crate::detect::pose::MarkerPose;
 use crate::tello::command::{Command, DEAD_ZONE_CM};
 

@@ -1,6 +1,7 @@
 //! From frames to flight: missions, voting over frames, and the safe flight loop. The only module
 //! that knows every stage.
 
+mod action;
 pub mod approach;
 pub mod vote;
 

@@ -28,8 +28,8 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use super::action::Action;
 use super::approach::{fly_to, ApproachConfig, Body, Measured, PoseFeed, Target};
-use super::mission::Action;
 use crate::tello::{Client, Command, Reply};
 
 /// One step of a bound sequence.
