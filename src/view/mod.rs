@@ -22,6 +22,7 @@ mod camera;
 mod http;
 mod hub;
 mod json;
+mod model;
 mod msg;
 mod observer;
 mod server;
