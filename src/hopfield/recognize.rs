@@ -95,6 +95,46 @@ impl fmt::Display for UnknownReason {
     }
 }
 
+impl UnknownReason {
+    /// The reason with the patterns' names from `set` instead of their indices, as a pilot
+    /// reads it ("'takeoff' and 'land' are both 3 bits away").
+    pub fn named(&self, set: &PatternSet) -> String {
+        let name = |i: usize| {
+            set.patterns
+                .get(i)
+                .map_or_else(|| format!("pattern {i}"), |p| format!("'{}'", p.name))
+        };
+        match *self {
+            UnknownReason::TooFar {
+                index,
+                distance,
+                radius,
+                ..
+            } => format!(
+                "nearest recalled pattern {} is {distance} bits away (radius {radius})",
+                name(index)
+            ),
+            UnknownReason::Ambiguous {
+                first,
+                second,
+                distance,
+            } if first == second => {
+                format!("{} in two rotations is {distance} bits away", name(first))
+            }
+            UnknownReason::Ambiguous {
+                first,
+                second,
+                distance,
+            } => format!(
+                "{} and {} are both {distance} bits away",
+                name(first),
+                name(second)
+            ),
+            other => other.to_string(),
+        }
+    }
+}
+
 /// The answer for one input.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Recognition {
@@ -339,5 +379,42 @@ impl Recognizer {
             }
         };
         Recognition::Unknown { reason }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reasons_name_the_patterns() {
+        let set = PatternSet::builtin();
+        let both = UnknownReason::Ambiguous {
+            first: 0,
+            second: 3,
+            distance: 4,
+        };
+        assert_eq!(both.named(&set), "'p0' and 'p3' are both 4 bits away");
+        let far = UnknownReason::TooFar {
+            index: 9,
+            rotation: 1,
+            distance: 30,
+            radius: 25,
+        };
+        assert_eq!(
+            far.named(&set),
+            "nearest recalled pattern 'p9' is 30 bits away (radius 25)"
+        );
+        let out_of_range = UnknownReason::TooFar {
+            index: 99,
+            rotation: 0,
+            distance: 30,
+            radius: 25,
+        };
+        assert!(out_of_range.named(&set).contains("pattern 99"));
+        assert_eq!(
+            UnknownReason::Spurious.named(&set),
+            UnknownReason::Spurious.to_string()
+        );
     }
 }

@@ -3,7 +3,8 @@
 //! ```toml
 //! name = "my course"
 //! # Optional: a pattern file. A [[pattern]] without `bits` takes them from it by name, and
-//! # the file's other patterns are still recognised, bound to nothing.
+//! # the file's other patterns are still recognised, bound to nothing. "builtin" is the
+//! # built-in set (p0 … p9), as for `--patterns builtin`.
 //! patterns = "patterns.toml"
 //! size = "10x10"            # grid of inline patterns when there is no file (default 10x10)
 //!
@@ -113,6 +114,67 @@ pub enum MissionError {
     BadMarkerSize { what: String, value: f64 },
     #[error("mission has no patterns: add at least one [[pattern]]")]
     Empty,
+    /// Two patterns (or one pattern and its own rotation) that recognition cannot tell apart:
+    /// every sighting of either would be rejected as ambiguous, so the mission would fly nothing.
+    #[error("{}", too_close_message(.first, .second, *.rotation, *.distance))]
+    TooClose {
+        first: String,
+        second: String,
+        rotation: u8,
+        distance: usize,
+    },
+}
+
+/// The `patterns` value that means the built-in set rather than a file.
+pub const BUILTIN_PATTERNS: &str = "builtin";
+
+/// The smallest distance, over every rotation, that two of a mission's patterns may have: at 3 bits
+/// one misread cell still leaves the read nearest to the right pattern; below that, one misread
+/// makes a sighting ambiguous (and 0 means the same card).
+pub const MIN_PATTERN_DISTANCE: usize = 3;
+
+fn too_close_message(first: &str, second: &str, rotation: u8, distance: usize) -> String {
+    let turned = match rotation {
+        0 => String::new(),
+        r => format!(" turned {}°", r as u32 * 90),
+    };
+    let what = if first == second {
+        format!("pattern '{first}' reads as itself{turned}")
+    } else if distance == 0 {
+        format!("patterns '{first}' and '{second}'{turned} have the same bits")
+    } else {
+        format!("patterns '{first}' and '{second}'{turned} are only {distance} bits apart")
+    };
+    format!(
+        "mission: {what}, so a card of one cannot be told from the other (at least {MIN_PATTERN_DISTANCE} bits apart in every rotation are needed); give one of them other bits, e.g. from 'hopdrone patterns generate'"
+    )
+}
+
+/// Refuses a set whose patterns recognition could not tell apart, naming the closest pair.
+fn check_distinct(set: &PatternSet) -> Result<(), MissionError> {
+    let report = crate::hopfield::codebook::analyze(&set.grids());
+    if report.min_distance >= MIN_PATTERN_DISTANCE {
+        return Ok(());
+    }
+    let n = report
+        .neighbours
+        .iter()
+        .filter(|n| n.distance == report.min_distance)
+        .min_by_key(|n| (n.of.rotation, n.of.pattern, n.nearest.pattern))
+        .expect("a minimum distance has a pair");
+    // Name the pair as first-listed, second turned relative to it.
+    let (a, b) = if n.of.pattern <= n.nearest.pattern {
+        (n.of, n.nearest)
+    } else {
+        (n.nearest, n.of)
+    };
+    let rotation = (b.rotation + 4 - a.rotation) % 4;
+    Err(MissionError::TooClose {
+        first: set.patterns[a.pattern].name.clone(),
+        second: set.patterns[b.pattern].name.clone(),
+        rotation,
+        distance: n.distance,
+    })
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -177,6 +239,18 @@ const COURSE: [(&str, &[&str]); 10] = [
     ("spare-4", &[]),
     ("spare-5", &[]),
 ];
+
+/// Seed of the course's own pattern set ([`course_patterns`]).
+pub const COURSE_SEED: u64 = 20;
+
+/// The course's patterns: a code of its own (seed [`COURSE_SEED`]), so that cards printed for
+/// the default mission never fire under the course, nor the reverse. Seed 20 is the first from 8
+/// whose set stays 38 bits from every built-in pattern in every rotation, well past the default
+/// mission's rejection radius of 25; stored so that startup costs nothing, and a test regenerates it.
+fn course_patterns() -> PatternSet {
+    PatternSet::from_toml_str(include_str!("course_patterns.toml"))
+        .expect("the course's pattern set is valid")
+}
 
 /// How far ahead the course's next card is when it fires (cm).
 const COURSE_CARD_CM: i64 = 250;
@@ -269,7 +343,7 @@ impl Mission {
     /// The built-in default: the original demonstration (take off, forward 60 cm, go over, turn
     /// 180°, go around, flip forward, land) on the built-in pattern set.
     pub fn builtin() -> Mission {
-        Mission::on_builtin_set("default", &BUILTIN, false, None)
+        Mission::on_builtin_set("default", PatternSet::builtin(), &BUILTIN, false, None)
     }
 
     /// The built-in missions' names, for `--mission NAME` and its errors.
@@ -291,14 +365,20 @@ impl Mission {
     /// front of it, centred and facing it, and turn 90° to the next; the fourth is `land`. Every
     /// pattern fires once; the cards are 0.2 m.
     pub fn course() -> Mission {
-        Mission::on_builtin_set("course", &COURSE, true, Some(COURSE_MARKER_M))
+        Mission::on_builtin_set(
+            "course",
+            course_patterns(),
+            &COURSE,
+            true,
+            Some(COURSE_MARKER_M),
+        )
     }
 
     /// The same course with blind moves: each `approach 80` replaced by the straight move that
     /// reaches the same place when every move is flown exactly (`forward 170`, the cards being
     /// 2.5 m ahead). What drift does to a course without poses.
     pub fn course_blind() -> Mission {
-        let mut m = Mission::on_builtin_set("course-blind", &COURSE, true, None);
+        let mut m = Mission::on_builtin_set("course-blind", course_patterns(), &COURSE, true, None);
         for b in &mut m.bindings {
             for a in &mut b.commands {
                 if let Action::Approach(cm) = a {
@@ -310,14 +390,14 @@ impl Mission {
         m
     }
 
-    /// A mission over the built-in pattern set, its patterns renamed and bound by `table`.
+    /// A mission over a built-in pattern set, its patterns renamed and bound by `table`.
     fn on_builtin_set(
         name: &str,
+        set: PatternSet,
         table: &[(&str, &[&str]); 10],
         once: bool,
         marker_size: Option<f64>,
     ) -> Mission {
-        let set = PatternSet::builtin();
         assert_eq!(set.len(), table.len(), "built-in set and mission agree");
         let patterns: Vec<NamedPattern> = set
             .patterns
@@ -374,6 +454,8 @@ impl Mission {
         vote.validate().map_err(MissionError::BadVote)?;
         let mission_size = check_marker_size("", file.marker_size)?;
         let from_file = match &file.patterns {
+            // "builtin" names the built-in set, as `--patterns builtin` does everywhere else.
+            Some(p) if p == BUILTIN_PATTERNS => Some(PatternSet::builtin()),
             Some(p) => Some(PatternSet::load(&dir.join(p))?),
             None => None,
         };
@@ -455,6 +537,7 @@ impl Mission {
             return Err(MissionError::Empty);
         }
         let patterns = PatternSet::new(size, patterns)?;
+        check_distinct(&patterns)?;
         Ok(Mission {
             name: file.name.unwrap_or_else(|| "mission".into()),
             vote,
@@ -570,6 +653,109 @@ mod tests {
         for (a, b) in m.patterns.patterns.iter().zip(&set.patterns) {
             assert_eq!(a.grid, b.grid);
         }
+    }
+
+    #[test]
+    fn the_course_has_bits_of_its_own() {
+        use crate::hopfield::{codebook, CodebookConfig, Recognizer, RecognizerConfig};
+        // Stored set = the seeded code.
+        let regenerated =
+            PatternSet::generate(&CodebookConfig::new(GridSize::DEFAULT, 10, COURSE_SEED)).unwrap();
+        assert_eq!(regenerated.grids(), course_patterns().grids());
+        // Far from every built-in pattern, in every rotation.
+        let mut both = PatternSet::builtin().grids();
+        both.extend(course_patterns().grids());
+        assert!(codebook::analyze(&both).min_distance >= 38);
+        // So each mission rejects the other's cards, in each of the four turns: 80 checks.
+        let (default, course) = (Mission::builtin(), Mission::course());
+        let mut rejected = 0;
+        for (flying, other) in [(&default, &course), (&course, &default)] {
+            let r = Recognizer::new(flying.patterns.clone(), RecognizerConfig::default()).unwrap();
+            for p in &other.patterns.patterns {
+                for k in 0..4 {
+                    let seen = r.recognize(&p.grid.rotated(k));
+                    assert!(
+                        !seen.is_known(),
+                        "{} fired for {}'s '{}'",
+                        flying.name,
+                        other.name,
+                        p.name
+                    );
+                    rejected += 1;
+                }
+            }
+        }
+        assert_eq!(rejected, 80);
+    }
+
+    #[test]
+    fn patterns_recognition_cannot_tell_apart_are_refused_by_name() {
+        let bits = PatternSet::builtin().patterns[0].grid.to_bit_string();
+        let other = PatternSet::builtin().patterns[1].grid.clone();
+        let mission = |second: &str| {
+            format!(
+                "[[pattern]]\nname = \"takeoff\"\nbits = \"{bits}\"\ncommands = [\"takeoff\"]\n\
+                 [[pattern]]\nname = \"land\"\nbits = \"{second}\"\ncommands = [\"land\"]\n"
+            )
+        };
+        // The same bits twice.
+        let e = Mission::parse(&mission(&bits), Path::new(".")).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            text.contains("'takeoff' and 'land'") && text.contains("same bits"),
+            "{text}"
+        );
+        // The same bits turned a quarter.
+        let turned = PatternSet::builtin().patterns[0]
+            .grid
+            .rotated(1)
+            .to_bit_string();
+        let e = Mission::parse(&mission(&turned), Path::new(".")).unwrap_err();
+        let text = e.to_string();
+        assert!(text.contains("'takeoff' and 'land' turned"), "{text}");
+        // Two bits apart.
+        let mut close: Vec<bool> = PatternSet::builtin().patterns[0].grid.bits().to_vec();
+        close[0] = !close[0];
+        close[57] = !close[57];
+        let close = BitGrid::new(GridSize::DEFAULT, close)
+            .unwrap()
+            .to_bit_string();
+        let e = Mission::parse(&mission(&close), Path::new(".")).unwrap_err();
+        assert!(e.to_string().contains("only 2 bits apart"), "{e}");
+        // A pattern that reads as itself turned half way round (symmetric under 180°).
+        let half: Vec<bool> = (0..100)
+            .map(|i| {
+                let (r, c) = (i / 10, i % 10);
+                let (r, c) = if r * 10 + c < 50 {
+                    (r, c)
+                } else {
+                    (9 - r, 9 - c)
+                };
+                (r * 7 + c * 3) % 5 < 2
+            })
+            .collect();
+        let half = BitGrid::new(GridSize::DEFAULT, half).unwrap();
+        assert_eq!(half.rotated(2), half);
+        let e = Mission::parse(&mission(&half.to_bit_string()), Path::new(".")).unwrap_err();
+        assert!(e.to_string().contains("reads as itself turned 180°"), "{e}");
+        // Distinct patterns load.
+        assert!(Mission::parse(&mission(&other.to_bit_string()), Path::new(".")).is_ok());
+    }
+
+    #[test]
+    fn builtin_patterns_can_be_named_in_a_mission() {
+        let m = Mission::parse(
+            "patterns = \"builtin\"\n[[pattern]]\nname = \"p3\"\ncommands = [\"takeoff\"]\n",
+            Path::new("/nonexistent"),
+        )
+        .unwrap();
+        assert_eq!(m.patterns.len(), 10);
+        assert_eq!(m.patterns.patterns[0].name, "p3");
+        assert_eq!(
+            m.patterns.patterns[0].grid,
+            PatternSet::builtin().patterns[3].grid
+        );
+        assert_eq!(m.commands(0).len(), 1);
     }
 
     #[test]
