@@ -63,13 +63,19 @@ fn timeout_message(
     attempts: u32,
     movement: bool,
 ) -> String {
-    let mut m = format!(
-        "no reply to '{command}' from {drone} within {:.1} s",
-        after.as_secs_f64()
-    );
-    if attempts > 1 {
-        m.push_str(&format!(" ({attempts} attempts)"));
-    }
+    // `after` is one attempt's wait: the user waited for all of them.
+    let mut m = if attempts > 1 {
+        format!(
+            "no reply to '{command}' from {drone} in {:.1} s ({attempts} attempts, {:.1} s each)",
+            after.as_secs_f64() * attempts as f64,
+            after.as_secs_f64()
+        )
+    } else {
+        format!(
+            "no reply to '{command}' from {drone} within {:.1} s",
+            after.as_secs_f64()
+        )
+    };
     if movement {
         m.push_str("; not re-sent, since the drone may already be moving");
     }
@@ -77,6 +83,30 @@ fn timeout_message(
         ": is the computer on the Tello's Wi-Fi, the drone switched on, and 'command' sent first?",
     );
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_timeout_says_how_long_the_user_waited_in_all() {
+        let drone: SocketAddr = "127.0.0.1:8889".parse().unwrap();
+        let three = timeout_message("command", drone, Duration::from_secs(7), 3, false);
+        assert!(
+            three.starts_with(
+                "no reply to 'command' from 127.0.0.1:8889 in 21.0 s (3 attempts, 7.0 s each)"
+            ),
+            "{three}"
+        );
+        let one = timeout_message("forward 50", drone, Duration::from_secs(9), 1, true);
+        assert!(
+            one.starts_with(
+                "no reply to 'forward 50' from 127.0.0.1:8889 within 9.0 s; not re-sent"
+            ),
+            "{one}"
+        );
+    }
 }
 
 fn refusal_hint(reply: &Reply) -> &'static str {
