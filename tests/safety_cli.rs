@@ -189,3 +189,79 @@ fn an_image_over_the_memory_limit_is_too_large_not_unreadable() {
     assert!(!err.contains("not a readable image"), "{err}");
     std::fs::remove_file(&p).ok();
 }
+
+fn free_udp_port() -> u16 {
+    std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+/// A simulator with no card in view: `fly` says what it waits for every 5 s, and `--timeout`
+/// ends the flight, which never took off, with exit 1 and that as its last line.
+#[test]
+fn fly_with_no_marker_says_what_it_waits_for_and_gives_up_at_its_timeout() {
+    let dir = std::env::temp_dir().join(format!("hopdrone-fly-timeout-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("empty.toml");
+    std::fs::write(&scenario, "markers = []\n").unwrap();
+    let (port, state, video) = (free_udp_port(), free_udp_port(), free_udp_port());
+    let mut sim = Command::new(BIN)
+        .args([
+            "-q",
+            "sim",
+            "--bind",
+            "127.0.0.1",
+            "--fps",
+            "10",
+            "--duration",
+            "40",
+        ])
+        .args(["--port", &port.to_string()])
+        .args(["--state-port", &state.to_string()])
+        .args(["--video-port", &video.to_string()])
+        .arg("--scenario")
+        .arg(&scenario)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    let out = Command::new(BIN)
+        .args(["-q", "fly", "--listen", "127.0.0.1", "--timeout", "11"])
+        .args(["--drone", &format!("127.0.0.1:{port}")])
+        .args(["--state-port", &state.to_string()])
+        .args(["--video-port", &video.to_string()])
+        .output()
+        .unwrap();
+    let took = started.elapsed();
+    let _ = sim.kill();
+    let _ = sim.wait();
+    std::fs::remove_dir_all(&dir).ok();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    let waiting: Vec<&str> = stdout
+        .lines()
+        .filter(|l| {
+            l.starts_with("note: waiting for 'takeoff' (on the ground): nothing fired for ")
+        })
+        .collect();
+    assert!(waiting.len() >= 2, "a notice every 5 s: {stdout}");
+    assert!(
+        waiting
+            .iter()
+            .all(|l| l.contains(" frames, no marker in them")),
+        "frames come, with nothing in them: {stdout}"
+    );
+    assert!(
+        stdout.contains("finished: stopped: no pattern fired for 11 s (the timeout)"),
+        "{stdout}"
+    );
+    assert_eq!(
+        stdout.lines().last(),
+        Some("on the ground: the drone never took off"),
+        "{stdout}"
+    );
+    assert!(took < Duration::from_secs(30), "{took:?}");
+}

@@ -415,6 +415,33 @@ fn land_from_the_browser_lands_the_simulated_drone_mid_mission() {
         .unwrap()
         .to_string();
     assert!(outcome.starts_with("cancelled"), "{outcome}");
+    // The page shows the safety landing's own commands and replies, then the telemetry's word.
+    let landing = landing.unwrap();
+    let landing_events = &after[landing..];
+    let sent: Vec<&str> = landing_events
+        .iter()
+        .filter(|e| e["type"] == "command")
+        .map(|e| e["command"].as_str().unwrap())
+        .collect();
+    assert_eq!(sent.first(), Some(&"stop"), "{landing_events:?}");
+    assert!(sent.contains(&"land"), "{sent:?}");
+    let land_ok = landing_events
+        .iter()
+        .filter(|e| e["type"] == "reply" && e["command"] == "land")
+        .count();
+    let notes: Vec<&str> = landing_events
+        .iter()
+        .filter(|e| e["type"] == "notice")
+        .map(|e| e["text"].as_str().unwrap())
+        .collect();
+    assert!(
+        land_ok + notes.iter().filter(|n| n.contains("on the ground")).count() >= 1,
+        "a reply or the telemetry ended the landing: {landing_events:?}"
+    );
+    assert!(
+        notes.iter().any(|n| n.starts_with("landed: height 0 cm, ")),
+        "{notes:?}"
+    );
 
     let verdict = demo.wait_for_line("mission NOT completed", Duration::from_secs(30));
     assert!(
@@ -431,6 +458,32 @@ fn land_from_the_browser_lands_the_simulated_drone_mid_mission() {
     assert!(state["land"]["requested_t_ms"].is_number());
     assert_eq!(state["land"]["why"], "cancelled");
     assert!(state["fired"].as_array().unwrap().len() < 7);
+    // The transcript has them too, and its summary ends on the telemetry's verdict.
+    let printed = demo.printed();
+    let from = printed
+        .iter()
+        .position(|l| l.starts_with("LANDING: "))
+        .unwrap();
+    let after_landing: Vec<&str> = printed[from..].iter().map(|l| l.trim()).collect();
+    assert!(after_landing.contains(&"-> stop"), "{after_landing:#?}");
+    assert!(after_landing.contains(&"-> land"), "{after_landing:#?}");
+    let summary = printed.iter().position(|l| l == "--- summary ---").unwrap();
+    let verdict = printed[summary..]
+        .iter()
+        .find(|l| l.starts_with("landed: "))
+        .expect("the summary says whether the drone is down");
+    assert!(verdict.starts_with("landed: height 0 cm, "), "{verdict}");
+    // A LAND after the flight lands nothing and does not end the view: only Ctrl-C does.
+    let again = agent()
+        .post(&demo.url("/api/land"))
+        .header("Origin", &origin)
+        .send_empty()
+        .unwrap();
+    assert_eq!(again.status(), 202);
+    demo.wait_for_line("view: LAND after the flight", Duration::from_secs(5));
+    std::thread::sleep(Duration::from_millis(500));
+    let state = get_json(&demo.url("/api/state"));
+    assert_eq!(state["land"]["why"], "cancelled", "still serving");
     assert_eq!(demo.interrupt(), 1, "a cancelled mission is a failure");
 }
 

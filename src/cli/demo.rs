@@ -291,11 +291,15 @@ fn fly_once(
     }
     let ok = report.outcome == Outcome::Landed && completed && landed;
     if ok {
-        crate::say!("mission completed and landed");
+        crate::say!(
+            "mission completed and landed (telemetry: {})",
+            report.touchdown.details()
+        );
     } else {
         crate::say!(
-            "mission NOT completed: {}, landed {landed}; expected: {expected}",
+            "mission NOT completed: {}, landed {landed}; expected: {expected}; {}",
             report.outcome,
+            report.touchdown,
         );
     }
     Ok(Some(Flown { report, record, ok }))

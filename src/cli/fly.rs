@@ -45,6 +45,11 @@ pub struct Args {
     /// Write annotated camera frames and the transcript to this folder.
     #[arg(long)]
     pub record: Option<PathBuf>,
+    /// Give up when no pattern has fired for this many seconds: land if airborne, exit 1.
+    /// Without it the flight waits for a marker (saying so every 5 s) until Ctrl-C, and lands
+    /// after 300 s in the air whatever happens.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_timeout)]
+    pub timeout: Option<Duration>,
     #[command(flatten)]
     pub view: super::view::ViewArgs,
     /// The drone's camera, for marker poses (missions with marker_size; approach, align,
@@ -95,6 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let flight = FlightConfig {
         camera,
         detector: args.detector.load()?,
+        idle_timeout: args.timeout,
         ..FlightConfig::default()
     };
     let mut cfg = LinkConfig::for_drone(drone);
@@ -146,6 +152,19 @@ pub fn exit_code(outcome: &Outcome, ok: bool) -> ExitCode {
     }
 }
 
+/// `--timeout`: a positive number of seconds, at most a day.
+fn parse_timeout(text: &str) -> Result<Duration, String> {
+    let secs: f64 = text
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number of seconds"))?;
+    if !(secs > 0.0 && secs <= 86_400.0) {
+        return Err(format!(
+            "{secs} s: give a number of seconds between 0 and 86400"
+        ));
+    }
+    Ok(Duration::from_secs_f64(secs))
+}
+
 fn ms(d: Duration) -> String {
     format!("{:.1} ms", d.as_secs_f64() * 1e3)
 }
@@ -171,9 +190,18 @@ pub fn print_summary(report: &FlightReport, link: &Link, t: &Transcript) {
     ));
     if let Some((m, p)) = median_p95(&report.latencies) {
         t.line(format!(
-            "frame-to-command latency: median {}, p95 {}",
+            "frame-to-command latency: median {}, p95 {} ({} firings)",
             ms(m),
-            ms(p)
+            ms(p),
+            report.latencies.len()
+        ));
+    }
+    if let Some((m, p)) = median_p95(&report.settle) {
+        t.line(format!(
+            "pose settle time (deciding frame to a guided step's first move): median {}, p95 {} ({} firings)",
+            ms(m),
+            ms(p),
+            report.settle.len()
         ));
     }
     if let Some((m, p)) = report.processing_summary() {
@@ -203,6 +231,8 @@ pub fn print_summary(report: &FlightReport, link: &Link, t: &Transcript) {
     if let Some(rss) = report.peak_rss_bytes {
         t.line(format!("peak memory: {:.1} MB", rss as f64 / 1e6));
     }
+    // Last: whether the drone is down, as its own telemetry says.
+    t.line(report.touchdown.to_string());
     let out = super::console::out();
     if out.dropped() > 0 {
         // Seen only if the output recovered; the count goes to the log either way.

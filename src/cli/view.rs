@@ -75,13 +75,18 @@ pub fn linger(view: &View, cancel: &AtomicBool, outcome: &Outcome) {
     if outcome.landing_failed() || (cancel.load(Ordering::SeqCst) && !view.land_requested()) {
         return;
     }
-    // The flag landed the drone (or was never set); from here it means "quit".
+    // The flag landed the drone (or was never set). From here only a signal quits: the view's
+    // LAND sets the same flag, and after the flight it has nothing to land.
+    let signals = hopdrone::pilot::flight::signals_received();
     cancel.store(false, Ordering::SeqCst);
     crate::say!(
         "view: still showing the flight at {}; Ctrl-C quits",
         view.url()
     );
-    while !cancel.load(Ordering::SeqCst) {
+    while hopdrone::pilot::flight::signals_received() == signals {
+        if cancel.swap(false, Ordering::SeqCst) {
+            crate::say!("view: LAND after the flight: the drone is already down; Ctrl-C quits");
+        }
         std::thread::sleep(Duration::from_millis(100));
     }
 }

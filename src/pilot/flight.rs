@@ -14,9 +14,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 pub use super::report::{
-    median_p95, peak_rss_bytes, FlightReport, Histogram, Outcome, LANDING_FAILED,
+    median_p95, peak_rss_bytes, FlightReport, Histogram, Outcome, Touchdown, LANDING_FAILED,
 };
-pub use super::signals::{ctrl_c_flag, landing_signal, note_landing_requested, request_landing};
+pub use super::signals::{
+    ctrl_c_flag, landing_signal, note_landing_requested, request_landing, signals_received,
+};
 
 use super::approach::{ApproachConfig, PoseFeed};
 use super::mission::{Action, Mission};
@@ -25,6 +27,7 @@ use super::sequence::{panic_message, Progress, Runner, Step};
 use super::signals::suspend_requested;
 use crate::camera::Camera;
 use crate::hopfield::Recognition;
+use crate::tello::client::LandingStep;
 use crate::tello::state::TimedState;
 use crate::tello::{Client, Command, StateListener, TelloError};
 use crate::video::latest::{Latest, WaitError};
@@ -59,6 +62,12 @@ pub struct FlightConfig {
     /// Detector settings (`--detector FILE.toml`); `None` for the defaults. The grid always
     /// comes from the mission's patterns.
     pub detector: Option<crate::detect::DetectorConfig>,
+    /// While nothing fires, say what the flight waits for this often (`None`: never), so that a
+    /// pilot with no card in view is not left with a silent terminal.
+    pub waiting_notice: Option<Duration>,
+    /// End the flight (landing if airborne) when no pattern has fired for this long (`fly
+    /// --timeout`; `None`: wait for ever on the ground, `max_airborne` in the air).
+    pub idle_timeout: Option<Duration>,
 }
 
 /// Where [`FlightConfig::inject_panic`] panics.
@@ -85,6 +94,8 @@ impl Default for FlightConfig {
             camera: Camera::tello_calibrated(),
             approach: ApproachConfig::default(),
             detector: None,
+            waiting_notice: Some(Duration::from_secs(5)),
+            idle_timeout: None,
         }
     }
 }
@@ -238,6 +249,9 @@ pub fn fly(
         airborne_since: None,
         last_state: None,
         held: Vec::new(),
+        flew: false,
+        land_requested: None,
+        idle: Idle::new(Instant::now()),
     };
     let run = catch_unwind(AssertUnwindSafe(|| fl.run(observer)));
     let outcome = match run {
@@ -251,6 +265,9 @@ pub fn fly(
     };
     let outcome = fl.land(outcome, observer);
     std::mem::forget(guard);
+    fl.report.touchdown = fl.touchdown();
+    let touchdown = fl.report.touchdown.to_string();
+    quietly(|| observer.event(&Event::Notice { text: touchdown }));
     quietly(|| {
         observer.event(&Event::Finished {
             outcome: outcome.to_string(),
@@ -352,7 +369,8 @@ struct Flight<'a> {
     feed: PoseFeed,
     report: FlightReport,
     /// The deciding frame's arrival, until the first command of its sequence is sent.
-    pending_latency: Option<Instant>,
+    /// With whether its first step is guided (its wait is then the pose settle time).
+    pending_latency: Option<(Instant, bool)>,
     started: Instant,
     /// When the last frame was taken from the slot (the video timeout counts from it).
     last_frame: Option<Instant>,
@@ -363,6 +381,34 @@ struct Flight<'a> {
     last_state: Option<Instant>,
     /// Patterns held, with the reason last reported (reported again only when it changes).
     held: Vec<(usize, String)>,
+    /// Whether the drone was airborne at any time in this flight.
+    flew: bool,
+    /// When the landing was asked for: the mission's `land` sent, or the safety path started.
+    land_requested: Option<Instant>,
+    /// What was seen since the last firing, for the waiting notice and `idle_timeout`.
+    idle: Idle,
+}
+
+/// Frames and markers since the last firing (or the last notice), for the waiting notice.
+struct Idle {
+    /// The last firing, or the start.
+    since: Instant,
+    last_notice: Instant,
+    frames: u64,
+    markers: u64,
+    recognised: u64,
+}
+
+impl Idle {
+    fn new(now: Instant) -> Idle {
+        Idle {
+            since: now,
+            last_notice: now,
+            frames: 0,
+            markers: 0,
+            recognised: 0,
+        }
+    }
 }
 
 impl Flight<'_> {
@@ -376,8 +422,14 @@ impl Flight<'_> {
             if let Some(o) = self.command_progress(observer) {
                 return Ok(o);
             }
+            // A landing the client started on its own (low battery) shows what it sent.
+            self.show_landing_steps(observer);
             let now = Instant::now();
             let airborne = client.is_airborne();
+            self.flew |= airborne;
+            if let Some(o) = self.waiting(now, airborne, observer) {
+                return Ok(o);
+            }
             if suspend_requested() {
                 suspend_unless_airborne(airborne, observer);
             }
@@ -455,6 +507,13 @@ impl Flight<'_> {
             }
             let out = self.perception.observe(&frame.image);
             self.report.processing.record(out.detect + out.recognize);
+            self.idle.frames += 1;
+            self.idle.markers += out.sightings.len() as u64;
+            self.idle.recognised += out
+                .sightings
+                .iter()
+                .filter(|s| s.recognition.is_known())
+                .count() as u64;
             tracing::debug!(
                 frame = frame.index,
                 markers = out.sightings.len(),
@@ -510,6 +569,7 @@ impl Flight<'_> {
             }
             self.held.retain(|(q, _)| *q != p);
             let nth = self.report.fired.len();
+            self.idle = Idle::new(Instant::now());
             self.perception.fired(p, self.mission.once(p));
             self.report.fired.push((frame.index, name.clone()));
             observer.event(&Event::Fired {
@@ -535,7 +595,10 @@ impl Flight<'_> {
             };
             let steps: Vec<Step> = commands.iter().cloned().map(Step::from).collect();
             match self.runner.start(self.client, p, steps, panic_before) {
-                Ok(()) => self.pending_latency = Some(frame.arrived),
+                Ok(()) => {
+                    let guided = commands.first().is_some_and(|a| a.needs_pose());
+                    self.pending_latency = Some((frame.arrived, guided));
+                }
                 Err(e) => {
                     tracing::warn!("not fired: {e}");
                     self.perception.sequence_done(p);
@@ -550,10 +613,16 @@ impl Flight<'_> {
         while let Some(msg) = self.runner.poll() {
             match msg {
                 Progress::Sent { command, at } => {
-                    if let Some(arrived) = self.pending_latency.take() {
-                        self.report
-                            .latencies
-                            .push(at.saturating_duration_since(arrived));
+                    if command == "land" {
+                        self.land_requested.get_or_insert(at);
+                    }
+                    if let Some((arrived, guided)) = self.pending_latency.take() {
+                        let took = at.saturating_duration_since(arrived);
+                        if guided {
+                            self.report.settle.push(took);
+                        } else {
+                            self.report.latencies.push(took);
+                        }
                     }
                     observer.event(&Event::Sent { command });
                 }
@@ -592,6 +661,152 @@ impl Flight<'_> {
         None
     }
 
+    /// Shows what the client's safety path sent and heard as the transcript's own commands and
+    /// replies, so that a landing reads like any other sequence.
+    fn show_landing_steps(&self, observer: &mut dyn Observer) {
+        for step in self.client.take_landing_steps() {
+            let event = match step {
+                LandingStep::Sent { command, .. } => Event::Sent { command },
+                LandingStep::Replied {
+                    command,
+                    reply,
+                    took,
+                } => Event::Replied {
+                    command,
+                    reply,
+                    took,
+                },
+                LandingStep::Ground { height_cm } => Event::Notice {
+                    text: format!(
+                        "telemetry: on the ground (height {} cm)",
+                        height_cm.map_or("?".into(), |h| h.to_string())
+                    ),
+                },
+                LandingStep::Note { text } => Event::Notice { text },
+            };
+            observer.event(&event);
+        }
+    }
+
+    /// Says what the flight waits for while nothing fires, and ends it after `idle_timeout`.
+    fn waiting(
+        &mut self,
+        now: Instant,
+        airborne: bool,
+        observer: &mut dyn Observer,
+    ) -> Option<Outcome> {
+        if self.runner.busy() {
+            self.idle = Idle::new(now);
+            return None;
+        }
+        let idle = now.saturating_duration_since(self.idle.since);
+        if let Some(limit) = self.config.idle_timeout {
+            if idle > limit {
+                return Some(Outcome::Aborted(format!(
+                    "no pattern fired for {:.0} s (the timeout)",
+                    limit.as_secs_f64()
+                )));
+            }
+        }
+        let every = self.config.waiting_notice?;
+        if now.saturating_duration_since(self.idle.last_notice) < every {
+            return None;
+        }
+        let may: Vec<&str> = (0..self.mission.patterns.len())
+            .filter(|&p| {
+                let commands = self.mission.commands(p);
+                let takeoff = commands.first() == Some(&Action::Send(Command::Takeoff));
+                !commands.is_empty() && takeoff != airborne
+            })
+            .map(|p| self.mission.patterns.patterns[p].name.as_str())
+            .collect();
+        let seen = match (self.idle.frames, self.idle.markers, self.idle.recognised) {
+            (0, _, _) => "no frame".to_string(),
+            (f, 0, _) => format!("{f} frames, no marker in them"),
+            (f, m, 0) => format!("{f} frames, {m} markers read, none recognised"),
+            (f, m, r) => format!("{f} frames, {m} markers read, {r} recognised"),
+        };
+        let since = now.saturating_duration_since(self.idle.last_notice);
+        let text = format!(
+            "waiting for {} ({}): nothing fired for {:.0} s; last {:.0} s: {seen}",
+            match may.as_slice() {
+                [] => "nothing: no pattern may fly now".to_string(),
+                [one] => format!("'{one}'"),
+                many => format!(
+                    "one of {}",
+                    many.iter()
+                        .map(|n| format!("'{n}'"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            },
+            if airborne {
+                "hovering"
+            } else {
+                "on the ground"
+            },
+            idle.as_secs_f64(),
+            since.as_secs_f64(),
+        );
+        tracing::info!("{text}");
+        observer.event(&Event::Notice { text });
+        let since = self.idle.since;
+        self.idle = Idle::new(now);
+        self.idle.since = since;
+        None
+    }
+
+    /// Whether the telemetry shows the drone down after the landing: the first packet that
+    /// left after it, within a couple of seconds. Waits only while telemetry is coming.
+    fn touchdown(&self) -> Touchdown {
+        if !self.flew {
+            return Touchdown::NeverFlew;
+        }
+        let requested = self.land_requested.unwrap_or(self.started);
+        let ended = Instant::now();
+        let deadline = ended + Duration::from_secs(2);
+        loop {
+            let latest = self.state.latest();
+            match &latest {
+                Some(s) if s.arrived >= ended.min(requested + Duration::from_millis(300)) => {
+                    if s.state.airborne() == Some(false) {
+                        return Touchdown::Confirmed {
+                            height_cm: s.state.h,
+                            after: s.arrived.saturating_duration_since(requested),
+                        };
+                    }
+                }
+                Some(s) if ended.saturating_duration_since(s.arrived) > Duration::from_secs(1) => {
+                    return Touchdown::Unconfirmed {
+                        why: format!(
+                            "no telemetry for {:.1} s (last: height {} cm)",
+                            s.arrived.elapsed().as_secs_f64(),
+                            s.state.h.map_or("?".into(), |h| h.to_string())
+                        ),
+                    };
+                }
+                None => {
+                    return Touchdown::Unconfirmed {
+                        why: "no telemetry at all".into(),
+                    }
+                }
+                _ => {}
+            }
+            if Instant::now() >= deadline {
+                return Touchdown::Unconfirmed {
+                    why: match latest {
+                        Some(s) => format!(
+                            "the telemetry still shows height {} cm",
+                            s.state.h.map_or("?".into(), |h| h.to_string())
+                        ),
+                        None => "no telemetry at all".into(),
+                    },
+                };
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
     /// The one landing every way out of the loop goes through.
     fn land(&mut self, outcome: Outcome, observer: &mut dyn Observer) -> Outcome {
         self.runner.stop();
@@ -611,6 +826,7 @@ impl Flight<'_> {
             Outcome::LandingFailed { why, .. } => Some(why.clone()),
         };
         if airborne {
+            self.land_requested.get_or_insert_with(Instant::now);
             if let Some(why) = &why {
                 tracing::warn!("landing: {why}");
                 quietly(|| observer.event(&Event::Landing { why: why.clone() }));
@@ -619,6 +835,8 @@ impl Flight<'_> {
         // Always: it also stops every later take-off or move (a sequence thread that is late),
         // and sends nothing to a drone known to be on the ground.
         let landed = client.land_safely();
+        self.flew |= airborne;
+        quietly(|| self.show_landing_steps(observer));
         if !self.runner.join(Duration::from_secs(5)) {
             tracing::warn!("the command thread did not end within 5 s of the landing");
         }
@@ -710,7 +928,7 @@ fn report_sightings(
             }),
             Recognition::Unknown { reason } => observer.event(&Event::Rejected {
                 frame,
-                reason: reason.to_string(),
+                reason: reason.named(&mission.patterns),
             }),
         }
     }

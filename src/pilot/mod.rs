@@ -18,7 +18,7 @@ pub mod transcript;
 
 pub use flight::{
     fly, Event, FlightConfig, FlightError, FlightReport, Histogram, InjectPanic, Observer, Outcome,
-    LANDING_FAILED,
+    Touchdown, LANDING_FAILED,
 };
 pub use perceive::{FrameOutcome, Perception, Sighting};
 pub use transcript::{LineSink, Transcript};

@@ -32,10 +32,52 @@ impl std::fmt::Display for Outcome {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Outcome::Landed => f.write_str("mission landed"),
-            Outcome::Cancelled => f.write_str("cancelled (landed if airborne)"),
+            Outcome::Cancelled => f.write_str("cancelled"),
             Outcome::Aborted(why) => write!(f, "stopped: {why}"),
             Outcome::LandingFailed { why, error } => {
                 write!(f, "{LANDING_FAILED} (landing because {why}: {error})")
+            }
+        }
+    }
+}
+
+/// Whether the drone is down at the end, as the telemetry says: what a pilot needs to read last.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Touchdown {
+    /// The drone never left the ground in this flight.
+    NeverFlew,
+    /// Telemetry showed it on the ground this long after the landing was asked for (the
+    /// mission's `land` sent, or the safety path started).
+    Confirmed {
+        height_cm: Option<i32>,
+        after: Duration,
+    },
+    /// Nothing confirmed it: no telemetry after the landing, or telemetry still in the air.
+    Unconfirmed { why: String },
+}
+
+impl Touchdown {
+    /// The figures without the verdict's first word, for a line that has its own.
+    pub fn details(&self) -> String {
+        match self {
+            Touchdown::NeverFlew => "the drone never took off".into(),
+            Touchdown::Confirmed { height_cm, after } => format!(
+                "height {} cm, {:.1} s after the request",
+                height_cm.map_or("?".to_string(), |h| h.to_string()),
+                after.as_secs_f64()
+            ),
+            Touchdown::Unconfirmed { why } => why.clone(),
+        }
+    }
+}
+
+impl std::fmt::Display for Touchdown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Touchdown::NeverFlew => write!(f, "on the ground: {}", self.details()),
+            Touchdown::Confirmed { .. } => write!(f, "landed: {}", self.details()),
+            Touchdown::Unconfirmed { .. } => {
+                write!(f, "landing not confirmed by telemetry: {}", self.details())
             }
         }
     }
@@ -49,13 +91,19 @@ pub struct FlightReport {
     /// Patterns that fired, in order, with the frame that completed the vote.
     pub fired: Vec<(u64, String)>,
     /// From the arrival of the last datagram of the deciding frame to the first command of its
-    /// sequence leaving for the socket.
+    /// sequence leaving for the socket, for sequences that start with an SDK command.
     pub latencies: Vec<Duration>,
+    /// The same span for sequences that start with a guided step (`approach`, `align`,
+    /// `center`): that step first watches the marker until its pose settles, so its first move
+    /// leaves hundreds of ms later by design. Kept apart so that neither figure hides the other.
+    pub settle: Vec<Duration>,
     /// Detect + recognise per frame, as a fixed-size histogram: a long flight must not grow a
     /// list by one entry per frame.
     pub processing: Histogram,
     /// Peak resident memory of the process, when the OS tells.
     pub peak_rss_bytes: Option<u64>,
+    /// Whether the telemetry showed the drone down at the end.
+    pub touchdown: Touchdown,
 }
 
 impl FlightReport {
@@ -66,8 +114,10 @@ impl FlightReport {
             frames: 0,
             fired: Vec::new(),
             latencies: Vec::new(),
+            settle: Vec::new(),
             processing: Histogram::new(),
             peak_rss_bytes: peak_rss_bytes(),
+            touchdown: Touchdown::NeverFlew,
         }
     }
 

@@ -14,6 +14,9 @@ static SUSPEND: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new(
 /// ended the flight, not what came during its landing.
 static CAUSE: AtomicUsize = AtomicUsize::new(0);
 const REQUESTED: usize = usize::MAX;
+/// How many landing signals have come: what tells a signal apart from the view's LAND once the
+/// cancel flag no longer can (after the flight, while the view lingers).
+static SIGNALS: AtomicUsize = AtomicUsize::new(0);
 
 /// The signals that land: Ctrl-C, SIGTERM, a closed terminal (SIGHUP), and Ctrl-\ (SIGQUIT,
 /// which would otherwise end the process with a core dump while the drone flies).
@@ -45,6 +48,7 @@ pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, std::io::Error> {
         unsafe {
             signal_hook::low_level::register(sig, move || {
                 let _ = CAUSE.compare_exchange(0, sig as usize, Ordering::SeqCst, Ordering::SeqCst);
+                SIGNALS.fetch_add(1, Ordering::SeqCst);
                 f.store(true, Ordering::SeqCst);
             })?;
         }
@@ -83,6 +87,12 @@ pub fn landing_signal() -> Option<i32> {
         0 | REQUESTED => None,
         n => Some(n as i32),
     }
+}
+
+/// How many landing signals (SIGINT, SIGTERM, SIGHUP, SIGQUIT) the process has had since
+/// [`ctrl_c_flag`] installed them.
+pub fn signals_received() -> usize {
+    SIGNALS.load(Ordering::SeqCst)
 }
 
 /// Whether Ctrl-Z (SIGTSTP) came since the last call.

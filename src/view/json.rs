@@ -266,6 +266,11 @@ pub struct ReportJson {
     pub fired: Vec<FiredJson>,
     pub latency_median_ms: Option<f64>,
     pub latency_p95_ms: Option<f64>,
+    /// Guided steps' pose settle time ([`FlightReport::settle`]), apart from the latency.
+    pub settle_median_ms: Option<f64>,
+    pub settle_p95_ms: Option<f64>,
+    /// Whether the telemetry showed the drone down at the end ([`FlightReport::touchdown`]).
+    pub touchdown: String,
     pub processing_median_ms: Option<f64>,
     pub processing_p95_ms: Option<f64>,
 }
@@ -273,6 +278,7 @@ pub struct ReportJson {
 impl ReportJson {
     pub fn of(r: &FlightReport) -> ReportJson {
         let lat = r.latency_summary();
+        let settle = crate::pilot::flight::median_p95(&r.settle);
         let pro = r.processing_summary();
         ReportJson {
             outcome: r.outcome.to_string(),
@@ -288,6 +294,9 @@ impl ReportJson {
                 .collect(),
             latency_median_ms: lat.map(|l| ms(l.0)),
             latency_p95_ms: lat.map(|l| ms(l.1)),
+            settle_median_ms: settle.map(|l| ms(l.0)),
+            settle_p95_ms: settle.map(|l| ms(l.1)),
+            touchdown: r.touchdown.to_string(),
             processing_median_ms: pro.map(|p| ms(p.0)),
             processing_p95_ms: pro.map(|p| ms(p.1)),
         }

@@ -23,6 +23,44 @@ use crate::tello::command::Command;
 use crate::tello::reply::Reply;
 use crate::tello::state::State;
 
+/// One thing the safety path did or learnt, in order: what a transcript shows of a landing, since
+/// the safety path runs inside the client where no observer reaches.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LandingStep {
+    /// A datagram left: `stop` or `land` (its attempt number, 1-based).
+    Sent { command: String, attempt: u32 },
+    /// A reply was taken as the answer to `command` (`took`: since that command left).
+    Replied {
+        command: String,
+        reply: String,
+        took: Duration,
+    },
+    /// Fresh telemetry showed the drone on the ground.
+    Ground { height_cm: Option<i32> },
+    /// Anything else worth a line: a failed send, a reply dropped, giving up.
+    Note { text: String },
+}
+
+/// Steps kept until the pilot takes them; a landing has a few dozen at most (30 s of retries
+/// twice a second), so the cap only guards against a caller that never takes them.
+const LANDING_LOG_CAP: usize = 256;
+
+impl Client {
+    /// Takes what the safety path has done since the last call, oldest first.
+    pub fn take_landing_steps(&self) -> Vec<LandingStep> {
+        std::mem::take(&mut *lock(&self.inner.landing_log))
+    }
+}
+
+impl Inner {
+    fn log_landing(&self, step: LandingStep) {
+        let mut log = lock(&self.landing_log);
+        if log.len() < LANDING_LOG_CAP {
+            log.push(step);
+        }
+    }
+}
+
 /// Whether the safety path is running or has given up.
 #[derive(Debug, Default)]
 pub(super) struct Landing {
@@ -179,6 +217,9 @@ impl Inner {
             let now = Instant::now();
             if now >= deadline {
                 self.remember_unanswered(io, &a);
+                self.log_landing(LandingStep::Note {
+                    text: format!("gave up after {} 'land' attempts: {}", a.sent, a.last_error),
+                });
                 return Err((a.sent, a.last_error));
             }
             if now >= self.next_land(&a, pause, still_window, now) {
@@ -190,6 +231,9 @@ impl Inner {
                         // moving drone refuses `land`.
                         Err(e) => {
                             tracing::warn!("safety stop: {e}; trying again");
+                            self.log_landing(LandingStep::Note {
+                                text: format!("sending 'stop' failed: {e}; trying again"),
+                            });
                             a.last_error = e.to_string();
                             a.setback = Some(Instant::now());
                             continue;
@@ -208,9 +252,16 @@ impl Inner {
                         a.reference = None;
                         a.last_motion = t;
                         tracing::debug!("> land (safety, attempt {})", a.sent);
+                        self.log_landing(LandingStep::Sent {
+                            command: "land".into(),
+                            attempt: a.sent,
+                        });
                     }
                     Err(e) => {
                         tracing::warn!("land attempt: {e}");
+                        self.log_landing(LandingStep::Note {
+                            text: format!("sending 'land' failed: {e}; trying again"),
+                        });
                         a.last_error = e.to_string();
                         a.setback = Some(Instant::now());
                     }
@@ -227,6 +278,9 @@ impl Inner {
                         });
                     if down {
                         tracing::info!("the telemetry shows the drone on the ground: landed");
+                        self.log_landing(LandingStep::Ground {
+                            height_cm: t.state.h,
+                        });
                         self.remember_unanswered(io, &a);
                         return Ok(());
                     }
@@ -259,6 +313,12 @@ impl Inner {
                     let reply = Reply::parse(&buf[..n]);
                     if let Some(o) = io.claim(&reply, Instant::now(), Some("land")) {
                         self.stale.fetch_add(1, Ordering::Relaxed);
+                        self.log_landing(LandingStep::Note {
+                            text: format!(
+                                "'{reply}' came late for '{}', not for 'land'",
+                                o.command
+                            ),
+                        });
                         tracing::info!(
                             "reply '{reply}' taken as the late answer to '{}', not to 'land'",
                             o.command
@@ -271,6 +331,11 @@ impl Inner {
                         continue;
                     }
                     a.answered += 1;
+                    self.log_landing(LandingStep::Replied {
+                        command: "land".into(),
+                        reply: reply.to_string(),
+                        took: a.last.map(|l| l.elapsed()).unwrap_or_default(),
+                    });
                     match reply {
                         Reply::Ok => {
                             let in_air = telemetry
@@ -362,6 +427,11 @@ impl Inner {
         self.send_datagram(&text)?;
         io.last = Some(Command::Stop);
         tracing::debug!("> {text} (safety)");
+        let sent_at = Instant::now();
+        self.log_landing(LandingStep::Sent {
+            command: text.clone(),
+            attempt: 1,
+        });
         let now = Instant::now();
         io.forget_expired(now);
         io.outstanding
@@ -382,6 +452,11 @@ impl Inner {
                 tracing::debug!("< {reply} (after the safety stop)");
                 if let Some(o) = io.claim(&reply, Instant::now(), None) {
                     tracing::debug!("taken as the answer to '{}'", o.command);
+                    self.log_landing(LandingStep::Replied {
+                        command: o.command.clone(),
+                        reply: reply.to_string(),
+                        took: sent_at.elapsed(),
+                    });
                 }
             }
         }

@@ -44,6 +44,7 @@ pub use error::TelloError;
 use exchange::{Io, Wait};
 use keepalive::keepalive_loop;
 use landing::Landing;
+pub use landing::LandingStep;
 
 /// Counters of what the client saw, for logs and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -74,6 +75,8 @@ struct Inner {
     /// The first request of the landing now running (or about to): its hard deadline counts
     /// from here, whoever asks again while it runs.
     landing_requested: Mutex<Option<Instant>>,
+    /// What the safety path sent and heard, for the pilot to show ([`Client::take_landing_steps`]).
+    landing_log: Mutex<Vec<LandingStep>>,
     /// When a take-off was last answered `error`: the drone may be rising anyway, so the safety
     /// path looks at the telemetry before it believes the drone is down.
     takeoff_refused: Mutex<Option<Instant>>,
@@ -131,6 +134,7 @@ impl Client {
             airborne: AtomicBool::new(false),
             belief_at: Mutex::new(Instant::now()),
             landing_requested: Mutex::new(None),
+            landing_log: Mutex::new(Vec::new()),
             takeoff_refused: Mutex::new(None),
             failed_sends: Mutex::new(Vec::new()),
             battery: AtomicI32::new(-1),
