@@ -165,6 +165,10 @@ fn parse_timeout(text: &str) -> Result<Duration, String> {
     Ok(Duration::from_secs_f64(secs))
 }
 
+fn firings(n: usize) -> String {
+    format!("{n} firing{}", if n == 1 { "" } else { "s" })
+}
+
 fn ms(d: Duration) -> String {
     format!("{:.1} ms", d.as_secs_f64() * 1e3)
 }
@@ -190,18 +194,18 @@ pub fn print_summary(report: &FlightReport, link: &Link, t: &Transcript) {
     ));
     if let Some((m, p)) = median_p95(&report.latencies) {
         t.line(format!(
-            "frame-to-command latency: median {}, p95 {} ({} firings)",
+            "frame-to-command latency: median {}, p95 {} ({})",
             ms(m),
             ms(p),
-            report.latencies.len()
+            firings(report.latencies.len())
         ));
     }
     if let Some((m, p)) = median_p95(&report.settle) {
         t.line(format!(
-            "pose settle time (deciding frame to a guided step's first move): median {}, p95 {} ({} firings)",
+            "pose settle time (deciding frame to a guided step's first move): median {}, p95 {} ({})",
             ms(m),
             ms(p),
-            report.settle.len()
+            firings(report.settle.len())
         ));
     }
     if let Some((m, p)) = report.processing_summary() {
