@@ -3,8 +3,8 @@
 
 use super::*;
 use crate::grid::{BitGrid, GridSize};
-use glam::{DMat3, DVec2, DVec3, Vec2};
 use crate::render::marker::marker_image;
+use glam::{DMat3, DVec2, DVec3, Vec2};
 
 fn grid() -> BitGrid {
     let bits = (0..100).map(|i| (i * 7 + i / 10) % 3 != 0).collect();
