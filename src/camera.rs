@@ -48,13 +48,19 @@ use glam::{DMat3, DVec2, DVec3};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
+    /// Image width the intrinsics were calibrated at; a frame of another aspect ratio is refused.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub width: u32,
+    /// Image height the intrinsics were calibrated at.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub height: u32,
+    /// Focal length along x, pixels.
     pub fx: f64,
+    /// Focal length along y, pixels.
     pub fy: f64,
+    /// Principal point, x, pixels.
     pub cx: f64,
+    /// Principal point, y, pixels.
     pub cy: f64,
     /// Radial distortion, r² term.
     #[serde(default)]
@@ -65,6 +71,7 @@ pub struct Camera {
     /// Tangential (decentring) distortion.
     #[serde(default)]
     pub p1: f64,
+    /// Tangential (decentring) distortion, second term.
     #[serde(default)]
     pub p2: f64,
     /// Radial distortion, r⁶ term.
@@ -82,19 +89,34 @@ pub enum CameraError {
     #[error(
         "cannot read camera file {path}: {source} (check the path, or use the built-in 'tello')"
     )]
+    /// The camera file could not be read.
     Read {
+        /// The file asked for.
         path: String,
+        /// What the OS said.
         source: std::io::Error,
     },
+    /// The camera file is not a camera.
     #[error("camera file {path} is not valid: {message} (it needs fx, fy, cx, cy; k1, k2, p1, p2, k3, width, height are optional)")]
-    Parse { path: String, message: String },
+    Parse {
+        /// The file asked for.
+        path: String,
+        /// What is wrong in it.
+        message: String,
+    },
+    /// The intrinsics cannot be used (a zero focal length, say); says which.
     #[error("camera is not usable: {0}")]
     Invalid(String),
+    /// The image is another crop of the sensor than the one calibrated.
     #[error("the camera is calibrated for {cam_w}x{cam_h} but the image is {img_w}x{img_h}, another aspect ratio (another crop of the sensor): calibrate at this size with 'hopdrone calibrate', or remove width and height from the camera file to use it as it is")]
     SizeMismatch {
+        /// Calibrated width.
         cam_w: u32,
+        /// Calibrated height.
         cam_h: u32,
+        /// The image's width.
         img_w: u32,
+        /// The image's height.
         img_h: u32,
     },
 }

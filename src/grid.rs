@@ -14,7 +14,9 @@ use std::str::FromStr;
 /// Rows × columns of data cells (the black border is not counted).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct GridSize {
+    /// Data cells from top to bottom.
     pub rows: usize,
+    /// Data cells from left to right.
     pub cols: usize,
 }
 
@@ -23,6 +25,8 @@ impl GridSize {
     pub const DEFAULT: GridSize = GridSize { rows: 10, cols: 10 };
     /// Smallest and largest supported side, in data cells.
     pub const MIN_SIDE: usize = 4;
+    /// Largest supported side: beyond 16 cells a side the cells get too small to read at flying
+    /// range.
     pub const MAX_SIDE: usize = 16;
 
     /// Checks the supported range (4 to 16 cells a side).
@@ -80,16 +84,28 @@ impl FromStr for GridSize {
 /// Errors from building or parsing grids.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum GridError {
+    /// A side outside 4 to 16 cells.
     #[error("grid size {rows}x{cols} is not supported: each side must be 4 to 16 cells")]
-    UnsupportedSize { rows: usize, cols: usize },
+    UnsupportedSize {
+        /// The rows asked for.
+        rows: usize,
+        /// The columns asked for.
+        cols: usize,
+    },
+    /// Text that is not `ROWSxCOLS`; holds that text.
     #[error("'{0}' is not a grid size: write it as ROWSxCOLS, for example 10x10")]
     BadSize(String),
+    /// A bit string or vector whose length does not match the grid.
     #[error("a {size} grid needs {expected} bits, got {got}")]
     WrongLength {
+        /// The grid the bits were meant for.
         size: GridSize,
+        /// Its number of cells.
         expected: usize,
+        /// The number of bits given.
         got: usize,
     },
+    /// A character other than `0`, `1`, white space or `_` in a bit string.
     #[error("bit string may hold only '0' and '1' (found {0:?})")]
     BadBit(char),
 }
@@ -136,12 +152,15 @@ impl BitGrid {
         BitGrid::new(size, bits)
     }
 
+    /// The grid's rows × columns.
     pub fn size(&self) -> GridSize {
         self.size
     }
+    /// Data-cell rows.
     pub fn rows(&self) -> usize {
         self.size.rows
     }
+    /// Data-cell columns.
     pub fn cols(&self) -> usize {
         self.size.cols
     }
@@ -153,6 +172,7 @@ impl BitGrid {
     pub fn get(&self, r: usize, c: usize) -> bool {
         self.bits[r * self.size.cols + c]
     }
+    /// Sets the cell at row `r`, column `c` (panics outside the grid, like slice indexing).
     pub fn set(&mut self, r: usize, c: usize, white: bool) {
         self.bits[r * self.size.cols + c] = white;
     }

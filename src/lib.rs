@@ -9,6 +9,8 @@
 //! `view` watches the pilot (or the simulator) from the outside and serves it to a browser;
 //! nothing depends on it. `simd` says which builds of the hot loops the CPU runs.
 
+#![warn(missing_docs)]
+
 pub mod camera;
 pub mod detect;
 pub mod experiment;

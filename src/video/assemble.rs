@@ -39,6 +39,8 @@ pub struct AccessUnit {
     /// When the datagram (or chunk) that completed the unit arrived: the start of the
     /// frame-to-command latency the pilot measures.
     pub arrived: Instant,
+    /// How the unit was known to be complete: the fallback's share says whether the datagram rule
+    /// holds for a sender.
     pub boundary: Boundary,
 }
 
@@ -66,10 +68,13 @@ impl AccessUnit {
 /// Counters for the assembler and its splitter.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct AssemblerStats {
+    /// Datagrams (or file chunks) fed in.
     pub datagrams: u64,
+    /// Datagrams with no payload, ignored.
     pub empty_datagrams: u64,
     /// Datagrams longer than the configured size (the rule cannot apply to them).
     pub oversized_datagrams: u64,
+    /// Access units handed out.
     pub units_out: u64,
     /// Units closed by the datagram rule.
     pub by_short_datagram: u64,
@@ -79,6 +84,7 @@ pub struct AssemblerStats {
     pub oversized_units: u64,
     /// Bytes of NAL units thrown away with them.
     pub oversized_bytes: u64,
+    /// The Annex-B splitter's own counters.
     pub splitter: SplitterStats,
 }
 
@@ -172,6 +178,7 @@ impl FrameAssembler {
         self.out.drain(..)
     }
 
+    /// Counters so far, for logs and the end-of-run report.
     pub fn stats(&self) -> AssemblerStats {
         AssemblerStats {
             splitter: self.splitter.stats(),

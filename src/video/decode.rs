@@ -125,6 +125,7 @@ impl Decoder {
         })
     }
 
+    /// Counters so far, for logs and the end-of-run report.
     pub fn stats(&self) -> &DecoderStats {
         &self.stats
     }

@@ -41,6 +41,7 @@ impl Default for EncoderSettings {
 pub struct EncodedFrame {
     /// Annex-B bytes: SPS and PPS first when `is_idr`, then the slices.
     pub data: Vec<u8>,
+    /// Whether this is a key frame a receiver can join at.
     pub is_idr: bool,
 }
 
@@ -116,6 +117,7 @@ impl Encoder {
         })
     }
 
+    /// What the encoder was built with (the simulator reports its bitrate).
     pub fn settings(&self) -> EncoderSettings {
         self.settings
     }

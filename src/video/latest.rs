@@ -50,6 +50,7 @@ pub enum WaitError {
 }
 
 impl<T> Latest<T> {
+    /// An empty slot, with its producer still there.
     pub fn new() -> Self {
         Latest {
             slot: Mutex::new(Slot {
@@ -119,10 +120,12 @@ impl<T> Latest<T> {
         self.ready.notify_all();
     }
 
+    /// Whether the producer has gone (the slot may still hold a last value).
     pub fn is_closed(&self) -> bool {
         self.lock().closed
     }
 
+    /// What was published, taken and overwritten: how many frames the consumer was too slow for.
     pub fn stats(&self) -> LatestStats {
         let s = self.lock();
         LatestStats {

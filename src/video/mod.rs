@@ -33,34 +33,58 @@ pub enum VideoError {
          supported; re-encode it as Baseline or Main \
          (e.g. ffmpeg -i IN -c:v libx264 -profile:v main -f h264 OUT.h264)"
     )]
-    UnsupportedProfile { profile_idc: u8, name: &'static str },
+    /// A profile openh264 cannot decode (High and the like), refused before it reaches the decoder.
+    UnsupportedProfile {
+        /// The profile's number in the SPS.
+        profile_idc: u8,
+        /// Its name.
+        name: &'static str,
+    },
+    /// A sequence parameter set that cannot be read, or is out of range; says what.
     #[error("malformed sequence parameter set ({0}); the stream is corrupt or not H.264")]
     MalformedSps(String),
+    /// The decoder failed; its own message.
     #[error("{0}")]
     Codec(String),
+    /// A video file could not be read.
     #[error("could not read {path}: {source}")]
     Io {
+        /// The file asked for.
         path: PathBuf,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
+    /// The video port could not be bound.
     #[error("could not bind the video port {addr}: {source}; is another program (or hopdrone) using it?")]
     Bind {
+        /// The address asked for.
         addr: SocketAddr,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
+    /// An image file could not be read or decoded.
     #[error("could not read image {path}: {source}; PNG and JPEG are supported")]
     Image {
+        /// The file asked for.
         path: PathBuf,
+        /// What the image decoder said.
         #[source]
         source: image::ImageError,
     },
+    /// A folder with no PNG or JPEG in it.
     #[error("no PNG or JPEG images in folder {0}")]
     NoImages(PathBuf),
     #[error(
         "no video frame on {addr} for {waited:?}; was `streamon` sent, and is this computer on \
          the drone's Wi-Fi?"
     )]
-    NoVideo { addr: SocketAddr, waited: Duration },
+    /// No frame arrived in time: the drone is not streaming, or not reachable.
+    NoVideo {
+        /// Where the source listened.
+        addr: SocketAddr,
+        /// How long it waited.
+        waited: Duration,
+    },
 }

@@ -307,6 +307,7 @@ impl NalSplitter {
         !u.cur.is_empty() || u.discarding
     }
 
+    /// Counters so far, for logs and the end-of-run report.
     pub fn stats(&self) -> SplitterStats {
         let u = self.reader.fragment_handler_ref();
         // Non-zero bytes outside units, less each start code's `01`, are junk.

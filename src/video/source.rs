@@ -24,6 +24,7 @@ pub struct Frame {
     /// Position in the source: picture number in a stream (dropped pictures count too, so the
     /// numbers match the file), file number in a folder.
     pub index: u64,
+    /// The frame's luma; the detector needs nothing else.
     pub image: GrayImage,
     /// When the last datagram of the frame arrived (for files: when it was read); the pilot
     /// measures frame-to-command latency from here.
@@ -33,7 +34,9 @@ pub struct Frame {
 /// Counters of a source, for logs and the end-of-run report.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct SourceStats {
+    /// The decoder's counters.
     pub decoder: DecoderStats,
+    /// The assembler's counters.
     pub assembler: AssemblerStats,
     /// Frames decoded but replaced by a newer one before the consumer took them.
     pub skipped: u64,
@@ -197,6 +200,7 @@ pub struct ImageSource {
 }
 
 impl ImageSource {
+    /// Opens one image, or lists a folder's PNG and JPEG files in name order.
     pub fn open(path: &Path) -> Result<Self, VideoError> {
         let io = |source| VideoError::Io {
             path: path.to_path_buf(),
@@ -276,6 +280,7 @@ pub struct UdpConfig {
     pub only_from: Option<IpAddr>,
     /// How long [`FrameSource::next_frame`] waits before reporting that no video arrives.
     pub frame_timeout: Duration,
+    /// How the decoder treats damaged and reordered pictures.
     pub decoder: DecoderOptions,
 }
 

@@ -10,12 +10,17 @@ use super::VideoError;
 /// What the decoder checks in a sequence parameter set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SpsInfo {
+    /// Profile number (66 Baseline, 77 Main, 100 High, …): what decides decodability.
     pub profile_idc: u8,
+    /// The constraint_set flags (Constrained Baseline sets bit 1).
     pub constraint_flags: u8,
+    /// Level number × 10.
     pub level_idc: u8,
+    /// Which parameter set slot it fills.
     pub sps_id: u32,
     /// Coded size in pixels (before cropping): macroblocks × 16.
     pub coded_width: u32,
+    /// Coded height in pixels (before cropping): macroblocks × 16.
     pub coded_height: u32,
 }
 
