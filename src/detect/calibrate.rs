@@ -27,19 +27,23 @@ pub const MIN_MARKERS_PER_VIEW: usize = 2;
 /// x right, y down; printed top-left first, clockwise).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TargetMarker {
+    /// The bits as printed, to tell the markers of the page apart.
     pub grid: BitGrid,
+    /// Outer border corners on the sheet, metres: the model points the calibration fits.
     pub corners: [DVec2; 4],
 }
 
 /// The markers of one printed page.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Target {
+    /// Every marker on the page; each has its own bits, so a photo of part of it still matches.
     pub markers: Vec<TargetMarker>,
 }
 
 /// The model (sheet, metres) and image (pixels) position of each matched corner of one photo.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct View {
+    /// Pairs of (sheet position in metres, image position in pixels).
     pub points: Vec<(DVec2, DVec2)>,
     /// Markers of the target found in the photo.
     pub markers: usize,
@@ -73,19 +77,29 @@ impl Target {
 /// A calibrated camera and how well it explains the photos.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Calibration {
+    /// The fitted camera, at the photos' size.
     pub camera: Camera,
     /// RMS reprojection error over every corner, pixels.
     pub rms_px: f64,
     /// RMS per photo, in the order given.
     pub view_rms_px: Vec<f64>,
+    /// Corners used over all photos.
     pub points: usize,
 }
 
 /// Why a set of photos cannot calibrate a camera.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CalibrationError {
+    /// Too few photos read enough markers to calibrate.
     #[error("{got} usable photo(s), at least {need} are needed: take 10–30 photos of the flat sheet from different angles, each showing at least {MIN_MARKERS_PER_VIEW} of its markers whole")]
-    TooFewViews { got: usize, need: usize },
+    TooFewViews {
+        /// Photos that could be used.
+        got: usize,
+        /// Photos needed.
+        need: usize,
+    },
+    /// The photos leave the camera undetermined (all taken from one angle, say); says which fit
+    /// failed.
     #[error("the photos do not pin the camera down ({0}): tilt the sheet 20–45° toward different sides between photos, and fill much of the frame")]
     Degenerate(String),
 }

@@ -169,17 +169,25 @@ impl Default for DetectorConfig {
 /// Why a detector configuration file was refused.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ConfigError {
+    /// The file is not TOML; the parser's message.
     #[error("not valid TOML: {0}")]
     Toml(String),
     /// A known setting with a value of the wrong type.
     #[error("'{key}': {message}")]
-    Value { key: String, message: String },
+    Value {
+        /// The setting.
+        key: String,
+        /// What is wrong with its value.
+        message: String,
+    },
     #[error(
         "unknown detector setting{} {}: the known ones are listed by `hopdrone detect --show-config`",
         if .0.len() == 1 { "" } else { "s" },
         .0.iter().map(|k| format!("'{k}'")).collect::<Vec<_>>().join(", ")
     )]
+    /// Settings the detector does not know (a typo would otherwise be silently ignored).
     UnknownKeys(Vec<String>),
+    /// Values that parse but cannot work together or at all (a negative size, say); says which.
     #[error("{0}")]
     Invalid(String),
 }

@@ -26,6 +26,7 @@ pub struct ContourSet {
     pub children: Vec<usize>,
     /// Size of the binary image traced.
     pub width: usize,
+    /// Height of the binary image traced.
     pub height: usize,
 }
 

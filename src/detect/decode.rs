@@ -17,11 +17,17 @@ use crate::grid::{BitGrid, GridSize};
 /// [`DetectorConfig`](super::DetectorConfig), which documents each.
 #[derive(Debug, Clone)]
 pub struct DecodeParams {
+    /// Half-width of the averaged patch at each cell centre, as a fraction of the cell.
     pub patch_half_cells: f32,
+    /// Bilinear samples per patch side.
     pub patch_samples: usize,
+    /// Least difference between the brightest and darkest cell means, grey levels.
     pub min_contrast: f32,
+    /// Least worst-cell margin for a detection to be reported.
     pub min_margin: f32,
+    /// Whether a white quiet zone must surround the border (refuses dark rectangles).
     pub require_quiet_zone: bool,
+    /// Least number of cells of the rarer colour (refuses plain rectangles and frames).
     pub min_minority_cells: usize,
     /// Fraction of the quiet-zone cells that must be light.
     pub quiet_min_light: f32,
@@ -84,6 +90,8 @@ pub struct Patch {
 }
 
 impl Patch {
+    /// Samples at `n` evenly spaced offsets over `±half` per axis (`n` of 0 counts as 1; 1 samples
+    /// the centre only).
     pub fn new(half: f32, n: usize) -> Patch {
         let n = n.max(1);
         let offsets = (0..n)
@@ -131,8 +139,11 @@ pub struct DecodeScratch {
 /// A grey level varying linearly over the marker plane, `a + b·u + c·v`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plane {
+    /// Grey level at the marker's centre.
     pub a: f32,
+    /// Change per marker unit along u (columns).
     pub b: f32,
+    /// Change per marker unit along v (rows).
     pub c: f32,
 }
 

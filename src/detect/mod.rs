@@ -55,7 +55,9 @@ pub struct Detection {
     pub corners: [Vec2; 4],
     /// Data cells read row-major from `corners[0]` (rows along corner 0 → 3).
     pub bits: BitGrid,
+    /// Data-cell rows, the grid's, kept here for serialisation.
     pub rows: usize,
+    /// Data-cell columns.
     pub cols: usize,
     /// Certainty of the least certain cell: its distance from the black/white threshold over half
     /// the contrast (0 = a coin toss, 1 = every cell at the extreme).
@@ -100,15 +102,23 @@ pub fn reorder_corners(c: [Vec2; 4], k: u8) -> [Vec2; 4] {
 /// Time spent in each stage of one detection call.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct StageTimes {
+    /// Shrinking the frame for the quad search.
     pub decimate: Duration,
+    /// The adaptive threshold.
     pub threshold: Duration,
+    /// Border following.
     pub contours: Duration,
+    /// Polygon fitting and the quad checks.
     pub quads: Duration,
+    /// Sub-pixel corner refinement.
     pub refine: Duration,
+    /// Reading the cells.
     pub decode: Duration,
+    /// Merging duplicates of one marker.
     pub merge: Duration,
     /// The small-marker search (its threshold, contour and quad work is also in those stages).
     pub small: Duration,
+    /// The whole call.
     pub total: Duration,
     /// Quad candidates tried.
     pub candidates: usize,
@@ -168,8 +178,11 @@ pub struct Trace {
 /// One quad candidate and what became of it.
 #[derive(Debug, Clone)]
 pub struct Candidate {
+    /// Corners from the contour, at full resolution.
     pub rough: [Vec2; 4],
+    /// Corners after edge refinement (the rough ones when refinement gave up).
     pub refined: [Vec2; 4],
+    /// The detection, or why the cells were not read.
     pub outcome: Result<Detection, Reject>,
 }
 

@@ -36,7 +36,9 @@ use crate::grid::GridSize;
 /// The outer border's extent in metres: `width` along corner 0 → 1, `height` along 0 → 3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MarkerSize {
+    /// Extent along corner 0 → 1, metres.
     pub width: f64,
+    /// Extent along corner 0 → 3, metres.
     pub height: f64,
 }
 
@@ -100,18 +102,28 @@ pub struct MarkerPose {
 /// Why no pose came out.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PoseError {
+    /// A size that is not positive and finite.
     #[error("marker size must be a positive number of metres (got {width} x {height})")]
-    BadSize { width: f64, height: f64 },
+    BadSize {
+        /// The width given.
+        width: f64,
+        /// The height given.
+        height: f64,
+    },
+    /// Corners that define no plane: not finite, repeated, collinear or not convex.
     #[error("the corners are degenerate (not finite, repeated, collinear or not a convex quad)")]
     Degenerate,
+    /// Both solutions put the marker behind the camera.
     #[error("no pose puts the marker in front of the camera")]
     BehindCamera,
 }
 
 impl MarkerPose {
+    /// The best solution's rotation, marker frame to camera frame.
     pub fn rotation(&self) -> DMat3 {
         self.best.rotation
     }
+    /// The best solution's translation: the marker's centre in the camera frame, metres.
     pub fn translation(&self) -> DVec3 {
         self.best.translation
     }

@@ -28,15 +28,20 @@ pub struct Quad {
 /// [`DetectorConfig`](super::DetectorConfig), scaled to that image).
 #[derive(Debug, Clone, Copy)]
 pub struct QuadLimits {
+    /// Shortest accepted side, pixels.
     pub min_side: f32,
+    /// Largest accepted area, square pixels.
     pub max_area: f32,
+    /// Largest longest-to-shortest side ratio.
     pub max_side_ratio: f32,
+    /// Least number of white regions directly inside.
     pub min_children: usize,
     /// Quads with fewer search-image pixels per cell than this need no children: at that size
     /// the white cells blur into the dark region and leave no hole.
     pub children_min_cell_px: f32,
     /// Cells along a side, border included (to turn a side length into a cell size).
     pub cells: f32,
+    /// Polygon simplification tolerance as a fraction of the contour's length.
     pub epsilon_frac: f32,
     /// Child depth to count (1 normally, 2 on Canny edges).
     pub child_depth: usize,

@@ -19,7 +19,10 @@ pub struct RefineParams {
     /// that side (the quad's extent perpendicular to it over `cells`), clamped to
     /// `min_px ..= max_px`.
     pub search_cells: f32,
+    /// Least search half-range, pixels (keeps a small marker's search wide enough to find its
+    /// edge).
     pub min_px: f32,
+    /// Largest search half-range, pixels (keeps a large marker's search off neighbouring edges).
     pub max_px: f32,
     /// Cells across the marker, border included.
     pub cells: f32,
@@ -27,6 +30,7 @@ pub struct RefineParams {
     pub samples: usize,
     /// Minimum fraction of samples that must find an edge.
     pub min_inliers: f32,
+    /// How the edge is located on each profile.
     pub estimator: EdgeEstimator,
 }
 
@@ -47,7 +51,9 @@ pub enum EdgeEstimator {
 /// A line through `point` along unit `dir`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Line {
+    /// A point on the line.
     pub point: Vec2,
+    /// Unit direction along the line.
     pub dir: Vec2,
 }
 

@@ -166,12 +166,16 @@ impl Bits {
         }
     }
 
+    /// Neurons (bits), padding not counted.
     pub fn len(&self) -> usize {
         self.len
     }
+    /// Whether the state has no neurons.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
+    /// The packed 64-bit words, least significant bit first, padding bits zero: what the engines'
+    /// popcounts run on.
     pub fn words(&self) -> &[u64] {
         &self.words
     }
@@ -179,12 +183,15 @@ impl Bits {
     pub fn words_mut(&mut self) -> &mut [u64] {
         &mut self.words
     }
+    /// Neuron `i` (panics past `len`, like slice indexing).
     pub fn get(&self, i: usize) -> bool {
         get(&self.words, i)
     }
+    /// Sets neuron `i` (panics past `len`).
     pub fn set(&mut self, i: usize, on: bool) {
         set(&mut self.words, i, on)
     }
+    /// Flips neuron `i` (panics past `len`): how noise is added.
     pub fn flip(&mut self, i: usize) {
         flip(&mut self.words, i)
     }
@@ -196,6 +203,7 @@ impl Bits {
             -1
         }
     }
+    /// Neurons at +1.
     pub fn count_ones(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }
@@ -213,6 +221,7 @@ impl Bits {
         b.clear_padding();
         b
     }
+    /// One `bool` per neuron, `true` = +1 = white.
     pub fn to_bools(&self) -> Vec<bool> {
         (0..self.len).map(|i| self.get(i)).collect()
     }

@@ -45,10 +45,13 @@ pub fn same_shape_rotations(size: GridSize) -> &'static [u8] {
 /// Parameters of [`generate`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CodebookConfig {
+    /// The grid the code is for.
     pub size: GridSize,
+    /// Patterns to generate.
     pub count: usize,
+    /// Seed of the search, so that a code can be generated again.
     pub seed: u64,
-    /// Local-search moves. The default (600 000) takes a fraction of a second in release builds.
+    /// Local-search moves. The default (400 000) takes a fraction of a second in release builds.
     pub iterations: u64,
     /// Also keep every pattern far from the *inverse* of every rotation, so that a marker read in
     /// negative (or a set with near-complementary patterns) is rejected, never confused.
@@ -56,6 +59,7 @@ pub struct CodebookConfig {
 }
 
 impl CodebookConfig {
+    /// The defaults for the rest: 400 000 search moves, inverses kept far too.
     pub fn new(size: GridSize, count: usize, seed: u64) -> Self {
         CodebookConfig {
             size,
@@ -70,6 +74,7 @@ impl CodebookConfig {
 /// A generated code.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Codebook {
+    /// The patterns, in the order the search kept them.
     pub patterns: Vec<BitGrid>,
     /// Minimum Hamming distance over every pair and every rotation (a pattern with its own
     /// rotations included).
@@ -258,6 +263,7 @@ pub fn random_patterns<R: Rng + ?Sized>(size: GridSize, count: usize, rng: &mut 
 /// A stored pattern as it would be read in one rotation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Codeword {
+    /// Index of the pattern in its set.
     pub pattern: usize,
     /// Quarter turns: observed = pattern.rotated(rotation).
     pub rotation: u8,
@@ -266,8 +272,11 @@ pub struct Codeword {
 /// The nearest other codeword to one codeword.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Neighbour {
+    /// The codeword measured.
     pub of: Codeword,
+    /// Its nearest other codeword.
     pub nearest: Codeword,
+    /// Hamming distance between them: what bounds the errors the code corrects.
     pub distance: usize,
 }
 

@@ -23,6 +23,7 @@ pub struct DenseMemory {
 }
 
 impl DenseMemory {
+    /// Stores the patterns (all of one length); refuses a β that is not positive and finite.
     pub fn new(patterns: &[Bits], beta: f32) -> Result<Self, HopfieldError> {
         let n = check_patterns(patterns)?;
         if !(beta.is_finite() && beta > 0.0) {
@@ -36,12 +37,15 @@ impl DenseMemory {
         })
     }
 
+    /// Inverse temperature β.
     pub fn beta(&self) -> f32 {
         self.beta
     }
+    /// Neurons per pattern.
     pub fn neurons(&self) -> usize {
         self.store.neurons()
     }
+    /// The stored patterns.
     pub fn patterns(&self) -> &PatternStore {
         &self.store
     }

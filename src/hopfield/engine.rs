@@ -12,9 +12,11 @@ use super::HopfieldError;
 /// Which engine to build.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EngineKind {
+    /// A classic Hopfield network trained by the rule.
     Hopfield(Rule),
     /// Dense associative memory with inverse temperature β.
     Dense {
+        /// Inverse temperature; higher is closer to nearest-neighbour.
         beta: f32,
     },
     /// Plain minimum-Hamming-distance decoding: the upper bound any engine can reach.
@@ -22,6 +24,7 @@ pub enum EngineKind {
 }
 
 impl EngineKind {
+    /// The name used on the command line and in CSV columns (`hebbian`, `dense`, …).
     pub fn name(&self) -> &'static str {
         match self {
             EngineKind::Hopfield(r) => r.name(),
@@ -54,11 +57,14 @@ impl FromStr for EngineKind {
 /// An engine plus an iteration count, written `engine:iterations` (e.g. `hebbian:5`, `nearest`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Method {
+    /// The engine.
     pub kind: EngineKind,
+    /// Recall passes at most.
     pub iterations: u32,
 }
 
 impl Method {
+    /// The recall settings for these passes (synchronous, ties to +1).
     pub fn recall_config(&self) -> RecallConfig {
         RecallConfig::passes(self.iterations)
     }
@@ -122,12 +128,16 @@ pub struct Nearest {
 /// A recall engine trained on a pattern set.
 #[derive(Debug, Clone)]
 pub enum Engine {
+    /// A weight-matrix network.
     Hopfield(Network),
+    /// A dense associative memory.
     Dense(DenseMemory),
+    /// Nearest-codeword decoding.
     Nearest(Nearest),
 }
 
 impl Engine {
+    /// Trains an engine of `kind` on the patterns (all of one length).
     pub fn new(kind: EngineKind, patterns: &[Bits]) -> Result<Engine, HopfieldError> {
         Ok(match kind {
             EngineKind::Hopfield(rule) => Engine::Hopfield(Network::new(rule, patterns)?),
@@ -141,6 +151,7 @@ impl Engine {
         })
     }
 
+    /// Which engine this is.
     pub fn kind(&self) -> EngineKind {
         match self {
             Engine::Hopfield(n) => EngineKind::Hopfield(n.rule()),
@@ -149,6 +160,7 @@ impl Engine {
         }
     }
 
+    /// The patterns it was trained on.
     pub fn patterns(&self) -> &PatternStore {
         match self {
             Engine::Hopfield(n) => n.patterns(),
@@ -157,6 +169,7 @@ impl Engine {
         }
     }
 
+    /// Neurons per pattern.
     pub fn neurons(&self) -> usize {
         self.patterns().neurons()
     }

@@ -34,38 +34,62 @@ use crate::grid::GridError;
 /// Everything that can go wrong building engines or reading pattern sets.
 #[derive(Debug, thiserror::Error)]
 pub enum HopfieldError {
+    /// An empty pattern set.
     #[error("no patterns given: a pattern set needs at least one pattern")]
     NoPatterns,
+    /// Patterns of different lengths.
     #[error("pattern {index} has {got} bits but the first has {expected}; all patterns must be the same size")]
     LengthMismatch {
+        /// The pattern that differs.
         index: usize,
+        /// The first pattern's length.
         expected: usize,
+        /// Its length.
         got: usize,
     },
+    /// More patterns than the rule can keep stable.
     #[error("the {rule} rule holds at most {limit} patterns here, got {patterns}; use fewer patterns or another rule")]
     TooManyPatterns {
+        /// The rule's name.
         rule: &'static str,
+        /// Patterns given.
         patterns: usize,
+        /// The most it holds here.
         limit: usize,
     },
+    /// A pseudo-inverse set with a duplicate or inverse pattern: its matrix has no inverse.
     #[error("the patterns are linearly dependent (a duplicate or an exact inverse?), so the pseudo-inverse rule cannot store them; remove the duplicate or use another rule")]
     DependentPatterns,
+    /// A parameter the engine cannot work with (β, grid size, …); says which.
     #[error("{0}")]
     Unsupported(String),
+    /// A method string that does not parse (`engine:iterations`); says why.
     #[error("{0}")]
     BadMethod(String),
+    /// A pattern set that breaks its own rules (duplicate names, wrong bit count, …); says which.
     #[error("invalid pattern set: {0}")]
     BadSet(String),
+    /// The pattern file is not TOML; the parser's message.
     #[error("pattern file is not valid TOML: {0}")]
     Toml(String),
+    /// A size or bit string that does not parse.
     #[error(transparent)]
     Grid(#[from] GridError),
+    /// A pattern file could not be read or written.
     #[error("cannot read or write {path}")]
     Io {
+        /// The file.
         path: String,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
+    /// A pattern file with an error inside it.
     #[error("{path}: {message}")]
-    InFile { path: String, message: String },
+    InFile {
+        /// The file.
+        path: String,
+        /// What is wrong, with the pattern's name.
+        message: String,
+    },
 }

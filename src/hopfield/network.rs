@@ -21,6 +21,7 @@ pub enum Rule {
 }
 
 impl Rule {
+    /// The name used on the command line and in CSV columns.
     pub fn name(&self) -> &'static str {
         match self {
             Rule::Hebbian => "hebbian",
@@ -38,7 +39,10 @@ pub enum Update {
     Synchronous,
     /// One neuron at a time in a random order, reshuffled each sweep; the seed makes it repeatable.
     /// Energy never increases, so it always converges.
-    Asynchronous { seed: u64 },
+    Asynchronous {
+        /// Seed of the update order.
+        seed: u64,
+    },
 }
 
 /// Recall parameters. One iteration is one synchronous pass or one asynchronous sweep.
@@ -46,7 +50,9 @@ pub enum Update {
 pub struct RecallConfig {
     /// Recall stops here even if the state still changes (then `converged` is false).
     pub max_iterations: u32,
+    /// What a local field of exactly 0 sets the neuron to.
     pub tie: TieRule,
+    /// Synchronous or asynchronous updates.
     pub update: Update,
 }
 
@@ -62,6 +68,7 @@ impl Default for RecallConfig {
 }
 
 impl RecallConfig {
+    /// Up to `max_iterations` synchronous passes, ties to +1: the paper's recall.
     pub fn passes(max_iterations: u32) -> Self {
         RecallConfig {
             max_iterations,
@@ -97,6 +104,7 @@ pub struct Scratch {
 }
 
 impl Scratch {
+    /// Empty buffers; they grow to the network's size on first use and are reused after.
     pub fn new() -> Self {
         Self::default()
     }
@@ -195,9 +203,11 @@ impl Network {
         })
     }
 
+    /// The rule the weights were learned with.
     pub fn rule(&self) -> Rule {
         self.rule
     }
+    /// Which inner loop recall runs (chosen from the weights' size).
     pub fn backend(&self) -> Backend {
         if self.weights.is_some() {
             Backend::Dense
@@ -205,9 +215,11 @@ impl Network {
             Backend::Packed
         }
     }
+    /// Neurons in the network.
     pub fn neurons(&self) -> usize {
         self.store.neurons()
     }
+    /// The stored patterns.
     pub fn patterns(&self) -> &PatternStore {
         &self.store
     }

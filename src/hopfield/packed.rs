@@ -40,15 +40,19 @@ impl PatternStore {
         }
     }
 
+    /// Neurons per pattern.
     pub fn neurons(&self) -> usize {
         self.n
     }
+    /// 64-bit words per pattern.
     pub fn words_per_pattern(&self) -> usize {
         self.wpp
     }
+    /// Patterns stored.
     pub fn len(&self) -> usize {
         self.masks.len() / self.n.max(1)
     }
+    /// Whether no pattern is stored.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

@@ -19,14 +19,18 @@ use crate::grid::{BitGrid, GridSize};
 /// One stored pattern and the name missions refer to it by.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct NamedPattern {
+    /// The name missions use (`takeoff`, `land`, …).
     pub name: String,
+    /// The bits as printed.
     pub grid: BitGrid,
 }
 
 /// The patterns a recognizer knows, all of one grid size.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PatternSet {
+    /// The size every pattern has.
     pub size: GridSize,
+    /// The patterns, in file order: recognition reports their index.
     pub patterns: Vec<NamedPattern>,
 }
 
@@ -109,12 +113,15 @@ impl PatternSet {
         PatternSet::from_toml_str(BUILTIN_TOML).expect("built-in pattern set is valid")
     }
 
+    /// Number of patterns.
     pub fn len(&self) -> usize {
         self.patterns.len()
     }
+    /// Whether the set has no pattern.
     pub fn is_empty(&self) -> bool {
         self.patterns.is_empty()
     }
+    /// The patterns' grids, in order.
     pub fn grids(&self) -> Vec<BitGrid> {
         self.patterns.iter().map(|p| p.grid.clone()).collect()
     }
@@ -130,6 +137,7 @@ impl PatternSet {
         self.patterns.iter().position(|p| p.name == name)
     }
 
+    /// Reads a pattern file's text (`size` and `[[pattern]]` entries with `name` and `bits`).
     pub fn from_toml_str(s: &str) -> Result<Self, HopfieldError> {
         let f: FileSet = toml::from_str(s).map_err(|e| HopfieldError::Toml(e.to_string()))?;
         let size: GridSize = f.size.parse()?;
@@ -169,6 +177,7 @@ impl PatternSet {
         toml::to_string(&f).expect("pattern sets serialise")
     }
 
+    /// Reads a pattern file.
     pub fn load(path: &Path) -> Result<Self, HopfieldError> {
         let s = std::fs::read_to_string(path).map_err(|e| HopfieldError::Io {
             path: path.display().to_string(),
@@ -180,6 +189,7 @@ impl PatternSet {
         })
     }
 
+    /// Writes the set as a pattern file that [`PatternSet::load`] reads back.
     pub fn save(&self, path: &Path) -> Result<(), HopfieldError> {
         std::fs::write(path, self.to_toml_string()).map_err(|e| HopfieldError::Io {
             path: path.display().to_string(),

@@ -45,23 +45,35 @@ impl Default for RecognizerConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum UnknownReason {
     /// The grid is neither the set's size nor its transpose.
-    WrongSize { got: GridSize, expected: GridSize },
+    WrongSize {
+        /// The grid read.
+        got: GridSize,
+        /// The set's grid.
+        expected: GridSize,
+    },
     /// No rotation reached a stored pattern, and recall was still changing when it stopped.
     NoConvergence,
     /// Recall settled on a state that is not a stored pattern (a mixture or an inverse).
     Spurious,
     /// The nearest codeword (pattern `index` read in `rotation`) is further than the radius.
     TooFar {
+        /// The nearest pattern.
         index: usize,
+        /// In this many quarter turns.
         rotation: u8,
+        /// Its distance from the recalled state.
         distance: usize,
+        /// The acceptance radius.
         radius: usize,
     },
     /// Another codeword (another pattern, or the same one in another rotation) is at least as close
     /// as the recalled one.
     Ambiguous {
+        /// The recalled codeword's pattern.
         first: usize,
+        /// The other pattern as close.
         second: usize,
+        /// Their common distance.
         distance: usize,
     },
 }
@@ -98,7 +110,9 @@ impl fmt::Display for UnknownReason {
 /// The answer for one input.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Recognition {
+    /// The input is a stored pattern, turned.
     Known {
+        /// Index of the pattern in the set.
         index: usize,
         /// Shared with the recognizer, so a recognition allocates nothing.
         name: Arc<str>,
@@ -106,14 +120,18 @@ pub enum Recognition {
         rotation: u8,
         /// Hamming distance between the input (turned back by k) and the pattern.
         distance: usize,
+        /// Recall passes taken.
         iterations: u32,
     },
+    /// The input is none of the patterns: never to be mapped to a command.
     Unknown {
+        /// Why it was rejected.
         reason: UnknownReason,
     },
 }
 
 impl Recognition {
+    /// Whether a pattern was recognised.
     pub fn is_known(&self) -> bool {
         matches!(self, Recognition::Known { .. })
     }
@@ -223,15 +241,19 @@ impl Recognizer {
             .expect("built-in set builds")
     }
 
+    /// The patterns recognised.
     pub fn set(&self) -> &PatternSet {
         &self.set
     }
+    /// The recall engine.
     pub fn engine(&self) -> &Engine {
         &self.engine
     }
+    /// The settings it was built with.
     pub fn config(&self) -> &RecognizerConfig {
         &self.config
     }
+    /// The acceptance radius in use, bits: the configured one, or the set's default.
     pub fn radius(&self) -> usize {
         self.radius
     }
