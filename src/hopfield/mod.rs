@@ -89,7 +89,7 @@ pub enum HopfieldError {
     InFile {
         /// The file.
         path: String,
-        /// What is wrong, with the pattern's name.
+        /// What is wrong in it.
         message: String,
     },
 }

@@ -16,7 +16,10 @@ pub enum Background {
     Flat(u8),
     /// Random rectangles, lines and blobs of random grey over a mid-grey wall: the false-positive
     /// test. `shapes` is how many (60 is a busy room).
-    Clutter { shapes: u32 },
+    Clutter {
+        /// How many shapes (60 is a busy room).
+        shapes: u32,
+    },
     /// A darker table with a white sheet of paper around each marker, in the marker's plane: the
     /// sheet is a big bright quad the original system took for the marker.
     PaperOnTable {

@@ -13,7 +13,9 @@ use rand_distr::{Distribution, Normal};
 /// `(1/960, 0)` doubles the light from the centre to the right edge of a 960-wide frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lighting {
+    /// Multiplier of the scene luma (1 = as rendered).
     pub gain: f32,
+    /// Luma added after the gain (a lifted black level when positive).
     pub offset: f32,
     /// Relative gain change per pixel along x and y, from the image centre.
     pub gradient: [f32; 2],
@@ -60,6 +62,7 @@ impl Lighting {
         self
     }
 
+    /// Whether the lighting leaves the image as it is (so rendering can skip it).
     pub fn is_identity(&self) -> bool {
         *self == Self::default()
     }

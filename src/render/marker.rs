@@ -180,7 +180,9 @@ mod tests {
 /// A printable raster marker: the image and the resolution at which it prints at its true size.
 #[derive(Debug, Clone)]
 pub struct PrintableMarker {
+    /// The marker, border included, one pixel per dot.
     pub image: GrayImage,
+    /// Pixels per cell, a whole number so that every cell edge falls on a pixel edge.
     pub px_per_cell: u32,
     /// Pixels per metre that make the border exactly the requested size on paper.
     pub pixels_per_metre: u32,
@@ -196,14 +198,28 @@ impl PrintableMarker {
 /// Why a printable marker cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PrintError {
+    /// A size that is not a positive number of millimetres.
     #[error("marker size must be a positive number of millimetres (got {0})")]
     BadSize(f64),
+    /// A resolution that is not a positive number of dots per inch.
     #[error("resolution must be a positive number of dots per inch (got {0})")]
     BadDpi(f64),
+    /// Less than one pixel per cell at this size and resolution.
     #[error("at {dpi} dpi a {size_mm} mm marker has less than one pixel per cell: raise --dpi or --size-mm")]
-    TooSmall { size_mm: f64, dpi: f64 },
+    TooSmall {
+        /// The size asked for.
+        size_mm: f64,
+        /// The resolution asked for.
+        dpi: f64,
+    },
+    /// An image too large to write.
     #[error("a {side} px image is too large to write (limit {limit} px a side): lower --dpi or --size-mm")]
-    TooLarge { side: u64, limit: u64 },
+    TooLarge {
+        /// Its side, pixels.
+        side: u64,
+        /// The largest side written.
+        limit: u64,
+    },
 }
 
 /// Largest raster side we agree to allocate (a 1 m marker at 600 dpi is 23 622 px).

@@ -25,10 +25,18 @@ pub enum Compression {
     /// Raw 8-bit pixels.
     None,
     /// A JPEG still at this quality (1–100), as a phone or webcam saves it.
-    Jpeg { quality: u8 },
+    Jpeg {
+        /// JPEG quality, 1–100.
+        quality: u8,
+    },
     /// One picture of an H.264 stream (openh264, Baseline, as the Tello sends): an IDR from a
     /// fresh encoder whose rate control aims at `bitrate_bps / fps` bits for it.
-    H264 { bitrate_bps: u32, fps: f32 },
+    H264 {
+        /// Stream bitrate, bits per second.
+        bitrate_bps: u32,
+        /// Frame rate the bitrate is spread over.
+        fps: f32,
+    },
 }
 
 /// A realistic camera (see the module docs). `Realism::default()` changes nothing.
@@ -52,6 +60,7 @@ pub struct Realism {
     pub full_well_e: f32,
     /// Read noise of the sensor, electrons.
     pub read_noise_e: f32,
+    /// Compression of the final picture: what the detector reads on a real device.
     pub compression: Compression,
 }
 

@@ -14,15 +14,20 @@ use crate::grid::BitGrid;
 /// One labelled marker.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SheetItem {
+    /// The marker's bits.
     pub grid: BitGrid,
+    /// First label line: the pattern's name.
     pub title: String,
+    /// Second label line (what the marker does, say).
     pub caption: String,
 }
 
 /// Page geometry, in millimetres.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SheetLayout {
+    /// Page width.
     pub page_w_mm: f64,
+    /// Page height.
     pub page_h_mm: f64,
     /// White margin of the page (printers cannot print to the edge).
     pub margin_mm: f64,
@@ -68,12 +73,17 @@ impl SheetLayout {
 /// Why a sheet cannot be laid out.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SheetError {
+    /// The marker and its quiet zone and label do not fit the page.
     #[error("a {marker_mm} mm marker with its quiet zone and label does not fit on a {page_w_mm}×{page_h_mm} mm page; choose a smaller --size-mm")]
     TooBig {
+        /// The marker's size asked for.
         marker_mm: f64,
+        /// Page width.
         page_w_mm: f64,
+        /// Page height.
         page_h_mm: f64,
     },
+    /// No markers to lay out.
     #[error("nothing to draw: the sheet has no markers")]
     Empty,
 }
@@ -123,8 +133,11 @@ pub fn layout(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<(usize, f64, f
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SheetDescription {
+    /// Page width, millimetres.
     pub page_w_mm: f64,
+    /// Page height, millimetres.
     pub page_h_mm: f64,
+    /// Every marker, on every page.
     #[serde(rename = "marker")]
     pub markers: Vec<PlacedMarker>,
 }
@@ -136,14 +149,21 @@ pub struct SheetDescription {
 pub struct PlacedMarker {
     /// Page number, from 1.
     pub page: usize,
+    /// The pattern's name.
     pub name: String,
+    /// Data-cell rows.
     pub rows: usize,
+    /// Data-cell columns.
     pub cols: usize,
     /// Row-major from the printed top-left, 1 = white.
     pub bits: String,
+    /// Left edge of the outer black border, millimetres from the page's left.
     pub x_mm: f64,
+    /// Top edge of the outer black border, millimetres from the page's top.
     pub y_mm: f64,
+    /// Width of the outer black border, millimetres.
     pub width_mm: f64,
+    /// Height of the outer black border, millimetres.
     pub height_mm: f64,
 }
 
@@ -172,6 +192,7 @@ impl SheetDescription {
         })
     }
 
+    /// The layout file's text, with a header saying what its numbers mean.
     pub fn to_toml(&self) -> String {
         let mut s = String::from(
             "# hopdrone sheet layout: each marker's outer black border in millimetres from the page's\n\
@@ -181,6 +202,8 @@ impl SheetDescription {
         s
     }
 
+    /// Reads a layout file, refusing one with no markers or with bits that do not fit their size;
+    /// the error says which.
     pub fn from_toml(text: &str) -> Result<Self, String> {
         let d: SheetDescription = toml::from_str(text).map_err(|e| e.message().to_string())?;
         if d.markers.is_empty() {

@@ -46,6 +46,7 @@ impl Reply {
         }
     }
 
+    /// Whether the drone answered `ok`.
     pub fn is_ok(&self) -> bool {
         matches!(self, Reply::Ok)
     }

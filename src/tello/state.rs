@@ -21,20 +21,27 @@ pub struct State {
     pub mid: Option<i32>,
     /// Position relative to the pad (cm); −100/−200 without a pad.
     pub x: Option<i32>,
+    /// Position relative to the pad (cm), y.
     pub y: Option<i32>,
+    /// Position relative to the pad (cm), z.
     pub z: Option<i32>,
     /// Pitch, roll, yaw relative to the pad (degrees).
     pub mpry: Option<[i32; 3]>,
     /// Attitude (degrees).
     pub pitch: Option<i32>,
+    /// Roll, degrees.
     pub roll: Option<i32>,
+    /// Yaw, degrees.
     pub yaw: Option<i32>,
     /// Speed per axis.
     pub vgx: Option<i32>,
+    /// Speed along y.
     pub vgy: Option<i32>,
+    /// Speed along z.
     pub vgz: Option<i32>,
     /// Lowest and highest temperature (°C).
     pub templ: Option<i32>,
+    /// Highest temperature (°C).
     pub temph: Option<i32>,
     /// Time-of-flight distance to the ground (cm); about 10 when landed.
     pub tof: Option<i32>,
@@ -48,7 +55,9 @@ pub struct State {
     pub time: Option<i32>,
     /// Acceleration (0.001 g); agz ≈ −1000 at rest.
     pub agx: Option<f32>,
+    /// Acceleration along y (0.001 g).
     pub agy: Option<f32>,
+    /// Acceleration along z (0.001 g).
     pub agz: Option<f32>,
     /// Keys this parser does not know, with their raw values (newer firmware adds fields).
     pub extra: BTreeMap<String, String>,
@@ -60,6 +69,7 @@ pub struct State {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("state packet has no 'key:value;' field that could be read ({len} bytes): is something else sending to the state port?")]
 pub struct StateError {
+    /// The packet's length.
     pub len: usize,
 }
 
@@ -271,8 +281,11 @@ fn set<T>(slot: &mut Option<T>, v: Option<T>) -> bool {
 /// A state with the time it arrived.
 #[derive(Debug, Clone)]
 pub struct TimedState {
+    /// What the drone reported.
     pub state: State,
+    /// When it arrived: how stale telemetry is judged.
     pub arrived: Instant,
+    /// Who sent it.
     pub from: SocketAddr,
 }
 
@@ -300,8 +313,11 @@ impl Default for StateListenerConfig {
 /// Counters of what the listener received.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct StateStats {
+    /// Packets read.
     pub packets: u64,
+    /// Packets with nothing readable in them.
     pub malformed: u64,
+    /// Packets from another address than the drone's, ignored.
     pub foreign: u64,
 }
 
@@ -309,7 +325,9 @@ pub struct StateStats {
 #[derive(Debug, thiserror::Error)]
 #[error("cannot listen for Tello state on {addr}: {source} (is another hopdrone or Tello app already using the port? Choose another with --state-port)")]
 pub struct ListenError {
+    /// The address asked for.
     pub addr: SocketAddr,
+    /// What the OS said.
     #[source]
     pub source: std::io::Error,
 }
@@ -508,6 +526,7 @@ impl StateListener {
         }
     }
 
+    /// Counters so far, for logs and tests.
     pub fn stats(&self) -> StateStats {
         StateStats {
             packets: self.shared.packets.load(Ordering::Relaxed),

@@ -48,10 +48,15 @@ pub use placement::{CameraPose, MarkerPlacement, MarkerTruth, Pose};
 /// A frame to render. Build with [`Scene::new`] and the builder methods, or fill in the fields.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// The lens, its intrinsics and distortion.
     pub camera: Camera,
+    /// Where the camera is, for markers placed in the world.
     pub camera_pose: CameraPose,
+    /// Every marker in view, drawn in order.
     pub markers: Vec<MarkerPlacement>,
+    /// What lies behind the markers.
     pub background: Background,
+    /// The light falling on the scene.
     pub lighting: Lighting,
     /// Gaussian sensor noise, luma units (0 = none).
     pub noise_sigma: f32,
@@ -88,30 +93,37 @@ impl Scene {
     pub fn new() -> Self {
         Self::default()
     }
+    /// Sets the camera.
     pub fn camera(mut self, camera: Camera) -> Self {
         self.camera = camera;
         self
     }
+    /// Sets the camera's pose.
     pub fn camera_pose(mut self, pose: CameraPose) -> Self {
         self.camera_pose = pose;
         self
     }
+    /// Adds a marker.
     pub fn marker(mut self, marker: MarkerPlacement) -> Self {
         self.markers.push(marker);
         self
     }
+    /// Sets the background.
     pub fn background(mut self, background: Background) -> Self {
         self.background = background;
         self
     }
+    /// Sets the lighting.
     pub fn lighting(mut self, lighting: Lighting) -> Self {
         self.lighting = lighting;
         self
     }
+    /// Sets the sensor noise σ, luma units.
     pub fn noise(mut self, sigma: f32) -> Self {
         self.noise_sigma = sigma;
         self
     }
+    /// Sets the optical blur σ, pixels.
     pub fn blur(mut self, sigma: f32) -> Self {
         self.blur_sigma = sigma;
         self
@@ -127,6 +139,7 @@ impl Scene {
         self.camera(crate::camera::Camera::tello_calibrated())
             .realism(Realism::tello())
     }
+    /// Sets the seed of the background and the noise.
     pub fn seed(mut self, seed: u64) -> Self {
         self.seed = seed;
         self
@@ -149,7 +162,10 @@ impl Scene {
 /// A rendered frame and where each marker is in it (same order as [`Scene::markers`]).
 #[derive(Debug, Clone)]
 pub struct RenderedScene {
+    /// The frame.
     pub image: GrayImage,
+    /// Where each marker landed in it, in the order of [`Scene::markers`]: the ground truth tests
+    /// compare against.
     pub markers: Vec<MarkerTruth>,
 }
 

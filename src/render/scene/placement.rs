@@ -30,6 +30,7 @@ impl Default for CameraPose {
 }
 
 impl CameraPose {
+    /// A level camera at `position`, turned `yaw_deg`.
     pub fn new(position: DVec3, yaw_deg: f64) -> Self {
         CameraPose {
             position,
@@ -70,10 +71,15 @@ pub enum Pose {
     /// horizontal axis (positive: its top edge goes away), `roll` in its plane (positive: clockwise
     /// in the image). Applied roll first, then pitch, then yaw.
     Camera {
+        /// Distance along the optical axis, metres.
         distance: f64,
+        /// Turn about the camera's vertical axis, degrees.
         yaw_deg: f64,
+        /// Turn about the horizontal axis, degrees.
         pitch_deg: f64,
+        /// Turn in the marker's plane, degrees.
         roll_deg: f64,
+        /// Offset of the centre from the optical axis, metres (x right, y down).
         offset: DVec2,
     },
     /// In the world (see [`CameraPose`]): the marker's centre at `center`; `yaw_deg` and
@@ -81,17 +87,24 @@ pub enum Pose {
     /// faces −x, readable from a camera looking along +x), `roll_deg` turns it in its plane
     /// (clockwise as that camera sees it).
     World {
+        /// The marker's centre, metres, world frame.
         center: DVec3,
+        /// Yaw of the camera that sees it head-on, degrees.
         yaw_deg: f64,
+        /// Pitch of that camera, degrees.
         pitch_deg: f64,
+        /// Turn in the marker's plane, degrees.
         roll_deg: f64,
     },
     /// Head-on at an image position: the outer border `side_px` pixels wide, centred at `center`
     /// (continuous pixel coordinates), turned `roll_deg` clockwise in the image. Exactly a
     /// similarity of the flat marker (the depth is chosen to match `size_m`).
     Image {
+        /// Outer border side, pixels.
         side_px: f64,
+        /// The centre, continuous pixel coordinates.
         center: Vec2,
+        /// Turn in the image, degrees clockwise.
         roll_deg: f64,
     },
     /// The outer border corners in the image, from the printed top-left, clockwise: any
@@ -102,11 +115,13 @@ pub enum Pose {
 /// One marker in a scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MarkerPlacement {
+    /// The bits drawn.
     pub grid: BitGrid,
     /// Outer edge of the black border across the columns, metres.
     pub size_m: f64,
     /// White quiet zone around the border, in cells.
     pub quiet_cells: u32,
+    /// Where the marker is.
     pub pose: Pose,
 }
 

@@ -28,6 +28,7 @@ pub struct ClientConfig {
     pub takeoff_land_timeout: Duration,
     /// A movement's timeout is its expected duration × this factor + `motion_margin`.
     pub motion_factor: f64,
+    /// Added to every movement's timeout, for the reply's way back.
     pub motion_margin: Duration,
     /// Speed assumed for straight moves until a `speed` command succeeds. The slowest speed
     /// is assumed because a too-short timeout would report a move that is still going on.

@@ -9,48 +9,91 @@ use crate::tello::reply::Reply;
 /// What went wrong talking to the drone, phrased so the user knows what to do.
 #[derive(Debug, thiserror::Error)]
 pub enum TelloError {
+    /// The command breaks the SDK's rules; nothing was sent.
     #[error(transparent)]
     Invalid(#[from] CommandError),
+    /// The command socket could not be bound.
     #[error("cannot open the command socket on {addr}: {source} (is another program using this port? Give another local address, or port 0 for any)")]
     Bind {
+        /// The local address asked for.
         addr: SocketAddr,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
     #[error(
         "cannot send '{command}' to {drone}: {source} (is the computer on the Tello's Wi-Fi?)"
     )]
+    /// A command could not be sent.
     Send {
+        /// The command.
         command: String,
+        /// The drone's address.
         drone: SocketAddr,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
+    /// No reply in time, after the retries a command allows.
     #[error("{}", timeout_message(.command, *.drone, *.after, *.attempts, *.movement))]
     Timeout {
+        /// The command.
         command: String,
+        /// The drone's address.
         drone: SocketAddr,
+        /// Time waited in all.
         after: Duration,
+        /// Sends tried.
         attempts: u32,
+        /// Whether it was a movement (never re-sent: it may already be flying).
         movement: bool,
     },
+    /// A movement with no reply and no motion in the telemetry: given up on without a re-send.
     #[error("'{command}' looks lost: no reply and no motion in the telemetry for {:.1} s (the drone would land by itself at 15 s); not re-sent", .after.as_secs_f64())]
-    Lost { command: String, after: Duration },
+    Lost {
+        /// The command.
+        command: String,
+        /// Time waited.
+        after: Duration,
+    },
+    /// The drone answered with an error.
     #[error("the drone refused '{command}': {reply}{}", refusal_hint(.reply))]
-    Refused { command: String, reply: Reply },
+    Refused {
+        /// The command.
+        command: String,
+        /// Its answer.
+        reply: Reply,
+    },
+    /// The battery is too low to go on; the client lands.
     #[error("battery at {percent} %, below the {threshold} % limit: not flying any further (charge the battery)")]
-    LowBattery { percent: i32, threshold: u8 },
+    LowBattery {
+        /// The battery's charge.
+        percent: i32,
+        /// The limit it is below.
+        threshold: u8,
+    },
+    /// A command given up because a safety landing started meanwhile.
     #[error("'{command}' was abandoned because the client is landing the drone")]
-    Aborted { command: String },
+    Aborted {
+        /// The command.
+        command: String,
+    },
+    /// Every landing attempt failed: the drone may still be in the air.
     #[error("landing failed after {attempts} attempts in {:.1} s: {last}", .after.as_secs_f64())]
     LandingFailed {
+        /// Attempts made.
         attempts: u32,
+        /// Time taken in all.
         after: Duration,
+        /// The last attempt's error.
         last: String,
     },
+    /// The socket failed while waiting for a reply.
     #[error("socket error while waiting for the reply to '{command}': {source}")]
     Io {
+        /// The command.
         command: String,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },

@@ -48,12 +48,14 @@ use landing::Landing;
 /// Counters of what the client saw, for logs and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ClientStats {
+    /// Commands sent, re-sends included.
     pub sent: u64,
     /// Datagrams from any address other than the drone's. The socket is connected to the
     /// drone, so the system drops them before they reach the client: this stays 0.
     pub foreign: u64,
     /// Replies thrown away because they answered an earlier command or did not fit.
     pub stale_replies: u64,
+    /// Keep-alive reads sent while the drone hovered idle.
     pub keepalives: u64,
     /// Moves and take-offs reported lost because the telemetry showed no motion.
     pub lost_moves: u64,
@@ -159,6 +161,7 @@ impl Client {
         Ok(Client { inner })
     }
 
+    /// The settings the client was built with.
     pub fn config(&self) -> &ClientConfig {
         &self.inner.cfg
     }
@@ -230,10 +233,13 @@ impl Client {
         self.send(&Command::Command).map(|_| ())
     }
 
+    /// Takes off (waits for the drone's `ok`, up to the take-off timeout).
     pub fn takeoff(&self) -> Result<(), TelloError> {
         self.send(&Command::Takeoff).map(|_| ())
     }
 
+    /// Sends `land` once and waits for its `ok`; a landing that must succeed whatever happens is
+    /// [`Client::land_safely`].
     pub fn land(&self) -> Result<(), TelloError> {
         self.send(&Command::Land).map(|_| ())
     }
@@ -365,6 +371,7 @@ impl Client {
         self.inner.low_battery_landed.load(Ordering::SeqCst)
     }
 
+    /// Counters so far, for logs and tests.
     pub fn stats(&self) -> ClientStats {
         let i = &self.inner;
         ClientStats {

@@ -39,15 +39,22 @@ pub const RC_RANGE: i32 = 100;
 /// Direction of a straight move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Direction {
+    /// `up`.
     Up,
+    /// `down`.
     Down,
+    /// `left`.
     Left,
+    /// `right`.
     Right,
+    /// `forward`.
     Forward,
+    /// `back`.
     Back,
 }
 
 impl Direction {
+    /// Every direction, for tables and property tests.
     pub const ALL: [Direction; 6] = [
         Direction::Up,
         Direction::Down,
@@ -73,13 +80,18 @@ impl Direction {
 /// Direction of a flip.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FlipDir {
+    /// `flip l`.
     Left,
+    /// `flip r`.
     Right,
+    /// `flip f`.
     Forward,
+    /// `flip b`.
     Back,
 }
 
 impl FlipDir {
+    /// Every flip, for tables and property tests.
     pub const ALL: [FlipDir; 4] = [
         FlipDir::Left,
         FlipDir::Right,
@@ -101,21 +113,34 @@ impl FlipDir {
 /// A read command; the reply is a bare value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Query {
+    /// `speed?`: the set speed, cm/s.
     Speed,
+    /// `battery?`: percent.
     Battery,
+    /// `time?`: motor-on time, s.
     Time,
+    /// `wifi?`: signal-to-noise ratio.
     Wifi,
+    /// `sdk?`: the SDK version.
     Sdk,
+    /// `sn?`: the serial number.
     Sn,
+    /// `height?`: cm.
     Height,
+    /// `temp?`: °C, a range.
     Temp,
+    /// `attitude?`: pitch, roll, yaw.
     Attitude,
+    /// `baro?`: barometer, m.
     Baro,
+    /// `acceleration?`: 0.001 g per axis.
     Acceleration,
+    /// `tof?`: distance below, mm.
     Tof,
 }
 
 impl Query {
+    /// Every query, for tables and property tests.
     pub const ALL: [Query; 12] = [
         Query::Speed,
         Query::Battery,
@@ -171,6 +196,7 @@ impl MissionPad {
         }
     }
 
+    /// The pad's number, 1 to 8.
     pub fn number(self) -> u8 {
         self.0
     }
@@ -201,9 +227,13 @@ impl FromStr for MissionPad {
 pub enum Command {
     /// Enter SDK mode; the drone is silent until it gets this.
     Command,
+    /// Take off and hover at about 80 cm.
     Takeoff,
+    /// Land where it is.
     Land,
+    /// Start the H.264 stream to port 11111.
     StreamOn,
+    /// Stop the video stream.
     StreamOff,
     /// Motors off at once: the drone falls.
     Emergency,
@@ -215,49 +245,75 @@ pub enum Command {
     Cw(u32),
     /// Counter-clockwise turn, degrees.
     Ccw(u32),
+    /// Flip in a direction (needs a charged battery).
     Flip(FlipDir),
     /// Fly to (x, y, z) cm relative to the current position at `speed` cm/s.
     Go {
+        /// Target x, cm (forward).
         x: i32,
+        /// Target y, cm (left).
         y: i32,
+        /// Target z, cm (up).
         z: i32,
+        /// Speed, cm/s.
         speed: u32,
         /// Relative to a mission pad instead of the drone (EDU).
         mid: Option<MissionPad>,
     },
     /// Fly an arc through (x1, y1, z1) to (x2, y2, z2).
     Curve {
+        /// Arc's middle point x, cm.
         x1: i32,
+        /// Middle point y, cm.
         y1: i32,
+        /// Middle point z, cm.
         z1: i32,
+        /// End point x, cm.
         x2: i32,
+        /// End point y, cm.
         y2: i32,
+        /// End point z, cm.
         z2: i32,
+        /// Speed, cm/s.
         speed: u32,
+        /// Relative to a mission pad instead of the drone (EDU).
         mid: Option<MissionPad>,
     },
     /// Fly to (x, y, z) relative to pad `mid1`, then find pad `mid2` and turn to `yaw` (EDU).
     Jump {
+        /// Target x relative to `mid1`, cm.
         x: i32,
+        /// Target y, cm.
         y: i32,
+        /// Target z, cm.
         z: i32,
+        /// Speed, cm/s.
         speed: u32,
+        /// Yaw to turn to over `mid2`, degrees.
         yaw: i32,
+        /// The pad the target is relative to.
         mid1: MissionPad,
+        /// The pad to find there.
         mid2: MissionPad,
     },
     /// Set the speed for straight moves (cm/s).
     Speed(u32),
     /// Joystick: left/right, forward/back, up/down, yaw, each −100…100. No reply.
     Rc {
+        /// Left/right, −100…100.
         a: i32,
+        /// Forward/back.
         b: i32,
+        /// Up/down.
         c: i32,
+        /// Yaw.
         d: i32,
     },
     /// Set the drone's own Wi-Fi name and password.
     Wifi {
+        /// Network name.
         ssid: String,
+        /// Password.
         pass: String,
     },
     /// Mission pad detection on.
@@ -268,7 +324,9 @@ pub enum Command {
     MDirection(u8),
     /// Join an access point (station mode, EDU).
     Ap {
+        /// Network name.
         ssid: String,
+        /// Password.
         pass: String,
     },
     /// A read command (`battery?` …).
@@ -291,34 +349,62 @@ pub enum CommandClass {
 /// A command that the SDK would refuse, found before anything was sent.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CommandError {
+    /// Nothing but white space.
     #[error("empty command: give an SDK command such as 'takeoff' or 'forward 50'")]
     Empty,
+    /// A word the SDK does not have.
     #[error("unknown command '{0}': see the Tello SDK 2.0 command list (e.g. takeoff, land, forward 50, cw 90, battery?)")]
     Unknown(String),
+    /// The wrong number of arguments.
     #[error("'{command}' takes {expected}, got {got}")]
     Arity {
+        /// The command's word.
         command: String,
+        /// What it takes.
         expected: String,
+        /// Arguments given.
         got: usize,
     },
+    /// An argument that is not a number.
     #[error("'{command}': '{value}' is not a number")]
-    NotANumber { command: String, value: String },
+    NotANumber {
+        /// The command's word.
+        command: String,
+        /// The argument.
+        value: String,
+    },
+    /// An argument outside the SDK's range (the drone would answer `error` after a delay).
     #[error("'{command}': {what} = {value} is out of range {min}..={max}")]
     OutOfRange {
+        /// The command's word.
         command: String,
+        /// Which argument.
         what: &'static str,
+        /// Its value.
         value: i64,
+        /// Least allowed.
         min: i64,
+        /// Most allowed.
         max: i64,
     },
+    /// A `go`, `curve` or `jump` target within the drone's ±20 cm dead zone; holds the command.
     #[error("'{0}': x, y and z are all within ±20 cm; the drone refuses so small a target, move at least one axis 20 cm or more")]
     DeadZone(String),
+    /// A `curve` whose three points give no arc the drone flies.
     #[error("'{command}': the arc radius is {radius_cm:.0} cm, the drone needs 50..=1000 cm (points in a line or too close give no arc)")]
-    CurveRadius { command: String, radius_cm: f64 },
+    CurveRadius {
+        /// The command.
+        command: String,
+        /// The arc's radius, cm.
+        radius_cm: f64,
+    },
+    /// A flip letter other than l, r, f, b.
     #[error("unknown flip direction '{0}': use l, r, f or b")]
     BadFlip(String),
+    /// Not `m1` … `m8`.
     #[error("'{0}' is not a mission pad: use m1 … m8")]
     BadPad(String),
+    /// An empty Wi-Fi name or password, or one with spaces (the SDK splits on them).
     #[error("'{0}': Wi-Fi name and password must be non-empty and without spaces")]
     BadCredentials(String),
 }

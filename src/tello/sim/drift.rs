@@ -180,6 +180,7 @@ pub struct Drift {
 const DRIFT_STREAM: u64 = 0x0064_7269_6674; // "drift"
 
 impl Drift {
+    /// The drift of one run: its bias and slow wander drawn from `seed`, so a run repeats exactly.
     pub fn new(spec: &DriftSpec, seed: u64) -> Drift {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(DRIFT_STREAM);
@@ -208,6 +209,7 @@ impl Drift {
         drift
     }
 
+    /// The model's settings.
     pub fn spec(&self) -> &DriftSpec {
         &self.spec
     }

@@ -119,14 +119,19 @@ impl SimConfig {
 /// The simulator could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
+    /// A port could not be bound.
     #[error("cannot listen on {addr}: {source} (is a Tello app or another simulator using the port? Choose another with --port)")]
     Bind {
+        /// The address asked for.
         addr: SocketAddr,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
+    /// Settings that cannot work together; says which.
     #[error("simulator configuration: {0}")]
     Config(String),
+    /// The scenario is unusable.
     #[error(transparent)]
     Scenario(#[from] scenario::ScenarioError),
 }
@@ -138,12 +143,19 @@ pub struct SimStatus {
     pub pose: Pose,
     /// Where dead reckoning of the commands puts it (equal to `pose` with drift off).
     pub nominal: Pose,
+    /// Battery charge, percent (it drains with flight time).
     pub battery: f64,
+    /// Whether `command` has been received.
     pub sdk_mode: bool,
+    /// Whether the motors run.
     pub motors_on: bool,
+    /// Whether it is in the air.
     pub flying: bool,
+    /// Whether a movement is under way.
     pub moving: bool,
+    /// Whether video is streaming.
     pub streaming: bool,
+    /// The speed set for straight moves, cm/s.
     pub speed_cm_s: u32,
     /// Simulated seconds since the start.
     pub sim_time: f64,
@@ -307,6 +319,7 @@ impl Simulator {
         lock(&self.world).record.clone()
     }
 
+    /// The drone's state now: what the view's telemetry and the tests read.
     pub fn status(&self) -> SimStatus {
         let w = lock(&self.world);
         let now = w.clock.now();

@@ -17,9 +17,13 @@ pub(super) const MAX_HEIGHT_M: f64 = 30.0;
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Pose {
+    /// World x, metres (right of a drone at yaw 0).
     pub x: f64,
+    /// World y, metres (ahead of a drone at yaw 0).
     pub y: f64,
+    /// Height, metres.
     pub z: f64,
+    /// Compass heading, degrees clockwise seen from above; 0 faces +y.
     pub yaw_deg: f64,
 }
 
@@ -34,6 +38,7 @@ pub fn wrap_deg(d: f64) -> f64 {
 }
 
 impl Pose {
+    /// A pose from its parts.
     pub fn new(x: f64, y: f64, z: f64, yaw_deg: f64) -> Pose {
         Pose { x, y, z, yaw_deg }
     }
@@ -72,6 +77,8 @@ impl Pose {
         }
     }
 
+    /// The pose `t` (clamped to 0..=1) of the way to `to`; the yaw is not wrapped, so it turns the
+    /// way the command turns.
     pub fn lerp(&self, to: &Pose, t: f64) -> Pose {
         let t = t.clamp(0.0, 1.0);
         let l = |a: f64, b: f64| a + (b - a) * t;
@@ -83,6 +90,7 @@ impl Pose {
         }
     }
 
+    /// Straight-line distance, metres (yaw ignored).
     pub fn distance(&self, other: &Pose) -> f64 {
         ((self.x - other.x).powi(2) + (self.y - other.y).powi(2) + (self.z - other.z).powi(2))
             .sqrt()
@@ -111,9 +119,13 @@ impl Pose {
 /// degrees turned clockwise.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct BodyMove {
+    /// Metres ahead.
     pub forward: f64,
+    /// Metres to the right.
     pub right: f64,
+    /// Metres up.
     pub up: f64,
+    /// Degrees turned clockwise.
     pub turn_deg: f64,
 }
 
@@ -128,10 +140,12 @@ impl BodyMove {
 /// weighted by their length (turns count as if 90° were 1 m).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Path {
+    /// Where the drone passes, start first.
     pub waypoints: Vec<Pose>,
 }
 
 impl Path {
+    /// Where the drone is after share `t` (0..=1) of the command's duration.
     pub fn at(&self, t: f64) -> Pose {
         let w = &self.waypoints;
         match w.len() {
@@ -159,6 +173,7 @@ impl Path {
         }
     }
 
+    /// Where the path ends (the default pose for an empty path).
     pub fn end(&self) -> Pose {
         self.waypoints.last().copied().unwrap_or_default()
     }

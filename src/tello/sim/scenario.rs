@@ -23,16 +23,32 @@ const MAX_MARKER_M: f64 = 10.0;
 /// A scenario could not be read or makes no sense.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
+    /// The scenario file could not be read.
     #[error("cannot read scenario {path}: {source}")]
     Read {
+        /// The file asked for.
         path: String,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
+    /// The file is not a scenario.
     #[error("scenario {path} is not valid TOML for a scenario: {message}")]
-    Parse { path: String, message: String },
+    Parse {
+        /// The file.
+        path: String,
+        /// What the parser said.
+        message: String,
+    },
+    /// A marker that cannot be drawn.
     #[error("scenario marker '{name}': {message}")]
-    Marker { name: String, message: String },
+    Marker {
+        /// The marker.
+        name: String,
+        /// Why.
+        message: String,
+    },
+    /// Values that make no sense together; says which.
     #[error("scenario: {0}")]
     Invalid(String),
 }
@@ -50,6 +66,7 @@ pub struct MarkerSpec {
     /// Data cells per side; taken from the bits (square) when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rows: Option<usize>,
+    /// Data-cell columns; taken from the bits (square) when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cols: Option<usize>,
     /// Side of the black border's outer edge (m).
@@ -146,10 +163,14 @@ impl Default for LightingSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BackgroundSpec {
+    /// A flat grey wall.
     #[default]
     Flat,
+    /// Random shapes: a busy room, for false positives.
     Clutter,
+    /// A white sheet on a darker table.
     PaperOnTable,
+    /// A dark rectangle full of small bright shapes, the paper's television false positive.
     TvDistractor,
 }
 
@@ -157,6 +178,7 @@ pub enum BackgroundSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DroneSpec {
+    /// Where the drone stands before take-off.
     pub start: Pose,
     /// Battery at the start (%).
     pub battery: f64,
@@ -220,13 +242,19 @@ impl Default for CameraSpec {
 pub struct Scenario {
     /// Seed of every random choice (faults, noise), so a run can be repeated.
     pub seed: u64,
+    /// The drone at the start.
     pub drone: DroneSpec,
+    /// The light on the scene.
     pub lighting: LightingSpec,
+    /// What is behind the markers.
     pub background: BackgroundSpec,
+    /// The camera model and its realism.
     pub camera: CameraSpec,
+    /// What goes wrong on the link (lost datagrams, late replies, …).
     pub faults: FaultSpec,
     /// How far moves go wrong (on by default, as on a real Tello).
     pub drift: DriftSpec,
+    /// The markers standing in the world.
     pub markers: Vec<MarkerSpec>,
 }
 

@@ -31,6 +31,7 @@ use rand_chacha::ChaCha8Rng;
 /// Starts the camera stream on `streamon`. Implemented by the video module's streamer; tests can
 /// plug in their own.
 pub trait VideoBackend: Send + Sync {
+    /// Starts streaming; the stream runs until the returned value is dropped.
     fn start(&self, ctx: VideoContext) -> Result<Box<dyn VideoStream>, String>;
 }
 
@@ -44,9 +45,13 @@ pub struct VideoContext {
     pub dest: SocketAddr,
     /// Local address to send from.
     pub bind: IpAddr,
+    /// Reads the drone's pose for each frame.
     pub feed: CameraFeed,
+    /// What the camera sees.
     pub scenario: Arc<Scenario>,
+    /// Frames per second.
     pub fps: u32,
+    /// Simulated seconds per wall second.
     pub time_scale: f64,
 }
 
@@ -125,7 +130,9 @@ pub const MAX_DATAGRAM: usize = 1460;
 /// How the camera stream is made.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VideoSettings {
+    /// Frame width, pixels.
     pub width: u32,
+    /// Frame height, pixels.
     pub height: u32,
     /// Target bit rate (the Tello streams about 4 Mbit/s).
     pub bitrate_bps: u32,
@@ -147,9 +154,13 @@ impl Default for VideoSettings {
 /// Counters shared with whoever started the stream.
 #[derive(Debug, Default)]
 pub struct VideoCounters {
+    /// Frames encoded.
     pub frames: AtomicU64,
+    /// Of them, key frames.
     pub idr_frames: AtomicU64,
+    /// Datagrams sent.
     pub datagrams: AtomicU64,
+    /// Datagrams lost to fault injection.
     pub lost: AtomicU64,
     /// Wall-clock microseconds spent rendering plus encoding, summed.
     pub work_us: AtomicU64,
@@ -161,11 +172,14 @@ const IDR_PERIOD: Duration = Duration::from_secs(1);
 /// The real camera: render + encode + packetize. Use as `SimConfig::video`.
 #[derive(Debug, Default)]
 pub struct RenderedVideo {
+    /// Frame size and bitrate.
     pub settings: VideoSettings,
+    /// What it has sent, readable while it runs.
     pub counters: Arc<VideoCounters>,
 }
 
 impl RenderedVideo {
+    /// A streamer with these settings, shared with the simulator that starts it.
     pub fn new(settings: VideoSettings) -> Arc<RenderedVideo> {
         Arc::new(RenderedVideo {
             settings,
@@ -331,6 +345,7 @@ pub struct WorldView {
 }
 
 impl WorldView {
+    /// Prepares the scenario's markers, background and lens for rendering at the settings' size.
     pub fn new(scenario: &Scenario, settings: VideoSettings) -> WorldView {
         let realistic = scenario.camera.realistic;
         let camera = if settings.width == 960 && settings.height == 720 {
@@ -447,6 +462,7 @@ impl WorldView {
         scene
     }
 
+    /// The camera's frame from `pose`, every marker shown.
     pub fn frame(&self, pose: &Pose, index: u64) -> GrayImage {
         self.frame_shown(pose, index, &[])
     }
