@@ -63,12 +63,19 @@ impl std::fmt::Display for Action {
 /// Why an action's text is not one.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ActionError {
+    /// `approach` without its one argument.
     #[error("'approach' takes one argument, the distance to stop in front of the marker in cm ({}..={}), e.g. 'approach 80'", APPROACH_CM.0, APPROACH_CM.1)]
     ApproachArgs,
+    /// An `approach` distance outside the range the pose can guide.
     #[error("'approach {cm}': the distance must be {}..={} cm", APPROACH_CM.0, APPROACH_CM.1)]
-    ApproachRange { cm: i64 },
+    ApproachRange {
+        /// The distance given.
+        cm: i64,
+    },
+    /// An action that takes no argument was given one; holds its text.
     #[error("'{0}' takes no argument")]
     NoArgs(String),
+    /// The SDK command is not valid.
     #[error(transparent)]
     Command(#[from] CommandError),
 }

@@ -130,9 +130,13 @@ impl std::fmt::Display for Target {
 /// clockwise.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Correction {
+    /// Metres forward.
     pub forward: f64,
+    /// Metres to the right.
     pub right: f64,
+    /// Metres up.
     pub up: f64,
+    /// Degrees to turn clockwise.
     pub turn_cw_deg: f64,
 }
 
@@ -292,11 +296,26 @@ pub trait Body {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Ending {
     /// Within the tolerances after `steps` steps; `left` is the last measured correction.
-    Reached { steps: usize, left: Correction },
+    Reached {
+        /// Steps flown.
+        steps: usize,
+        /// The last measured correction.
+        left: Correction,
+    },
     /// Still off by `left` after the last step allowed.
-    GaveUp { steps: usize, left: Correction },
+    GaveUp {
+        /// Steps flown.
+        steps: usize,
+        /// The correction still to fly.
+        left: Correction,
+    },
     /// The marker was not seen for this long.
-    Lost { steps: usize, unseen: Duration },
+    Lost {
+        /// Steps flown.
+        steps: usize,
+        /// How long the marker had not been seen.
+        unseen: Duration,
+    },
 }
 
 impl Ending {
@@ -393,6 +412,7 @@ pub fn fly_to(body: &mut dyn Body, target: Target, cfg: &ApproachConfig) -> Resu
 pub struct Seen {
     /// Which pattern (mission index).
     pub pattern: usize,
+    /// The marker's pose in the camera frame.
     pub pose: MarkerPose,
     /// When the frame's last datagram arrived.
     pub arrived: Instant,
@@ -418,6 +438,7 @@ pub struct PoseFeed {
 const FEED_LEN: usize = 256;
 
 impl PoseFeed {
+    /// An empty feed, to be shared between the flight loop and the command thread.
     pub fn new() -> Self {
         Self::default()
     }

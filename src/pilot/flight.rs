@@ -65,9 +65,17 @@ pub struct FlightConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InjectPanic {
     /// In perception on the loop's thread, at this many processed frames.
-    Perception { frames: u64 },
+    Perception {
+        /// Frames processed before the panic.
+        frames: u64,
+    },
     /// On the command thread, before step `step` of the sequence of the `nth` firing (0-based).
-    Sequence { nth: usize, step: usize },
+    Sequence {
+        /// Which firing, from 0.
+        nth: usize,
+        /// Which step of its sequence, from 0.
+        step: usize,
+    },
 }
 
 impl Default for FlightConfig {
@@ -94,52 +102,76 @@ impl Default for FlightConfig {
 pub enum Event {
     /// A marker was read and recognised in frame `frame`.
     Recognized {
+        /// Frame number.
         frame: u64,
+        /// The pattern's name.
         name: String,
+        /// Quarter turns it was read in.
         rotation: u8,
+        /// Bits away from the pattern.
         distance: usize,
+        /// Votes it has now.
         votes: usize,
     },
     /// A marker was read but rejected.
     Rejected {
+        /// Frame number.
         frame: u64,
+        /// Why (too far, ambiguous, …).
         reason: String,
     },
     /// A pattern's vote completed and its commands start.
     Fired {
+        /// Frame number.
         frame: u64,
+        /// The pattern's name.
         name: String,
+        /// The commands it will send.
         commands: Vec<String>,
     },
     /// A pattern's vote completed but it may not fly now.
     Held {
+        /// Frame number.
         frame: u64,
+        /// The pattern's name.
         name: String,
+        /// Why it may not fly now (not airborne, already airborne, …).
         why: String,
     },
+    /// A command left for the drone.
     Sent {
+        /// Its text.
         command: String,
     },
+    /// The drone answered (or the wait ended).
     Replied {
+        /// The command.
         command: String,
+        /// The reply, or the error.
         reply: String,
+        /// From send to reply.
         took: Duration,
     },
     /// What a pose-guided action (`approach`, `align`, `center`) measured and decided, and how
     /// it ended.
     Approach {
+        /// What it measured and decided.
         text: String,
     },
     /// Something the pilot should know that is no command: a refused Ctrl-Z, what the flight
     /// is waiting for.
     Notice {
+        /// The notice.
         text: String,
     },
     /// The safety path started.
     Landing {
+        /// Why (a signal, an error, the view's LAND, …).
         why: String,
     },
+    /// The flight is over.
     Finished {
+        /// How it ended, as printed on the final line.
         outcome: String,
     },
 }
@@ -148,10 +180,13 @@ pub enum Event {
 /// [`Outcome::Aborted`] instead.
 #[derive(Debug, thiserror::Error)]
 pub enum FlightError {
+    /// Talking to the drone failed before the flight began.
     #[error(transparent)]
     Tello(#[from] TelloError),
+    /// No video arrived in time after `streamon`; holds the wait.
     #[error("no video from the drone within {0:?} of 'streamon' (is another program using UDP port 11111?)")]
     NoVideo(Duration),
+    /// The detector or recognizer could not be built; says why.
     #[error("perception: {0}")]
     Perception(String),
 }
@@ -162,6 +197,7 @@ pub enum FlightError {
 /// what it needs and return (hand slow work such as JPEG encoding to a thread of its own), or it
 /// slows the loop that keeps the drone safe.
 pub trait Observer {
+    /// Called for every event, in order, on the flight loop's thread.
     fn event(&mut self, event: &Event);
     /// Every processed frame with what was seen in it (default: nothing).
     fn frame(&mut self, _frame: &Frame, _outcome: &FrameOutcome) {}

@@ -16,14 +16,19 @@ use crate::video::VideoError;
 /// Where the link listens; `Default` is a real Tello's (all interfaces, ports 8890 and 11111).
 #[derive(Debug, Clone)]
 pub struct LinkConfig {
+    /// Local address the telemetry and video sockets bind to.
     pub listen: IpAddr,
     /// 0 = any free port (tests, the demo).
     pub state_port: u16,
+    /// Video port; 0 = any free port.
     pub video_port: u16,
+    /// The command client's settings.
     pub client: ClientConfig,
 }
 
 impl LinkConfig {
+    /// A link to the drone at `drone`: a real Tello's ports, and loopback throughout when the drone
+    /// is on this machine.
     pub fn for_drone(drone: SocketAddr) -> LinkConfig {
         let mut client = ClientConfig::for_drone(drone);
         if drone.ip().is_loopback() {
@@ -42,18 +47,24 @@ impl LinkConfig {
 /// Could not open the link.
 #[derive(Debug, thiserror::Error)]
 pub enum LinkError {
+    /// The telemetry port could not be bound.
     #[error(transparent)]
     State(#[from] ListenError),
+    /// The video port could not be bound.
     #[error(transparent)]
     Video(#[from] VideoError),
+    /// The command client could not start.
     #[error(transparent)]
     Client(#[from] TelloError),
 }
 
 /// Client, telemetry and video of one drone.
 pub struct Link {
+    /// Commands and replies.
     pub client: Client,
+    /// Telemetry.
     pub state: StateListener,
+    /// Video frames.
     pub video: UdpSource,
 }
 

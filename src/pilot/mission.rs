@@ -57,6 +57,7 @@ use crate::tello::Command;
 /// What a mission says for one pattern, in mission order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Binding {
+    /// The pattern's name, as in the pattern set.
     pub name: String,
     /// What the pattern flies, in order: SDK commands and pose-guided actions.
     pub commands: Vec<Action>,
@@ -73,44 +74,91 @@ pub const MARKER_SIZE_M: (f64, f64) = (0.01, 10.0);
 /// A loaded, checked mission.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mission {
+    /// The mission's name, for the transcript.
     pub name: String,
+    /// How many frames must agree before a pattern fires.
     pub vote: VoteConfig,
     /// Every pattern the recognizer knows; index `i` is bound to `bindings[i]`.
     pub patterns: PatternSet,
+    /// What each pattern flies, by the pattern's index.
     pub bindings: Vec<Binding>,
 }
 
 /// Why a mission could not be loaded; each says what to change.
 #[derive(Debug, thiserror::Error)]
 pub enum MissionError {
+    /// The mission file could not be read.
     #[error("cannot read mission file {path}: {source} (check the path; 'hopdrone mission show > my.toml' writes the default mission to start from)")]
     Io {
+        /// The file asked for.
         path: PathBuf,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
     },
+    /// The mission file is not a mission.
     #[error("mission file {path} is not valid: {message}")]
-    Toml { path: String, message: String },
-    #[error("mission pattern file: {0}")]
-    Patterns(#[from] crate::hopfield::HopfieldError),
-    #[error("mission pattern '{name}' has no bits and the pattern file has no pattern of that name (it has: {known})")]
-    UnknownPattern { name: String, known: String },
-    #[error("mission pattern '{name}' has no bits: give `bits = \"…\"` or a `patterns = \"FILE\"` that holds it")]
-    NoBits { name: String },
-    #[error("mission pattern '{name}': {message}")]
-    BadPattern { name: String, message: String },
-    #[error("mission pattern '{name}', command '{text}': {message}")]
-    BadCommand {
-        name: String,
-        text: String,
+    Toml {
+        /// The file.
+        path: String,
+        /// What the parser said.
         message: String,
     },
+    /// The pattern file the mission names is unusable.
+    #[error("mission pattern file: {0}")]
+    Patterns(#[from] crate::hopfield::HopfieldError),
+    /// A pattern with no bits, and none of that name in the pattern file.
+    #[error("mission pattern '{name}' has no bits and the pattern file has no pattern of that name (it has: {known})")]
+    UnknownPattern {
+        /// The pattern.
+        name: String,
+        /// The names the pattern file has.
+        known: String,
+    },
+    /// A pattern with neither bits nor a pattern file that has them.
+    #[error("mission pattern '{name}' has no bits: give `bits = \"…\"` or a `patterns = \"FILE\"` that holds it")]
+    NoBits {
+        /// The pattern.
+        name: String,
+    },
+    /// A pattern's bits are not valid.
     #[error("mission pattern '{name}': {message}")]
-    BadSequence { name: String, message: String },
+    BadPattern {
+        /// The pattern.
+        name: String,
+        /// Why.
+        message: String,
+    },
+    /// A pattern's command is not valid.
+    #[error("mission pattern '{name}', command '{text}': {message}")]
+    BadCommand {
+        /// The pattern.
+        name: String,
+        /// The command's text.
+        text: String,
+        /// Why.
+        message: String,
+    },
+    /// A pattern's sequence cannot be flown as given (a `takeoff` after its start, say).
+    #[error("mission pattern '{name}': {message}")]
+    BadSequence {
+        /// The pattern.
+        name: String,
+        /// Why.
+        message: String,
+    },
+    /// The vote settings make no sense; says why.
     #[error("mission vote: {0}")]
     BadVote(String),
+    /// A marker size outside a stamp to a wall poster (often centimetres given as metres).
     #[error("mission {what}: marker_size must be a number of metres between {} and {} (the outer edge of the black border), got {value}", MARKER_SIZE_M.0, MARKER_SIZE_M.1)]
-    BadMarkerSize { what: String, value: f64 },
+    BadMarkerSize {
+        /// Whose size: the mission's or a pattern's.
+        what: String,
+        /// The size given.
+        value: f64,
+    },
+    /// No `[[pattern]]` at all.
     #[error("mission has no patterns: add at least one [[pattern]]")]
     Empty,
 }

@@ -20,6 +20,7 @@ use crate::hopfield::{Recognition, Recognizer, RecognizerConfig, Scratch};
 pub struct Sighting {
     /// Corners in the printed orientation when recognised, as detected otherwise.
     pub detection: Detection,
+    /// Which pattern, or why none.
     pub recognition: Recognition,
     /// Where the marker is (camera frame), when it was recognised and the mission gives its
     /// printed size (`marker_size`): R follows the printed orientation.
@@ -44,6 +45,7 @@ pub fn recognize(recognizer: &Recognizer, d: Detection, scratch: &mut Scratch) -
 /// What one frame gave.
 #[derive(Debug, Clone)]
 pub struct FrameOutcome {
+    /// Every marker read in the frame.
     pub sightings: Vec<Sighting>,
     /// The best pattern whose vote is complete and which is armed, if any. The caller decides
     /// whether it may fire now (the flight loop does not fire while a command sequence runs) and
@@ -51,6 +53,7 @@ pub struct FrameOutcome {
     pub candidate: Option<usize>,
     /// Time spent detecting, and recognising (with the poses of recognised markers).
     pub detect: Duration,
+    /// Time spent recognising, poses included.
     pub recognize: Duration,
 }
 
@@ -79,6 +82,8 @@ impl Perception {
         )
     }
 
+    /// Builds the stages with these detector and recognizer settings (`detect --config` and the
+    /// tests use other ones).
     pub fn with_configs(
         mission: &Mission,
         detector: DetectorConfig,
@@ -125,6 +130,7 @@ impl Perception {
         }
     }
 
+    /// The recognizer, for its set and radius.
     pub fn recognizer(&self) -> &Recognizer {
         &self.recognizer
     }

@@ -15,7 +15,12 @@ pub enum Outcome {
     /// Landed by the safety path for this reason.
     Aborted(String),
     /// The safety path started for `why` and could not land: the drone may still be flying.
-    LandingFailed { why: String, error: String },
+    LandingFailed {
+        /// Why it began.
+        why: String,
+        /// Why it failed.
+        error: String,
+    },
 }
 
 /// What a failed landing says, on the last line a user sees.
@@ -44,7 +49,9 @@ impl std::fmt::Display for Outcome {
 /// The run summary.
 #[derive(Debug, Clone)]
 pub struct FlightReport {
+    /// How the flight ended.
     pub outcome: Outcome,
+    /// Frames processed.
     pub frames: u64,
     /// Patterns that fired, in order, with the frame that completed the vote.
     pub fired: Vec<(u64, String)>,
@@ -71,9 +78,11 @@ impl FlightReport {
         }
     }
 
+    /// Median and 95th percentile of the frame-to-command latencies, when any command fired.
     pub fn latency_summary(&self) -> Option<(Duration, Duration)> {
         median_p95(&self.latencies)
     }
+    /// Median and 95th percentile of detect + recognise per frame, when any frame was processed.
     pub fn processing_summary(&self) -> Option<(Duration, Duration)> {
         self.processing.median_p95()
     }
@@ -91,6 +100,7 @@ impl Histogram {
     const BUCKET_US: u64 = 10;
     const BUCKETS: usize = 10_000;
 
+    /// An empty histogram.
     pub fn new() -> Self {
         Histogram {
             buckets: vec![0; Self::BUCKETS],
@@ -98,6 +108,7 @@ impl Histogram {
         }
     }
 
+    /// Counts one duration.
     pub fn record(&mut self, d: Duration) {
         let i = (d.as_micros() as u64 / Self::BUCKET_US).min(Self::BUCKETS as u64 - 1) as usize;
         self.buckets[i] = self.buckets[i].saturating_add(1);
@@ -112,6 +123,7 @@ impl Histogram {
         self.count += other.count;
     }
 
+    /// Durations counted.
     pub fn count(&self) -> u64 {
         self.count
     }

@@ -81,24 +81,35 @@ pub enum Flow {
 /// What the runner reports, in order, to the flight loop.
 #[derive(Debug)]
 pub enum Progress {
+    /// A command left for the drone.
     Sent {
+        /// Its text.
         command: String,
+        /// When.
         at: Instant,
     },
+    /// The drone answered, or the wait ended.
     Replied {
+        /// The command.
         command: String,
+        /// The reply, or the error's text.
         reply: Result<Reply, String>,
+        /// From send to reply.
         took: Duration,
     },
     /// What a guided step measured and decided.
     Note {
+        /// The note.
         text: String,
     },
     /// The sequence is over: `result` is the first error, if any; `landed` when its `land`
     /// succeeded.
     Done {
+        /// Whose sequence (mission index).
         pattern: usize,
+        /// The first error, if any.
         result: Result<(), String>,
+        /// Whether its `land` succeeded.
         landed: bool,
     },
 }
@@ -218,6 +229,7 @@ impl Default for Runner {
 }
 
 impl Runner {
+    /// A runner with nothing running and no pose feed (no pose-guided actions).
     pub fn new() -> Self {
         let (tx, rx) = mpsc::channel();
         Runner {
@@ -244,6 +256,7 @@ impl Runner {
         self.running.as_ref().map(|r| r.0)
     }
 
+    /// Whether a sequence is running (no other may start).
     pub fn busy(&self) -> bool {
         self.running.is_some()
     }

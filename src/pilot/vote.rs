@@ -75,6 +75,7 @@ impl Voter {
         }
     }
 
+    /// The settings the voter was built with.
     pub fn config(&self) -> VoteConfig {
         self.config
     }

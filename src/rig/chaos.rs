@@ -43,15 +43,19 @@ use crate::tello::ClientConfig;
 /// How the suite runs.
 #[derive(Debug, Clone)]
 pub struct ChaosConfig {
+    /// Runs to fly.
     pub runs: usize,
     /// Index of the first run (to repeat one run: `first = i`, `runs = 1`).
     pub first: usize,
+    /// Seed of the whole suite; each run draws its faults from it and its index.
     pub seed: u64,
     /// Simulated seconds per real second.
     pub time_scale: f64,
     /// Camera frames per real second, and the camera's size (small keeps runs cheap).
     pub fps: u32,
+    /// Camera width, pixels.
     pub width: u32,
+    /// Camera height, pixels.
     pub height: u32,
     /// A run that has not ended after this many simulated seconds is cancelled (and lands).
     pub run_limit_s: f64,
@@ -79,25 +83,30 @@ impl Default for ChaosConfig {
 /// One run's result.
 #[derive(Debug, Clone)]
 pub struct RunResult {
+    /// The run's index (its seed with the suite's).
     pub index: usize,
     /// The faults injected, by kind, with their parameters.
     pub faults: Vec<(&'static str, String)>,
+    /// How the flight ended.
     pub outcome: String,
     /// Patterns fired, in order.
     pub fired: Vec<String>,
     /// Whether the whole mission flew and landed.
     pub completed: bool,
+    /// Invariants broken, each in a sentence; empty in a good run.
     pub violations: Vec<String>,
     /// Commands the simulator received.
     pub commands: usize,
     /// The simulator's record in short (`time  what`), to see what happened in a bad run.
     pub record: Vec<String>,
+    /// Wall time the run took.
     pub real_time: Duration,
 }
 
 /// The whole suite's result.
 #[derive(Debug, Clone, Default)]
 pub struct ChaosReport {
+    /// Every run, in order.
     pub runs: Vec<RunResult>,
 }
 
@@ -129,6 +138,7 @@ impl ChaosReport {
         m
     }
 
+    /// Every broken invariant, with its run's index.
     pub fn violations(&self) -> Vec<(usize, &str)> {
         self.runs
             .iter()
@@ -136,6 +146,7 @@ impl ChaosReport {
             .collect()
     }
 
+    /// Runs that flew the whole mission and landed.
     pub fn completed(&self) -> usize {
         self.runs.iter().filter(|r| r.completed).count()
     }

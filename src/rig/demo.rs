@@ -15,8 +15,10 @@ use crate::tello::Client;
 /// Could not start the demo: the pilot's ports or the simulator.
 #[derive(Debug, thiserror::Error)]
 pub enum DemoError {
+    /// The pilot's link could not open.
     #[error(transparent)]
     Link(#[from] LinkError),
+    /// The simulator could not start.
     #[error(transparent)]
     Sim(#[from] SimError),
 }
@@ -28,6 +30,7 @@ pub struct DemoConfig {
     pub time_scale: f64,
     /// Camera frames per (real) second.
     pub fps: u32,
+    /// The simulated camera's size and bitrate.
     pub video: VideoSettings,
     /// The pilot's client settings (the drone's address is filled in); `None`: the defaults,
     /// made for a real Tello's clock.
@@ -47,7 +50,9 @@ impl Default for DemoConfig {
 
 /// A simulated Tello on loopback with the pilot's link to it: the whole loop on one machine.
 pub struct Demo {
+    /// The pilot's link to the simulator.
     pub link: Link,
+    /// The simulated drone.
     pub sim: Simulator,
     /// The simulator's camera, with its render and encode counters.
     pub camera: Arc<RenderedVideo>,
@@ -57,7 +62,9 @@ pub struct Demo {
 #[derive(Debug, thiserror::Error)]
 #[error("the scenario's markers {missing:?} are not patterns of the mission '{mission}'; give them bits in the scenario or use a mission that names them")]
 pub struct UnknownMarkers {
+    /// The marker names the mission lacks.
     pub missing: Vec<String>,
+    /// The mission's name.
     pub mission: String,
 }
 
