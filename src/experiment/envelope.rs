@@ -60,13 +60,18 @@ pub const BRIGHT_LEVEL: f64 = 240.0;
 /// One of the swept conditions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Condition {
+    /// Motion blur, pixels of streak.
     Motion,
+    /// Defocus, σ of the blur in pixels.
     Defocus,
+    /// Brightness, stops between card and wall.
     Brightness,
+    /// Size, pixels per cell.
     Size,
 }
 
 impl Condition {
+    /// Every condition, in the order the sweeps run.
     pub const ALL: [Condition; 4] = [
         Condition::Motion,
         Condition::Defocus,
@@ -145,6 +150,7 @@ impl Default for Nominal {
 }
 
 impl Nominal {
+    /// The nominal value of condition `c`.
     pub fn get(&self, c: Condition) -> f64 {
         match c {
             Condition::Motion => self.motion_px,
@@ -158,7 +164,9 @@ impl Nominal {
 /// One point of the envelope: a condition at one value (the others nominal).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
+    /// The condition swept.
     pub condition: Condition,
+    /// Its value here.
     pub value: f64,
 }
 
@@ -169,9 +177,11 @@ pub struct EnvelopeConfig {
     pub grid: GridSize,
     /// Frames per point.
     pub frames: usize,
+    /// Seed of every frame's draws, so a run repeats.
     pub seed: u64,
     /// The sweeps, in order: each condition with its values.
     pub sweeps: Vec<(Condition, Vec<f64>)>,
+    /// The values of the conditions not being swept.
     pub nominal: Nominal,
 }
 
@@ -190,9 +200,11 @@ impl Default for EnvelopeConfig {
 /// One rendered frame and what is in it.
 #[derive(Debug, Clone)]
 pub struct EnvelopeFrame {
+    /// The condition and value it was rendered at.
     pub point: Point,
     /// Index of the frame within its point.
     pub frame: usize,
+    /// The frame.
     pub image: GrayImage,
     /// The marker: printed bits (`truth.grid`), outer corners from the printed top-left,
     /// clockwise, pixels per cell.
@@ -339,6 +351,7 @@ impl EnvelopeConfig {
 /// What one frame gave.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Outcome {
+    /// The marker was read with its bits and corners.
     pub read: bool,
     /// Detections on the marker with other bits (or the right code in another orientation).
     pub wrong: usize,
@@ -400,13 +413,17 @@ pub fn score(truth: &MarkerTruth, detections: &[Detection]) -> Outcome {
 /// Counts for one point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointResult {
+    /// The condition and value.
     pub point: Point,
+    /// Frames rendered.
     pub frames: usize,
+    /// Frames where the marker was read.
     pub read: usize,
     /// Frames with a wrong read.
     pub wrong_frames: usize,
     /// Wrong reads (detections).
     pub wrong: usize,
+    /// Detections off the marker.
     pub false_positives: usize,
     /// Detections near the marker with its code and loose corners ([`Outcome::loose`]).
     pub loose: usize,
@@ -445,6 +462,7 @@ impl PointResult {
         self.frames - self.read - self.wrong_frames
     }
 
+    /// Mean pixels per cell of the markers as rendered.
     pub fn mean_px_per_cell(&self) -> f64 {
         self.px_per_cell_sum / self.frames.max(1) as f64
     }

@@ -37,6 +37,7 @@ pub const SMALL_PX_PER_CELL: f32 = 2.0;
 /// One marker of the truth.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TruthMarker {
+    /// The marker's id in its family.
     pub id: u32,
     /// Printed bits (row-major from the printed top-left, `true` = white).
     pub bits: BitGrid,
@@ -63,15 +64,20 @@ impl TruthMarker {
 pub struct Photo {
     /// Path relative to the set's folder (as in `groups.txt`).
     pub path: String,
+    /// Data cells of its markers.
     pub grid: GridSize,
+    /// The marker family (its codes are the valid reads).
     pub family: String,
+    /// Every marker in it.
     pub markers: Vec<TruthMarker>,
 }
 
 /// The photo set with its truth.
 #[derive(Debug, Clone)]
 pub struct PhotoSet {
+    /// The set's folder.
     pub dir: PathBuf,
+    /// Every photo, in the set's order.
     pub photos: Vec<Photo>,
     /// Every valid code of each family in all four rotations, as bit strings.
     codes: BTreeMap<String, HashSet<String>>,
@@ -80,7 +86,9 @@ pub struct PhotoSet {
 /// What a reader reported for one marker.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Read {
+    /// Outer corners as read.
     pub corners: [Vec2; 4],
+    /// Bits as read.
     pub bits: BitGrid,
 }
 
@@ -89,9 +97,11 @@ pub struct Read {
 pub struct PhotoScore {
     /// Truth markers at ≥ [`SMALL_PX_PER_CELL`] and found among them.
     pub large: usize,
+    /// Large markers found.
     pub large_found: usize,
     /// Truth markers under [`SMALL_PX_PER_CELL`] and found among them.
     pub small: usize,
+    /// Small markers found.
     pub small_found: usize,
     /// Reads on a truth marker with other bits than its own (in every rotation).
     pub wrong_reads: usize,
@@ -108,9 +118,11 @@ pub struct PhotoScore {
 }
 
 impl PhotoScore {
+    /// Truth markers, large and small.
     pub fn truth(&self) -> usize {
         self.large + self.small
     }
+    /// Truth markers found, large and small.
     pub fn found(&self) -> usize {
         self.large_found + self.small_found
     }

@@ -17,7 +17,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// One line of a chart: points `(x, mean, std)`; the band mean ± std is drawn where std is given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// The legend's label.
     pub name: String,
+    /// Points `(x, mean, std)`.
     pub points: Vec<(f64, f64, Option<f64>)>,
     /// Drawn dashed, to tell a second measure of the same thing from the first.
     pub dashed: bool,
@@ -33,15 +35,19 @@ pub struct ChartOptions {
     /// Series named `group: measure` share the group's colour (e.g. detected and exact-bit
     /// rates per background, told apart by dashes); otherwise each series has its own.
     pub colour_by_group: bool,
+    /// Where the legend goes.
     pub legend: Legend,
 }
 
 /// Where the legend goes: away from where the lines are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Legend {
+    /// Lower left corner.
     #[default]
     LowerLeft,
+    /// Bottom, centred.
     LowerMiddle,
+    /// Upper right corner.
     UpperRight,
 }
 
@@ -61,7 +67,9 @@ const COLORS: [RGBColor; 10] = [
 /// The file formats charts are written in, chosen by the path's extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlotFormat {
+    /// Scalable vector graphics (`.svg`).
     Svg,
+    /// Raster (`.png`).
     Png,
 }
 
@@ -155,6 +163,7 @@ mod pixel_font {
     }
 
     impl<DB> PixelFontBackend<DB> {
+        /// Wraps `inner`.
         pub fn new(inner: DB) -> Self {
             PixelFontBackend { inner }
         }
@@ -513,11 +522,17 @@ impl Chart for LineChart<'_> {
 /// One panel of [`heat_maps`]: `cells[y][x]`, `None` where nothing was measured.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeatMap {
+    /// The panel's title.
     pub title: String,
+    /// The x axis's label.
     pub x_label: String,
+    /// The y axis's label.
     pub y_label: String,
+    /// One label per column.
     pub x_ticks: Vec<String>,
+    /// One label per row.
     pub y_ticks: Vec<String>,
+    /// Values, `cells[y][x]`.
     pub cells: Vec<Vec<Option<f64>>>,
     /// Text written in each cell (defaults to the value with two decimals).
     pub labels: Option<Vec<Vec<String>>>,

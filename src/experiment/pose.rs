@@ -36,11 +36,14 @@ pub const AMBIGUITY_MARGIN_DEG: f64 = 2.0;
 /// Where the corners given to the pose estimate come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Source {
+    /// The detector's corners on the rendered frame.
     Detected,
+    /// The exact corners with Gaussian noise: the estimate's accuracy apart from the detector's.
     NoisyCorners,
 }
 
 impl Source {
+    /// The name in CSV and charts.
     pub fn name(&self) -> &'static str {
         match self {
             Source::Detected => "detected",
@@ -56,7 +59,9 @@ pub struct PoseConfig {
     pub camera: Camera,
     /// Outer edge of the black border, metres.
     pub marker_size_m: f64,
+    /// Data cells of the marker.
     pub grid: GridSize,
+    /// Distances swept, metres.
     pub distances_m: Vec<f64>,
     /// Viewing angles (between the marker's normal and the line of sight), degrees.
     pub angles_deg: Vec<f64>,
@@ -68,7 +73,9 @@ pub struct PoseConfig {
     pub max_blur: f32,
     /// σ of the Gaussian noise on each coordinate of the exact corners, pixels.
     pub corner_noise_px: f64,
+    /// What is behind the marker.
     pub background: Background,
+    /// Seed of every draw, so a run repeats.
     pub seed: u64,
 }
 
@@ -93,8 +100,11 @@ impl Default for PoseConfig {
 /// One rendered trial: the scene and the exact pose.
 #[derive(Debug, Clone)]
 pub struct Trial {
+    /// Camera-to-marker distance, metres.
     pub distance_m: f64,
+    /// Viewing angle, degrees.
     pub angle_deg: f64,
+    /// The scene rendered.
     pub scene: Scene,
     /// Marker → camera rotation and centre.
     pub truth: (DMat3, DVec3),
@@ -105,11 +115,15 @@ pub struct Trial {
 /// The estimate from one set of corners against the truth.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseError {
+    /// Distance between estimated and true centre, metres.
     pub translation_m: f64,
+    /// Angle of the rotation between estimate and truth, degrees.
     pub rotation_deg: f64,
     /// The chosen solution is the wrong one of two distinct solutions.
     pub ambiguity_wrong: bool,
+    /// Reprojection error of the chosen solution, pixels.
     pub reproj_px: f64,
+    /// The estimate's ambiguity ratio ([`crate::detect::pose::MarkerPose::ambiguity`]).
     pub ambiguity: f64,
 }
 
@@ -136,11 +150,15 @@ pub fn pose_error(p: &MarkerPose, truth: &(DMat3, DVec3)) -> PoseError {
 /// What one trial gave, per source (`None`: no pose, e.g. the marker was not detected).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrialOutcome {
+    /// Camera-to-marker distance, metres.
     pub distance_m: f64,
+    /// Viewing angle, degrees.
     pub angle_deg: f64,
     /// The marker lies entirely in the frame, facing the camera.
     pub visible: bool,
+    /// The error with the detector's corners.
     pub detected: Option<PoseError>,
+    /// The error with noisy exact corners.
     pub noisy: Option<PoseError>,
     /// Mean distance of the detected corners from the true ones, pixels.
     pub corner_error_px: Option<f64>,
@@ -329,11 +347,15 @@ pub struct Summary {
     pub visible: usize,
     /// Frames with a pose from this source.
     pub posed: usize,
+    /// Median translation error, centimetres.
     pub median_translation_cm: f64,
     /// Median of translation error / distance, percent.
     pub median_translation_pct: f64,
+    /// 90th percentile of translation error / distance, percent.
     pub p90_translation_pct: f64,
+    /// Median rotation error, degrees.
     pub median_rotation_deg: f64,
+    /// 90th percentile of the rotation error, degrees.
     pub p90_rotation_deg: f64,
     /// Fraction of posed frames whose ambiguity was resolved wrong.
     pub ambiguity_wrong_rate: f64,

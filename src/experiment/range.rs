@@ -34,6 +34,7 @@ pub enum Sweep {
 }
 
 impl Sweep {
+    /// The name in file names and CSV.
     pub fn name(&self) -> &'static str {
         match self {
             Sweep::Distance => "distance",
@@ -46,10 +47,13 @@ impl Sweep {
 /// All parameters of a run, with the defaults the documented results used.
 #[derive(Debug, Clone)]
 pub struct RangeConfig {
+    /// What is varied.
     pub sweep: Sweep,
     /// Printed size: outer edge of the black border, metres.
     pub marker_size_m: f64,
+    /// Data cells of the marker.
     pub grid: GridSize,
+    /// White quiet zone around the border, cells.
     pub quiet_cells: u32,
     /// Frames rendered per sweep point and background.
     pub frames_per_step: usize,
@@ -71,6 +75,7 @@ pub struct RangeConfig {
     /// motion streak of 0–2 px in any direction per frame (`max_noise` and `max_blur` are then
     /// unused: the sensor's noise and the defocus replace them).
     pub realism: Option<Realism>,
+    /// Seed of every draw, so a run repeats.
     pub seed: u64,
 }
 
@@ -104,15 +109,20 @@ impl Default for RangeConfig {
 pub struct Point {
     /// `distance_m`, `exposure`, `roll_deg` or `tilt_deg`.
     pub param: &'static str,
+    /// The parameter's value.
     pub x: f64,
+    /// Index into [`RangeConfig::backgrounds`].
     pub background: usize,
 }
 
 /// Counts for one sweep point and background.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepResult {
+    /// Where it was measured.
     pub point: Point,
+    /// The background's name.
     pub background: &'static str,
+    /// Frames rendered.
     pub frames: usize,
     /// Frames with the marker entirely in the image, facing the camera.
     pub in_frame: usize,
@@ -144,12 +154,15 @@ impl StepResult {
     pub fn exact_rate(&self) -> f64 {
         Self::ratio(self.exact, self.in_frame)
     }
+    /// False detections per frame rendered.
     pub fn false_per_frame(&self) -> f64 {
         Self::ratio(self.false_detections, self.frames)
     }
+    /// Mean corner error of the matched detections, pixels (NaN without one).
     pub fn mean_corner_error_px(&self) -> f64 {
         self.corner_error_sum / self.detected as f64
     }
+    /// Mean pixels per cell of the in-frame markers (NaN without one).
     pub fn mean_px_per_cell(&self) -> f64 {
         self.px_per_cell_sum / self.in_frame as f64
     }
@@ -293,11 +306,17 @@ impl RangeConfig {
 /// What one frame gave.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct TrialOutcome {
+    /// The marker lies entirely in the image, facing the camera.
     pub in_frame: bool,
+    /// A detection matched the marker.
     pub detected: bool,
+    /// That detection read every bit right.
     pub exact: bool,
+    /// Detections matching nothing.
     pub false_detections: usize,
+    /// Mean corner error of the match, pixels.
     pub corner_error_px: f64,
+    /// The marker's pixels per cell.
     pub px_per_cell: f64,
 }
 

@@ -59,7 +59,12 @@ pub const PAPER_FIG13: [f64; 30] = [
 #[derive(Debug, Clone, PartialEq)]
 pub enum PatternSource {
     /// `count` uniformly random patterns of `neurons` bits, drawn afresh for each repetition.
-    Random { count: usize, neurons: usize },
+    Random {
+        /// Patterns per set.
+        count: usize,
+        /// Bits per pattern.
+        neurons: usize,
+    },
     /// A fixed set (its patterns are the same in every repetition; only the noise changes).
     Set(PatternSet),
 }
@@ -106,10 +111,15 @@ impl PatternSource {
 /// `hopdrone experiment noise`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NoiseConfig {
+    /// The patterns stored.
     pub source: PatternSource,
+    /// Most bits flipped, from 0.
     pub max_flips: usize,
+    /// Repetitions per point (new patterns each for a random source).
     pub reps: usize,
+    /// The engines compared.
     pub methods: Vec<Method>,
+    /// Seed of every draw, so a run repeats.
     pub seed: u64,
     /// Also turn each input by a random multiple of 90°; correct = right pattern and rotation.
     pub rotations: bool,
@@ -118,17 +128,25 @@ pub struct NoiseConfig {
 /// One CSV row: `method,flipped,mean_correct,std_correct,patterns,reps`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NoiseRow {
+    /// The engine and its passes.
     pub method: String,
+    /// Bits flipped.
     pub flipped: usize,
+    /// Mean number of patterns recalled exactly, over the repetitions.
     pub mean_correct: f64,
+    /// Its standard deviation.
     pub std_correct: f64,
+    /// Patterns stored.
     pub patterns: usize,
+    /// Repetitions.
     pub reps: usize,
 }
 
+/// The CSV header of [`NoiseRow::csv`].
 pub const NOISE_HEADER: &str = "method,flipped,mean_correct,std_correct,patterns,reps";
 
 impl NoiseRow {
+    /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
             "{},{},{:.4},{:.4},{},{}",
@@ -274,9 +292,13 @@ pub fn wilson95(x: u64, n: u64) -> (f64, f64) {
 /// `hopdrone experiment false-accept`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FalseAcceptConfig {
+    /// The patterns stored.
     pub set: PatternSet,
+    /// The engines compared.
     pub methods: Vec<Method>,
+    /// Random inputs tried per engine.
     pub inputs: u64,
+    /// Seed of every draw, so a run repeats.
     pub seed: u64,
     /// Try the four rotations (as the recognizer does); false = upright only, as the paper did.
     pub rotations: bool,
@@ -285,18 +307,27 @@ pub struct FalseAcceptConfig {
 /// One CSV row: `method,radius,inputs,accepted,rate,lower95,upper95`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FalseAcceptRow {
+    /// The engine and its passes.
     pub method: String,
+    /// Acceptance radius, bits.
     pub radius: usize,
+    /// Inputs tried.
     pub inputs: u64,
+    /// Inputs accepted as a pattern.
     pub accepted: u64,
+    /// Accepted / inputs.
     pub rate: f64,
+    /// Lower end of the 95 % Wilson interval.
     pub lower95: f64,
+    /// Upper end of the 95 % Wilson interval.
     pub upper95: f64,
 }
 
+/// The CSV header of [`FalseAcceptRow::csv`].
 pub const FALSE_ACCEPT_HEADER: &str = "method,radius,inputs,accepted,rate,lower95,upper95";
 
 impl FalseAcceptRow {
+    /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
             "{},{},{},{},{:.3e},{:.3e},{:.3e}",
@@ -394,8 +425,11 @@ pub fn false_accept(
 /// `hopdrone experiment capacity`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CapacityConfig {
+    /// Network sizes, bits.
     pub neurons: Vec<usize>,
+    /// Numbers of patterns stored.
     pub patterns: Vec<usize>,
+    /// The engines compared.
     pub methods: Vec<Method>,
     /// Random pattern sets per cell.
     pub sets: usize,
@@ -403,6 +437,7 @@ pub struct CapacityConfig {
     pub trials: usize,
     /// Fraction correct that a flip level must reach (0.99 in the issue).
     pub threshold: f64,
+    /// Seed of every draw, so a run repeats.
     pub seed: u64,
 }
 
@@ -410,19 +445,28 @@ pub struct CapacityConfig {
 /// `recall_radius` is −1 when even the undisturbed patterns are below the threshold.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CapacityRow {
+    /// The engine.
     pub method: String,
+    /// Neurons.
     pub neurons: usize,
+    /// Patterns stored.
     pub patterns: usize,
+    /// Recall passes.
     pub iterations: u32,
+    /// Most flipped bits still recalled at the threshold, or −1.
     pub recall_radius: i64,
+    /// Median time of one recall, nanoseconds.
     pub ns_per_recall: f64,
+    /// Noisy inputs per flip level.
     pub trials: usize,
 }
 
+/// The CSV header of [`CapacityRow::csv`].
 pub const CAPACITY_HEADER: &str =
     "method,neurons,patterns,load,iterations,recall_radius,radius_fraction,ns_per_recall,trials";
 
 impl CapacityRow {
+    /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
             "{},{},{},{:.4},{},{},{:.4},{:.0},{}",

@@ -202,6 +202,7 @@ pub struct SightingJson {
 /// Where a marker is, seen from the camera.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct PoseJson {
+    /// Camera-to-marker distance, metres.
     pub distance_m: f64,
     /// Positive: the marker is to the right of the camera's axis.
     pub bearing_deg: f64,

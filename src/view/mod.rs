@@ -54,6 +54,7 @@ pub struct ViewConfig {
     /// Required on every request when set. `None`: one is made for a non-loopback address,
     /// and none is needed on loopback.
     pub token: Option<String>,
+    /// How often and how large the camera's JPEGs are.
     pub camera: CameraConfig,
     /// Requests served at once, each on a thread of its own (a stream counts while it runs);
     /// more get 503. Connections still sending their request wait without a thread, under the
@@ -62,6 +63,7 @@ pub struct ViewConfig {
 }
 
 impl ViewConfig {
+    /// Serves at `addr` with the defaults: no token (one is made off loopback), 32 clients.
     pub fn at(addr: SocketAddr) -> ViewConfig {
         ViewConfig {
             addr,
@@ -83,12 +85,14 @@ pub struct About {
     pub low_battery: u8,
     /// The flight lands when video or telemetry has been missing this long.
     pub video_timeout: Duration,
+    /// Telemetry missing this long lands the flight too.
     pub state_timeout: Duration,
     /// What LAND does here, in a sentence the page shows beside the button.
     pub land_means: String,
 }
 
 impl About {
+    /// What the page shows for a flight of `mission` with these limits.
     pub fn flight(title: &str, mission: &Mission, cfg: &FlightConfig, low_battery: u8) -> About {
         About {
             title: title.to_string(),
@@ -100,6 +104,8 @@ impl About {
         }
     }
 
+    /// What the page shows for the simulator alone (`sim --view`): no mission, and the given
+    /// sentence beside LAND.
     pub fn simulator(title: &str, land_means: &str) -> About {
         let d = FlightConfig::default();
         About {
@@ -116,13 +122,18 @@ impl About {
 /// The view could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum ViewError {
+    /// The address could not be bound.
     #[error("cannot serve the view on {addr}: {source} ({hint})")]
     Bind {
+        /// The address asked for.
         addr: SocketAddr,
+        /// What the OS said.
         #[source]
         source: std::io::Error,
+        /// What to try (another port, a local address, …).
         hint: &'static str,
     },
+    /// The view could not start (no random numbers for its token, no thread); says why.
     #[error("cannot start the view: {0}")]
     Start(String),
 }
@@ -134,7 +145,9 @@ pub struct ViewStats {
     pub dropped: u64,
     /// Frames copied off the loop for encoding, and frames left because the encoder was busy.
     pub frames_taken: u64,
+    /// Frames left because the encoder was still busy.
     pub frames_busy: u64,
+    /// JPEGs encoded.
     pub jpegs_encoded: u64,
     /// Mean time to shrink and encode one JPEG (ms).
     pub encode_ms: f64,
@@ -232,6 +245,7 @@ impl View {
         self.addr
     }
 
+    /// The access token, when one is needed.
     pub fn token(&self) -> Option<&str> {
         self.token.as_deref()
     }
@@ -289,6 +303,7 @@ impl View {
         true
     }
 
+    /// How the view has done so far.
     pub fn stats(&self) -> ViewStats {
         let c = &self.shared.camera.counters;
         let encoded = c.encoded.load(Ordering::Relaxed);
