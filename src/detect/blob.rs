@@ -38,9 +38,9 @@ pub struct HullScratch {
     spans: Vec<(u32, u32, u32)>,
 }
 
-/// Whether full-resolution `img` holds [`MIN_LIGHT_PX`] light pixels inside the region whose
+/// Whether full-resolution `img` holds `MIN_LIGHT_PX` light pixels inside the region whose
 /// decimated outer border is `pts` (rows `y0..=y1` of the search image, decimated by `d`):
-/// pixels more than [`LIGHT_FRACTION`] of the way from the darkest pixel inside up to the mean
+/// pixels more than `LIGHT_FRACTION` of the way from the darkest pixel inside up to the mean
 /// level two search pixels outside, within the convex hull of the border pixels' centres and
 /// half a search pixel and one pixel in from it. `true` whenever that cannot be measured (no
 /// inside, surroundings no lighter).

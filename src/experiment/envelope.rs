@@ -34,7 +34,7 @@
 //! code) when they are. Anything else is a **false positive**. Recall is reads over frames; a
 //! frame with a wrong read counts as not read even when another detection read it right.
 //!
-//! [`frame`] renders one frame and its truth, so that `benches/peers` hands every peer exactly
+//! [`EnvelopeConfig::frame`] renders one frame and its truth, so that `benches/peers` hands every peer exactly
 //! these pixels.
 
 use std::fmt::Write as _;

@@ -13,7 +13,7 @@
 //! - **No re-arm during its own sequence.** The flight loop tells the voter that the sequence
 //!   is over only when `Done` arrives.
 //!
-//! A new kind of step is a new [`Step`] variant and an arm in [`run_step`]. Whatever it
+//! A new kind of step is a new [`Step`] variant and an arm in `run_step`. Whatever it
 //! measures, it moves the drone only with [`StepContext::send`] and checks
 //! [`StepContext::stopped`] between its moves. [`Step::Guided`] (`approach CM`, `align`,
 //! `center`: measure, move, measure again on the marker's pose, see [`super::approach`]) is

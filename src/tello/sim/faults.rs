@@ -2,11 +2,11 @@
 //! the client's and pilot's error handling is exercised on loopback.
 //!
 //! Each stream the simulator sends (command replies, state packets, video datagrams) owns its
-//! own [`Faults`], seeded from the scenario's seed and the stream, so a run repeats exactly and a
+//! own `Faults`, seeded from the scenario's seed and the stream, so a run repeats exactly and a
 //! fault on one stream does not shift another's random draws.
 //!
 //! To add a fault mode: a field on [`FaultSpec`] whose default injects nothing (checked in
-//! [`FaultSpec::validate`]), and a method on [`Faults`] that answers the one question the
+//! [`FaultSpec::validate`]), and a method on `Faults` that answers the one question the
 //! simulator asks where the fault acts — replies and command handling in `protocol.rs`, state
 //! packets in the state thread (`mod.rs`), video datagrams in `video.rs`. A method that draws
 //! nothing when its fault is off keeps the draws of every existing scenario unchanged.
