@@ -195,7 +195,7 @@ pub struct SightingJson {
     pub votes: Option<usize>,
     /// Why it was rejected, when it was.
     pub reason: Option<String>,
-    /// The marker's pose, once sightings carry one (see `observer::pose_of`).
+    /// The marker's pose, when the mission gives its printed size (`msg::pose_of`).
     pub pose: Option<PoseJson>,
 }
 
