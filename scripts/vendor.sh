@@ -20,7 +20,7 @@
 # ("Updating the vendored copy"): VERSION and SHA256 below (the `checksum` Cargo.lock had for
 # that version) name the published crate.
 # The .crate comes from cargo's own download cache; when it is not there, cargo fetches it
-# (a throw-away manifest depending on exactly this version), so only crates.io is needed.
+# (a throw-away manifest depending on exactly this version), so only the registry is needed.
 # Needs: cargo, tar, sha256sum, patch.
 set -euo pipefail
 cd "$(dirname "$0")/.."
