@@ -195,13 +195,14 @@ pub struct SightingJson {
     pub votes: Option<usize>,
     /// Why it was rejected, when it was.
     pub reason: Option<String>,
-    /// The marker's pose, once sightings carry one (see `observer::pose_of`).
+    /// The marker's pose, when the mission gives its printed size (`msg::pose_of`).
     pub pose: Option<PoseJson>,
 }
 
 /// Where a marker is, seen from the camera.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct PoseJson {
+    /// Camera-to-marker distance, metres.
     pub distance_m: f64,
     /// Positive: the marker is to the right of the camera's axis.
     pub bearing_deg: f64,

@@ -28,17 +28,31 @@ use crate::tello::state::State;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum LandingStep {
     /// A datagram left: `stop` or `land` (its attempt number, 1-based).
-    Sent { command: String, attempt: u32 },
-    /// A reply was taken as the answer to `command` (`took`: since that command left).
-    Replied {
+    Sent {
+        /// The command's text.
         command: String,
+        /// How many of this command the landing has sent, this one included.
+        attempt: u32,
+    },
+    /// A reply was taken as the answer to `command`.
+    Replied {
+        /// The command it answers (the safety `stop`, a movement it cut short, or `land`).
+        command: String,
+        /// The reply's text.
         reply: String,
+        /// Since that command left (for `land`, its newest attempt).
         took: Duration,
     },
     /// Fresh telemetry showed the drone on the ground.
-    Ground { height_cm: Option<i32> },
+    Ground {
+        /// The packet's height (`h`), when it has one.
+        height_cm: Option<i32>,
+    },
     /// Anything else worth a line: a failed send, a reply dropped, giving up.
-    Note { text: String },
+    Note {
+        /// The line.
+        text: String,
+    },
 }
 
 /// Steps kept until the pilot takes them; a landing has a few dozen at most (30 s of retries
