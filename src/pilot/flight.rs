@@ -13,6 +13,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+pub use super::observe::{Event, Observer};
 pub use super::report::{
     median_p95, peak_rss_bytes, FlightReport, Histogram, Outcome, Touchdown, LANDING_FAILED,
 };
@@ -28,7 +29,6 @@ use super::signals::suspend_requested;
 use crate::camera::Camera;
 use crate::hopfield::Recognition;
 use crate::tello::client::LandingStep;
-use crate::tello::state::TimedState;
 use crate::tello::{Client, Command, StateListener, TelloError};
 use crate::video::latest::{Latest, WaitError};
 use crate::video::source::Frame;
@@ -108,85 +108,6 @@ impl Default for FlightConfig {
     }
 }
 
-/// What happened, in order, for a live transcript.
-#[derive(Debug, Clone)]
-pub enum Event {
-    /// A marker was read and recognised in frame `frame`.
-    Recognized {
-        /// Frame number.
-        frame: u64,
-        /// The pattern's name.
-        name: String,
-        /// Quarter turns it was read in.
-        rotation: u8,
-        /// Bits away from the pattern.
-        distance: usize,
-        /// Votes it has now.
-        votes: usize,
-    },
-    /// A marker was read but rejected.
-    Rejected {
-        /// Frame number.
-        frame: u64,
-        /// Why (too far, ambiguous, …).
-        reason: String,
-    },
-    /// A pattern's vote completed and its commands start.
-    Fired {
-        /// Frame number.
-        frame: u64,
-        /// The pattern's name.
-        name: String,
-        /// The commands it will send.
-        commands: Vec<String>,
-    },
-    /// A pattern's vote completed but it may not fly now.
-    Held {
-        /// Frame number.
-        frame: u64,
-        /// The pattern's name.
-        name: String,
-        /// Why it may not fly now (not airborne, already airborne, …).
-        why: String,
-    },
-    /// A command left for the drone.
-    Sent {
-        /// Its text.
-        command: String,
-    },
-    /// The drone answered (or the wait ended).
-    Replied {
-        /// The command.
-        command: String,
-        /// The reply, or the error.
-        reply: String,
-        /// From send to reply.
-        took: Duration,
-    },
-    /// What a pose-guided action (`approach`, `align`, `center`) measured and decided, and how
-    /// it ended.
-    Approach {
-        /// What it measured and decided.
-        text: String,
-    },
-    /// Something the pilot should know that is no command: a refused Ctrl-Z, what the flight
-    /// is waiting for.
-    Notice {
-        /// The notice.
-        text: String,
-    },
-    /// The safety path started.
-    Landing {
-        /// Why (a signal, an error, the view's LAND, …).
-        why: String,
-    },
-    /// The flight is over.
-    Finished {
-        /// How it ended, as printed on the final line.
-        outcome: String,
-    },
-}
-
 /// Errors before the flight could start; once airborne, problems end in a landing and an
 /// [`Outcome::Aborted`] instead.
 #[derive(Debug, thiserror::Error)]
@@ -200,26 +121,6 @@ pub enum FlightError {
     /// The detector or recognizer could not be built; says why.
     #[error("perception: {0}")]
     Perception(String),
-}
-
-/// Watches a flight: a live transcript, a recording, the browser view.
-///
-/// Every method runs on the flight loop's thread, between frames: an observer must only copy
-/// what it needs and return (hand slow work such as JPEG encoding to a thread of its own), or it
-/// slows the loop that keeps the drone safe.
-pub trait Observer {
-    /// Called for every event, in order, on the flight loop's thread.
-    fn event(&mut self, event: &Event);
-    /// Every processed frame with what was seen in it (default: nothing).
-    fn frame(&mut self, _frame: &Frame, _outcome: &FrameOutcome) {}
-    /// Each new telemetry packet the loop sees, once (default: nothing).
-    fn telemetry(&mut self, _state: &TimedState) {}
-}
-
-impl<F: FnMut(&Event)> Observer for F {
-    fn event(&mut self, event: &Event) {
-        self(event)
-    }
 }
 
 /// Flies `mission`: reads frames from `frames`, telemetry from `state`, commands through
@@ -971,107 +872,4 @@ fn report_sightings(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn healthy() -> Health {
-        Health {
-            state_age: Some(Duration::from_millis(100)),
-            battery: Some(80),
-            min_battery: 15,
-            frame_gap: Some(Duration::from_millis(33)),
-            max_state_age: Duration::from_secs(1),
-            max_frame_gap: Duration::from_secs(1),
-        }
-    }
-
-    #[test]
-    fn moves_wait_for_takeoff_and_takeoff_waits_for_the_ground() {
-        let h = healthy();
-        let fwd = [Action::Send(Command::Move(
-            crate::tello::Direction::Forward,
-            60,
-        ))];
-        assert!(hold_reason(&fwd, false, &h).is_some());
-        assert!(hold_reason(&fwd, true, &h).is_none());
-        assert!(hold_reason(&[Action::Send(Command::Takeoff)], true, &h).is_some());
-        assert!(hold_reason(&[Action::Send(Command::Takeoff)], false, &h).is_none());
-        assert!(hold_reason(&[], false, &h).is_none());
-        let read = [Action::Send(Command::Read(crate::tello::Query::Battery))];
-        // Guided actions move: they wait for take-off too.
-        assert!(hold_reason(&[Action::Approach(80)], false, &h).is_some());
-        assert!(hold_reason(&[Action::Align], true, &h).is_none());
-        assert!(hold_reason(&read, false, &h).is_none());
-    }
-
-    #[test]
-    fn takeoff_needs_fresh_telemetry_a_known_battery_and_video() {
-        let t = [Action::Send(Command::Takeoff)];
-        let why = |h: Health| hold_reason(&t, false, &h);
-        let mut checked = 0;
-        for (h, want) in [
-            (
-                Health {
-                    state_age: None,
-                    ..healthy()
-                },
-                "no telemetry",
-            ),
-            (
-                Health {
-                    state_age: Some(Duration::from_millis(1001)),
-                    ..healthy()
-                },
-                "telemetry 1.0 s old",
-            ),
-            (
-                Health {
-                    battery: None,
-                    ..healthy()
-                },
-                "battery unknown",
-            ),
-            (
-                Health {
-                    battery: Some(14),
-                    ..healthy()
-                },
-                "below the 15 %",
-            ),
-            (
-                Health {
-                    frame_gap: None,
-                    ..healthy()
-                },
-                "video not arriving",
-            ),
-            (
-                Health {
-                    frame_gap: Some(Duration::from_millis(1500)),
-                    ..healthy()
-                },
-                "video not arriving",
-            ),
-        ] {
-            let w = why(h).unwrap_or_default();
-            assert!(w.contains(want), "{want}: {w:?}");
-            checked += 1;
-        }
-        assert_eq!(checked, 6);
-        // Exactly at the limit is allowed, as is telemetry 1 s old.
-        assert_eq!(
-            why(Health {
-                battery: Some(15),
-                ..healthy()
-            }),
-            None
-        );
-        assert_eq!(
-            why(Health {
-                state_age: Some(Duration::from_secs(1)),
-                ..healthy()
-            }),
-            None
-        );
-    }
-}
+mod tests;

@@ -10,6 +10,7 @@ pub mod mission;
 
 pub use mission::{Action, Binding, Mission, MissionError};
 pub mod flight;
+mod observe;
 pub mod perceive;
 mod report;
 pub mod sequence;
