@@ -292,7 +292,7 @@ const COURSE: [(&str, &[&str]); 10] = [
     ("spare-5", &[]),
 ];
 
-/// Seed of the course's own pattern set ([`course_patterns`]).
+/// Seed of the course's own pattern set (`course_patterns`).
 pub const COURSE_SEED: u64 = 20;
 
 /// The course's patterns: a code of its own (seed [`COURSE_SEED`]), so that cards printed for
