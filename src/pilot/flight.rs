@@ -704,15 +704,20 @@ impl Flight<'_> {
         let deadline = ended + Duration::from_secs(2);
         loop {
             let latest = self.state.latest();
+            // A packet that left after the request (not one from before it that shows the
+            // drone still on the ground at take-off), or after the landing ended.
+            let after_request = |s: &crate::tello::state::TimedState| {
+                s.arrived >= ended.min(requested + Duration::from_millis(300))
+            };
             match &latest {
-                Some(s) if s.arrived >= ended.min(requested + Duration::from_millis(300)) => {
-                    if s.state.airborne() == Some(false) {
-                        return Touchdown::Confirmed {
-                            height_cm: s.state.h,
-                            after: s.arrived.saturating_duration_since(requested),
-                        };
-                    }
+                Some(s) if after_request(s) && s.state.airborne() == Some(false) => {
+                    return Touchdown::Confirmed {
+                        height_cm: s.state.h,
+                        after: s.arrived.saturating_duration_since(requested),
+                    };
                 }
+                // Still in the air: wait for the next packet.
+                Some(s) if after_request(s) => {}
                 Some(s) if ended.saturating_duration_since(s.arrived) > Duration::from_secs(1) => {
                     return Touchdown::Unconfirmed {
                         why: format!(

@@ -128,6 +128,25 @@ fn timeout_message(
     m
 }
 
+fn refusal_hint(reply: &Reply) -> &'static str {
+    let r = match reply {
+        Reply::Error(r) => r.to_ascii_lowercase(),
+        Reply::UnknownCommand(_) => {
+            return " (old firmware? update it with the Tello app for SDK 2.0)"
+        }
+        _ => return "",
+    };
+    if r.contains("joystick") {
+        " (commands too close together, or too little light under the drone)"
+    } else if r.contains("motor stop") {
+        " (battery too low or motors stopped: charge the battery)"
+    } else if r.contains("imu") {
+        " (too little light, or the IMU needs calibrating in the Tello app)"
+    } else {
+        ""
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,24 +168,5 @@ mod tests {
             ),
             "{one}"
         );
-    }
-}
-
-fn refusal_hint(reply: &Reply) -> &'static str {
-    let r = match reply {
-        Reply::Error(r) => r.to_ascii_lowercase(),
-        Reply::UnknownCommand(_) => {
-            return " (old firmware? update it with the Tello app for SDK 2.0)"
-        }
-        _ => return "",
-    };
-    if r.contains("joystick") {
-        " (commands too close together, or too little light under the drone)"
-    } else if r.contains("motor stop") {
-        " (battery too low or motors stopped: charge the battery)"
-    } else if r.contains("imu") {
-        " (too little light, or the IMU needs calibrating in the Tello app)"
-    } else {
-        ""
     }
 }
