@@ -16,7 +16,7 @@
 //! keeping: anything it cannot measure is kept, and noise in a low-contrast region lifts pixels
 //! over the cut.
 
-use image::GrayImage;
+use image::{ImageBuffer, Luma};
 use imageproc::point::Point;
 
 /// How far up from the darkest pixel inside towards the surroundings' mean level a pixel must
@@ -44,9 +44,9 @@ pub struct HullScratch {
 /// level two search pixels outside, within the convex hull of the border pixels' centres and
 /// half a search pixel and one pixel in from it. `true` whenever that cannot be measured (no
 /// inside, surroundings no lighter).
-pub fn light_inside(
+pub fn light_inside<C: super::Pixels>(
     pts: &[Point<i32>],
-    img: &GrayImage,
+    img: &ImageBuffer<Luma<u8>, C>,
     d: u32,
     y0: i32,
     y1: i32,
@@ -182,6 +182,7 @@ mod tests {
     use crate::detect::contours::find_contours;
     use crate::detect::decimate::decimate_into;
     use crate::detect::threshold::adaptive_threshold;
+    use image::GrayImage;
 
     /// The largest outer border of the dark regions of `img` decimated by 2, with the search
     /// rows it spans.

@@ -8,7 +8,11 @@ use image::GrayImage;
 
 /// Writes the `factor×factor` box average of `src` into `dst` (resized as needed; trailing rows and
 /// columns that do not fill a whole box are dropped). `factor ≤ 1` copies.
-pub fn decimate_into(src: &GrayImage, factor: u32, dst: &mut GrayImage) {
+pub fn decimate_into<C: super::Pixels>(
+    src: &image::ImageBuffer<image::Luma<u8>, C>,
+    factor: u32,
+    dst: &mut GrayImage,
+) {
     let f = factor.max(1);
     let (w, h) = (src.width() / f, src.height() / f);
     if dst.dimensions() != (w, h) {

@@ -7,7 +7,7 @@
 //! white sheet (light border) or a television (dark surroundings, smeared cells) fails here. The
 //! worst cell's distance from the threshold is the detection's margin.
 
-use image::GrayImage;
+use image::{ImageBuffer, Luma};
 
 use super::homography::Homography;
 use super::sample::bilinear;
@@ -99,7 +99,13 @@ impl Patch {
     }
 
     /// Mean grey level of the patch around marker point `(u, v)`.
-    pub fn mean(&self, img: &GrayImage, h: &Homography, u: f32, v: f32) -> f32 {
+    pub fn mean<C: super::Pixels>(
+        &self,
+        img: &ImageBuffer<Luma<u8>, C>,
+        h: &Homography,
+        u: f32,
+        v: f32,
+    ) -> f32 {
         let (p, jx, jy) = h.project_with_jacobian(u, v);
         let mut s = 0.0;
         for &dv in &self.offsets {
@@ -332,8 +338,8 @@ impl Layout {
 /// quiet-zone cells, so a shadow across the marker does not move the split. Without the quiet
 /// zone (`require_quiet_zone = false`) the global midpoint of the darkest and brightest cell is
 /// used and nothing is deblurred.
-pub fn decode(
-    img: &GrayImage,
+pub fn decode<C: super::Pixels>(
+    img: &ImageBuffer<Luma<u8>, C>,
     h: &Homography,
     size: GridSize,
     prm: &DecodeParams,
@@ -726,6 +732,7 @@ fn judge(
 mod tests {
     use super::*;
     use glam::Vec2;
+    use image::GrayImage;
 
     fn params() -> DecodeParams {
         DecodeParams {

@@ -38,13 +38,28 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use glam::Vec2;
-use image::GrayImage;
+use image::{GrayImage, ImageBuffer, Luma};
 
 pub use config::{DetectorConfig, SmallSearch};
 pub use decode::Reject;
 pub use homography::Homography;
 
 use crate::grid::{BitGrid, GridSize};
+
+/// A grey image read where it lies, in memory someone else owns (a numpy array, a camera's
+/// buffer): [`Detector::detect_view`] reads such a frame without copying it into a `GrayImage`
+/// first, which is what lets the Python package detect on a caller's array in place.
+pub type GrayView<'a> = ImageBuffer<Luma<u8>, &'a [u8]>;
+
+/// What a stage can read pixels from: a `GrayImage`'s `Vec<u8>` or a [`GrayView`]'s slice.
+pub trait Pixels: std::ops::Deref<Target = [u8]> {}
+impl<T: std::ops::Deref<Target = [u8]>> Pixels for T {}
+
+/// A [`GrayView`] of any grey image (owned or borrowed), at no cost.
+pub fn view<C: Pixels>(img: &ImageBuffer<Luma<u8>, C>) -> GrayView<'_> {
+    let (w, h) = img.dimensions();
+    GrayView::from_raw(w, h, &img.as_raw()[..]).expect("an image's own pixels fit it")
+}
 
 /// One marker found in a frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -231,6 +246,16 @@ impl Detector {
 
     /// [`detect`](Self::detect) plus the time spent in each stage.
     pub fn detect_timed(&self, img: &GrayImage) -> (Vec<Detection>, StageTimes) {
+        self.detect_view_timed(&view(img))
+    }
+
+    /// [`detect`](Self::detect) on pixels borrowed from elsewhere (see [`GrayView`]).
+    pub fn detect_view(&self, img: &GrayView<'_>) -> Vec<Detection> {
+        self.detect_view_timed(img).0
+    }
+
+    /// [`detect_view`](Self::detect_view) plus the time spent in each stage.
+    pub fn detect_view_timed(&self, img: &GrayView<'_>) -> (Vec<Detection>, StageTimes) {
         match self.scratch.try_lock() {
             Ok(mut s) => self.run(img, &mut s, None),
             Err(_) => self.run(img, &mut Scratch::default(), None),
@@ -240,13 +265,13 @@ impl Detector {
     /// Detection with every intermediate result kept (slower; for debugging and pictures).
     pub fn detect_traced(&self, img: &GrayImage) -> (Vec<Detection>, StageTimes, Trace) {
         let mut t = Trace::default();
-        let (d, times) = self.run(img, &mut Scratch::default(), Some(&mut t));
+        let (d, times) = self.run(&view(img), &mut Scratch::default(), Some(&mut t));
         (d, times, t)
     }
 
     fn run(
         &self,
-        img: &GrayImage,
+        img: &GrayView<'_>,
         s: &mut Scratch,
         mut trace: Option<&mut Trace>,
     ) -> (Vec<Detection>, StageTimes) {
@@ -275,16 +300,17 @@ impl Detector {
         if d > 1 {
             decimate::decimate_into(img, d, decimated);
         }
-        let search: &GrayImage = if d > 1 { decimated } else { img };
+        let search: GrayView<'_> = if d > 1 { view(decimated) } else { view(img) };
         times.decimate = t.elapsed();
 
         // 2–4. Threshold, contours, quads on the search image.
         let win =
             threshold::window_size(search.width(), search.height(), cfg.threshold_window_frac);
-        let quads = self.quads_in(search, d, win, None, main, &mut times);
+        let quads = self.quads_in(&search, d, win, None, main, &mut times);
         if let Some(tr) = trace.as_deref_mut() {
             tr.decimate = d;
-            tr.search = search.clone();
+            tr.search = GrayImage::from_raw(search.width(), search.height(), search.to_vec())
+                .expect("the search image's own pixels");
             tr.binary = main.binary.clone();
             tr.contours = (0..main.contours.len())
                 .map(|i| {
@@ -353,7 +379,8 @@ impl Detector {
                         let (tx1, ty1) = ((x1 + k).min(rx1), (y1 + k).min(ry1));
                         let rect = [tx0 - rx0, ty0 - ry0, tx1 - rx0, ty1 - ry0];
                         let roi_win = (side + 2 * pad) | 1;
-                        let qs = self.quads_in(roi_img, 1, roi_win, Some(rect), roi, &mut times);
+                        let qs =
+                            self.quads_in(&view(roi_img), 1, roi_win, Some(rect), roi, &mut times);
                         let origin = Vec2::new(tx0 as f32, ty0 as f32);
                         for q in &qs {
                             let c = q.corners.map(|p| p + origin);
@@ -391,7 +418,7 @@ impl Detector {
     /// quads' corners then relative to its corner.
     fn quads_in(
         &self,
-        search: &GrayImage,
+        search: &GrayView<'_>,
         d: u32,
         win: u32,
         trace_rect: Option<[u32; 4]>,
@@ -454,7 +481,7 @@ impl Detector {
     #[allow(clippy::too_many_arguments)]
     fn try_candidate(
         &self,
-        img: &GrayImage,
+        img: &GrayView<'_>,
         rough: [Vec2; 4],
         d: u32,
         prm: &decode::DecodeParams,
@@ -529,7 +556,7 @@ const TRACE_SLACK_PX: u32 = 3;
 /// marker looked for and `small_max_cell_px` per cell.
 fn small_blobs(
     set: &contours::ContourSet,
-    img: &GrayImage,
+    img: &GrayView<'_>,
     d: u32,
     cfg: &DetectorConfig,
     out: &mut Vec<[u32; 4]>,
@@ -623,7 +650,14 @@ fn polygon_area(pts: &[imageproc::point::Point<i32>]) -> f32 {
 }
 
 /// Copies the `cw × ch` window at `(x0, y0)` of `src` into `dst` (resized as needed).
-fn crop_into(src: &GrayImage, x0: u32, y0: u32, cw: u32, ch: u32, dst: &mut GrayImage) {
+fn crop_into<C: Pixels>(
+    src: &ImageBuffer<Luma<u8>, C>,
+    x0: u32,
+    y0: u32,
+    cw: u32,
+    ch: u32,
+    dst: &mut GrayImage,
+) {
     if dst.dimensions() != (cw, ch) {
         *dst = GrayImage::new(cw, ch);
     }
@@ -638,8 +672,8 @@ fn crop_into(src: &GrayImage, x0: u32, y0: u32, cw: u32, ch: u32, dst: &mut Gray
 
 /// Decodes a refined clockwise quad, trying both orientations of a non-square grid, and starts
 /// the result from the corner nearest the image's top-left.
-pub fn read_quad(
-    img: &GrayImage,
+pub fn read_quad<C: Pixels>(
+    img: &ImageBuffer<Luma<u8>, C>,
     q: &[Vec2; 4],
     grid: GridSize,
     prm: &decode::DecodeParams,

@@ -7,7 +7,7 @@
 //! neighbouring lines are intersected.
 
 use glam::Vec2;
-use image::GrayImage;
+use image::{ImageBuffer, Luma};
 
 use super::sample::bilinear;
 
@@ -89,8 +89,8 @@ pub fn fit_line(pts: &[Vec2]) -> Option<Line> {
 
 /// Position (in pixels along `normal` from `p`) of the strongest dark-to-light step within
 /// `±search`, with a parabolic sub-sample fit; `None` when there is no clear rising edge.
-pub fn edge_along_normal(
-    img: &GrayImage,
+pub fn edge_along_normal<C: super::Pixels>(
+    img: &ImageBuffer<Luma<u8>, C>,
     p: Vec2,
     normal: Vec2,
     search: f32,
@@ -160,8 +160,8 @@ pub fn edge_along_normal(
 }
 
 /// Edge points of the side from `a` to `b` of a clockwise quad (dark inside, light outside).
-pub fn side_edge_points(
-    img: &GrayImage,
+pub fn side_edge_points<C: super::Pixels>(
+    img: &ImageBuffer<Luma<u8>, C>,
     a: Vec2,
     b: Vec2,
     search: f32,
@@ -207,7 +207,11 @@ fn fit_robust(pts: &mut Vec<Vec2>) -> Option<Line> {
 
 /// Refines the corners of a clockwise quad on the full-resolution image. Sides whose edge cannot
 /// be found keep the line through their first-estimate corners.
-pub fn refine_corners(img: &GrayImage, q: &[Vec2; 4], prm: &RefineParams) -> [Vec2; 4] {
+pub fn refine_corners<C: super::Pixels>(
+    img: &ImageBuffer<Luma<u8>, C>,
+    q: &[Vec2; 4],
+    prm: &RefineParams,
+) -> [Vec2; 4] {
     let mut pts = Vec::with_capacity(prm.samples);
     let mut lines = [Line {
         point: Vec2::ZERO,
@@ -250,6 +254,7 @@ pub fn refine_corners(img: &GrayImage, q: &[Vec2; 4], prm: &RefineParams) -> [Ve
 #[cfg(test)]
 mod tests {
     use super::*;
+    use image::GrayImage;
 
     /// A dark square with exact anti-aliased edges (area coverage by supersampling).
     fn square(c: [Vec2; 4], w: u32, h: u32) -> GrayImage {

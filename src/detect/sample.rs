@@ -1,11 +1,11 @@
 //! Bilinear sampling in the shared pixel convention: pixel (x, y) covers [x, x+1) × [y, y+1), so
 //! its value sits at its centre (x + 0.5, y + 0.5). Outside the image the edge pixels repeat.
 
-use image::GrayImage;
+use image::{ImageBuffer, Luma};
 
 /// Interpolated grey value at continuous position `(x, y)`; 0 for an empty image.
 #[inline(always)]
-pub fn bilinear(img: &GrayImage, x: f32, y: f32) -> f32 {
+pub fn bilinear<C: super::Pixels>(img: &ImageBuffer<Luma<u8>, C>, x: f32, y: f32) -> f32 {
     let (w, h) = (img.width() as usize, img.height() as usize);
     // NaN fails both comparisons; infinities are clamped like any far point.
     if w == 0 || h == 0 || x.is_nan() || y.is_nan() {
@@ -34,6 +34,7 @@ pub fn bilinear(img: &GrayImage, x: f32, y: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use image::GrayImage;
 
     #[test]
     fn pixel_centres_and_midpoints() {

@@ -52,7 +52,7 @@ fn quads_cut_by_the_traced_rectangle_are_dropped() {
     }
     let quads_of = |img: &GrayImage, rect: Option<[u32; 4]>| {
         let mut b = PassBuffers::default();
-        det.quads_in(img, 1, 61, rect, &mut b, &mut StageTimes::default())
+        det.quads_in(&view(img), 1, 61, rect, &mut b, &mut StageTimes::default())
     };
     let quads = |rect| quads_of(&img, rect);
     let centre = |q: &quad::Quad| q.corners.iter().copied().sum::<Vec2>() / 4.0;

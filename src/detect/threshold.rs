@@ -192,16 +192,17 @@ pub fn window_size(width: u32, height: u32, frac: f32) -> u32 {
 /// Marks as [`FOREGROUND`] every pixel at least `offset` below the mean of the `window×window`
 /// box around it whose box has a standard deviation of at least `min_std`; everything else,
 /// including the one-pixel frame of the image (so every region's border is closed), is 0.
-pub fn adaptive_threshold_into(
-    img: &GrayImage,
+pub fn adaptive_threshold_into<C: super::Pixels>(
+    img: &image::ImageBuffer<image::Luma<u8>, C>,
     window: u32,
     offset: f32,
     min_std: f32,
     scratch: &mut ThresholdScratch,
     out: &mut GrayImage,
 ) {
+    let img = super::view(img);
     let job = Job {
-        img,
+        img: &img,
         window,
         offset,
         min_std,
@@ -217,7 +218,7 @@ pub fn adaptive_threshold_into(
 /// What [`adaptive_threshold_into`] was asked, passed on to its two builds.
 #[derive(Clone, Copy)]
 struct Job<'a> {
-    img: &'a GrayImage,
+    img: &'a super::GrayView<'a>,
     window: u32,
     offset: f32,
     min_std: f32,
@@ -503,8 +504,9 @@ mod tests {
                 for (off, min_std) in [(0.0f32, 0.0f32), (10.0, 5.0), (3.5, 40.0)] {
                     let (mut a, mut b) = (GrayImage::new(0, 0), GrayImage::new(0, 0));
                     let mut sc = ThresholdScratch::default();
+                    let view = crate::detect::view(&img);
                     let job = Job {
-                        img: &img,
+                        img: &view,
                         window,
                         offset: off,
                         min_std,
