@@ -22,8 +22,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::detect::{config_arg, Camera};
+use crate::drone::{client_err, install_exit_signals, target, Drone, Target};
 use crate::hopfield::Patterns;
-use crate::tello::{client_err, install_exit_signals, target, Drone, Target};
 use crate::{guard, interruptible_ticking, lib_err, HopdroneError};
 
 /// A mission: which pattern means which commands (`hopdrone::pilot::Mission`).

@@ -19,6 +19,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod detect;
+mod drone;
 mod fly;
 mod hopfield;
 mod sim;
@@ -183,10 +184,73 @@ pub(crate) fn interruptible_ticking<T: Send>(
     })
 }
 
+/// One log record, queued whole for the writer thread when tracing drops it.
+struct LogRecord {
+    sink: hopdrone::pilot::LineSink,
+    buf: Vec<u8>,
+}
+
+impl std::io::Write for LogRecord {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        self.buf.extend_from_slice(b);
+        Ok(b.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Drop for LogRecord {
+    fn drop(&mut self) {
+        if !self.buf.is_empty() {
+            self.sink
+                .raw(String::from_utf8_lossy(&self.buf).into_owned());
+        }
+    }
+}
+
+struct LogWriter(hopdrone::pilot::LineSink);
+
+impl<'a> tracing_subscriber::fmt::MakeWriter<'a> for LogWriter {
+    type Writer = LogRecord;
+    fn make_writer(&'a self) -> LogRecord {
+        LogRecord {
+            sink: self.0.clone(),
+            buf: Vec::new(),
+        }
+    }
+}
+
+/// The library's warnings (a keep-alive that got no answer, the safety landing starting) on
+/// stderr, as the CLI shows them: `RUST_LOG` chooses (`warn` by default; h264-reader's
+/// per-byte complaints off, as in the CLI). Written by a thread of its own through a bounded
+/// queue, so a blocked stderr never blocks a flight. Nothing when the process already has a
+/// global subscriber.
+fn init_logging() {
+    use tracing_subscriber::EnvFilter;
+    let mut filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("warn"));
+    if !std::env::var("RUST_LOG").is_ok_and(|v| v.contains("h264_reader")) {
+        if let Ok(d) = "h264_reader=off".parse() {
+            filter = filter.add_directive(d);
+        }
+    }
+    let sink = hopdrone::pilot::LineSink::spawn(
+        "hopdrone-log",
+        std::io::stderr(),
+        hopdrone::pilot::transcript::LINE_QUEUE,
+    );
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(LogWriter(sink))
+        .with_target(false)
+        .try_init();
+}
+
 /// The hopdrone library from Python (see `docs/python.md`).
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    init_logging();
     m.add("HopdroneError", py.get_type::<HopdroneError>())?;
     m.add("TelloError", py.get_type::<TelloError>())?;
     m.add("LANDING_FAILED", hopdrone::pilot::LANDING_FAILED)?;
