@@ -6,6 +6,7 @@ makes, the same messages. See docs/python.md for the full API.
 """
 
 import atexit as _atexit
+import collections.abc as _abc
 import signal as _signal
 import threading as _threading
 
@@ -49,6 +50,9 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+# len(), p[i], iteration and `in` work on the native class; this makes isinstance() agree.
+_abc.Sequence.register(Patterns)
 
 # The interpreter exiting (the end of a script, sys.exit, an uncaught exception) lands every
 # drone of this process that is still in the air.

@@ -26,7 +26,8 @@ class TelloError(HopdroneError):
     reply and no motion: never re-sent), ``low_battery``, ``aborted`` (abandoned for a
     landing), ``landing_failed``, ``not_ready`` (take-off without fresh telemetry and a battery
     reading), ``no_state``, ``no_video``, ``send``, ``io``, ``bind``, ``ended``,
-    ``refused_here`` (``emergency()`` without ``allow_emergency``)."""
+    ``refused_here`` (``emergency()`` without ``allow_emergency``), ``busy`` (the simulator has a
+    client already), ``other``."""
 
     command: Optional[str]
     reply: Optional[str]

@@ -152,8 +152,9 @@ pub(crate) enum Target {
 }
 
 pub(crate) fn target(host: &Bound<'_, PyAny>) -> PyResult<Target> {
+    let busy = |m: String| tello_error(host.py(), m, None, None, "busy");
     if let Ok(s) = host.cast::<Sim>() {
-        return Ok(Target::Sim(s.get().claim()?));
+        return s.get().claim()?.map(Target::Sim).map_err(busy);
     }
     let text: String = host.extract().map_err(|_| {
         PyValueError::new_err(
@@ -165,7 +166,7 @@ pub(crate) fn target(host: &Bound<'_, PyAny>) -> PyResult<Target> {
         match sim::claim(addr, !port_given) {
             Ok(Some(c)) => return Ok(Target::Sim(c)),
             Ok(None) => {}
-            Err(m) => return Err(TelloError::new_err(m)),
+            Err(m) => return Err(busy(m)),
         }
     }
     Ok(Target::Drone(addr))

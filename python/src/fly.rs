@@ -402,8 +402,16 @@ fn fly<'py>(
                     flight_ref,
                     &mut observer,
                 );
-                if let (Ok(rep), Some(v)) = (&r, view_ref) {
-                    v.report(rep);
+                if let Ok(rep) = &r {
+                    if let Some(v) = view_ref {
+                        v.report(rep);
+                    }
+                    // Printed here, so that it is seen even when Ctrl-C then raises instead of
+                    // the report being returned: the line that cannot be missed, last.
+                    if let Outcome::LandingFailed { error, .. } = &rep.outcome {
+                        eprintln!("error: {error}");
+                        eprintln!("{}", hopdrone::pilot::LANDING_FAILED);
+                    }
                 }
                 r
             },
@@ -420,9 +428,6 @@ fn fly<'py>(
             hopdrone::pilot::FlightError::Tello(t) => client_err(py, t),
             other => lib_err(other),
         })?;
-        if report.outcome.landing_failed() {
-            eprintln!("{}", hopdrone::pilot::LANDING_FAILED);
-        }
         report_dict(py, &report, &d, &video, all_lines)
     })
 }

@@ -252,7 +252,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     init_logging();
     m.add("HopdroneError", py.get_type::<HopdroneError>())?;
-    m.add("TelloError", py.get_type::<TelloError>())?;
+    let tello_error = py.get_type::<TelloError>();
+    // Every TelloError has them; those about a command set them when raised (drone.rs).
+    for attr in ["command", "reply"] {
+        tello_error.setattr(attr, py.None())?;
+    }
+    tello_error.setattr("kind", "other")?;
+    m.add("TelloError", tello_error)?;
     m.add("LANDING_FAILED", hopdrone::pilot::LANDING_FAILED)?;
     detect::register(m)?;
     hopfield::register(m)?;

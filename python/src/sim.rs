@@ -102,20 +102,21 @@ impl Sim {
         }
     }
 
-    /// A hold on this simulator's link, for a client given the `Sim` itself.
-    pub(crate) fn claim(&self) -> PyResult<SimClaim> {
+    /// A hold on this simulator's link, for a client given the `Sim` itself; `Ok(Err(why))`
+    /// when another client holds it.
+    pub(crate) fn claim(&self) -> PyResult<Result<SimClaim, String>> {
         self.with(|r| {
             if r.link
                 .in_use
                 .compare_exchange(false, true, Ordering::SeqCst, Ordering::SeqCst)
                 .is_err()
             {
-                return Err(HopdroneError::new_err(format!(
+                return Ok(Err(format!(
                     "the simulator at {} already has a client: end() that Tello (or let its flight finish) first",
                     self.command
                 )));
             }
-            Ok(SimClaim(r.link.clone()))
+            Ok(Ok(SimClaim(r.link.clone())))
         })
     }
 
