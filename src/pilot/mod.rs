@@ -1,6 +1,7 @@
 //! From frames to flight: missions, voting over frames, and the safe flight loop. The only module
 //! that knows every stage.
 
+mod action;
 pub mod approach;
 pub mod vote;
 
@@ -8,10 +9,11 @@ pub use vote::{VoteConfig, Voter};
 pub mod mission;
 
 pub use mission::{Action, Binding, Mission, MissionError};
-pub mod chaos;
 pub mod flight;
 pub mod perceive;
+mod report;
 pub mod sequence;
+mod signals;
 pub mod transcript;
 
 pub use flight::{
@@ -20,5 +22,4 @@ pub use flight::{
 };
 pub use perceive::{FrameOutcome, Perception, Sighting};
 pub use transcript::{LineSink, Transcript};
-pub mod demo;
 pub mod link;
