@@ -45,10 +45,20 @@ def photo_groups():
     return groups
 
 
+# A script started from a terminal turns SIGINT into KeyboardInterrupt; one started in the
+# background by a non-interactive shell (a CI runner, `pytest &`) inherits SIGINT ignored, and
+# Python then leaves it ignored. The scripts restore the terminal's behaviour they test.
+SIGINT_AS_IN_A_TERMINAL = "import signal as _s; _s.signal(_s.SIGINT, _s.default_int_handler)\n"
+
+
 def run_python(code, timeout=120, **kw):
     """Runs `code` in a fresh interpreter (for Ctrl-C, signals and interpreter exit)."""
     return subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout, **kw
+        [sys.executable, "-c", SIGINT_AS_IN_A_TERMINAL + code],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        **kw,
     )
 
 
