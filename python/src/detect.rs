@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use crate::arrays::{self, gray_input};
-use crate::{guard, lib_err, value_err};
+use crate::{guard, int_arg, lib_err, value_err};
 
 /// `(rows, cols)` or `"RxC"`.
 pub(crate) fn grid_arg(obj: &Bound<'_, PyAny>) -> PyResult<GridSize> {
@@ -174,9 +174,11 @@ impl Camera {
         p1: f64,
         p2: f64,
         k3: f64,
-        width: u32,
-        height: u32,
+        width: i64,
+        height: i64,
     ) -> PyResult<Self> {
+        let width = int_arg("width", width, 0, u32::MAX.into(), "pixels (0: any)")?;
+        let height = int_arg("height", height, 0, u32::MAX.into(), "pixels (0: any)")?;
         let inner = LibCamera {
             width,
             height,
@@ -235,7 +237,9 @@ impl Camera {
     }
 
     /// This camera for a frame of another size: scaled when the aspect ratio matches.
-    fn for_image(&self, width: u32, height: u32) -> PyResult<Self> {
+    fn for_image(&self, width: i64, height: i64) -> PyResult<Self> {
+        let width = int_arg("width", width, 1, u32::MAX.into(), "pixels")?;
+        let height = int_arg("height", height, 1, u32::MAX.into(), "pixels")?;
         Ok(Camera {
             inner: self.inner.for_image(width, height).map_err(value_err)?,
         })
@@ -485,7 +489,7 @@ impl Detector {
     #[pyo3(signature = (grid=None, decimate=None, config=None, *, marker_size=None, camera=None))]
     fn new(
         grid: Option<&Bound<'_, PyAny>>,
-        decimate: Option<u32>,
+        decimate: Option<i64>,
         config: Option<&Bound<'_, PyAny>>,
         marker_size: Option<f64>,
         camera: Option<PyRef<'_, Camera>>,
@@ -499,7 +503,13 @@ impl Detector {
                 cfg.grid = grid_arg(g)?;
             }
             if let Some(d) = decimate {
-                cfg.decimate = d;
+                cfg.decimate = int_arg(
+                    "decimate",
+                    d,
+                    0,
+                    i64::MAX,
+                    "(0 automatic, 1 full resolution, N)",
+                )?;
             }
             cfg.validate().map_err(value_err)?;
             let pose = match (marker_size, camera) {

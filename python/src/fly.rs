@@ -24,7 +24,7 @@ use pyo3::types::{PyDict, PyList};
 use crate::detect::{config_arg, Camera};
 use crate::drone::{client_err, install_exit_signals, target, Drone, Target};
 use crate::hopfield::Patterns;
-use crate::{guard, interruptible_ticking, lib_err, HopdroneError};
+use crate::{guard, int_arg, interruptible_ticking, lib_err, HopdroneError};
 
 /// A mission: which pattern means which commands (`hopdrone::pilot::Mission`).
 #[pyclass(frozen, module = "hopdrone", name = "Mission")]
@@ -287,11 +287,12 @@ fn fly<'py>(
     view: Option<&Bound<'py, PyAny>>,
     camera: Option<&Bound<'py, PyAny>>,
     detector: Option<&Bound<'py, PyAny>>,
-    min_battery: u8,
+    min_battery: i64,
     record: Option<PathBuf>,
     transcript: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
+        let min_battery: u8 = int_arg("min_battery", min_battery, 0, 100, "%")?;
         let mission = match mission.cast::<PyMission>() {
             Ok(pm) => pm.get().inner.clone(),
             Err(_) => {

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 
 use crate::arrays::{bits_array, bits_input};
 use crate::detect::{grid_arg, Detection};
-use crate::{guard, lib_err, value_err};
+use crate::{guard, int_arg, lib_err, value_err};
 
 /// A named set of patterns of one grid size (`hopdrone::hopfield::PatternSet`); a sequence of
 /// `(name, bits)`.
@@ -30,11 +30,13 @@ impl Patterns {
     #[pyo3(signature = (count, grid=None, seed=0))]
     fn generate(
         py: Python<'_>,
-        count: usize,
+        count: i64,
         grid: Option<&Bound<'_, PyAny>>,
-        seed: u64,
+        seed: i64,
     ) -> PyResult<Self> {
         guard(|| {
+            let count: usize = int_arg("count", count, 0, i64::MAX, "patterns")?;
+            let seed: u64 = int_arg("seed", seed, 0, i64::MAX, "(any whole number)")?;
             let size = match grid {
                 Some(g) => grid_arg(g)?,
                 None => hopdrone::grid::GridSize::DEFAULT,
@@ -157,8 +159,11 @@ impl Recognizer {
     /// distance).
     #[new]
     #[pyo3(signature = (patterns, rule="hebbian", radius=None))]
-    fn new(patterns: PyRef<'_, Patterns>, rule: &str, radius: Option<usize>) -> PyResult<Self> {
+    fn new(patterns: PyRef<'_, Patterns>, rule: &str, radius: Option<i64>) -> PyResult<Self> {
         guard(|| {
+            let radius: Option<usize> = radius
+                .map(|r| int_arg("radius", r, 0, i64::MAX, "bits"))
+                .transpose()?;
             let engine: EngineKind = match rule.trim().to_ascii_lowercase().as_str() {
                 "hebbian" | "storkey" | "pinv" | "dense" => rule.parse().map_err(value_err)?,
                 other => {
@@ -251,21 +256,13 @@ impl Recognizer {
 fn render_marker<'py>(
     py: Python<'py>,
     bits: &Bound<'py, PyAny>,
-    cell_px: u32,
-    quiet_cells: u32,
+    cell_px: i64,
+    quiet_cells: i64,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
         let grid = bits_input(bits, "bits")?;
-        if !(1..=1000).contains(&cell_px) {
-            return Err(PyValueError::new_err(format!(
-                "cell_px must be 1 to 1000 pixels (got {cell_px})"
-            )));
-        }
-        if quiet_cells > 100 {
-            return Err(PyValueError::new_err(format!(
-                "quiet_cells must be 0 to 100 (got {quiet_cells})"
-            )));
-        }
+        let cell_px: u32 = int_arg("cell_px", cell_px, 1, 1000, "pixels")?;
+        let quiet_cells: u32 = int_arg("quiet_cells", quiet_cells, 0, 100, "cells")?;
         let img = hopdrone::render::marker::marker_image(&grid, cell_px, quiet_cells);
         Ok(crate::arrays::image_array(py, img, false))
     })

@@ -64,6 +64,31 @@ pub(crate) fn chain(e: &dyn std::error::Error) -> String {
     out
 }
 
+/// An integer argument as `T` when it is within `lo..=hi`, else a `ValueError` naming the
+/// argument and its range: pyo3's own conversion to an unsigned type raises an `OverflowError`
+/// that names neither.
+pub(crate) fn int_arg<T: TryFrom<i64>>(
+    name: &str,
+    v: i64,
+    lo: i64,
+    hi: i64,
+    unit: &str,
+) -> PyResult<T> {
+    if (lo..=hi).contains(&v) {
+        if let Ok(t) = T::try_from(v) {
+            return Ok(t);
+        }
+    }
+    let range = if hi == i64::MAX {
+        format!("{lo} or more")
+    } else {
+        format!("{lo} to {hi}")
+    };
+    Err(PyValueError::new_err(format!(
+        "{name} must be {range} {unit} (got {v})"
+    )))
+}
+
 fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         s.to_string()

@@ -21,7 +21,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::{guard, lib_err, HopdroneError};
+use crate::{guard, int_arg, lib_err, HopdroneError};
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
@@ -153,7 +153,7 @@ impl Sim {
         scenario: Option<PathBuf>,
         time_scale: f64,
         mission: Option<PyRef<'_, crate::fly::PyMission>>,
-        fps: u32,
+        fps: i64,
     ) -> PyResult<Self> {
         guard(|| {
             if !(time_scale.is_finite() && (0.01..=100.0).contains(&time_scale)) {
@@ -161,11 +161,7 @@ impl Sim {
                     "time_scale must be between 0.01 and 100, got {time_scale}"
                 )));
             }
-            if !(1..=60).contains(&fps) {
-                return Err(PyValueError::new_err(format!(
-                    "fps must be 1 to 60, got {fps}"
-                )));
-            }
+            let fps: u32 = int_arg("fps", fps, 1, 60, "frames per second")?;
             let mission = match &mission {
                 Some(m) => m.inner.clone(),
                 None => Mission::builtin(),

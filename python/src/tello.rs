@@ -18,7 +18,7 @@ use crate::drone::{
     _land_all_at_exit, client_err, install_exit_signals, on_ctrl_c, target, tello_error, Drone,
     Target,
 };
-use crate::{guard, interruptible};
+use crate::{guard, int_arg, interruptible};
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
@@ -205,11 +205,14 @@ impl Tello {
         py: Python<'_>,
         host: Option<&Bound<'_, PyAny>>,
         allow_emergency: bool,
-        min_battery: u8,
-        state_port: u16,
-        video_port: u16,
+        min_battery: i64,
+        state_port: i64,
+        video_port: i64,
     ) -> PyResult<Self> {
         guard(|| {
+            let min_battery: u8 = int_arg("min_battery", min_battery, 0, 100, "%")?;
+            let state_port: u16 = int_arg("state_port", state_port, 0, 65535, "(a UDP port)")?;
+            let video_port: u16 = int_arg("video_port", video_port, 0, 65535, "(a UDP port)")?;
             let default_host = pyo3::types::PyString::new(py, "192.168.10.1").into_any();
             let t = target(host.unwrap_or(&default_host))?;
             let name = match &t {

@@ -117,3 +117,30 @@ def test_camera_round_trip(tmp_path):
     t = hopdrone.Camera.tello()
     assert (t.width, t.height) == (960, 720) and t.k1 != 0
     assert hopdrone.Camera.tello_ideal().k1 == 0
+
+
+NEGATIVE_INTS = [
+    ("cell_px", lambda: hopdrone.render_marker(np.zeros((10, 10), np.uint8), cell_px=-1)),
+    ("quiet_cells", lambda: hopdrone.render_marker(np.zeros((10, 10), np.uint8), quiet_cells=-1)),
+    ("count", lambda: hopdrone.Patterns.generate(-3)),
+    ("seed", lambda: hopdrone.Patterns.generate(3, seed=-1)),
+    ("radius", lambda: hopdrone.Recognizer(hopdrone.Patterns.builtin(), radius=-1)),
+    ("decimate", lambda: hopdrone.Detector(decimate=-1)),
+    ("width", lambda: hopdrone.Camera(600, 600, 320, 240, width=-640)),
+    ("height", lambda: hopdrone.Camera.tello().for_image(960, -1)),
+    ("fps", lambda: hopdrone.Sim(fps=-15)),
+    ("min_battery", lambda: hopdrone.Tello("127.0.0.1", min_battery=150)),
+    ("state_port", lambda: hopdrone.Tello("127.0.0.1", state_port=-1)),
+    ("video_port", lambda: hopdrone.Tello("127.0.0.1", video_port=70000)),
+    ("min_battery", lambda: hopdrone.fly(hopdrone.Mission.default(), drone="127.0.0.1", min_battery=-5)),
+]
+
+
+@pytest.mark.parametrize("name,call", NEGATIVE_INTS, ids=[n for n, _ in NEGATIVE_INTS])
+def test_integers_out_of_range_name_the_argument_and_its_range(name, call):
+    # Not pyo3's OverflowError, which names neither.
+    with pytest.raises(ValueError) as e:
+        call()
+    assert type(e.value) is ValueError
+    text = str(e.value)
+    assert text.startswith(f"{name} must be ") and (" to " in text or " or more " in text), text
