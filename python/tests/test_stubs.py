@@ -92,3 +92,33 @@ def test_the_issues_names():
     assert (hopdrone.Detector.__module__, hopdrone.Tello.__module__) == ("hopdrone", "hopdrone")
     assert n == 61, n
     assert (STUB.parent / "py.typed").exists()
+
+
+def test_every_name_in_the_stubs_is_documented():
+    tree = ast.parse(STUB.read_text())
+    missing, documented = [], 0
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+            if ast.get_docstring(node):
+                documented += 1
+            else:
+                missing.append(node.name)
+        if not isinstance(node, ast.ClassDef):
+            continue
+        if not ast.get_docstring(node):
+            missing.append(node.name)
+        body = node.body
+        for i, item in enumerate(body):
+            if isinstance(item, ast.FunctionDef):
+                ok = ast.get_docstring(item) is not None
+            elif isinstance(item, ast.AnnAssign):
+                nxt = body[i + 1] if i + 1 < len(body) else None
+                ok = isinstance(nxt, ast.Expr) and isinstance(nxt.value, ast.Constant) and isinstance(nxt.value.value, str)
+            else:
+                continue
+            if ok:
+                documented += 1
+            else:
+                missing.append(f"{node.name}.{getattr(item, 'name', None) or item.target.id}")
+    assert not missing, f"no docstring in the stubs: {missing}"
+    assert documented > 140, documented
