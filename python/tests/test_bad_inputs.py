@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import hopdrone
+from conftest import run_python
 
 IMAGE_CASES = [
     (np.zeros((48, 64), np.float32), "dtype"),
@@ -144,3 +145,33 @@ def test_integers_out_of_range_name_the_argument_and_its_range(name, call):
     assert type(e.value) is ValueError
     text = str(e.value)
     assert text.startswith(f"{name} must be ") and (" to " in text or " or more " in text), text
+
+
+FUZZ = r"""
+import numpy as np, hopdrone
+rng = np.random.default_rng(5)
+det, rec = hopdrone.Detector(grid=(6, 6)), hopdrone.Recognizer(hopdrone.Patterns.builtin())
+dtypes = [np.uint8, np.uint8, np.int8, np.uint16, np.float32, np.float64, bool]
+calls = raised = 0
+for i in range(400):
+    ndim = int(rng.integers(0, 5))
+    shape = tuple(int(rng.choice([0, 1, 2, 3, 4, 7, 10, 33, 120])) for _ in range(ndim))
+    a = (rng.integers(0, 256, shape) if rng.random() < 0.5 else rng.integers(0, 2, shape)).astype(rng.choice(dtypes))
+    if a.ndim >= 2 and rng.random() < 0.3:
+        a = a[::-1, ::2]
+    for f in (det.detect, rec.recognize, hopdrone.render_marker, lambda x: hopdrone.Patterns.from_bits([("a", x)])):
+        calls += 1
+        try:
+            f(a)
+        except (ValueError, hopdrone.HopdroneError):
+            raised += 1
+print("CALLS", calls, "RAISED", raised)
+"""
+
+
+def test_random_arrays_raise_errors_never_crash():
+    out = run_python(FUZZ, timeout=300)
+    # An abort or a panic would end the interpreter (or raise something else) before the line.
+    assert out.returncode == 0, out.stderr[-2000:]
+    _, calls, _, raised = out.stdout.split()
+    assert int(calls) == 1600 and 0 < int(raised) < 1600, out.stdout
