@@ -31,3 +31,15 @@ def test_detect_image_finds_the_markers_of_a_photo(tmp_path):
     out = run("detect_image.py", PHOTOS / "tello" / "1901.png", "--grid", "6x6", "--out", tmp_path / "a.png")
     n = int(out.split()[0])
     assert n >= 20 and out.count("corners") == n
+
+
+def test_the_readmes_example_runs():
+    readme = (EXAMPLES.parents[1] / "README.md").read_text()
+    section = readme[readme.index("## From Python") :]
+    code = section[section.index("```python\n") + 10 : section.index("```\n", section.index("```python"))]
+    assert len(code.strip().splitlines()) == 10
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=180)
+    assert out.returncode == 0, out.stdout + out.stderr
+    # The card in front of the simulated drone on the ground is the take-off card, read exactly.
+    assert "('takeoff', 0, 0)" in out.stdout
+    assert out.stdout.strip().endswith("mission landed")
