@@ -183,3 +183,32 @@ def test_config_dict_and_file(tmp_path):
     d = hopdrone.Detector(config=f)
     assert d.grid == (7, 7) and d.config["min_contrast"] == 30.0
     assert hopdrone.Detector(config=str(f)).grid == (7, 7)
+
+
+def test_detect_releases_the_gil():
+    import threading
+    import time
+
+    # Noise: many candidates, so one call takes long enough (hundreds of ms) to watch.
+    img = np.random.default_rng(0).integers(0, 256, (2400, 3200), dtype=np.uint8)
+    det = hopdrone.Detector(decimate=1)
+    stamps, done = [], threading.Event()
+
+    def spin():
+        while not done.is_set():
+            stamps.append(time.perf_counter())
+
+    t = threading.Thread(target=spin)
+    t.start()
+    try:
+        start = time.perf_counter()
+        det.detect(img)
+        end = time.perf_counter()
+    finally:
+        done.set()
+        t.join()
+    inside = [s for s in stamps if start < s < end]
+    # With the GIL held for the call, the other thread could not run at all inside it.
+    assert len(inside) > 1000, (len(inside), end - start)
+    gaps = np.diff([start, *inside, end])
+    assert gaps.max() < 0.5 * (end - start), (gaps.max(), end - start)
