@@ -487,7 +487,8 @@ def fly(
 ) -> Dict[str, Any]:
     """Flies the mission as ``hopdrone fly`` does and returns the report: outcome, kind
     (landed, cancelled, aborted, landing_failed), reason, error, ok, landing_failed, frames,
-    fired, latency_ms, processing_ms, peak_rss_bytes, video, commands, transcript. Ctrl-C lands
-    and raises KeyboardInterrupt."""
+    fired, latency_ms, settle_ms (guided steps' pose settle time), touchdown (whether the
+    telemetry showed the drone down), processing_ms, peak_rss_bytes, video, commands,
+    transcript. Ctrl-C lands and raises KeyboardInterrupt."""
 
 def _land_all_at_exit() -> None: ...

@@ -254,6 +254,8 @@ fn report_dict<'py>(
     }
     out.set_item("fired", fired)?;
     out.set_item("latency_ms", ms_pair(py, median_p95(&r.latencies))?)?;
+    out.set_item("settle_ms", ms_pair(py, median_p95(&r.settle))?)?;
+    out.set_item("touchdown", r.touchdown.to_string())?;
     out.set_item("processing_ms", ms_pair(py, r.processing_summary())?)?;
     out.set_item("peak_rss_bytes", r.peak_rss_bytes)?;
     let v = video.stats();

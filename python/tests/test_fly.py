@@ -23,6 +23,9 @@ def test_the_default_mission_flies_and_lands(capsys):
     assert flown == [c for _, commands in mission.bindings for c in commands]
     assert report["frames"] > 30 and report["video"]["decoded"] >= report["frames"]
     assert report["latency_ms"]["median"] > 0 and report["processing_ms"]["p95"] > 0
+    # The telemetry saw it down; no guided step, so no settle time.
+    assert report["touchdown"].startswith("landed: height 0 cm, "), report["touchdown"]
+    assert report["settle_ms"] is None
     assert report["commands"]["sent"] >= len(flown) and report["commands"]["lost_moves"] == 0
     # The transcript went to stdout, and is in the report.
     printed = capsys.readouterr().out
