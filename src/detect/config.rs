@@ -77,6 +77,11 @@ pub struct DetectorConfig {
     pub max_side_ratio: f32,
     /// Minimum number of hole contours (white regions) directly inside a candidate. Default 1.
     pub min_children: usize,
+    /// A border holding white regions that Douglas–Peucker cannot reduce to a quad (a notch where
+    /// a white cell touches the border, a border broken by the threshold) is still a candidate
+    /// when the largest quad on its convex hull covers this fraction of the hull's area
+    /// (0 = never).
+    pub quad_hull_fill: f32,
     /// Candidates with fewer search-image pixels per cell than this need no hole: the white
     /// cells of a small blurred marker merge with the dark ones. Default 3.
     pub children_min_cell_px: f32,
@@ -106,7 +111,9 @@ pub struct DetectorConfig {
     /// Default 20.
     pub min_contrast: f32,
     /// Minimum worst-cell margin (distance of the least certain cell from the threshold, as a
-    /// fraction of half the contrast) for a detection to be reported. Default 0.25.
+    /// fraction of half the contrast) for a detection to be reported. Default 0.3: with the
+    /// forward-model certainty below it leaves no wrong read among 747 misreadings made by
+    /// displacing the corners of real and rendered markers (0.25 leaves 2).
     pub min_margin: f32,
     /// Require a white quiet zone just outside the black border (the marker format has ≥ 1 cell).
     /// It stops dark rectangles such as a television from being read. Default `true`.
@@ -123,6 +130,14 @@ pub struct DetectorConfig {
     /// tried undone before the cells are read; the one that makes the border and quiet-zone cells
     /// most uniform wins, `0` meaning "as sampled".
     pub deblur_sigmas: Vec<f32>,
+    /// A reading is reported only when every data cell's certainty under the forward model (the
+    /// reading blurred by a fitted 3×3 kernel, shaded and fitted to the sampled cells;
+    /// `decode.rs`, `explain`) reaches this: 1 when the cells say nothing against the reading,
+    /// 0 when the other colour of that cell would fit them as well. Default 0.3.
+    pub min_certainty: f32,
+    /// ... and this many times the spread that the fit's residual noise gives that certainty.
+    /// Default 1.
+    pub certainty_z: f32,
 
     /// Stage 8. Two detections are one marker when their corners are closer on average than this
     /// fraction of the smaller marker's mean side. Default 0.25.
@@ -147,6 +162,7 @@ impl Default for DetectorConfig {
             max_area_frac: 0.95,
             max_side_ratio: 4.0,
             min_children: 1,
+            quad_hull_fill: 0.9,
             children_min_cell_px: 3.0,
             refine_search_cells: 0.6,
             refine_edge: EdgeEstimator::Gradient,
@@ -156,11 +172,13 @@ impl Default for DetectorConfig {
             patch_half_cells: 0.25,
             patch_samples: 3,
             min_contrast: 20.0,
-            min_margin: 0.25,
+            min_margin: 0.3,
             require_quiet_zone: true,
             quiet_min_light: 0.9,
             min_minority_cells: 1,
             deblur_sigmas: vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65],
+            min_certainty: 0.3,
+            certainty_z: 1.0,
             merge_frac: 0.25,
         }
     }
@@ -243,7 +261,7 @@ impl DetectorConfig {
                 GridSize::MAX_SIDE
             ));
         }
-        let fields: [(&str, f32, f32, f32); 12] = [
+        let fields: [(&str, f32, f32, f32); 15] = [
             (
                 "threshold_window_frac",
                 self.threshold_window_frac,
@@ -261,6 +279,9 @@ impl DetectorConfig {
             ("min_margin", self.min_margin, 0.0, 1.0),
             ("quiet_min_light", self.quiet_min_light, 0.0, 1.0),
             ("merge_frac", self.merge_frac, 0.0, 10.0),
+            ("min_certainty", self.min_certainty, 0.0, 2.0),
+            ("quad_hull_fill", self.quad_hull_fill, 0.0, 1.0),
+            ("certainty_z", self.certainty_z, 0.0, 100.0),
         ];
         for (name, v, lo, hi) in fields {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {

@@ -27,6 +27,11 @@ pub struct DecodeParams {
     pub quiet_min_light: f32,
     /// Blurs to try undoing before reading, in cells (0 = as sampled).
     pub deblur_sigmas: Vec<f32>,
+    /// Floor on each data cell's certainty under the forward model ([`explain`]).
+    pub min_certainty: f32,
+    /// Each data cell's certainty must also reach this many times its spread under the
+    /// residual noise ([`explain`]).
+    pub certainty_z: f32,
 }
 
 impl DecodeParams {
@@ -41,6 +46,8 @@ impl DecodeParams {
             min_minority_cells: cfg.min_minority_cells,
             quiet_min_light: cfg.quiet_min_light,
             deblur_sigmas: cfg.deblur_sigmas.clone(),
+            min_certainty: cfg.min_certainty,
+            certainty_z: cfg.certainty_z,
         }
     }
 }
@@ -60,6 +67,9 @@ pub enum Reject {
     LowMargin,
     /// Data cells all (or all but a few) of one colour: a plain dark or framed rectangle.
     Uniform,
+    /// A reading was made, but the sampled cells do not rule out some data cell being the other
+    /// colour (the forward model of [`explain`]): not reported as bits.
+    Uncertain,
 }
 
 /// A successful reading.
@@ -73,6 +83,20 @@ pub struct Decoded {
     pub contrast: f32,
     /// The black/white split, in grey levels.
     pub threshold: f32,
+    /// How well the reading explains the sampled cells ([`explain`]).
+    pub certainty: Certainty,
+}
+
+/// How well a reading explains the sampled cells under the forward model of [`explain`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Certainty {
+    /// The least certain data cell's certainty (1: nothing against the reading; 0: the other
+    /// colour fits as well).
+    pub min: f32,
+    /// The least certain data cell's certainty over its spread under the fit's residual noise.
+    pub z: f32,
+    /// The fit's residual (root mean square) over the contrast.
+    pub rms: f32,
 }
 
 /// An `n×n` grid of bilinear samples within `±half` (marker units) of a cell centre, placed with
@@ -317,6 +341,73 @@ impl Layout {
     }
 }
 
+/// Samples the border and quiet-zone rings into `s.grid` (cleared and sized for `lay`) and
+/// rejects the quad when the quiet zone is not clearly lighter than the border.
+fn rings(
+    img: &GrayImage,
+    h: &Homography,
+    lay: Layout,
+    prm: &DecodeParams,
+    s: &mut DecodeScratch,
+) -> Result<(), Reject> {
+    s.grid.clear();
+    s.grid.resize(lay.gw * lay.gh, 0.0);
+    let patch = Patch::new(prm.patch_half_cells, prm.patch_samples);
+    let (w, hgt) = (lay.w, lay.h);
+    let ring_lo = if prm.require_quiet_zone { -1 } else { 0 };
+    for r in ring_lo..hgt - ring_lo {
+        for c in ring_lo..w - ring_lo {
+            if lay.is_border(c, r) || lay.is_quiet(c, r) {
+                s.grid[lay.idx(c, r)] = patch.mean(img, h, c as f32 + 0.5, r as f32 + 0.5);
+            }
+        }
+    }
+    if prm.require_quiet_zone {
+        let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
+        lay.collect(&s.grid, &mut s.border, |c, r| lay.is_border(c, r));
+        lay.collect(&s.grid, &mut s.quiet, |c, r| lay.is_quiet(c, r));
+        let raw_contrast = Plane::fit(&s.quiet).at(cu, cv) - Plane::fit(&s.border).at(cu, cv);
+        if raw_contrast.is_nan() || raw_contrast < 0.5 * prm.min_contrast.max(1e-3) {
+            return Err(if raw_contrast <= -prm.min_contrast {
+                Reject::BorderNotDark
+            } else {
+                Reject::LowContrast
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The first test of [`decode`] alone: whether the quiet-zone ring of the quad is clearly
+/// lighter than its border ring (a cheap look at a rough quad before it is refined).
+pub fn rings_pass(
+    img: &GrayImage,
+    h: &Homography,
+    size: GridSize,
+    prm: &DecodeParams,
+    s: &mut DecodeScratch,
+) -> bool {
+    let lay = Layout::new(size, h);
+    if rings(img, h, lay, prm, s).is_err() {
+        return false;
+    }
+    if !prm.require_quiet_zone {
+        return true;
+    }
+    // Most cells of each ring on its side of the split (a rough quad's corners may be a pixel
+    // or two off, so not all).
+    let (dark, light) = (Plane::fit(&s.border), Plane::fit(&s.quiet));
+    let mid = |u: f32, v: f32| 0.5 * (dark.at(u, v) + light.at(u, v));
+    let dark_ok = s.border.iter().filter(|e| e.2 < mid(e.0, e.1)).count();
+    let light_ok = s.quiet.iter().filter(|e| e.2 > mid(e.0, e.1)).count();
+    dark_ok as f32 >= ROUGH_RING_AGREE * s.border.len() as f32
+        && light_ok as f32 >= ROUGH_RING_AGREE * s.quiet.len() as f32
+}
+
+/// Fraction of a rough quad's border cells that must be darker, and of its quiet-zone cells
+/// lighter, than the midpoint of the two rings ([`rings_pass`]).
+const ROUGH_RING_AGREE: f32 = 0.8;
+
 /// Reads a `size` grid from a homography that maps `[0, cols+2] × [0, rows+2]` (border included)
 /// onto the quad.
 ///
@@ -341,35 +432,13 @@ pub fn decode(
 ) -> Result<Decoded, Reject> {
     let lay = Layout::new(size, h);
     let (gw, gh) = (lay.gw, lay.gh);
-    s.grid.clear();
-    s.grid.resize(gw * gh, 0.0);
     let patch = Patch::new(prm.patch_half_cells, prm.patch_samples);
     let sample = |g: &mut [f32], c: i32, r: i32| {
         g[lay.idx(c, r)] = patch.mean(img, h, c as f32 + 0.5, r as f32 + 0.5);
     };
     // The rings first (border, quiet zone): most non-markers fail there, before any data cell.
+    rings(img, h, lay, prm, s)?;
     let (w, hgt) = (lay.w, lay.h);
-    let ring_lo = if prm.require_quiet_zone { -1 } else { 0 };
-    for r in ring_lo..hgt - ring_lo {
-        for c in ring_lo..w - ring_lo {
-            if lay.is_border(c, r) || lay.is_quiet(c, r) {
-                sample(&mut s.grid, c, r);
-            }
-        }
-    }
-    let (cu, cv) = (w as f32 / 2.0, hgt as f32 / 2.0);
-    if prm.require_quiet_zone {
-        lay.collect(&s.grid, &mut s.border, |c, r| lay.is_border(c, r));
-        lay.collect(&s.grid, &mut s.quiet, |c, r| lay.is_quiet(c, r));
-        let raw_contrast = Plane::fit(&s.quiet).at(cu, cv) - Plane::fit(&s.border).at(cu, cv);
-        if raw_contrast.is_nan() || raw_contrast < 0.5 * prm.min_contrast.max(1e-3) {
-            return Err(if raw_contrast <= -prm.min_contrast {
-                Reject::BorderNotDark
-            } else {
-                Reject::LowContrast
-            });
-        }
-    }
     // The data cells, and (for deblurring) the ring beyond the quiet zone.
     for r in 1..hgt - 1 {
         for c in 1..w - 1 {
@@ -434,7 +503,7 @@ pub fn decode(
         // A reading whose least certain cell is this far from the split is settled (a marker,
         // or cells all of one colour): deblurring sharpens it further but does not change a bit.
         if reached.is_some_and(|(m, _, _)| m >= CERTAIN_MARGIN) {
-            return best;
+            return confirm(best, lay, prm, s);
         }
     }
     // Blur differs along the marker's two axes (motion, astigmatism, a tilt): with the
@@ -453,8 +522,233 @@ pub fn decode(
             }
         }
     }
-    best
+    confirm(best, lay, prm, s)
 }
+
+/// A reading is reported only when the sampled cells rule out every single flipped bit: under
+/// the forward model of [`explain`], every data cell's certainty reaches `min_certainty` and
+/// `certainty_z` times its spread under the fit's residual noise. Otherwise it is
+/// [`Reject::Uncertain`]: the deblurring picks the reading whose least certain cell is most
+/// certain among several blurs, so a misregistered or badly blurred marker can reach
+/// `min_margin` with a cell of the wrong colour; the forward model, fitted to the cells as
+/// sampled, cannot explain that cell.
+fn confirm(
+    best: Result<Decoded, Reject>,
+    lay: Layout,
+    prm: &DecodeParams,
+    s: &mut DecodeScratch,
+) -> Result<Decoded, Reject> {
+    let Ok(mut d) = best else {
+        return best;
+    };
+    let DecodeScratch {
+        grid, tmp, bits, ..
+    } = s;
+    // The template of the reading: its data bits in the order `judge` collects them.
+    bits.clear();
+    for r in 1..lay.h - 1 {
+        for c in 1..lay.w - 1 {
+            bits.push(d.bits.get((r - 1) as usize, (c - 1) as usize));
+        }
+    }
+    let fit = explain(grid, lay, bits, prm, tmp);
+    match fit {
+        Some(c) => {
+            d.certainty = c;
+            if c.min >= prm.min_certainty && c.z >= prm.certainty_z {
+                Ok(d)
+            } else {
+                Err(Reject::Uncertain)
+            }
+        }
+        None => Err(Reject::Uncertain),
+    }
+}
+
+/// Whether the reading `bits` (with a black border and a white quiet zone) explains the
+/// sampled `grid` well enough that no single data cell could be the other colour.
+///
+/// The forward model: the reading's template (0 black, 1 white; the outer ring as sampled,
+/// scaled between the border's and the quiet zone's means) seen through a 3×3 kernel over the
+/// cells that is fitted, not assumed (its nine weights take in defocus, motion along any
+/// direction, and the shift that corners a fraction of a cell off give the samples), plus an
+/// offset that varies linearly over the marker and a gain on the cell's own weight that does too
+/// (a shadow): fourteen parameters, fitted by least squares to every cell of the quiet zone and
+/// the marker. Flipping data cell `j` changes the prediction of the cells around it by the
+/// kernel's weights; the fit gets worse by `Δ = ‖k‖² − 2δ⟨r, k⟩` (`r` the residuals, `δ` the
+/// flip's sign). The cell's certainty is `Δ / ‖k‖²`: 1 when the residuals say nothing about it,
+/// 0 when the other colour would fit as well, negative when it would fit better. Its spread
+/// under residual noise of σ is `2σ / ‖k‖`. `None` when the fit is degenerate (no contrast, a
+/// singular system, a kernel that darkens white).
+fn explain(
+    grid: &[f32],
+    lay: Layout,
+    bits: &[bool],
+    prm: &DecodeParams,
+    tmp: &mut Vec<f32>,
+) -> Option<Certainty> {
+    const P: usize = 14;
+    let (gw, gh) = (lay.gw, lay.gh);
+    let (w, h) = (lay.w, lay.h);
+    // The template in `tmp`.
+    tmp.clear();
+    tmp.resize(gw * gh, 0.0);
+    let (mut dk, mut nd, mut lt, mut nl) = (0f32, 0f32, 0f32, 0f32);
+    for r in -1..=h {
+        for c in -1..=w {
+            let v = grid[lay.idx(c, r)];
+            if lay.is_border(c, r) {
+                dk += v;
+                nd += 1.0;
+            } else if lay.is_quiet(c, r) {
+                lt += v;
+                nl += 1.0;
+            }
+        }
+    }
+    let (dk, lt) = (dk / nd.max(1.0), lt / nl.max(1.0));
+    if lt - dk < 1.0 {
+        return None;
+    }
+    let mut k = 0;
+    for r in -2..h + 2 {
+        for c in -2..w + 2 {
+            let i = lay.idx(c, r);
+            tmp[i] = if r == -2 || c == -2 || r == h + 1 || c == w + 1 {
+                ((grid[i] - dk) / (lt - dk)).clamp(0.0, 1.0)
+            } else if lay.is_quiet(c, r) {
+                1.0
+            } else if lay.is_border(c, r) {
+                0.0
+            } else {
+                let b = bits.get(k).copied().unwrap_or(false);
+                k += 1;
+                b as u8 as f32
+            };
+        }
+    }
+    let t = |c: i32, r: i32| tmp[lay.idx(c, r)] as f64;
+    // u and v centred and scaled to about ±1.
+    let (cu, cv) = (w as f64 / 2.0, h as f64 / 2.0);
+    let scale = 2.0 / (w.max(h) as f64 + 2.0);
+    let uv = |c: i32, r: i32| ((c as f64 + 0.5 - cu) * scale, (r as f64 + 0.5 - cv) * scale);
+    // Features: the offset plane, the nine cells of the 3×3 neighbourhood (the kernel, in
+    // row-major order of the offset), and the cell's own value times u and v (the shading).
+    let feats = |c: i32, r: i32| -> [f64; P] {
+        let (u, v) = uv(c, r);
+        let t0 = t(c, r);
+        let mut f = [0f64; P];
+        f[0] = 1.0;
+        f[1] = u;
+        f[2] = v;
+        for dr in -1..=1 {
+            for dc in -1..=1 {
+                f[(3 + (dr + 1) * 3 + (dc + 1)) as usize] = t(c + dc, r + dr);
+            }
+        }
+        f[12] = u * t0;
+        f[13] = v * t0;
+        f
+    };
+    // Normal equations (row-major, both triangles).
+    let mut ata = [0f64; P * P];
+    let mut beta = [0f64; P];
+    let mut n = 0usize;
+    for r in -1..=h {
+        for c in -1..=w {
+            let f = feats(c, r);
+            let g = grid[lay.idx(c, r)] as f64;
+            for (a, (&fa, row)) in f.iter().zip(ata.chunks_exact_mut(P)).enumerate() {
+                beta[a] += fa * g;
+                for (x, &fb) in row.iter_mut().zip(&f) {
+                    *x += fa * fb;
+                }
+            }
+            n += 1;
+        }
+    }
+    if !super::lsq::cholesky_solve(&mut ata, &mut beta, P) {
+        return None;
+    }
+    // The weight of offset (dc, dr), the cell's own with its shading at (c, r).
+    let kern = |dc: i32, dr: i32, c: i32, r: i32| -> f32 {
+        let k = beta[(3 + (dr + 1) * 3 + (dc + 1)) as usize];
+        if (dc, dr) == (0, 0) {
+            let (u, v) = uv(c, r);
+            (k + beta[12] * u + beta[13] * v) as f32
+        } else {
+            k as f32
+        }
+    };
+    if [(0, 0), (w - 1, 0), (0, h - 1), (w - 1, h - 1)]
+        .iter()
+        .any(|&(c, r)| kern(0, 0, c, r) <= 0.0)
+    {
+        return None;
+    }
+    // Residuals and their spread; the quiet cells allowed to be dark (as in `judge`) are left
+    // out of it.
+    let spare = if lay.cell_px >= QUIET_SPARE_MIN_CELL_PX {
+        ((1.0 - prm.quiet_min_light.clamp(0.0, 1.0)) * (2 * (w + h) + 4) as f32) as usize
+    } else {
+        0
+    };
+    let mut res = vec![0f32; gw * gh];
+    let mut quiet_r: Vec<f32> = Vec::with_capacity(2 * (w + h) as usize + 4);
+    let mut ss = 0f64;
+    for r in -1..=h {
+        for c in -1..=w {
+            let i = lay.idx(c, r);
+            let f = feats(c, r);
+            let pred: f64 = (0..P).map(|a| beta[a] * f[a]).sum();
+            let e = grid[i] - pred as f32;
+            res[i] = e;
+            if lay.is_quiet(c, r) {
+                quiet_r.push(e * e);
+            } else {
+                ss += (e * e) as f64;
+            }
+        }
+    }
+    quiet_r.sort_by(f32::total_cmp);
+    let kept = quiet_r.len().saturating_sub(spare);
+    ss += quiet_r[..kept].iter().map(|&v| v as f64).sum::<f64>();
+    let dof = (n - (quiet_r.len() - kept)).saturating_sub(P).max(1);
+    let sigma = (ss / dof as f64).sqrt() as f32;
+    // The contrast: what a white cell adds to its own level at the centre, with its neighbours'.
+    let full =
+        (3..12).map(|k| beta[k] as f32).sum::<f32>() - beta[7] as f32 + kern(0, 0, w / 2, h / 2);
+    let mut cert = Certainty {
+        min: f32::INFINITY,
+        z: f32::INFINITY,
+        rms: sigma / full.max(1e-3),
+    };
+    let mut j = 0;
+    for r in 1..h - 1 {
+        for c in 1..w - 1 {
+            let white = bits.get(j).copied().unwrap_or(false);
+            j += 1;
+            let delta = if white { -1.0 } else { 1.0 };
+            let (mut num, mut den) = (0f32, 0f32);
+            // Flipping the cell changes the prediction of cell (c, r) − offset by the offset's
+            // weight.
+            for dr in -1..=1 {
+                for dc in -1..=1 {
+                    let (ci, ri) = (c - dc, r - dr);
+                    let sk = kern(dc, dr, ci, ri);
+                    num += sk * res[lay.idx(ci, ri)];
+                    den += sk * sk;
+                }
+            }
+            let den = den.max(1e-6);
+            let certainty = 1.0 - 2.0 * delta * num / den;
+            cert.min = cert.min.min(certainty);
+            cert.z = cert.z.min(certainty * den.sqrt() / (2.0 * sigma.max(1e-3)));
+        }
+    }
+    Some(cert)
+}
+
 
 /// The data, border and quiet-zone buffers, for [`judge`].
 fn cells_of<'a>(
@@ -607,6 +901,7 @@ impl Reject {
             Reject::QuietZoneNotLight => 3,
             Reject::LowMargin => 4,
             Reject::Uniform => 5,
+            Reject::Uncertain => 6,
         }
     }
 }
@@ -717,6 +1012,7 @@ fn judge(
             margin,
             contrast: contrast / 255.0,
             threshold: thr,
+            certainty: Certainty::default(),
         }),
         reached,
     )
@@ -737,6 +1033,8 @@ mod tests {
             min_minority_cells: 1,
             quiet_min_light: 1.0,
             deblur_sigmas: vec![0.0],
+            min_certainty: 0.3,
+            certainty_z: 1.0,
         }
     }
 
@@ -989,5 +1287,94 @@ mod tests {
         let p = Plane::fit(&pts);
         assert!((p.at(7.0, 2.0) - (10.0 + 14.0 - 6.0)).abs() < 1e-3);
         assert_eq!(Plane::fit(&[(1.0, 1.0, 5.0)]).at(9.0, 9.0), 5.0);
+    }
+
+    /// A blurred, noisy marker of random bits at `px` per cell (2-cell quiet zone), as in
+    /// [`marker`].
+    fn blurred_marker(g: &BitGrid, px: u32, blur: f32, seed: u64) -> (GrayImage, [Vec2; 4]) {
+        let (img, q) = marker(g, px, 30, 220);
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        let mut f: Vec<f32> = img.as_raw().iter().map(|&v| v as f32).collect();
+        crate::render::effects::gaussian_blur(&mut f, w, h, blur);
+        crate::render::effects::add_noise(&mut f, 3.0, seed);
+        let img = GrayImage::from_raw(w as u32, h as u32, crate::render::effects::quantize(&f));
+        (img.unwrap(), q)
+    }
+
+    #[test]
+    fn a_reading_the_cells_cannot_explain_is_not_reported() {
+        // Misregistered corners (each moved up to 0.4 cell) on blurred markers: deblurring and
+        // a margin alone let some readings through with a cell of the wrong colour; the forward
+        // model does not.
+        let size = GridSize::new(6, 6).unwrap();
+        let deblur = vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65];
+        let old = DecodeParams {
+            deblur_sigmas: deblur.clone(),
+            min_margin: 0.25,
+            min_certainty: 0.0,
+            certainty_z: 0.0,
+            ..params()
+        };
+        let new = DecodeParams {
+            deblur_sigmas: deblur,
+            min_margin: 0.3,
+            ..params()
+        };
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f32 / (1u64 << 53) as f32
+        };
+        let (mut old_wrong, mut new_wrong, mut new_read, mut tries) = (0, 0, 0, 0);
+        for seed in 0..60u64 {
+            let bits: Vec<bool> = (0..36).map(|_| next() < 0.5).collect();
+            let g = BitGrid::new(size, bits).unwrap();
+            let px = 4 + (seed % 3) as u32;
+            let (img, q) = blurred_marker(&g, px, 0.4 * px as f32, seed);
+            for _ in 0..8 {
+                let cell = px as f32;
+                let qj = q.map(|p| p + Vec2::new(next() - 0.5, next() - 0.5) * 0.8 * cell);
+                let Some(h) = Homography::from_rect_to_quad(8.0, 8.0, &qj) else {
+                    continue;
+                };
+                tries += 1;
+                let read = |prm: &DecodeParams| {
+                    decode(&img, &h, size, prm, &mut DecodeScratch::default())
+                        .ok()
+                        .map(|d| d.bits == g)
+                };
+                old_wrong += (read(&old) == Some(false)) as usize;
+                match read(&new) {
+                    Some(true) => new_read += 1,
+                    Some(false) => new_wrong += 1,
+                    None => {}
+                }
+            }
+        }
+        assert_eq!(tries, 480);
+        assert!(
+            old_wrong > 0,
+            "the displaced corners should mislead the old test"
+        );
+        assert_eq!(
+            new_wrong, 0,
+            "{new_wrong} wrong readings reported ({old_wrong} before)"
+        );
+        assert!(
+            new_read > 100,
+            "only {new_read} of {tries} displaced readings kept"
+        );
+        // Every undisplaced marker still reads.
+        for seed in 0..20u64 {
+            let bits: Vec<bool> = (0..36).map(|_| next() < 0.5).collect();
+            let g = BitGrid::new(size, bits).unwrap();
+            let px = 4 + (seed % 3) as u32;
+            let (img, q) = blurred_marker(&g, px, 0.4 * px as f32, seed);
+            let h = Homography::from_rect_to_quad(8.0, 8.0, &q).unwrap();
+            let d = decode(&img, &h, size, &new, &mut DecodeScratch::default());
+            assert_eq!(d.map(|d| d.bits), Ok(g), "seed {seed}");
+        }
     }
 }

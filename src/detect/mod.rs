@@ -300,6 +300,9 @@ impl Detector {
         let mut found = Vec::new();
         for q in &quads {
             let rough = q.corners.map(|p| p * d as f32);
+            if q.from_hull && !self.rough_rings_pass(img, &rough, &prm, dec, &mut trace) {
+                continue;
+            }
             self.try_candidate(img, rough, d, &prm, dec, &mut found, &mut times, &mut trace);
         }
 
@@ -314,6 +317,11 @@ impl Detector {
                         let full_win = threshold::window_size(w, h, cfg.threshold_window_frac);
                         let qs = self.quads_in(img, 1, full_win, None, roi, &mut times);
                         for q in &qs {
+                            if q.from_hull
+                                && !self.rough_rings_pass(img, &q.corners, &prm, dec, &mut trace)
+                            {
+                                continue;
+                            }
                             self.try_candidate(
                                 img, q.corners, 1, &prm, dec, &mut found, &mut times, &mut trace,
                             );
@@ -362,6 +370,10 @@ impl Detector {
                                 || m.y < y0 as f32
                                 || m.x >= x1 as f32
                                 || m.y >= y1 as f32
+                            {
+                                continue;
+                            }
+                            if q.from_hull && !self.rough_rings_pass(img, &c, &prm, dec, &mut trace)
                             {
                                 continue;
                             }
@@ -435,6 +447,7 @@ impl Detector {
             cells: (grid.rows.max(grid.cols) + 2) as f32,
             epsilon_frac: cfg.polygon_epsilon_frac,
             child_depth: if cfg.canny { 2 } else { 1 },
+            hull_min_fill: cfg.quad_hull_fill,
         };
         let mut quads = quad::quad_candidates(&b.contours, &lim);
         if trace_rect.is_some() {
@@ -447,6 +460,37 @@ impl Detector {
         times.quads += t.elapsed();
         times.candidates += quads.len();
         quads
+    }
+
+    /// Whether a rough quad's quiet-zone ring is clearly lighter than its border ring, the first
+    /// test of decoding, made before the quad is refined: a hull quad ([`quad::hull_quad`]) of
+    /// clutter usually fails it, and refining costs several times as much. A quad that fails is
+    /// traced with its rough corners.
+    fn rough_rings_pass(
+        &self,
+        img: &GrayImage,
+        rough: &[Vec2; 4],
+        prm: &decode::DecodeParams,
+        dec: &mut decode::DecodeScratch,
+        trace: &mut Option<&mut Trace>,
+    ) -> bool {
+        let grid = self.cfg.grid;
+        let pass = rough.iter().all(|p| p.is_finite())
+            && quad::is_convex(rough)
+            && [grid, grid.transposed()].iter().any(|g| {
+                Homography::from_rect_to_quad((g.cols + 2) as f64, (g.rows + 2) as f64, rough)
+                    .is_some_and(|h| decode::rings_pass(img, &h, *g, prm, dec))
+            });
+        if !pass {
+            if let Some(tr) = trace.as_deref_mut() {
+                tr.candidates.push(Candidate {
+                    rough: *rough,
+                    refined: *rough,
+                    outcome: Err(Reject::LowContrast),
+                });
+            }
+        }
+        pass
     }
 
     /// Refines one rough quad (full-resolution coordinates, from a search at decimation `d`),

@@ -22,6 +22,9 @@ pub struct Quad {
     pub contour: usize,
     /// Number of white regions directly inside.
     pub children: usize,
+    /// The corners are the largest quad on the border's convex hull ([`hull_quad`]), not a
+    /// Douglas–Peucker fit.
+    pub from_hull: bool,
 }
 
 /// Limits a quad must meet, in pixels of the search image (from the quad fields of
@@ -40,6 +43,9 @@ pub struct QuadLimits {
     pub epsilon_frac: f32,
     /// Child depth to count (1 normally, 2 on Canny edges).
     pub child_depth: usize,
+    /// A border that is no quad by Douglas–Peucker but holds white regions is still a candidate
+    /// when the largest quad on its convex hull covers this fraction of the hull (0 = never).
+    pub hull_min_fill: f32,
 }
 
 /// Twice the signed area; positive for a polygon that runs clockwise on screen (y down).
@@ -81,6 +87,22 @@ fn farthest_from(points: &[Point<i32>], from: Point<i32>) -> usize {
 
 /// Fits a quad to a closed contour, or `None` when it is not one.
 pub fn fit_quad(points: &[Point<i32>], epsilon: f64) -> Option<[Vec2; 4]> {
+    let verts = dp_vertices(points, epsilon, 4)?;
+    if verts.len() != 4 {
+        return None;
+    }
+    let mut q = [verts[0], verts[1], verts[2], verts[3]];
+    if signed_area2(&q) < 0.0 {
+        q.reverse();
+    }
+    Some(q)
+}
+
+/// The vertices of a closed contour simplified by Douglas–Peucker (tolerance `epsilon`, at
+/// least half a pixel), in pixel-centre coordinates: the contour split at two of its corners,
+/// each half simplified. `None` when the first half already has more than `max_first` points
+/// (most clutter fails there, before the second half is simplified).
+fn dp_vertices(points: &[Point<i32>], epsilon: f64, max_first: usize) -> Option<Vec<Vec2>> {
     if points.len() < 8 || epsilon.is_nan() {
         return None;
     }
@@ -103,25 +125,35 @@ pub fn fit_quad(points: &[Point<i32>], epsilon: f64) -> Option<[Vec2; 4]> {
     }
     let p1 = imageproc::geometry::approximate_polygon_dp(&c1, eps, false);
     // Each chain gives its end points and the corners between them; four corners in all need
-    // p1.len() + p2.len() = 6 with p2.len() ≥ 2. Clutter mostly fails here, before the second
-    // chain is simplified.
-    if p1.len() > 4 {
+    // p1.len() + p2.len() = 6 with p2.len() ≥ 2.
+    if p1.len() > max_first {
         return None;
     }
     let p2 = imageproc::geometry::approximate_polygon_dp(&c2, eps, false);
-    let mut verts: Vec<Vec2> = Vec::with_capacity(4);
-    for p in p1[..p1.len() - 1].iter().chain(&p2[..p2.len() - 1]) {
-        verts.push(Vec2::new(p.x as f32 + 0.5, p.y as f32 + 0.5));
-    }
-    if verts.len() != 4 {
-        return None;
-    }
-    let mut q = [verts[0], verts[1], verts[2], verts[3]];
-    if signed_area2(&q) < 0.0 {
-        q.reverse();
-    }
-    Some(q)
+    Some(
+        p1[..p1.len() - 1]
+            .iter()
+            .chain(&p2[..p2.len() - 1])
+            .map(|p| Vec2::new(p.x as f32 + 0.5, p.y as f32 + 0.5))
+            .collect(),
+    )
 }
+
+/// Whether a simplified outline covers at least [`HULL_MIN_SOLIDITY`] of its convex hull: a
+/// marker's notches are shallow, the outlines of overlapping clutter are not. Without it, on the
+/// cluttered renders of the envelope sweep the hull quads add 46 % more candidates and 7 % more
+/// time (0.6 keeps one more real marker, sa1 242 of realphotos2, for 7 % against 5.5 %).
+fn solid(verts: &[Vec2]) -> bool {
+    let h = convex_hull(verts);
+    signed_area2(verts).abs() >= HULL_MIN_SOLIDITY * signed_area2(&h).abs()
+}
+
+/// See [`solid`].
+const HULL_MIN_SOLIDITY: f32 = 0.75;
+
+/// Most vertices the first half of a border may keep under Douglas–Peucker for the border to
+/// be tried as a hull quad: a marker's four corners and a notch or two between them.
+const HULL_MAX_FIRST: usize = 6;
 
 /// Checks size, shape and convexity of a clockwise quad.
 pub fn plausible(q: &[Vec2; 4], lim: &QuadLimits) -> bool {
@@ -151,17 +183,108 @@ pub fn quad_candidates(set: &ContourSet, lim: &QuadLimits) -> Vec<Quad> {
             continue;
         }
         let eps = lim.epsilon_frac as f64 * pts.len() as f64;
-        if let Some(corners) = fit_quad(pts, eps) {
-            if plausible(&corners, lim) {
-                out.push(Quad {
-                    corners,
-                    contour: i,
-                    children,
-                });
+        let hull_ok = lim.hull_min_fill > 0.0 && children >= lim.min_children.max(1);
+        let Some(verts) = dp_vertices(pts, eps, if hull_ok { HULL_MAX_FIRST } else { 4 }) else {
+            continue;
+        };
+        // A marker's outline with a notch (a white cell next to the border, blurred into the
+        // quiet zone) or a border broken by the threshold is no quad to Douglas–Peucker, but the
+        // convex hull of the simplified outline still is one.
+        let corners = if verts.len() == 4 {
+            let mut q = [verts[0], verts[1], verts[2], verts[3]];
+            if signed_area2(&q) < 0.0 {
+                q.reverse();
             }
+            plausible(&q, lim).then_some((q, false))
+        } else if hull_ok && solid(&verts) {
+            hull_quad(&verts, lim.hull_min_fill)
+                .filter(|q| plausible(q, lim))
+                .map(|q| (q, true))
+        } else {
+            None
+        };
+        if let Some((corners, from_hull)) = corners {
+            out.push(Quad {
+                corners,
+                contour: i,
+                children,
+                from_hull,
+            });
         }
     }
     out
+}
+
+/// The largest quad whose corners are vertices of the convex hull of `points`, clockwise, when it
+/// covers at least `min_fill` of the hull's area; `None` otherwise.
+pub fn hull_quad(points: &[Vec2], min_fill: f32) -> Option<[Vec2; 4]> {
+    let hull = convex_hull(points);
+    let n = hull.len();
+    if n < 4 {
+        return None;
+    }
+    let at = |i: usize| hull[i % n];
+    let tri = |a: usize, b: usize, c: usize| (at(b) - at(a)).perp_dot(at(c) - at(a)).abs();
+    let hull_area = signed_area2(&hull).abs();
+    if hull_area.is_nan() || hull_area <= 0.0 {
+        return None;
+    }
+    // For each pair of opposite corners (i, k), the best third corner between them and the best
+    // fourth beyond k: on a convex polygon each triangle's area is unimodal along the chain, so
+    // both pointers only move forward as k does.
+    let mut best = (0.0f32, [0usize; 4]);
+    for i in 0..n {
+        let mut j = i + 1;
+        let mut l = i + 3;
+        for k in i + 2..i + n - 1 {
+            while j + 1 < k && tri(i, j + 1, k) >= tri(i, j, k) {
+                j += 1;
+            }
+            l = l.max(k + 1);
+            while l + 1 < i + n && tri(k, l + 1, i) >= tri(k, l, i) {
+                l += 1;
+            }
+            let a = tri(i, j, k) + tri(k, l, i);
+            if a > best.0 {
+                best = (a, [i % n, j % n, k % n, l % n]);
+            }
+        }
+    }
+    if best.0 < min_fill * hull_area {
+        return None;
+    }
+    let mut q = best.1.map(|i| hull[i]);
+    if signed_area2(&q) < 0.0 {
+        q.reverse();
+    }
+    Some(q)
+}
+
+/// Convex hull of a few points (Andrew's monotone chain), without collinear points.
+fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
+    let mut p: Vec<Vec2> = points.to_vec();
+    p.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
+    let mut h: Vec<Vec2> = Vec::with_capacity(2 * p.len());
+    for &q in p.iter() {
+        while h.len() >= 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+            h.pop();
+        }
+        h.push(q);
+    }
+    let lower = h.len() + 1;
+    for &q in p.iter().rev().skip(1) {
+        while h.len() >= lower && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+            h.pop();
+        }
+        h.push(q);
+    }
+    h.pop();
+    h
 }
 
 #[cfg(test)]
@@ -180,6 +303,7 @@ mod tests {
             cells: 12.0,
             epsilon_frac: 0.03,
             child_depth: 1,
+            hull_min_fill: 0.0,
         }
     }
 
@@ -310,5 +434,54 @@ mod tests {
         assert!(!is_convex(&dart));
         assert!(!is_convex(&[Vec2::ZERO; 4]));
         assert!(fit_quad(&[], 1.0).is_none());
+    }
+
+    #[test]
+    fn a_notched_outline_gives_the_quad_of_its_hull() {
+        // A square whose outline has a deep notch (a white cell blurred into the quiet zone):
+        // Douglas–Peucker keeps the notch, the largest quad on the hull is the square.
+        let mut img = GrayImage::new(60, 60);
+        for y in 10..50u32 {
+            for x in 10..50u32 {
+                let notch = (24..32).contains(&x) && y < 18;
+                let hole = (20..40).contains(&x) && (24..40).contains(&y);
+                if !notch && !hole {
+                    img.put_pixel(x, y, image::Luma([255]));
+                }
+            }
+        }
+        let set = find_contours(&img);
+        let plain = quad_candidates(&set, &limits());
+        assert!(plain.is_empty(), "{plain:?}");
+        let with_hull = QuadLimits {
+            hull_min_fill: 0.9,
+            ..limits()
+        };
+        let q = quad_candidates(&set, &with_hull);
+        assert_eq!(q.len(), 1, "{q:?}");
+        assert!(q[0].from_hull);
+        for c in [(10.5, 10.5), (49.5, 10.5), (49.5, 49.5), (10.5, 49.5)] {
+            let c = Vec2::new(c.0, c.1);
+            assert!(q[0].corners.iter().any(|p| p.distance(c) < 1.0), "{q:?}");
+        }
+        // An L-shaped region (two overlapping bars) is no quad even through its hull.
+        let mut l = GrayImage::new(60, 60);
+        for y in 10..50u32 {
+            for x in 10..50u32 {
+                if (x < 22 || y > 38) && !((13..19).contains(&x) && (13..30).contains(&y)) {
+                    l.put_pixel(x, y, image::Luma([255]));
+                }
+            }
+        }
+        assert!(quad_candidates(&find_contours(&l), &with_hull).is_empty());
+        // The hull of a regular octagon's vertices holds no quad covering 90 % of it.
+        let oct: Vec<Vec2> = (0..8)
+            .map(|k| {
+                let a = k as f32 * std::f32::consts::FRAC_PI_4;
+                Vec2::new(30.0 + 20.0 * a.cos(), 30.0 + 20.0 * a.sin())
+            })
+            .collect();
+        assert!(hull_quad(&oct, 0.9).is_none());
+        assert!(hull_quad(&oct, 0.7).is_some());
     }
 }
