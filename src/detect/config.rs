@@ -102,6 +102,13 @@ pub struct DetectorConfig {
     /// used (otherwise the unrefined corners stay). Default 0.5.
     pub refine_min_inliers: f32,
 
+    /// A candidate whose cells are all but readable (rejected `LowMargin` or `Uncertain`) gets a
+    /// second look: its sides are moved along their normals to where the border ring is darkest
+    /// and the quiet ring lightest (`mod.rs`, `reregister`), and its cells are read again.
+    /// Motion blur widens the edges beyond what the refinement searches, leaving the corners a
+    /// fraction of a cell off. Default true.
+    pub reregister: bool,
+
     /// Stage 7. Half-width of the averaged patch at each cell centre, as a fraction of the cell.
     /// Default 0.25 (the middle half of each cell, away from blurred edges).
     pub patch_half_cells: f32,
@@ -169,6 +176,7 @@ impl Default for DetectorConfig {
             refine_passes: 2,
             refine_samples: 24,
             refine_min_inliers: 0.5,
+            reregister: true,
             patch_half_cells: 0.25,
             patch_samples: 3,
             min_contrast: 20.0,

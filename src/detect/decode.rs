@@ -404,6 +404,33 @@ pub fn rings_pass(
         && light_ok as f32 >= ROUGH_RING_AGREE * s.quiet.len() as f32
 }
 
+/// How well a homography puts the border ring on dark and the quiet-zone ring on light: the
+/// quiet ring's mean minus the border ring's, less both rings' standard deviations (grey levels).
+/// Corners a fraction of a cell off move some border cells onto the light and some quiet cells
+/// onto the dark, which lowers it; a symmetric blur does not move its maximum.
+pub fn ring_score(img: &GrayImage, h: &Homography, size: GridSize, prm: &DecodeParams) -> f32 {
+    let lay = Layout::new(size, h);
+    let patch = Patch::new(prm.patch_half_cells, prm.patch_samples);
+    let (mut sb, mut sbb, mut nb, mut sq, mut sqq, mut nq) = (0f32, 0f32, 0f32, 0f32, 0f32, 0f32);
+    for r in -1..=lay.h {
+        for c in -1..=lay.w {
+            let border = lay.is_border(c, r);
+            if !border && !lay.is_quiet(c, r) {
+                continue;
+            }
+            let v = patch.mean(img, h, c as f32 + 0.5, r as f32 + 0.5);
+            if border {
+                (sb, sbb, nb) = (sb + v, sbb + v * v, nb + 1.0);
+            } else {
+                (sq, sqq, nq) = (sq + v, sqq + v * v, nq + 1.0);
+            }
+        }
+    }
+    let (mb, mq) = (sb / nb.max(1.0), sq / nq.max(1.0));
+    let sd = |s2: f32, m: f32, n: f32| (s2 / n.max(1.0) - m * m).max(0.0).sqrt();
+    mq - mb - sd(sbb, mb, nb) - sd(sqq, mq, nq)
+}
+
 /// Fraction of a rough quad's border cells that must be darker, and of its quiet-zone cells
 /// lighter, than the midpoint of the two rings ([`rings_pass`]).
 const ROUGH_RING_AGREE: f32 = 0.8;
@@ -748,7 +775,6 @@ fn explain(
     }
     Some(cert)
 }
-
 
 /// The data, border and quiet-zone buffers, for [`judge`].
 fn cells_of<'a>(

@@ -542,7 +542,19 @@ impl Detector {
         times.refine += t.elapsed();
 
         let t = Instant::now();
-        let outcome = read_quad(img, &refined, grid, prm, dec);
+        let mut outcome = read_quad(img, &refined, grid, prm, dec);
+        // A marker whose cells are all but readable (the rings right, some cell unsure) with
+        // corners a fraction of a cell off, which motion blur does to the edges: the sides are
+        // moved to where the rings are clearest and the cells read again.
+        if cfg.reregister && matches!(outcome, Err(Reject::LowMargin | Reject::Uncertain)) {
+            let moved = reregister(img, &refined, grid, prm);
+            if moved != refined {
+                if let Ok(d) = read_quad(img, &moved, grid, prm, dec) {
+                    refined = moved;
+                    outcome = Ok(d);
+                }
+            }
+        }
         times.decode += t.elapsed();
         if let Ok(det) = &outcome {
             found.push(det.clone());
@@ -555,6 +567,72 @@ impl Detector {
             });
         }
     }
+}
+
+/// The quad with each side moved along its normal to where [`decode::ring_score`] is highest:
+/// coordinate ascent over the four sides' offsets, in steps of a quarter, an eighth and a
+/// sixteenth of a cell, each side at most half a cell from where it was.
+fn reregister(
+    img: &GrayImage,
+    q: &[Vec2; 4],
+    grid: GridSize,
+    prm: &decode::DecodeParams,
+) -> [Vec2; 4] {
+    let cells = (grid.rows.max(grid.cols) + 2) as f32;
+    let side = (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0;
+    let cell = side / cells;
+    // Side i runs from corner i to corner i+1; its outward normal (clockwise quad, y down).
+    let normals: [Vec2; 4] = std::array::from_fn(|i| {
+        let t = (q[(i + 1) % 4] - q[i]).normalize_or_zero();
+        Vec2::new(t.y, -t.x)
+    });
+    let corners = |off: &[f32; 4]| -> Option<[Vec2; 4]> {
+        let line = |i: usize| refine::Line {
+            point: q[i] + normals[i] * off[i],
+            dir: (q[(i + 1) % 4] - q[i]).normalize_or_zero(),
+        };
+        let mut out = [Vec2::ZERO; 4];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = line((i + 3) % 4).intersect(&line(i))?;
+        }
+        quad::is_convex(&out).then_some(out)
+    };
+    let score = |c: &[Vec2; 4]| {
+        let Some(h) =
+            Homography::from_rect_to_quad((grid.cols + 2) as f64, (grid.rows + 2) as f64, c)
+        else {
+            return f32::NEG_INFINITY;
+        };
+        decode::ring_score(img, &h, grid, prm)
+    };
+    let mut off = [0f32; 4];
+    let mut best = score(q);
+    for step in [0.25, 0.125, 0.0625] {
+        let step = step * cell;
+        loop {
+            let mut moved = false;
+            for i in 0..4 {
+                for dir in [-1.0, 1.0] {
+                    let mut o = off;
+                    o[i] += dir * step;
+                    if o[i].abs() > 0.5 * cell {
+                        continue;
+                    }
+                    if let Some(c) = corners(&o) {
+                        let s = score(&c);
+                        if s > best {
+                            (best, off, moved) = (s, o, true);
+                            break;
+                        }
+                    }
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+    }
+    corners(&off).unwrap_or(*q)
 }
 
 /// How far beyond a small-marker blob's box (which already reaches a search pixel past the
