@@ -57,6 +57,11 @@ pub struct DetectorConfig {
     /// Default 10 (weak clutter edges make no foreground; even a dark frame's marker, white at 60,
     /// is 25+ levels below its local mean near its edges).
     pub threshold_offset: f32,
+    /// Where a window's mean is below this grey level, the offset is `threshold_offset × mean /
+    /// threshold_dark_level` (0 = never): on a dim card or in a shadow the whole marker spans
+    /// less than `threshold_offset` (a card whose white is 15 on a wall of 240), and the sensor's
+    /// noise there is lower too. Default 48.
+    pub threshold_dark_level: f32,
     /// Minimum local contrast: pixels whose window standard deviation is below this (grey levels)
     /// are never foreground, so flat noisy areas do not break into speckles. Default 5.
     pub threshold_min_std: f32,
@@ -115,7 +120,9 @@ pub struct DetectorConfig {
     /// Sample points per patch side (the patch mean uses `n×n` bilinear samples). Default 3.
     pub patch_samples: usize,
     /// Minimum difference between the brightest and darkest cell means, in grey levels.
-    /// Default 20.
+    /// Default 10: a dim card's white at 15 over black ink still reads; whether the cells are
+    /// certain is the forward model's test (`min_certainty`, `certainty_z`), which weighs the
+    /// contrast against the residual noise.
     pub min_contrast: f32,
     /// Minimum worst-cell margin (distance of the least certain cell from the threshold, as a
     /// fraction of half the contrast) for a detection to be reported. Default 0.3: with the
@@ -162,6 +169,7 @@ impl Default for DetectorConfig {
             small_require_light: true,
             threshold_window_frac: 0.04,
             threshold_offset: 10.0,
+            threshold_dark_level: 48.0,
             threshold_min_std: 5.0,
             canny: false,
             polygon_epsilon_frac: 0.03,
@@ -179,7 +187,7 @@ impl Default for DetectorConfig {
             reregister: true,
             patch_half_cells: 0.25,
             patch_samples: 3,
-            min_contrast: 20.0,
+            min_contrast: 10.0,
             min_margin: 0.3,
             require_quiet_zone: true,
             quiet_min_light: 0.9,
@@ -269,7 +277,7 @@ impl DetectorConfig {
                 GridSize::MAX_SIDE
             ));
         }
-        let fields: [(&str, f32, f32, f32); 15] = [
+        let fields: [(&str, f32, f32, f32); 16] = [
             (
                 "threshold_window_frac",
                 self.threshold_window_frac,
@@ -277,6 +285,12 @@ impl DetectorConfig {
                 1.0,
             ),
             ("threshold_offset", self.threshold_offset, 0.0, 255.0),
+            (
+                "threshold_dark_level",
+                self.threshold_dark_level,
+                0.0,
+                255.0,
+            ),
             ("threshold_min_std", self.threshold_min_std, 0.0, 255.0),
             ("polygon_epsilon_frac", self.polygon_epsilon_frac, 0.0, 0.5),
             ("max_area_frac", self.max_area_frac, 0.0, 1.0),

@@ -303,7 +303,8 @@ impl Detector {
             if q.from_hull && !self.rough_rings_pass(img, &rough, &prm, dec, &mut trace) {
                 continue;
             }
-            self.try_candidate(img, rough, d, &prm, dec, &mut found, &mut times, &mut trace);
+            let c = (rough, q.from_hull);
+            self.try_candidate(img, c, d, &prm, dec, &mut found, &mut times, &mut trace);
         }
 
         // The small-marker search: markers too small to survive decimation, looked for again at
@@ -322,8 +323,9 @@ impl Detector {
                             {
                                 continue;
                             }
+                            let c = (q.corners, q.from_hull);
                             self.try_candidate(
-                                img, q.corners, 1, &prm, dec, &mut found, &mut times, &mut trace,
+                                img, c, 1, &prm, dec, &mut found, &mut times, &mut trace,
                             );
                         }
                     }
@@ -377,6 +379,7 @@ impl Detector {
                             {
                                 continue;
                             }
+                            let c = (c, q.from_hull);
                             self.try_candidate(
                                 img, c, 1, &prm, dec, &mut found, &mut times, &mut trace,
                             );
@@ -412,10 +415,11 @@ impl Detector {
     ) -> Vec<quad::Quad> {
         let cfg = &self.cfg;
         let t = Instant::now();
-        threshold::adaptive_threshold_into(
+        threshold::adaptive_threshold_dark_into(
             search,
             win,
             cfg.threshold_offset,
+            cfg.threshold_dark_level,
             cfg.threshold_min_std,
             &mut b.threshold,
             &mut b.binary,
@@ -493,13 +497,13 @@ impl Detector {
         pass
     }
 
-    /// Refines one rough quad (full-resolution coordinates, from a search at decimation `d`),
-    /// decodes it, and keeps what it gives.
+    /// Refines one rough quad (full-resolution coordinates, from a search at decimation `d`;
+    /// whether it is a hull quad), decodes it, and keeps what it gives.
     #[allow(clippy::too_many_arguments)]
     fn try_candidate(
         &self,
         img: &GrayImage,
-        rough: [Vec2; 4],
+        (rough, from_hull): ([Vec2; 4], bool),
         d: u32,
         prm: &decode::DecodeParams,
         dec: &mut decode::DecodeScratch,
@@ -546,7 +550,12 @@ impl Detector {
         // A marker whose cells are all but readable (the rings right, some cell unsure) with
         // corners a fraction of a cell off, which motion blur does to the edges: the sides are
         // moved to where the rings are clearest and the cells read again.
-        if cfg.reregister && matches!(outcome, Err(Reject::LowMargin | Reject::Uncertain)) {
+        // Not for hull quads: a dark clutter rectangle with a light bar across it is one, and
+        // moved until the bar's cells are clear it reads (tests/detect_negatives.rs, seed 1002).
+        if cfg.reregister
+            && !from_hull
+            && matches!(outcome, Err(Reject::LowMargin | Reject::Uncertain))
+        {
             let moved = reregister(img, &refined, grid, prm);
             if moved != refined {
                 if let Ok(d) = read_quad(img, &moved, grid, prm, dec) {

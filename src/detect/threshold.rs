@@ -200,10 +200,27 @@ pub fn adaptive_threshold_into(
     scratch: &mut ThresholdScratch,
     out: &mut GrayImage,
 ) {
+    adaptive_threshold_dark_into(img, window, offset, 0.0, min_std, scratch, out)
+}
+
+/// [`adaptive_threshold_into`] with an offset that shrinks in dark surroundings: where the box's
+/// mean is below `dark_level` the offset is `offset × mean / dark_level` (0 = never), so that
+/// on a dim card or in a shadow, where the marker's black is less than `offset` below the local
+/// mean, it is still foreground.
+pub fn adaptive_threshold_dark_into(
+    img: &GrayImage,
+    window: u32,
+    offset: f32,
+    dark_level: f32,
+    min_std: f32,
+    scratch: &mut ThresholdScratch,
+    out: &mut GrayImage,
+) {
     let job = Job {
         img,
         window,
         offset,
+        dark_level,
         min_std,
     };
     #[cfg(target_arch = "x86_64")]
@@ -220,6 +237,7 @@ struct Job<'a> {
     img: &'a GrayImage,
     window: u32,
     offset: f32,
+    dark_level: f32,
     min_std: f32,
 }
 
@@ -239,8 +257,17 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
         img,
         window,
         offset,
+        dark_level,
         min_std,
     } = job;
+    // Below a mean of `dark_level` the offset is offset·mean/dark_level: the pixel is foreground
+    // when s − p·n > offset·s/dark_level as well. Without it, ∞ (∞·s is ∞, or NaN where s = 0:
+    // both compare false).
+    let inv_dark = if dark_level > 0.0 {
+        1.0 / dark_level
+    } else {
+        f32::INFINITY
+    };
     let (w, h) = img.dimensions();
     if out.dimensions() != (w, h) {
         *out = GrayImage::new(w, h);
@@ -315,7 +342,7 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
                 if left_cut && right_cut {
                     // x0 = 0, x1 = w: the whole row.
                     let sums = run.map(|_| (sw, qw, wu));
-                    judge_cut(o, p, sums, rows_n, off, min_var);
+                    judge_cut(o, p, sums, rows_n, off, off * inv_dark, min_var);
                 } else if left_cut {
                     // x0 = 0 (and cs[0] = 0), x1 = x + r + 1.
                     let (hs, hq) = (&cs[run.start + r + 1..], &cq[run.start + r + 1..]);
@@ -324,7 +351,7 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
                         .zip(hq)
                         .zip(run)
                         .map(|((&s, &q), x)| (s, q, x + r + 1));
-                    judge_cut(o, p, sums, rows_n, off, min_var);
+                    judge_cut(o, p, sums, rows_n, off, off * inv_dark, min_var);
                 } else {
                     // x0 = x − r, x1 = w.
                     let (ls, lq) = (&cs[run.start - r..], &cq[run.start - r..]);
@@ -332,7 +359,7 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
                         ls.iter().zip(lq).zip(run).map(|((&s, &q), x)| {
                             (sw.wrapping_sub(s), qw.wrapping_sub(q), wu + r - x)
                         });
-                    judge_cut(o, p, sums, rows_n, off, min_var);
+                    judge_cut(o, p, sums, rows_n, off, off * inv_dark, min_var);
                 }
             }
         }
@@ -340,6 +367,7 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
             let window_px = rows_n as usize * (2 * r + 1);
             let n = window_px as f32;
             let (off_n, var_n2) = (off * n, min_var * n * n);
+            let off_dark = off * inv_dark;
             let lo = &cs[xa - r..xb - r];
             let hi = &cs[xa + r + 1..xb + r + 1];
             let lq = &cq[xa - r..xb - r];
@@ -350,7 +378,7 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
                     let s = hi[i].wrapping_sub(lo[i]) as i32 as f32;
                     let q = sq_to_f32(hq[i].wrapping_sub(lq[i]));
                     let p = rowp[i] as f32;
-                    let dark = p * n + off_n < s;
+                    let dark = (p * n + off_n < s) | (s - p * n > s * off_dark);
                     let busy = q * n - s * s >= var_n2;
                     *o = ((dark & busy) as u8).wrapping_neg();
                 }
@@ -368,7 +396,8 @@ fn threshold_impl(job: Job<'_>, scratch: &mut ThresholdScratch, out: &mut GrayIm
 
 /// Marks the pixels of `out` (grey levels `row`) whose threshold window the frame cuts, from each
 /// one's box sum, box sum of squares and number of window columns (`sums`, wrapping as the
-/// prefix sums do), with the test of the rest of the frame in its original integer-first order.
+/// prefix sums do), with the test of the rest of the frame in its original integer-first order
+/// (`off_dark` = offset / dark_level).
 #[inline(always)]
 fn judge_cut(
     out: &mut [u8],
@@ -376,13 +405,16 @@ fn judge_cut(
     sums: impl Iterator<Item = (u32, u32, usize)>,
     rows_n: i32,
     off: f32,
+    off_dark: f32,
     min_var: f32,
 ) {
     for ((o, &p), (s, q, cols)) in out.iter_mut().zip(row).zip(sums) {
         let n = rows_n * cols as i32;
         let (s, q, p) = (s as i32, q as f32, p as i32);
-        // p < mean − offset, and var·n² = q·n − s² ≥ min_std²·n².
-        let dark = ((p * n) as f32 + off * n as f32) < (s as f32);
+        // p < mean − offset (or, in the dark, mean·(1 − offset/dark_level)), and
+        // var·n² = q·n − s² ≥ min_std²·n².
+        let dark = (((p * n) as f32 + off * n as f32) < (s as f32))
+            | ((s - p * n) as f32 > s as f32 * off_dark);
         let nf = n as f32;
         let busy = q * nf - (s as f32) * (s as f32) >= min_var * nf * nf;
         *o = ((dark & busy) as u8).wrapping_neg();
@@ -445,6 +477,48 @@ mod tests {
     }
 
     #[test]
+    fn the_offset_shrinks_in_proportion_in_the_dark() {
+        // Grey levels 0–59: below a mean of 48 the offset 10 becomes 10·mean/48, so a pixel is
+        // foreground when it is under mean·(1 − 10/48) too; checked against a direct computation
+        // everywhere, the frame-cut windows included, in the build the CPU runs.
+        let img = GrayImage::from_fn(41, 29, |x, y| {
+            let v = (x * 37 + y * 101 + (x * y) % 23) % 60;
+            image::Luma([v as u8])
+        });
+        let mut counted = 0;
+        for window in [3u32, 9, 17, 45] {
+            let mut b = GrayImage::new(1, 1);
+            let mut sc = ThresholdScratch::default();
+            adaptive_threshold_dark_into(&img, window, 10.0, 48.0, 3.0, &mut sc, &mut b);
+            let plain = adaptive_threshold(&img, window, 10.0, 3.0);
+            let r = (window / 2) as i64;
+            for y in 1..28i64 {
+                for x in 1..40i64 {
+                    let (mut n, mut s, mut q) = (0f64, 0f64, 0f64);
+                    for yy in (y - r).max(0)..(y + r + 1).min(29) {
+                        for xx in (x - r).max(0)..(x + r + 1).min(41) {
+                            let v = img.get_pixel(xx as u32, yy as u32).0[0] as f64;
+                            n += 1.0;
+                            s += v;
+                            q += v * v;
+                        }
+                    }
+                    let mean = s / n;
+                    let var = q / n - mean * mean;
+                    let p = img.get_pixel(x as u32, y as u32).0[0] as f64;
+                    let want = (p < mean - 10.0 * (mean / 48.0).min(1.0)) && var >= 9.0;
+                    let got = b.get_pixel(x as u32, y as u32).0[0] == FOREGROUND;
+                    assert_eq!(got, want, "window {window} at ({x}, {y})");
+                    let was = plain.get_pixel(x as u32, y as u32).0[0] == FOREGROUND;
+                    assert!(!was || got, "window {window} at ({x}, {y}): lost a pixel");
+                    counted += (got && !was) as usize;
+                }
+            }
+        }
+        assert!(counted > 200, "only {counted} pixels gained in the dark");
+    }
+
+    #[test]
     fn matches_a_direct_computation_everywhere_including_the_edges() {
         let img = GrayImage::from_fn(37, 23, |x, y| {
             let v = (x * 53 + y * 197 + (x * y) % 31) % 256;
@@ -500,13 +574,19 @@ mod tests {
                 image::Luma([v as u8])
             });
             for window in [3u32, 15, 29, w.max(h) | 1, 255] {
-                for (off, min_std) in [(0.0f32, 0.0f32), (10.0, 5.0), (3.5, 40.0)] {
+                for (off, min_std, dark_level) in [
+                    (0.0f32, 0.0f32, 0.0f32),
+                    (10.0, 5.0, 0.0),
+                    (3.5, 40.0, 0.0),
+                    (10.0, 5.0, 48.0),
+                ] {
                     let (mut a, mut b) = (GrayImage::new(0, 0), GrayImage::new(0, 0));
                     let mut sc = ThresholdScratch::default();
                     let job = Job {
                         img: &img,
                         window,
                         offset: off,
+                        dark_level,
                         min_std,
                     };
                     threshold_impl(job, &mut sc, &mut a, false);
