@@ -11,13 +11,18 @@
 //! [`Outcome::LandingFailed`], never in success.
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+pub use super::report::{
+    median_p95, peak_rss_bytes, FlightReport, Histogram, Outcome, LANDING_FAILED,
+};
+pub use super::signals::{ctrl_c_flag, landing_signal, note_landing_requested, request_landing};
 
 use super::approach::{ApproachConfig, PoseFeed};
 use super::mission::{Action, Mission};
 use super::perceive::{FrameOutcome, Perception};
 use super::sequence::{panic_message, Progress, Runner, Step};
+use super::signals::suspend_requested;
 use crate::camera::Camera;
 use crate::hopfield::Recognition;
 use crate::tello::state::TimedState;
@@ -125,6 +130,11 @@ pub enum Event {
     Approach {
         text: String,
     },
+    /// Something the pilot should know that is no command: a refused Ctrl-Z, what the flight
+    /// is waiting for.
+    Notice {
+        text: String,
+    },
     /// The safety path started.
     Landing {
         why: String,
@@ -132,149 +142,6 @@ pub enum Event {
     Finished {
         outcome: String,
     },
-}
-
-/// Why a flight ended.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Outcome {
-    /// The mission's `land` ran and the drone is down.
-    Landed,
-    /// The cancel flag (a signal, or the caller): landed, or never left the ground.
-    Cancelled,
-    /// Landed by the safety path for this reason.
-    Aborted(String),
-    /// The safety path started for `why` and could not land: the drone may still be flying.
-    LandingFailed { why: String, error: String },
-}
-
-/// What a failed landing says, on the last line a user sees.
-pub const LANDING_FAILED: &str = "LANDING FAILED — the drone may still be flying";
-
-impl Outcome {
-    /// Whether the safety landing failed (the drone may still be flying).
-    pub fn landing_failed(&self) -> bool {
-        matches!(self, Outcome::LandingFailed { .. })
-    }
-}
-
-impl std::fmt::Display for Outcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Outcome::Landed => f.write_str("mission landed"),
-            Outcome::Cancelled => f.write_str("cancelled (landed if airborne)"),
-            Outcome::Aborted(why) => write!(f, "stopped: {why}"),
-            Outcome::LandingFailed { why, error } => {
-                write!(f, "{LANDING_FAILED} (landing because {why}: {error})")
-            }
-        }
-    }
-}
-
-/// The run summary.
-#[derive(Debug, Clone)]
-pub struct FlightReport {
-    pub outcome: Outcome,
-    pub frames: u64,
-    /// Patterns that fired, in order, with the frame that completed the vote.
-    pub fired: Vec<(u64, String)>,
-    /// From the arrival of the last datagram of the deciding frame to the first command of its
-    /// sequence leaving for the socket.
-    pub latencies: Vec<Duration>,
-    /// Detect + recognise per frame, as a fixed-size histogram: a long flight must not grow a
-    /// list by one entry per frame.
-    pub processing: Histogram,
-    /// Peak resident memory of the process, when the OS tells.
-    pub peak_rss_bytes: Option<u64>,
-}
-
-impl FlightReport {
-    pub fn latency_summary(&self) -> Option<(Duration, Duration)> {
-        median_p95(&self.latencies)
-    }
-    pub fn processing_summary(&self) -> Option<(Duration, Duration)> {
-        self.processing.median_p95()
-    }
-}
-
-/// Durations counted in 10 µs buckets up to 100 ms (longer ones in the last bucket): median and
-/// 95th percentile at 10 µs resolution, in constant memory however long the flight.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Histogram {
-    buckets: Vec<u32>,
-    count: u64,
-}
-
-impl Histogram {
-    const BUCKET_US: u64 = 10;
-    const BUCKETS: usize = 10_000;
-
-    pub fn new() -> Self {
-        Histogram {
-            buckets: vec![0; Self::BUCKETS],
-            count: 0,
-        }
-    }
-
-    pub fn record(&mut self, d: Duration) {
-        let i = (d.as_micros() as u64 / Self::BUCKET_US).min(Self::BUCKETS as u64 - 1) as usize;
-        self.buckets[i] = self.buckets[i].saturating_add(1);
-        self.count += 1;
-    }
-
-    /// Adds another histogram's counts (e.g. two phases of a benchmark).
-    pub fn merge(&mut self, other: &Histogram) {
-        for (a, b) in self.buckets.iter_mut().zip(&other.buckets) {
-            *a = a.saturating_add(*b);
-        }
-        self.count += other.count;
-    }
-
-    pub fn count(&self) -> u64 {
-        self.count
-    }
-
-    /// The smallest bucket at or below which a fraction `q` of the samples lie, as its upper edge.
-    fn quantile(&self, q: f64) -> Duration {
-        let rank = ((q * self.count as f64).ceil() as u64).clamp(1, self.count);
-        let mut seen = 0u64;
-        for (i, &c) in self.buckets.iter().enumerate() {
-            seen += c as u64;
-            if seen >= rank {
-                return Duration::from_micros((i as u64 + 1) * Self::BUCKET_US);
-            }
-        }
-        Duration::from_micros(Self::BUCKETS as u64 * Self::BUCKET_US)
-    }
-
-    /// Median and 95th percentile (nearest rank, rounded up to the bucket's edge).
-    pub fn median_p95(&self) -> Option<(Duration, Duration)> {
-        (self.count > 0).then(|| (self.quantile(0.5), self.quantile(0.95)))
-    }
-}
-
-impl Default for Histogram {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-/// Median and 95th percentile (nearest rank).
-pub fn median_p95(values: &[Duration]) -> Option<(Duration, Duration)> {
-    if values.is_empty() {
-        return None;
-    }
-    let mut v = values.to_vec();
-    v.sort_unstable();
-    let rank = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-    Some((rank(0.5), rank(0.95)))
-}
-
-/// Peak resident set size of this process (Linux `VmHWM`).
-pub fn peak_rss_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
 }
 
 /// Errors before the flight could start; once airborne, problems end in a landing and an
@@ -338,9 +205,20 @@ pub fn fly(
     client.attach_telemetry(state.telemetry());
     // Whatever happens below, a panic that unwinds out of this function lands first.
     let guard = LandingGuard(client);
-    if config.start_link {
-        client.enter_sdk_mode()?;
-        client.send(&Command::StreamOn)?;
+    let started = if config.start_link {
+        start_link(client, cancel)
+    } else {
+        Ok(())
+    };
+    match started {
+        Ok(()) => {}
+        // Ctrl-C while `command` and `streamon` were still being tried: the drone is on the
+        // ground, and the flight ends at once.
+        Err(_) if cancel.load(Ordering::SeqCst) => {
+            std::mem::forget(guard);
+            return Ok(FlightReport::empty(Outcome::Cancelled));
+        }
+        Err(e) => return Err(e.into()),
     }
     let mut fl = Flight {
         mission,
@@ -352,14 +230,7 @@ pub fn fly(
         perception,
         runner: Runner::with_feed(feed.clone(), config.approach.clone()),
         feed,
-        report: FlightReport {
-            outcome: Outcome::Cancelled,
-            frames: 0,
-            fired: Vec::new(),
-            latencies: Vec::new(),
-            processing: Histogram::new(),
-            peak_rss_bytes: None,
-        },
+        report: FlightReport::empty(Outcome::Cancelled),
         pending_latency: None,
         started: Instant::now(),
         last_frame: None,
@@ -398,9 +269,51 @@ impl Drop for LandingGuard<'_> {
     fn drop(&mut self) {
         if std::thread::panicking() {
             if let Err(e) = self.0.land_safely() {
-                eprintln!("{LANDING_FAILED}: {e}");
+                // Never a print here: a failing write would panic again, inside a panic.
+                tracing::error!("{LANDING_FAILED}: {e}");
             }
         }
+    }
+}
+
+/// `command`, then `streamon` (each retried for up to 21 s when no drone answers), abandoned as
+/// soon as `cancel` is set: a watcher interrupts whatever is in flight until both are done.
+fn start_link(client: &Client, cancel: &AtomicBool) -> Result<(), TelloError> {
+    let done = AtomicBool::new(false);
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            while !done.load(Ordering::SeqCst) {
+                if cancel.load(Ordering::SeqCst) {
+                    client.interrupt();
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        });
+        let r = client
+            .enter_sdk_mode()
+            .and_then(|()| client.send(&Command::StreamOn).map(|_| ()));
+        done.store(true, Ordering::SeqCst);
+        r
+    })
+}
+
+/// Ctrl-Z: refused while the drone flies (a suspended pilot checks nothing while the keep-alive
+/// thread, stopped with it, no longer holds the drone either); on the ground, it suspends.
+fn suspend_unless_airborne(airborne: bool, observer: &mut dyn Observer) {
+    if airborne {
+        tracing::warn!("Ctrl-Z refused: the drone is airborne");
+        observer.event(&Event::Notice {
+            text: "Ctrl-Z (SIGTSTP) refused: the drone is airborne; Ctrl-C lands it".into(),
+        });
+        return;
+    }
+    observer.event(&Event::Notice {
+        text: "suspended on the ground (Ctrl-Z); 'fg' resumes".into(),
+    });
+    #[cfg(unix)]
+    // SAFETY: raise(2) with a valid signal; SIGSTOP stops the process as Ctrl-Z would have.
+    unsafe {
+        libc::raise(libc::SIGSTOP);
     }
 }
 
@@ -465,6 +378,9 @@ impl Flight<'_> {
             }
             let now = Instant::now();
             let airborne = client.is_airborne();
+            if suspend_requested() {
+                suspend_unless_airborne(airborne, observer);
+            }
             match (airborne, self.airborne_since) {
                 (true, None) => self.airborne_since = Some(now),
                 (false, Some(_)) if !self.runner.busy() => self.airborne_since = None,
@@ -800,92 +716,9 @@ fn report_sightings(
     }
 }
 
-static CANCEL: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
-static SIGNAL: std::sync::OnceLock<Arc<std::sync::atomic::AtomicUsize>> =
-    std::sync::OnceLock::new();
-
-/// The process's cancel flag, set by SIGINT (Ctrl-C), SIGTERM and SIGHUP (a closed terminal):
-/// hand it to [`fly`]. Installed once per process; later calls return the same flag. Storing
-/// `true` in it from any thread (or calling [`request_landing`]) lands the drone exactly as a
-/// signal does. Once installed, these signals no longer end the process by themselves: a second
-/// Ctrl-C cannot cut a landing short (the landing gives up by itself after 30 s at most).
-pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, std::io::Error> {
-    static INSTALL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    let _once = INSTALL.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some(f) = CANCEL.get() {
-        return Ok(f.clone());
-    }
-    let flag = Arc::new(AtomicBool::new(false));
-    let which = Arc::new(std::sync::atomic::AtomicUsize::new(0));
-    for sig in [
-        signal_hook::consts::SIGINT,
-        signal_hook::consts::SIGTERM,
-        signal_hook::consts::SIGHUP,
-    ] {
-        // The number first, so that whoever sees the flag also sees which signal set it.
-        signal_hook::flag::register_usize(sig, which.clone(), sig as usize)?;
-        signal_hook::flag::register(sig, flag.clone())?;
-    }
-    let _ = SIGNAL.set(which);
-    let _ = CANCEL.set(flag.clone());
-    Ok(flag)
-}
-
-/// Requests the same landing as Ctrl-C from any thread: sets the flag [`ctrl_c_flag`] returns
-/// (installing it if needed). Returns false only if the flag could not be installed.
-pub fn request_landing() -> bool {
-    match ctrl_c_flag() {
-        Ok(f) => {
-            f.store(true, Ordering::SeqCst);
-            true
-        }
-        Err(_) => false,
-    }
-}
-
-/// The signal that set the cancel flag, if one did (2 = SIGINT, 15 = SIGTERM, 1 = SIGHUP), so
-/// that the program can exit with 128 + its number as shells expect.
-pub fn landing_signal() -> Option<i32> {
-    let n = SIGNAL.get()?.load(Ordering::SeqCst);
-    (n != 0).then_some(n as i32)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn median_and_p95_by_nearest_rank() {
-        let v: Vec<Duration> = (1..=100).map(Duration::from_millis).collect();
-        let (m, p) = median_p95(&v).unwrap();
-        assert_eq!(m, Duration::from_millis(50));
-        assert_eq!(p, Duration::from_millis(95));
-        assert_eq!(median_p95(&[]), None);
-        let one = [Duration::from_millis(7)];
-        assert_eq!(median_p95(&one), Some((one[0], one[0])));
-    }
-
-    #[test]
-    fn histogram_quantiles_match_the_sorted_samples_to_a_bucket() {
-        let mut h = Histogram::new();
-        assert_eq!(h.median_p95(), None);
-        let v: Vec<Duration> = (1..=1000).map(|i| Duration::from_micros(i * 7)).collect();
-        for d in &v {
-            h.record(*d);
-        }
-        let (m, p) = h.median_p95().unwrap();
-        let (em, ep) = median_p95(&v).unwrap();
-        let within = |a: Duration, b: Duration| a >= b && a - b <= Duration::from_micros(10);
-        assert!(within(m, em), "{m:?} vs {em:?}");
-        assert!(within(p, ep), "{p:?} vs {ep:?}");
-        let mut twice = h.clone();
-        twice.merge(&h);
-        assert_eq!(twice.count(), 2000);
-        assert_eq!(twice.median_p95(), h.median_p95());
-        // Beyond the range: counted in the last bucket, not lost.
-        h.record(Duration::from_secs(2));
-        assert_eq!(h.count(), 1001);
-    }
 
     fn healthy() -> Health {
         Health {
@@ -986,16 +819,5 @@ mod tests {
             }),
             None
         );
-    }
-
-    #[test]
-    fn peak_rss_is_read_on_linux() {
-        if cfg!(target_os = "linux") {
-            let rss = peak_rss_bytes().expect("VmHWM on Linux");
-            assert!(
-                rss > 1024 * 1024,
-                "a test process uses more than 1 MiB: {rss}"
-            );
-        }
     }
 }

@@ -8,7 +8,7 @@
 
 use serde::Serialize;
 
-use crate::pilot::Event;
+use crate::pilot::{Event, FlightReport};
 use crate::tello::state::State;
 
 /// Milliseconds as the page shows them: a tenth of a millisecond is plenty.
@@ -75,6 +75,10 @@ pub enum Message {
     },
     /// What a pose-guided action (`approach`, `align`, `center`) measured, decided or ended with.
     Approach {
+        text: String,
+    },
+    /// Something the pilot should know that is no command (a refused Ctrl-Z).
+    Notice {
         text: String,
     },
     /// The safety path started (Ctrl-C, the LAND button, a failure).
@@ -149,6 +153,7 @@ pub fn from_event(e: &Event) -> Message {
             took_ms: ms(*took),
         },
         Event::Approach { text } => Message::Approach { text: text.clone() },
+        Event::Notice { text } => Message::Notice { text: text.clone() },
         Event::Landing { why } => Message::Landing { why: why.clone() },
         Event::Finished { outcome } => Message::Outcome {
             outcome: outcome.clone(),
@@ -251,6 +256,50 @@ impl TelemetryJson {
             sim: None,
         }
     }
+}
+
+/// The flight's summary, once it is over.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReportJson {
+    pub outcome: String,
+    pub frames: u64,
+    pub fired: Vec<FiredJson>,
+    pub latency_median_ms: Option<f64>,
+    pub latency_p95_ms: Option<f64>,
+    pub processing_median_ms: Option<f64>,
+    pub processing_p95_ms: Option<f64>,
+}
+
+impl ReportJson {
+    pub fn of(r: &FlightReport) -> ReportJson {
+        let lat = r.latency_summary();
+        let pro = r.processing_summary();
+        ReportJson {
+            outcome: r.outcome.to_string(),
+            frames: r.frames,
+            fired: r
+                .fired
+                .iter()
+                .map(|(frame, name)| FiredJson {
+                    frame: *frame,
+                    name: name.clone(),
+                    t_ms: None,
+                })
+                .collect(),
+            latency_median_ms: lat.map(|l| ms(l.0)),
+            latency_p95_ms: lat.map(|l| ms(l.1)),
+            processing_median_ms: pro.map(|p| ms(p.0)),
+            processing_p95_ms: pro.map(|p| ms(p.1)),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FiredJson {
+    pub frame: u64,
+    pub name: String,
+    /// When the view heard of it (ms since the view started).
+    pub t_ms: Option<f64>,
 }
 
 #[cfg(test)]

@@ -19,8 +19,11 @@
 //! A `POST` whose `Origin` is not the page's own is refused either way.
 
 mod camera;
+mod http;
 mod hub;
 mod json;
+mod model;
+mod msg;
 mod observer;
 mod server;
 pub mod sim;
@@ -38,7 +41,7 @@ pub use observer::ViewObserver;
 
 use crate::pilot::{FlightConfig, FlightReport, Mission};
 use hub::Shared;
-use observer::Msg;
+use msg::Msg;
 
 /// The address `--view` uses when given none: this machine only.
 pub const DEFAULT_ADDR: &str = "127.0.0.1:8080";
@@ -52,7 +55,9 @@ pub struct ViewConfig {
     /// and none is needed on loopback.
     pub token: Option<String>,
     pub camera: CameraConfig,
-    /// Requests served at once (each stream counts while it runs); more get 503.
+    /// Requests served at once, each on a thread of its own (a stream counts while it runs);
+    /// more get 503. Connections still sending their request wait without a thread, under the
+    /// server's own limits (docs/view.md, "The server").
     pub max_clients: usize,
 }
 
@@ -140,7 +145,7 @@ pub struct ViewStats {
 }
 
 /// A running view. Dropping it stops the server (streams end; a client stuck in a write keeps
-/// only its own thread).
+/// only its own thread, for at most the server's 10 s write deadline).
 pub struct View {
     shared: Arc<Shared>,
     addr: SocketAddr,
@@ -190,8 +195,6 @@ impl View {
             (None, true) => None,
             (None, false) => Some(make_token()?),
         };
-        let server = tiny_http::Server::from_listener(listener, None)
-            .map_err(|e| ViewError::Start(e.to_string()))?;
         let start_err = |e: std::io::Error| ViewError::Start(e.to_string());
         let (cam, feed, jpeg_thread) = camera::start(cfg.camera).map_err(start_err)?;
         let (tx, rx) = mpsc::sync_channel::<Msg>(QUEUE);
@@ -212,7 +215,7 @@ impl View {
         );
         let http_thread = std::thread::Builder::new()
             .name("view-http".into())
-            .spawn(move || http.run(server))
+            .spawn(move || http.run(listener))
             .map_err(start_err)?;
         tracing::info!("view serving on {addr}");
         Ok(View {
@@ -261,7 +264,7 @@ impl View {
 
     /// Adds the flight's summary to the state (`/api/state`'s `report`).
     pub fn report(&self, report: &FlightReport) {
-        self.publish(Msg::Report(hub::ReportJson::of(report)));
+        self.publish(Msg::Report(json::ReportJson::of(report)));
     }
 
     /// Whether LAND was asked for through the view (the page, Escape, `POST /api/land`).
