@@ -138,16 +138,16 @@ fn realphotos_are_read_with_no_false_positive_and_no_wrong_read() {
         "realphotos: recall {recall:.3} (issue 21's target: >= 0.99); {large:.3} at >= 2 px per \
          cell, {small:.3} below"
     );
-    // Floors at what the detector reads now (265 of 274, 0.967), raised by part B of issue 21
-    // as the detector improves.
-    assert!(recall >= 0.965, "recall {recall:.3} < 0.965");
+    // Floors one marker under what the detector reads now (267 of 274, 0.974; 179 of 182 at
+    // >= 2 px per cell, 88 of 92 below), so that they hold today and are not hard-coded results.
+    assert!(recall >= 0.97, "recall {recall:.3} < 0.97");
     assert!(
-        large >= 0.97,
-        "recall at >= 2 px per cell {large:.3} < 0.97"
+        large >= 0.978,
+        "recall at >= 2 px per cell {large:.3} < 0.978"
     );
     assert!(
-        small >= 0.80,
-        "recall under 2 px per cell {small:.3} < 0.80"
+        small >= 0.945,
+        "recall under 2 px per cell {small:.3} < 0.945"
     );
 }
 
@@ -203,12 +203,12 @@ fn realphotos2_are_read_with_no_false_positive_and_no_wrong_read() {
         s.apriltag.found(),
         s.apriltag.truth()
     );
-    // Floors just under what the detector reads now (154 of 174, 0.885; 53 of the 64 AprilTag-
-    // family markers), raised by part B of issue 21 as the detector improves.
-    assert!(recall >= 0.88, "recall {recall:.3} < 0.88");
+    // Floors one marker under what the detector reads now (159 of 174, 0.914; 56 of the 64
+    // AprilTag-family markers).
+    assert!(recall >= 0.908, "recall {recall:.3} < 0.908");
     assert!(
-        s.apriltag.found() >= 52,
-        "AprilTag families: {} read < 52",
+        s.apriltag.found() >= 55,
+        "AprilTag families: {} read < 55",
         s.apriltag.found()
     );
 }

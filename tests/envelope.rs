@@ -53,19 +53,18 @@ fn check(grid: GridSize, floors: &[(Condition, &[f64])]) {
     assert!(failures.is_empty(), "{grid}: {failures:?}");
 }
 
-// Floors: what the detector read at each quick value when this test was written (8 frames
-// each), less one frame, so that they hold today and are not hard-coded results; raised by part B
-// of issue 21 as the detector improves. The full sweeps (`hopdrone experiment envelope`, figures
-// in docs/envelope.md) go further out, where today's detector still loses markers.
+// Floors: what the detector reads at each quick value (8 frames each), less one frame, so that
+// they hold today and are not hard-coded results. The full sweeps (`hopdrone experiment
+// envelope`, figures in docs/envelope.md) go further out, where the detector still loses markers.
 
 #[test]
 fn envelope_10x10_has_no_wrong_read_and_holds_its_recall_floors() {
-    // Read: motion 8, 8, 8, 3 of 8; defocus 8, 8, 8, 7; brightness 8 each; size 8 each.
+    // Read: motion 8 each; defocus 8 each; brightness 8 each; size 8 each.
     check(
         GridSize::DEFAULT,
         &[
-            (Condition::Motion, &[0.875, 0.875, 0.875, 0.25]),
-            (Condition::Defocus, &[0.875, 0.875, 0.875, 0.75]),
+            (Condition::Motion, &[0.875, 0.875, 0.875, 0.875]),
+            (Condition::Defocus, &[0.875, 0.875, 0.875, 0.875]),
             (Condition::Brightness, &[0.875, 0.875, 0.875, 0.875, 0.875]),
             (Condition::Size, &[0.875, 0.875, 0.875, 0.875]),
         ],
@@ -74,12 +73,12 @@ fn envelope_10x10_has_no_wrong_read_and_holds_its_recall_floors() {
 
 #[test]
 fn envelope_6x6_has_no_wrong_read_and_holds_its_recall_floors() {
-    // The peers' grid (tag36h11, ArUco 6×6), random bits here. Read: motion 8, 8, 8, 4 of 8;
+    // The peers' grid (tag36h11, ArUco 6×6), random bits here. Read: motion 8, 8, 8, 6 of 8;
     // defocus 8, 8, 8, 7; brightness 8 each; size 8 each.
     check(
         GridSize::new(6, 6).expect("6x6"),
         &[
-            (Condition::Motion, &[0.875, 0.875, 0.875, 0.375]),
+            (Condition::Motion, &[0.875, 0.875, 0.875, 0.625]),
             (Condition::Defocus, &[0.875, 0.875, 0.875, 0.75]),
             (Condition::Brightness, &[0.875, 0.875, 0.875, 0.875, 0.875]),
             (Condition::Size, &[0.875, 0.875, 0.875, 0.875]),

@@ -113,6 +113,13 @@ pub struct DetectorConfig {
     /// Motion blur widens the edges beyond what the refinement searches, leaving the corners a
     /// fraction of a cell off. Default true.
     pub reregister: bool,
+    /// A candidate still rejected after that, whose cells look blurred (the deblurring chose at
+    /// least 0.35 cell), is read again shrunk by 0 to 3/8 of a cell across each pair of opposite
+    /// sides (`mod.rs`, `unstretch`): under a long motion streak the refined quad comes out
+    /// stretched along the streak, which the ring score does not see. Envelope motion 12 px
+    /// 0.70 → 0.85 (10×10), 14 px 0.25 → 0.40 (6×6); the range sweep's 20 cm marker on the
+    /// wall and the sheet read to 8.2 and 8.5 m instead of 7.9 and 7.2. Default true.
+    pub unstretch: bool,
 
     /// Stage 7. Half-width of the averaged patch at each cell centre, as a fraction of the cell.
     /// Default 0.25 (the middle half of each cell, away from blurred edges).
@@ -152,6 +159,13 @@ pub struct DetectorConfig {
     /// ... and this many times the spread that the fit's residual noise gives that certainty.
     /// Default 1.
     pub certainty_z: f32,
+    /// A reading whose cells are at least 4 px is reported only when no data cell's middle (the
+    /// patch's samples) spans more than this fraction of the marker's contrast: a marker's cell
+    /// is one grey there, while a dark square holding a small card or a light shape whose edges
+    /// do not follow the grid is not (`decode.rs`, `untextured`). The largest spread of a
+    /// correct reading on both photo sets is 0.83; a dark clutter square holding the range
+    /// sweep's marker 1.36 and 1.28. Default 1 (0 = off).
+    pub max_cell_spread: f32,
 
     /// Stage 8. Two detections are one marker when their corners are closer on average than this
     /// fraction of the smaller marker's mean side. Default 0.25.
@@ -185,6 +199,7 @@ impl Default for DetectorConfig {
             refine_samples: 24,
             refine_min_inliers: 0.5,
             reregister: true,
+            unstretch: true,
             patch_half_cells: 0.25,
             patch_samples: 3,
             min_contrast: 10.0,
@@ -195,6 +210,7 @@ impl Default for DetectorConfig {
             deblur_sigmas: vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65],
             min_certainty: 0.3,
             certainty_z: 1.0,
+            max_cell_spread: 1.0,
             merge_frac: 0.25,
         }
     }
@@ -277,7 +293,7 @@ impl DetectorConfig {
                 GridSize::MAX_SIDE
             ));
         }
-        let fields: [(&str, f32, f32, f32); 16] = [
+        let fields: [(&str, f32, f32, f32); 17] = [
             (
                 "threshold_window_frac",
                 self.threshold_window_frac,
@@ -304,6 +320,7 @@ impl DetectorConfig {
             ("min_certainty", self.min_certainty, 0.0, 2.0),
             ("quad_hull_fill", self.quad_hull_fill, 0.0, 1.0),
             ("certainty_z", self.certainty_z, 0.0, 100.0),
+            ("max_cell_spread", self.max_cell_spread, 0.0, 10.0),
         ];
         for (name, v, lo, hi) in fields {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {

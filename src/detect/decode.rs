@@ -32,6 +32,8 @@ pub struct DecodeParams {
     /// Each data cell's certainty must also reach this many times its spread under the
     /// residual noise ([`explain`]).
     pub certainty_z: f32,
+    /// The most a data cell's patch may vary, over the contrast ([`untextured`]; 0 = off).
+    pub max_cell_spread: f32,
 }
 
 impl DecodeParams {
@@ -48,6 +50,7 @@ impl DecodeParams {
             deblur_sigmas: cfg.deblur_sigmas.clone(),
             min_certainty: cfg.min_certainty,
             certainty_z: cfg.certainty_z,
+            max_cell_spread: cfg.max_cell_spread,
         }
     }
 }
@@ -70,6 +73,9 @@ pub enum Reject {
     /// A reading was made, but the sampled cells do not rule out some data cell being the other
     /// colour (the forward model of [`explain`]): not reported as bits.
     Uncertain,
+    /// A data cell's middle is not of one grey ([`untextured`]): the quad lies over a scene
+    /// whose light and dark parts do not follow the cell grid.
+    Textured,
 }
 
 /// A successful reading.
@@ -150,6 +156,24 @@ pub struct DecodeScratch {
     quiet: Vec<(f32, f32, f32)>,
     /// The tentative data bits of the most certain pass.
     bits: Vec<bool>,
+    /// The least certain cell's margin of the most certain pass that reached the cells in the
+    /// last [`decode`] (−1 when none did), and the blur (cells) undone for it.
+    reached: f32,
+    reached_sigma: f32,
+}
+
+impl DecodeScratch {
+    /// The least certain cell's margin of the most certain reading of the last [`decode`],
+    /// whether or not it was accepted (−1 when no reading got as far as the cells).
+    pub fn last_reached_margin(&self) -> f32 {
+        self.reached
+    }
+
+    /// The blur (Gaussian σ in cells) undone for that reading: how blurred the cells of the
+    /// last [`decode`] looked.
+    pub fn last_reached_blur(&self) -> f32 {
+        self.reached_sigma
+    }
 }
 
 /// A grey level varying linearly over the marker plane, `a + b·u + c·v`.
@@ -459,6 +483,8 @@ pub fn decode(
 ) -> Result<Decoded, Reject> {
     let lay = Layout::new(size, h);
     let (gw, gh) = (lay.gw, lay.gh);
+    s.reached = -1.0;
+    s.reached_sigma = 0.0;
     let patch = Patch::new(prm.patch_half_cells, prm.patch_samples);
     let sample = |g: &mut [f32], c: i32, r: i32| {
         g[lay.idx(c, r)] = patch.mean(img, h, c as f32 + 0.5, r as f32 + 0.5);
@@ -518,6 +544,8 @@ pub fn decode(
         if let Some((m, d, l)) = reached {
             if tentative.is_none_or(|t| m > t.0) {
                 tentative = Some((m, d, l));
+                s.reached = m;
+                s.reached_sigma = sigma;
                 s.bits.clear();
                 s.bits.extend(
                     s.data
@@ -530,7 +558,8 @@ pub fn decode(
         // A reading whose least certain cell is this far from the split is settled (a marker,
         // or cells all of one colour): deblurring sharpens it further but does not change a bit.
         if reached.is_some_and(|(m, _, _)| m >= CERTAIN_MARGIN) {
-            return confirm(best, lay, prm, s);
+            return confirm(best, lay, prm, s)
+                .and_then(|d| untextured(img, h, lay, &patch, prm, d));
         }
     }
     // Blur differs along the marker's two axes (motion, astigmatism, a tilt): with the
@@ -549,7 +578,54 @@ pub fn decode(
             }
         }
     }
-    confirm(best, lay, prm, s)
+    confirm(best, lay, prm, s).and_then(|d| untextured(img, h, lay, &patch, prm, d))
+}
+
+/// Cells smaller than this (px, along either axis) are not judged by [`untextured`]: their
+/// patch's samples are a pixel or less apart and take in the neighbours' blur, so a correct
+/// reading's spread says nothing (on the real photos it reaches 0.88 at 1.4 px per cell).
+const TEXTURE_MIN_CELL_PX: f32 = 4.0;
+
+/// A reading is kept only when every data cell's middle is of one grey: the largest difference
+/// between two samples of a cell's patch, over the marker's contrast, is at most
+/// `max_cell_spread`. A marker's cell is uniform away from its edges; a dark square that holds
+/// a small card, or a light shape whose edges cross the cells, can pass every test on cell means
+/// (rings, margin, the forward model) and fails this one. Runs only on a reading about to be
+/// reported, and only where the cells are large enough to judge.
+fn untextured(
+    img: &GrayImage,
+    h: &Homography,
+    lay: Layout,
+    patch: &Patch,
+    prm: &DecodeParams,
+    d: Decoded,
+) -> Result<Decoded, Reject> {
+    if prm.max_cell_spread <= 0.0 {
+        return Ok(d);
+    }
+    let limit = prm.max_cell_spread * (d.contrast * 255.0).max(1.0);
+    for r in 1..lay.h - 1 {
+        for c in 1..lay.w - 1 {
+            let (p, jx, jy) = h.project_with_jacobian(c as f32 + 0.5, r as f32 + 0.5);
+            if jx.length().min(jy.length()) < TEXTURE_MIN_CELL_PX {
+                return Ok(d);
+            }
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            for &dv in &patch.offsets {
+                let row = p + jy * dv;
+                for &du in &patch.offsets {
+                    let q = row + jx * du;
+                    let v = bilinear(img, q.x, q.y);
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+            if hi - lo > limit {
+                return Err(Reject::Textured);
+            }
+        }
+    }
+    Ok(d)
 }
 
 /// A reading is reported only when the sampled cells rule out every single flipped bit: under
@@ -928,6 +1004,7 @@ impl Reject {
             Reject::LowMargin => 4,
             Reject::Uniform => 5,
             Reject::Uncertain => 6,
+            Reject::Textured => 7,
         }
     }
 }
@@ -1061,6 +1138,7 @@ mod tests {
             deblur_sigmas: vec![0.0],
             min_certainty: 0.3,
             certainty_z: 1.0,
+            max_cell_spread: 1.0,
         }
     }
 

@@ -547,6 +547,7 @@ impl Detector {
 
         let t = Instant::now();
         let mut outcome = read_quad(img, &refined, grid, prm, dec);
+        let blur = dec.last_reached_blur();
         // A marker whose cells are all but readable (the rings right, some cell unsure) with
         // corners a fraction of a cell off, which motion blur does to the edges: the sides are
         // moved to where the rings are clearest and the cells read again.
@@ -560,6 +561,14 @@ impl Detector {
             if moved != refined {
                 if let Ok(d) = read_quad(img, &moved, grid, prm, dec) {
                     refined = moved;
+                    outcome = Ok(d);
+                }
+            }
+            // Only where the cells look blurred: a sharp door with two papers on it is a 4×4
+            // "marker" once shrunk onto them (realphotos2, cam_2_frame_1000).
+            if cfg.unstretch && outcome.is_err() && blur >= UNSTRETCH_MIN_BLUR {
+                if let Some((q, d)) = unstretch(img, &refined, grid, prm, dec) {
+                    refined = q;
                     outcome = Ok(d);
                 }
             }
@@ -642,6 +651,63 @@ fn reregister(
         }
     }
     corners(&off).unwrap_or(*q)
+}
+
+/// The least blur (Gaussian σ in cells, as [`decode::DecodeScratch::last_reached_blur`] reports
+/// it) at which a rejected candidate is [`unstretch`]ed. At 0.35 the envelope's motion sweep
+/// gains 7 (10×10) and 4 (6×6) of 220 frames; at 0.55, 1 and 1.
+const UNSTRETCH_MIN_BLUR: f32 = 0.35;
+
+/// Under a long motion streak the refined quad comes out stretched along the streak (each side
+/// across it pushed out by the blurred edge), which the ring score does not see. The quad shrunk
+/// by 0 to 3/8 of a cell across each pair of opposite sides (16 pairs) is read at each, and the
+/// reading whose least certain cell is most certain is kept when it is accepted.
+fn unstretch(
+    img: &GrayImage,
+    q: &[Vec2; 4],
+    grid: GridSize,
+    prm: &decode::DecodeParams,
+    dec: &mut decode::DecodeScratch,
+) -> Option<([Vec2; 4], Detection)> {
+    let cells = (grid.rows.max(grid.cols) + 2) as f32;
+    let side = (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0;
+    let cell = side / cells;
+    let normals: [Vec2; 4] = std::array::from_fn(|i| {
+        let t = (q[(i + 1) % 4] - q[i]).normalize_or_zero();
+        Vec2::new(t.y, -t.x)
+    });
+    let shrunk = |a: f32, b: f32| -> Option<[Vec2; 4]> {
+        let off = [-a, -b, -a, -b];
+        let line = |i: usize| refine::Line {
+            point: q[i] + normals[i] * off[i] * cell,
+            dir: (q[(i + 1) % 4] - q[i]).normalize_or_zero(),
+        };
+        let mut out = [Vec2::ZERO; 4];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = line((i + 3) % 4).intersect(&line(i))?;
+        }
+        quad::is_convex(&out).then_some(out)
+    };
+    let steps = [0.0f32, 0.125, 0.25, 0.375];
+    let mut best: Option<(f32, [Vec2; 4], Result<Detection, Reject>)> = None;
+    for &a in &steps {
+        for &b in &steps {
+            if a == 0.0 && b == 0.0 {
+                continue;
+            }
+            let Some(c) = shrunk(a, b) else { continue };
+            let r = read_quad(img, &c, grid, prm, dec);
+            let m = match &r {
+                Ok(d) => d.margin,
+                Err(_) => dec.last_reached_margin(),
+            };
+            if best.as_ref().is_none_or(|b| m > b.0) {
+                best = Some((m, c, r));
+            }
+        }
+    }
+    let (_, c, r) = best?;
+    r.ok().map(|d| (c, d))
 }
 
 /// How far beyond a small-marker blob's box (which already reaches a search pixel past the

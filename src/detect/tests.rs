@@ -91,3 +91,77 @@ fn reaches_edge_is_any_pixel_on_the_outermost_ring() {
     assert!(!reaches_edge(&[], 10, 7));
     assert_eq!(cases.len(), 4);
 }
+
+/// An axis-aligned 6×6 marker drawn at 20 px per cell (ink 20, white 150) on grey, from
+/// `bits` (row-major, true = white); the marker's outer border starts at (60, 60).
+fn drawn_marker(bits: &[bool]) -> GrayImage {
+    let cell = 20u32;
+    let mut img = GrayImage::from_pixel(400, 400, image::Luma([128]));
+    for y in 20..300 {
+        for x in 20..300 {
+            img.put_pixel(x, y, image::Luma([150]));
+        }
+    }
+    for r in 0..8u32 {
+        for c in 0..8u32 {
+            let white = (1..7).contains(&r)
+                && (1..7).contains(&c)
+                && bits[(r as usize - 1) * 6 + c as usize - 1];
+            let v = if white { 150 } else { 20 };
+            for y in 0..cell {
+                for x in 0..cell {
+                    img.put_pixel(60 + c * cell + x, 60 + r * cell + y, image::Luma([v]));
+                }
+            }
+        }
+    }
+    img
+}
+
+/// A white cell whose middle holds a dot darker than the ink still reads white by its mean (eight
+/// of the patch's nine samples are white), but its middle spans more than the marker's contrast,
+/// which no marker's cell does (a dark square holding a brighter card does): with
+/// `max_cell_spread` the reading is refused (`Reject::Textured`), without it the same image is
+/// read, so the check is what refuses it.
+#[test]
+fn a_cell_whose_middle_is_not_one_grey_is_refused() {
+    let bits: Vec<bool> = (0..36).map(|i| (i * 7 + i / 5) % 3 == 0).collect();
+    let grid = GridSize::new(6, 6).unwrap();
+    let plain = drawn_marker(&bits);
+    let mut dotted = plain.clone();
+    // The first white data cell, its centre (at 20 px per cell, the border first).
+    let i = bits.iter().position(|&b| b).unwrap() as u32;
+    let (cx, cy) = (60 + (i % 6 + 1) * 20 + 10, 60 + (i / 6 + 1) * 20 + 10);
+    for y in cy - 2..cy + 2 {
+        for x in cx - 2..cx + 2 {
+            dotted.put_pixel(x, y, image::Luma([0]));
+        }
+    }
+    let on = Detector::new(DetectorConfig::for_grid(grid));
+    let off = Detector::new(DetectorConfig {
+        max_cell_spread: 0.0,
+        ..DetectorConfig::for_grid(grid)
+    });
+    let read = |d: &Detector, img: &GrayImage| {
+        d.detect(img)
+            .iter()
+            .filter(|m| {
+                (0..4).any(|k| m.bits == BitGrid::new(grid, bits.clone()).unwrap().rotated(k))
+            })
+            .count()
+    };
+    assert_eq!(
+        read(&on, &plain),
+        1,
+        "the plain marker reads with the check on"
+    );
+    assert_eq!(
+        read(&off, &dotted),
+        1,
+        "the dotted marker reads without the check"
+    );
+    assert!(
+        on.detect(&dotted).is_empty(),
+        "the dotted marker is refused with the check"
+    );
+}
