@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The pictures of docs/detection.md's "What is still missed": for each marker of the real photos
+# The pictures of docs/detection.md's "What is still missed": for each marker of both real-photo sets
 # that the default detector misses, the `hopdrone detect --debug-dir` candidates picture (full
 # resolution; orange = quad candidates, green = accepted, red = rejected) and the threshold
 # picture of the search image, cropped around the marker and scaled up, side by side.
@@ -16,21 +16,27 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$out"
 
-# name  photo  grid  centre-x centre-y  crop side (full-resolution px)
+# name  set/photo  grid  centre-x centre-y  crop side (full-resolution px)
 misses=(
-  "IMG_1409-id0   swatbotics/IMG_1409.JPG              6x6 692 212 120"
-  "IMG_1409-id11  swatbotics/IMG_1409.JPG              6x6 429 250 100"
-  "clipboard01    swatbotics/clipboard01.png           6x6 188  66  72"
-  "test_image     duckietown/test_image.png            6x6 319  99  64"
-  "rotation_70    duckietown/test_image_rotation_70.png 6x6 549 338 200"
-  "tello-4205     tello/4205.png                       6x6 334 641 200"
+  "IMG_1409-id11  realphotos/swatbotics/IMG_1409.JPG              6x6 429 250 100"
+  "clipboard01    realphotos/swatbotics/clipboard01.png           6x6 188  66  72"
+  "test_image     realphotos/duckietown/test_image.png            6x6 319  99  64"
+  "rotation_70    realphotos/duckietown/test_image_rotation_70.png 6x6 549 338 200"
+  "tello-4205     realphotos/tello/4205.png                       6x6 334 641 200"
+  "shadowaruco_1-id249 realphotos2/AVAuco_deeparuco/shadowaruco_1.png 6x6 281 224 120"
+  "shadowaruco_1-id244 realphotos2/AVAuco_deeparuco/shadowaruco_1.png 6x6 520 370 110"
+  "shadowaruco_3  realphotos2/AVAuco_deeparuco/shadowaruco_3.png   6x6 410 280 380"
+  "external_camera1 realphotos2/tier4_CalibrationTools/external_camera1.jpg 6x6 200 545 300"
+  "external_camera2-id27 realphotos2/tier4_CalibrationTools/external_camera2.jpg 4x4 548 460 100"
+  "external_camera5 realphotos2/tier4_CalibrationTools/external_camera5.jpg 6x6 515 630 180"
+  "ground_tag-id84 realphotos2/tier4_CalibrationTools/ground_tag.jpg 6x6 316  57 140"
 )
 
 for m in "${misses[@]}"; do
   read -r name photo grid cx cy side <<<"$m"
   stem=$(basename "${photo%.*}")
   dir="$tmp/$name"
-  "$bin" detect --grid "$grid" --debug-dir "$dir" "testdata/realphotos/$photo" >/dev/null
+  "$bin" detect --grid "$grid" --debug-dir "$dir" "testdata/$photo" >/dev/null
   cand="$dir/$stem-0000-5-candidates.png"
   thr="$dir/$stem-0000-3-threshold.png"
   fw=$(ffprobe -v error -show_entries stream=width -of csv=p=0 "$cand")
