@@ -596,25 +596,8 @@ fn reregister(
     grid: GridSize,
     prm: &decode::DecodeParams,
 ) -> [Vec2; 4] {
-    let cells = (grid.rows.max(grid.cols) + 2) as f32;
-    let side = (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0;
-    let cell = side / cells;
-    // Side i runs from corner i to corner i+1; its outward normal (clockwise quad, y down).
-    let normals: [Vec2; 4] = std::array::from_fn(|i| {
-        let t = (q[(i + 1) % 4] - q[i]).normalize_or_zero();
-        Vec2::new(t.y, -t.x)
-    });
-    let corners = |off: &[f32; 4]| -> Option<[Vec2; 4]> {
-        let line = |i: usize| refine::Line {
-            point: q[i] + normals[i] * off[i],
-            dir: (q[(i + 1) % 4] - q[i]).normalize_or_zero(),
-        };
-        let mut out = [Vec2::ZERO; 4];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = line((i + 3) % 4).intersect(&line(i))?;
-        }
-        quad::is_convex(&out).then_some(out)
-    };
+    let cell = cell_px(q, grid);
+    let corners = |off: &[f32; 4]| moved_sides(q, off);
     let score = |c: &[Vec2; 4]| {
         let Some(h) =
             Homography::from_rect_to_quad((grid.cols + 2) as f64, (grid.rows + 2) as f64, c)
@@ -653,6 +636,31 @@ fn reregister(
     corners(&off).unwrap_or(*q)
 }
 
+/// The mean side of quad `q` over the cells across a `grid` marker (its border included): the
+/// size of a cell in pixels.
+fn cell_px(q: &[Vec2; 4], grid: GridSize) -> f32 {
+    let cells = (grid.rows.max(grid.cols) + 2) as f32;
+    (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0 / cells
+}
+
+/// Quad `q` with side i (corner i to corner i+1) moved by `off[i]` pixels along its outward
+/// normal (clockwise quad, y down), its corners where neighbouring sides meet; `None` when two
+/// sides are parallel or the result is not convex.
+fn moved_sides(q: &[Vec2; 4], off: &[f32; 4]) -> Option<[Vec2; 4]> {
+    let line = |i: usize| {
+        let dir = (q[(i + 1) % 4] - q[i]).normalize_or_zero();
+        refine::Line {
+            point: q[i] + Vec2::new(dir.y, -dir.x) * off[i],
+            dir,
+        }
+    };
+    let mut out = [Vec2::ZERO; 4];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = line((i + 3) % 4).intersect(&line(i))?;
+    }
+    quad::is_convex(&out).then_some(out)
+}
+
 /// The least blur (Gaussian σ in cells, as [`decode::DecodeScratch::last_reached_blur`] reports
 /// it) at which a rejected candidate is [`unstretch`]ed. At 0.35 the envelope's motion sweep
 /// gains 7 (10×10) and 4 (6×6) of 220 frames; at 0.55, 1 and 1.
@@ -669,25 +677,8 @@ fn unstretch(
     prm: &decode::DecodeParams,
     dec: &mut decode::DecodeScratch,
 ) -> Option<([Vec2; 4], Detection)> {
-    let cells = (grid.rows.max(grid.cols) + 2) as f32;
-    let side = (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0;
-    let cell = side / cells;
-    let normals: [Vec2; 4] = std::array::from_fn(|i| {
-        let t = (q[(i + 1) % 4] - q[i]).normalize_or_zero();
-        Vec2::new(t.y, -t.x)
-    });
-    let shrunk = |a: f32, b: f32| -> Option<[Vec2; 4]> {
-        let off = [-a, -b, -a, -b];
-        let line = |i: usize| refine::Line {
-            point: q[i] + normals[i] * off[i] * cell,
-            dir: (q[(i + 1) % 4] - q[i]).normalize_or_zero(),
-        };
-        let mut out = [Vec2::ZERO; 4];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = line((i + 3) % 4).intersect(&line(i))?;
-        }
-        quad::is_convex(&out).then_some(out)
-    };
+    let cell = cell_px(q, grid);
+    let shrunk = |a: f32, b: f32| moved_sides(q, &[-a * cell, -b * cell, -a * cell, -b * cell]);
     let steps = [0.0f32, 0.125, 0.25, 0.375];
     let mut best: Option<(f32, [Vec2; 4], Result<Detection, Reject>)> = None;
     for &a in &steps {
