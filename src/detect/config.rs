@@ -57,6 +57,11 @@ pub struct DetectorConfig {
     /// Default 10 (weak clutter edges make no foreground; even a dark frame's marker, white at 60,
     /// is 25+ levels below its local mean near its edges).
     pub threshold_offset: f32,
+    /// Where a window's mean is below this grey level, the offset is `threshold_offset × mean /
+    /// threshold_dark_level` (0 = never): on a dim card or in a shadow the whole marker spans
+    /// less than `threshold_offset` (a card whose white is 15 on a wall of 240), and the sensor's
+    /// noise there is lower too. Default 48.
+    pub threshold_dark_level: f32,
     /// Minimum local contrast: pixels whose window standard deviation is below this (grey levels)
     /// are never foreground, so flat noisy areas do not break into speckles. Default 5.
     pub threshold_min_std: f32,
@@ -77,6 +82,11 @@ pub struct DetectorConfig {
     pub max_side_ratio: f32,
     /// Minimum number of hole contours (white regions) directly inside a candidate. Default 1.
     pub min_children: usize,
+    /// A border holding white regions that Douglas–Peucker cannot reduce to a quad (a notch where
+    /// a white cell touches the border, a border broken by the threshold) is still a candidate
+    /// when the largest quad on its convex hull covers this fraction of the hull's area
+    /// (0 = never).
+    pub quad_hull_fill: f32,
     /// Candidates with fewer search-image pixels per cell than this need no hole: the white
     /// cells of a small blurred marker merge with the dark ones. Default 3.
     pub children_min_cell_px: f32,
@@ -97,16 +107,34 @@ pub struct DetectorConfig {
     /// used (otherwise the unrefined corners stay). Default 0.5.
     pub refine_min_inliers: f32,
 
+    /// A candidate whose cells are all but readable (rejected `LowMargin` or `Uncertain`) gets a
+    /// second look: its sides are moved along their normals to where the border ring is darkest
+    /// and the quiet ring lightest (`mod.rs`, `reregister`), and its cells are read again.
+    /// Motion blur widens the edges beyond what the refinement searches, leaving the corners a
+    /// fraction of a cell off. Default true.
+    pub reregister: bool,
+    /// A candidate still rejected after that, whose cells look blurred (the deblurring chose at
+    /// least 0.35 cell), is read again shrunk by 0 to 3/8 of a cell across each pair of opposite
+    /// sides (`mod.rs`, `unstretch`): under a long motion streak the refined quad comes out
+    /// stretched along the streak, which the ring score does not see. Envelope motion 12 px
+    /// 0.70 → 0.85 (10×10), 14 px 0.25 → 0.40 (6×6); the range sweep's 20 cm marker on the
+    /// wall and the sheet read to 8.2 and 8.5 m instead of 7.9 and 7.2. Default true.
+    pub unstretch: bool,
+
     /// Stage 7. Half-width of the averaged patch at each cell centre, as a fraction of the cell.
     /// Default 0.25 (the middle half of each cell, away from blurred edges).
     pub patch_half_cells: f32,
     /// Sample points per patch side (the patch mean uses `n×n` bilinear samples). Default 3.
     pub patch_samples: usize,
     /// Minimum difference between the brightest and darkest cell means, in grey levels.
-    /// Default 20.
+    /// Default 10: a dim card's white at 15 over black ink still reads; whether the cells are
+    /// certain is the forward model's test (`min_certainty`, `certainty_z`), which weighs the
+    /// contrast against the residual noise.
     pub min_contrast: f32,
     /// Minimum worst-cell margin (distance of the least certain cell from the threshold, as a
-    /// fraction of half the contrast) for a detection to be reported. Default 0.25.
+    /// fraction of half the contrast) for a detection to be reported. Default 0.3: with the
+    /// forward-model certainty below it leaves no wrong read among 747 misreadings made by
+    /// displacing the corners of real and rendered markers (0.25 leaves 2).
     pub min_margin: f32,
     /// Require a white quiet zone just outside the black border (the marker format has ≥ 1 cell).
     /// It stops dark rectangles such as a television from being read. Default `true`.
@@ -123,6 +151,21 @@ pub struct DetectorConfig {
     /// tried undone before the cells are read; the one that makes the border and quiet-zone cells
     /// most uniform wins, `0` meaning "as sampled".
     pub deblur_sigmas: Vec<f32>,
+    /// A reading is reported only when every data cell's certainty under the forward model (the
+    /// reading blurred by a fitted 3×3 kernel, shaded and fitted to the sampled cells;
+    /// `decode.rs`, `explain`) reaches this: 1 when the cells say nothing against the reading,
+    /// 0 when the other colour of that cell would fit them as well. Default 0.3.
+    pub min_certainty: f32,
+    /// ... and this many times the spread that the fit's residual noise gives that certainty.
+    /// Default 1.
+    pub certainty_z: f32,
+    /// A reading whose cells are at least 4 px is reported only when no data cell's middle (the
+    /// patch's samples) spans more than this fraction of the marker's contrast: a marker's cell
+    /// is one grey there, while a dark square holding a small card or a light shape whose edges
+    /// do not follow the grid is not (`decode.rs`, `untextured`). The largest spread of a
+    /// correct reading on both photo sets is 0.83; a dark clutter square holding the range
+    /// sweep's marker 1.36 and 1.28. Default 1 (0 = off).
+    pub max_cell_spread: f32,
 
     /// Stage 8. Two detections are one marker when their corners are closer on average than this
     /// fraction of the smaller marker's mean side. Default 0.25.
@@ -140,6 +183,7 @@ impl Default for DetectorConfig {
             small_require_light: true,
             threshold_window_frac: 0.04,
             threshold_offset: 10.0,
+            threshold_dark_level: 48.0,
             threshold_min_std: 5.0,
             canny: false,
             polygon_epsilon_frac: 0.03,
@@ -147,20 +191,26 @@ impl Default for DetectorConfig {
             max_area_frac: 0.95,
             max_side_ratio: 4.0,
             min_children: 1,
+            quad_hull_fill: 0.9,
             children_min_cell_px: 3.0,
             refine_search_cells: 0.6,
             refine_edge: EdgeEstimator::Gradient,
             refine_passes: 2,
             refine_samples: 24,
             refine_min_inliers: 0.5,
+            reregister: true,
+            unstretch: true,
             patch_half_cells: 0.25,
             patch_samples: 3,
-            min_contrast: 20.0,
-            min_margin: 0.25,
+            min_contrast: 10.0,
+            min_margin: 0.3,
             require_quiet_zone: true,
             quiet_min_light: 0.9,
             min_minority_cells: 1,
             deblur_sigmas: vec![0.0, 0.25, 0.35, 0.45, 0.55, 0.65],
+            min_certainty: 0.3,
+            certainty_z: 1.0,
+            max_cell_spread: 1.0,
             merge_frac: 0.25,
         }
     }
@@ -251,7 +301,7 @@ impl DetectorConfig {
                 GridSize::MAX_SIDE
             ));
         }
-        let fields: [(&str, f32, f32, f32); 12] = [
+        let fields: [(&str, f32, f32, f32); 17] = [
             (
                 "threshold_window_frac",
                 self.threshold_window_frac,
@@ -259,6 +309,12 @@ impl DetectorConfig {
                 1.0,
             ),
             ("threshold_offset", self.threshold_offset, 0.0, 255.0),
+            (
+                "threshold_dark_level",
+                self.threshold_dark_level,
+                0.0,
+                255.0,
+            ),
             ("threshold_min_std", self.threshold_min_std, 0.0, 255.0),
             ("polygon_epsilon_frac", self.polygon_epsilon_frac, 0.0, 0.5),
             ("max_area_frac", self.max_area_frac, 0.0, 1.0),
@@ -269,6 +325,10 @@ impl DetectorConfig {
             ("min_margin", self.min_margin, 0.0, 1.0),
             ("quiet_min_light", self.quiet_min_light, 0.0, 1.0),
             ("merge_frac", self.merge_frac, 0.0, 10.0),
+            ("min_certainty", self.min_certainty, 0.0, 2.0),
+            ("quad_hull_fill", self.quad_hull_fill, 0.0, 1.0),
+            ("certainty_z", self.certainty_z, 0.0, 100.0),
+            ("max_cell_spread", self.max_cell_spread, 0.0, 10.0),
         ];
         for (name, v, lo, hi) in fields {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {

@@ -339,7 +339,11 @@ impl Detector {
         let mut found = Vec::new();
         for q in &quads {
             let rough = q.corners.map(|p| p * d as f32);
-            self.try_candidate(img, rough, d, &prm, dec, &mut found, &mut times, &mut trace);
+            if q.from_hull && !self.rough_rings_pass(img, &rough, &prm, dec, &mut trace) {
+                continue;
+            }
+            let c = (rough, q.from_hull);
+            self.try_candidate(img, c, d, &prm, dec, &mut found, &mut times, &mut trace);
         }
 
         // The small-marker search: markers too small to survive decimation, looked for again at
@@ -353,8 +357,14 @@ impl Detector {
                         let full_win = threshold::window_size(w, h, cfg.threshold_window_frac);
                         let qs = self.quads_in(img, 1, full_win, None, roi, &mut times);
                         for q in &qs {
+                            if q.from_hull
+                                && !self.rough_rings_pass(img, &q.corners, &prm, dec, &mut trace)
+                            {
+                                continue;
+                            }
+                            let c = (q.corners, q.from_hull);
                             self.try_candidate(
-                                img, q.corners, 1, &prm, dec, &mut found, &mut times, &mut trace,
+                                img, c, 1, &prm, dec, &mut found, &mut times, &mut trace,
                             );
                         }
                     }
@@ -405,6 +415,11 @@ impl Detector {
                             {
                                 continue;
                             }
+                            if q.from_hull && !self.rough_rings_pass(img, &c, &prm, dec, &mut trace)
+                            {
+                                continue;
+                            }
+                            let c = (c, q.from_hull);
                             self.try_candidate(
                                 img, c, 1, &prm, dec, &mut found, &mut times, &mut trace,
                             );
@@ -440,10 +455,11 @@ impl Detector {
     ) -> Vec<quad::Quad> {
         let cfg = &self.cfg;
         let t = Instant::now();
-        threshold::adaptive_threshold_into(
+        threshold::adaptive_threshold_dark_into(
             search,
             win,
             cfg.threshold_offset,
+            cfg.threshold_dark_level,
             cfg.threshold_min_std,
             &mut b.threshold,
             &mut b.binary,
@@ -475,6 +491,7 @@ impl Detector {
             cells: (grid.rows.max(grid.cols) + 2) as f32,
             epsilon_frac: cfg.polygon_epsilon_frac,
             child_depth: if cfg.canny { 2 } else { 1 },
+            hull_min_fill: cfg.quad_hull_fill,
         };
         let mut quads = quad::quad_candidates(&b.contours, &lim);
         if trace_rect.is_some() {
@@ -489,13 +506,44 @@ impl Detector {
         quads
     }
 
-    /// Refines one rough quad (full-resolution coordinates, from a search at decimation `d`),
-    /// decodes it, and keeps what it gives.
+    /// Whether a rough quad's quiet-zone ring is clearly lighter than its border ring, the first
+    /// test of decoding, made before the quad is refined: a hull quad ([`quad::hull_quad`]) of
+    /// clutter usually fails it, and refining costs several times as much. A quad that fails is
+    /// traced with its rough corners.
+    fn rough_rings_pass(
+        &self,
+        img: &GrayView<'_>,
+        rough: &[Vec2; 4],
+        prm: &decode::DecodeParams,
+        dec: &mut decode::DecodeScratch,
+        trace: &mut Option<&mut Trace>,
+    ) -> bool {
+        let grid = self.cfg.grid;
+        let pass = rough.iter().all(|p| p.is_finite())
+            && quad::is_convex(rough)
+            && [grid, grid.transposed()].iter().any(|g| {
+                Homography::from_rect_to_quad((g.cols + 2) as f64, (g.rows + 2) as f64, rough)
+                    .is_some_and(|h| decode::rings_pass(img, &h, *g, prm, dec))
+            });
+        if !pass {
+            if let Some(tr) = trace.as_deref_mut() {
+                tr.candidates.push(Candidate {
+                    rough: *rough,
+                    refined: *rough,
+                    outcome: Err(Reject::LowContrast),
+                });
+            }
+        }
+        pass
+    }
+
+    /// Refines one rough quad (full-resolution coordinates, from a search at decimation `d`;
+    /// whether it is a hull quad), decodes it, and keeps what it gives.
     #[allow(clippy::too_many_arguments)]
     fn try_candidate(
         &self,
         img: &GrayView<'_>,
-        rough: [Vec2; 4],
+        (rough, from_hull): ([Vec2; 4], bool),
         d: u32,
         prm: &decode::DecodeParams,
         dec: &mut decode::DecodeScratch,
@@ -538,7 +586,33 @@ impl Detector {
         times.refine += t.elapsed();
 
         let t = Instant::now();
-        let outcome = read_quad(img, &refined, grid, prm, dec);
+        let mut outcome = read_quad(img, &refined, grid, prm, dec);
+        let blur = dec.last_reached_blur();
+        // A marker whose cells are all but readable (the rings right, some cell unsure) with
+        // corners a fraction of a cell off, which motion blur does to the edges: the sides are
+        // moved to where the rings are clearest and the cells read again.
+        // Not for hull quads: a dark clutter rectangle with a light bar across it is one, and
+        // moved until the bar's cells are clear it reads (tests/detect_negatives.rs, seed 1002).
+        if cfg.reregister
+            && !from_hull
+            && matches!(outcome, Err(Reject::LowMargin | Reject::Uncertain))
+        {
+            let moved = reregister(img, &refined, grid, prm);
+            if moved != refined {
+                if let Ok(d) = read_quad(img, &moved, grid, prm, dec) {
+                    refined = moved;
+                    outcome = Ok(d);
+                }
+            }
+            // Only where the cells look blurred: a sharp door with two papers on it is a 4×4
+            // "marker" once shrunk onto them (realphotos2, cam_2_frame_1000).
+            if cfg.unstretch && outcome.is_err() && blur >= UNSTRETCH_MIN_BLUR {
+                if let Some((q, d)) = unstretch(img, &refined, grid, prm, dec) {
+                    refined = q;
+                    outcome = Ok(d);
+                }
+            }
+        }
         times.decode += t.elapsed();
         if let Ok(det) = &outcome {
             found.push(det.clone());
@@ -551,6 +625,120 @@ impl Detector {
             });
         }
     }
+}
+
+/// The quad with each side moved along its normal to where [`decode::ring_score`] is highest:
+/// coordinate ascent over the four sides' offsets, in steps of a quarter, an eighth and a
+/// sixteenth of a cell, each side at most half a cell from where it was.
+fn reregister(
+    img: &GrayView<'_>,
+    q: &[Vec2; 4],
+    grid: GridSize,
+    prm: &decode::DecodeParams,
+) -> [Vec2; 4] {
+    let cell = cell_px(q, grid);
+    let corners = |off: &[f32; 4]| moved_sides(q, off);
+    let score = |c: &[Vec2; 4]| {
+        let Some(h) =
+            Homography::from_rect_to_quad((grid.cols + 2) as f64, (grid.rows + 2) as f64, c)
+        else {
+            return f32::NEG_INFINITY;
+        };
+        decode::ring_score(img, &h, grid, prm)
+    };
+    let mut off = [0f32; 4];
+    let mut best = score(q);
+    for step in [0.25, 0.125, 0.0625] {
+        let step = step * cell;
+        loop {
+            let mut moved = false;
+            for i in 0..4 {
+                for dir in [-1.0, 1.0] {
+                    let mut o = off;
+                    o[i] += dir * step;
+                    if o[i].abs() > 0.5 * cell {
+                        continue;
+                    }
+                    if let Some(c) = corners(&o) {
+                        let s = score(&c);
+                        if s > best {
+                            (best, off, moved) = (s, o, true);
+                            break;
+                        }
+                    }
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+    }
+    corners(&off).unwrap_or(*q)
+}
+
+/// The mean side of quad `q` over the cells across a `grid` marker (its border included): the
+/// size of a cell in pixels.
+fn cell_px(q: &[Vec2; 4], grid: GridSize) -> f32 {
+    let cells = (grid.rows.max(grid.cols) + 2) as f32;
+    (0..4).map(|i| q[i].distance(q[(i + 1) % 4])).sum::<f32>() / 4.0 / cells
+}
+
+/// Quad `q` with side i (corner i to corner i+1) moved by `off[i]` pixels along its outward
+/// normal (clockwise quad, y down), its corners where neighbouring sides meet; `None` when two
+/// sides are parallel or the result is not convex.
+fn moved_sides(q: &[Vec2; 4], off: &[f32; 4]) -> Option<[Vec2; 4]> {
+    let line = |i: usize| {
+        let dir = (q[(i + 1) % 4] - q[i]).normalize_or_zero();
+        refine::Line {
+            point: q[i] + Vec2::new(dir.y, -dir.x) * off[i],
+            dir,
+        }
+    };
+    let mut out = [Vec2::ZERO; 4];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = line((i + 3) % 4).intersect(&line(i))?;
+    }
+    quad::is_convex(&out).then_some(out)
+}
+
+/// The least blur (Gaussian σ in cells, as [`decode::DecodeScratch::last_reached_blur`] reports
+/// it) at which a rejected candidate is [`unstretch`]ed. At 0.35 the envelope's motion sweep
+/// gains 7 (10×10) and 4 (6×6) of 220 frames; at 0.55, 1 and 1.
+const UNSTRETCH_MIN_BLUR: f32 = 0.35;
+
+/// Under a long motion streak the refined quad comes out stretched along the streak (each side
+/// across it pushed out by the blurred edge), which the ring score does not see. The quad shrunk
+/// by 0 to 3/8 of a cell across each pair of opposite sides (16 pairs) is read at each, and the
+/// reading whose least certain cell is most certain is kept when it is accepted.
+fn unstretch(
+    img: &GrayView<'_>,
+    q: &[Vec2; 4],
+    grid: GridSize,
+    prm: &decode::DecodeParams,
+    dec: &mut decode::DecodeScratch,
+) -> Option<([Vec2; 4], Detection)> {
+    let cell = cell_px(q, grid);
+    let shrunk = |a: f32, b: f32| moved_sides(q, &[-a * cell, -b * cell, -a * cell, -b * cell]);
+    let steps = [0.0f32, 0.125, 0.25, 0.375];
+    let mut best: Option<(f32, [Vec2; 4], Result<Detection, Reject>)> = None;
+    for &a in &steps {
+        for &b in &steps {
+            if a == 0.0 && b == 0.0 {
+                continue;
+            }
+            let Some(c) = shrunk(a, b) else { continue };
+            let r = read_quad(img, &c, grid, prm, dec);
+            let m = match &r {
+                Ok(d) => d.margin,
+                Err(_) => dec.last_reached_margin(),
+            };
+            if best.as_ref().is_none_or(|b| m > b.0) {
+                best = Some((m, c, r));
+            }
+        }
+    }
+    let (_, c, r) = best?;
+    r.ok().map(|d| (c, d))
 }
 
 /// How far beyond a small-marker blob's box (which already reaches a search pixel past the
