@@ -311,11 +311,64 @@ fn every_experiment_refuses_bad_output_paths_before_the_work() {
 fn the_scene_experiments_name_a_marker_size_or_frame_count_out_of_range() {
     let mut checked = 0;
     for exp in ["range", "pose"] {
-        let e = fails(&["experiment", exp, "--marker-size", "9"], 1);
-        has(&e, &["--marker-size", "between 0 and 5 metres", "9"]);
+        let e = fails(&["experiment", exp, "--marker-size", "9"], 2);
+        has(&e, &["--marker-size", "metres", "did you mean 0.09?"]);
         let e = fails(&["experiment", exp, "--frames", "0"], 1);
         has(&e, &["--frames", "1 to 10000", "0"]);
         checked += 2;
     }
     assert_eq!(checked, 4);
+}
+
+#[test]
+fn a_marker_size_in_centimetres_is_refused_everywhere_saying_metres() {
+    let d = temp_dir("marker-size");
+    let mut checked = 0;
+    // Every command that takes a marker size in metres, before doing any work.
+    for args in [
+        &["detect", "x.png", "--marker-size", "20"][..],
+        &["render", "scene", "-o", "x.png", "--marker-size", "20"],
+        &[
+            "calibrate",
+            "x.png",
+            "--sheet",
+            "s.svg",
+            "-o",
+            "c.toml",
+            "--marker-size",
+            "20",
+        ],
+        &["experiment", "pose", "--marker-size", "20"],
+    ] {
+        let e = fails(args, 2);
+        has(&e, &["--marker-size", "metres", "did you mean 0.20?"]);
+        checked += 1;
+    }
+    // The mission file's key, for the whole mission and for one pattern.
+    let bits = "01".repeat(50);
+    for (key, what) in [
+        ("", "mission marker_size"),
+        ("p", "pattern 'x': marker_size"),
+    ] {
+        let text = if key.is_empty() {
+            format!("marker_size = 20\n[[pattern]]\nname = \"x\"\nbits = \"{bits}\"\n")
+        } else {
+            format!("[[pattern]]\nname = \"x\"\nbits = \"{bits}\"\nmarker_size = 20\n")
+        };
+        let f = write(&d, &format!("size{key}.toml"), &text);
+        let e = fails(&["mission", "show", &f], 1);
+        has(&e, &[what, "metres", "did you mean 0.20?"]);
+        checked += 1;
+    }
+    // Metres pass.
+    let f = write(
+        &d,
+        "ok.toml",
+        &format!("marker_size = 0.2\n[[pattern]]\nname = \"x\"\nbits = \"{bits}\"\n"),
+    );
+    let out = hopdrone().args(["mission", "show", &f]).output().unwrap();
+    assert!(succeeded(&out).contains("name = \"x\""));
+    checked += 1;
+    assert_eq!(checked, 7);
+    std::fs::remove_dir_all(&d).unwrap();
 }

@@ -23,7 +23,7 @@ pub struct Args {
     pub sheet: PathBuf,
     /// The outer edge of the printed markers as measured on paper, metres (when the printer
     /// scaled the page; default: the size in the layout).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", value_parser = super::marker_size_arg)]
     pub marker_size: Option<f64>,
     /// Which page of the sheet the photos show.
     #[arg(long, default_value_t = 1)]
@@ -62,10 +62,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     }
     let scale = match a.marker_size {
         None => 1e-3,
-        Some(m) if m.is_finite() && m > 0.0 && m < 10.0 => {
-            m / (on_page[0].width_mm / 1000.0) * 1e-3
-        }
-        Some(m) => bail!("--marker-size must be a positive number of metres (got {m})"),
+        Some(m) => m / (on_page[0].width_mm / 1000.0) * 1e-3,
     };
     let grid = GridSize::new(on_page[0].rows, on_page[0].cols)?;
     let target = Target {

@@ -79,6 +79,17 @@ pub fn init_logging(verbose: u8, quiet: bool) {
         .try_init();
 }
 
+/// Parses a marker size in metres for clap (`--marker-size`): a plausible size, or an error that
+/// says which unit was likely meant (`--marker-size 20` → "did you mean 0.20?"), so that a size
+/// in centimetres is never flown as metres.
+pub fn marker_size_arg(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number of metres (0.20 for 20 cm)"))?;
+    hopdrone::detect::marker_size::check(v).map_err(|e| e.to_string())
+}
+
 /// The error and its causes on one line, skipping a cause whose text the message already
 /// carries (library errors often quote their source).
 pub fn error_chain(e: &anyhow::Error) -> String {

@@ -99,7 +99,7 @@ pub struct SceneArgs {
     #[arg(long, default_value = "10x10")]
     grid: GridSize,
     /// Outer edge of the black border, metres.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = super::marker_size_arg)]
     marker_size: f64,
     /// Distance from the camera to the marker's centre along the optical axis, metres.
     #[arg(
@@ -354,12 +354,6 @@ fn run_scene(a: SceneArgs) -> anyhow::Result<ExitCode> {
             BitGrid::new(a.grid, bits)?
         }
     };
-    if !(a.marker_size.is_finite() && a.marker_size > 0.0) {
-        bail!(
-            "--marker-size must be a positive number of metres (got {})",
-            a.marker_size
-        );
-    }
     if !a.distance.is_finite() || a.distance <= 0.0 {
         bail!(
             "--distance must be a positive number of metres (got {})",

@@ -67,8 +67,9 @@ pub struct Binding {
     pub marker_size: Option<f64>,
 }
 
-/// Marker sizes a mission may give (m): a stamp to a wall poster.
-pub const MARKER_SIZE_M: (f64, f64) = (0.01, 10.0);
+/// Marker sizes a mission may give (m): a stamp to a wall poster (the sizes every command takes,
+/// `detect::marker_size`).
+pub const MARKER_SIZE_M: (f64, f64) = crate::detect::marker_size::PLAUSIBLE_M;
 
 /// A loaded, checked mission.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,7 +110,7 @@ pub enum MissionError {
     BadSequence { name: String, message: String },
     #[error("mission vote: {0}")]
     BadVote(String),
-    #[error("mission {what}: marker_size must be a number of metres between {} and {} (the outer edge of the black border), got {value}", MARKER_SIZE_M.0, MARKER_SIZE_M.1)]
+    #[error("mission {what}{}marker_size: {}", if what.is_empty() { "" } else { ": " }, crate::detect::marker_size::explain(*value))]
     BadMarkerSize { what: String, value: f64 },
     #[error("mission has no patterns: add at least one [[pattern]]")]
     Empty,

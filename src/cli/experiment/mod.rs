@@ -109,9 +109,8 @@ impl Output {
 /// The checks the rendered-scene experiments (range, pose) share: a printable marker size and
 /// a number of frames per point that finishes.
 fn check_scene(marker_size: f64, frames: usize) -> anyhow::Result<()> {
-    if !(marker_size.is_finite() && marker_size > 0.0 && marker_size <= 5.0) {
-        anyhow::bail!("--marker-size must be between 0 and 5 metres (got {marker_size})");
-    }
+    hopdrone::detect::marker_size::check(marker_size)
+        .map_err(|e| anyhow::anyhow!("--marker-size: {e}"))?;
     if frames == 0 || frames > 10_000 {
         anyhow::bail!("--frames must be 1 to 10000 (got {frames})");
     }

@@ -15,7 +15,7 @@ use super::{bar, Output};
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Printed marker size (outer edge of the black border), metres.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = crate::cli::marker_size_arg)]
     marker_size: f64,
     /// Frames per (distance, angle) point.
     #[arg(long, default_value_t = 12)]

@@ -38,7 +38,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = SweepArg::Distance)]
     sweep: SweepArg,
     /// Printed marker size (outer edge of the black border), metres.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = crate::cli::marker_size_arg)]
     marker_size: f64,
     /// Data cells as ROWSxCOLS.
     #[arg(long, default_value = "10x10")]
