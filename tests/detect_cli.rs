@@ -170,3 +170,141 @@ fn h264_files_are_read_frame_by_frame() {
         "{err}"
     );
 }
+
+/// The `error:` lines of a run's stderr.
+fn error_lines(stderr: &str) -> Vec<&str> {
+    stderr.lines().filter(|l| l.starts_with("error:")).collect()
+}
+
+#[test]
+fn each_bad_input_is_one_error_and_counted_once() {
+    let dir = temp_dir("count");
+    let g = random_grid(GridSize::DEFAULT, 11);
+    let good = dir.join("m.png");
+    facing(g, 180.0, Vec2::new(480.0, 360.0), 0.0)
+        .render()
+        .image
+        .save(&good)
+        .unwrap();
+    let high = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("testdata/markers-high.h264");
+    // An unsupported stream (every picture fails) and a good image: one error, one failure.
+    let out = hopdrone()
+        .arg("detect")
+        .arg(&high)
+        .arg(&good)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stdout.contains("m.png [frame 0] 960x720: 1 marker in"),
+        "{stdout}"
+    );
+    let errors = error_lines(&stderr);
+    assert_eq!(errors.len(), 1, "{stderr}");
+    assert!(errors[0].contains("markers-high.h264") && errors[0].contains("High"));
+    assert!(stderr.contains("\n1 input failed"), "{stderr}");
+    // Three bad inputs of three kinds among good ones: three errors, "3 inputs failed".
+    let broken = dir.join("broken.png");
+    std::fs::write(&broken, b"\x89PNG garbage").unwrap();
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = hopdrone()
+        .arg("detect")
+        .arg(&good)
+        .arg(&high)
+        .arg(&broken)
+        .arg(&good)
+        .arg(&empty)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stdout.matches(": 1 marker in").count(), 2, "{stdout}");
+    let errors = error_lines(&stderr);
+    assert_eq!(errors.len(), 3, "{stderr}");
+    for (e, name) in errors
+        .iter()
+        .zip(["markers-high.h264", "broken.png", "empty"])
+    {
+        assert!(e.contains(name), "{e}");
+    }
+    assert!(stderr.contains("\n3 inputs failed"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn markers_of_another_grid_bring_a_hint_and_nothing_else() {
+    let dir = temp_dir("hint");
+    let six = random_grid(GridSize::new(6, 6).unwrap(), 5);
+    let img = dir.join("six.png");
+    facing(six, 150.0, Vec2::new(400.0, 300.0), 20.0)
+        .render()
+        .image
+        .save(&img)
+        .unwrap();
+    let blank = dir.join("blank.png");
+    hopdrone::render::scene::Scene::new()
+        .render()
+        .image
+        .save(&blank)
+        .unwrap();
+    let photos = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("testdata/realphotos");
+    let mut checked = 0;
+    // A render and two real photos (AprilTag 36h11: 6×6 cells; ArUco 5×5), read as 10×10.
+    for (path, grid) in [
+        (img.clone(), "6x6"),
+        (photos.join("duckietown/test_image.png"), "6x6"),
+        (photos.join("ubiquity/403.jpg"), "5x5"),
+    ] {
+        let out = hopdrone().arg("detect").arg(&path).output().unwrap();
+        let stdout = succeeded(&out);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stdout.contains(": 0 markers in"), "{stdout}");
+        assert!(
+            stderr.contains("no 10x10 marker")
+                && stderr.contains(&format!("as a {grid} marker: try --grid {grid}")),
+            "{}: {stderr}",
+            path.display()
+        );
+        // The hint is right: with it, the markers read.
+        let out = hopdrone()
+            .args(["detect", "--grid", grid])
+            .arg(&path)
+            .output()
+            .unwrap();
+        let stdout = succeeded(&out);
+        assert!(!stdout.contains(": 0 markers in"), "{stdout}");
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("hint"));
+        checked += 1;
+    }
+    // With patterns of the other size, the hint says to match the patterns instead.
+    let out = hopdrone()
+        .args(["detect", "--patterns", "builtin"])
+        .arg(&img)
+        .output()
+        .unwrap();
+    succeeded(&out);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("the patterns are 10x10") && stderr.contains("--grid 6x6"),
+        "{stderr}"
+    );
+    // Nothing square in the frame: no hint. JSON stays on stdout, the hint on stderr.
+    let out = hopdrone().arg("detect").arg(&blank).output().unwrap();
+    succeeded(&out);
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+    let out = hopdrone()
+        .args(["detect", "--json"])
+        .arg(&img)
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["detections"].as_array().unwrap().len(), 0);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("try --grid 6x6"));
+    checked += 3;
+    assert_eq!(checked, 6);
+    let _ = std::fs::remove_dir_all(&dir);
+}

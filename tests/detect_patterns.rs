@@ -4,7 +4,7 @@
 mod common_cli;
 use common_cli::*;
 
-use hopdrone::hopfield::PatternSet;
+use hopdrone::pilot::Mission;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("hopdrone-detect-patterns-{}", std::process::id()));
@@ -19,7 +19,9 @@ fn json(out: &std::process::Output) -> serde_json::Value {
 
 #[test]
 fn recognised_markers_carry_pattern_rotation_and_printed_corners() {
-    let set = PatternSet::builtin();
+    // `builtin` names the patterns as the default mission does.
+    let set = Mission::builtin().patterns;
+    assert_eq!(set.patterns[0].name, "takeoff");
     for (index, roll, rotation) in [
         (3usize, 90.0, 90),
         (7, 180.0, 180),
@@ -51,7 +53,7 @@ fn recognised_markers_carry_pattern_rotation_and_printed_corners() {
         let frame = json(&out);
         let d = &frame["detections"][0];
         assert_eq!(frame["detections"].as_array().unwrap().len(), 1);
-        assert_eq!(d["pattern"], format!("p{index}"), "roll {roll}");
+        assert_eq!(d["pattern"], set.patterns[index].name, "roll {roll}");
         assert_eq!(d["rotation"], rotation, "roll {roll}");
         assert_eq!(d["distance"], 0);
         assert_eq!(d["bits"], bits, "bits in the printed orientation");
@@ -118,4 +120,94 @@ fn a_missing_pattern_file_is_a_clear_error() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/nonexistent/p.toml"), "{err}");
+}
+
+/// The pattern each detection is named by, with `args` added to `detect --json`.
+fn names(png: &std::path::Path, args: &[&str]) -> Vec<serde_json::Value> {
+    let out = hopdrone()
+        .arg("detect")
+        .arg(png)
+        .arg("--json")
+        .args(args)
+        .output()
+        .unwrap();
+    json(&out)["detections"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["pattern"].clone())
+        .collect()
+}
+
+#[test]
+fn mission_names_patterns_as_the_mission_does() {
+    let mut checked = 0;
+    // The built-in missions by name: a marker of each of a few patterns is named as the
+    // mission names it, and as `--patterns builtin` does for the default mission.
+    for mission in Mission::BUILTIN_NAMES {
+        let m = Mission::builtin_named(mission).unwrap();
+        for index in [0usize, 1, 4] {
+            let p = &m.patterns.patterns[index];
+            let png = tmp(&format!("{mission}-{index}.png"));
+            let scene = hopdrone()
+                .args(["render", "scene", "--bits", &p.grid.to_bit_string(), "-o"])
+                .arg(&png)
+                .output()
+                .unwrap();
+            succeeded(&scene);
+            assert_eq!(names(&png, &["--mission", mission]), [p.name.as_str()]);
+            if mission == "default" {
+                assert_eq!(names(&png, &["--patterns", "builtin"]), [p.name.as_str()]);
+            }
+            checked += 1;
+        }
+    }
+    // A mission file: its own names, its inline bits.
+    let set = Mission::builtin().patterns;
+    let bits = set.patterns[2].grid.to_bit_string();
+    let file = tmp("mine.toml");
+    std::fs::write(
+        &file,
+        format!("[[pattern]]\nname = \"hello\"\nbits = \"{bits}\"\ncommands = []\n"),
+    )
+    .unwrap();
+    let png = tmp("default-1.png");
+    assert_eq!(
+        names(&png, &["--mission", file.to_str().unwrap()]),
+        [serde_json::Value::Null]
+    );
+    let png = tmp("hello.png");
+    let scene = hopdrone()
+        .args(["render", "scene", "--bits", &bits, "-o"])
+        .arg(&png)
+        .output()
+        .unwrap();
+    succeeded(&scene);
+    assert_eq!(
+        names(&png, &["--mission", file.to_str().unwrap()]),
+        ["hello"]
+    );
+    checked += 2;
+    // One source of names at a time; an unknown mission is named with the built-in ones.
+    let out = hopdrone()
+        .arg("detect")
+        .arg(&png)
+        .args(["--mission", "default", "--patterns", "builtin"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = hopdrone()
+        .arg("detect")
+        .arg(&png)
+        .args(["--mission", "nope"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("nope") && err.contains("course-blind"),
+        "{err}"
+    );
+    checked += 2;
+    assert_eq!(checked, 13);
 }

@@ -6,7 +6,7 @@ use common_cli::*;
 use glam::{DMat3, DVec3};
 use hopdrone::camera::Camera;
 use hopdrone::detect::lsq::rotation_angle_deg;
-use hopdrone::hopfield::PatternSet;
+use hopdrone::pilot::Mission;
 use hopdrone::render::{MarkerPlacement, Scene};
 
 fn json_pose(line: &str) -> (DMat3, DVec3, serde_json::Value) {
@@ -41,7 +41,8 @@ fn detect_adds_the_pose_in_the_printed_orientation_with_patterns() {
     };
     let cam_file = dir.join("cam.toml");
     cam.save(&cam_file, "test camera").unwrap();
-    let set = PatternSet::builtin();
+    // `--patterns builtin` names the patterns as the default mission does.
+    let set = Mission::builtin().patterns;
     let grid = set.patterns[1].grid.clone();
     let m = MarkerPlacement::at_distance(grid, 0.2, 1.4)
         .angles(25.0, -10.0, 90.0)

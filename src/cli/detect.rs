@@ -8,10 +8,11 @@ use std::time::Instant;
 
 use anyhow::Context;
 use hopdrone::camera::Camera;
+use hopdrone::detect::hint::{self, GridHint};
 use hopdrone::detect::pose::{self, MarkerPose};
 use hopdrone::detect::{debug, Detection, Detector, DetectorConfig};
 use hopdrone::hopfield::{PatternSet, Recognition, Recognizer, RecognizerConfig, Scratch};
-use hopdrone::pilot::perceive;
+use hopdrone::pilot::{perceive, Mission};
 use hopdrone::GridSize;
 use image::GrayImage;
 
@@ -39,14 +40,19 @@ pub struct Args {
     /// Write the stage images of every frame (PNG) into this folder.
     #[arg(long, value_name = "DIR")]
     pub debug_dir: Option<PathBuf>,
-    /// Recognise each marker against this pattern file (`builtin` for the built-in set): adds
-    /// "pattern", "rotation" and "distance", and corners start from the printed top-left.
-    /// The grid size comes from the file.
-    #[arg(long, value_name = "FILE")]
+    /// Recognise each marker against this pattern file (`builtin` for the built-in set, named
+    /// as the default mission names it: takeoff, forward, …): adds "pattern", "rotation" and
+    /// "distance", and corners start from the printed top-left. The grid size comes from the
+    /// file.
+    #[arg(long, value_name = "FILE", conflicts_with = "mission")]
     pub patterns: Option<PathBuf>,
-    /// Printed size of the markers (outer edge of the black border, across the columns), metres:
-    /// adds "pose" to each detection and distance and bearing to the summary.
-    #[arg(long, value_name = "METRES")]
+    /// Recognise each marker as this mission does, by its names: a mission file or a built-in
+    /// mission (default, course, course-blind). Like --patterns otherwise.
+    #[arg(long, value_name = "FILE|NAME")]
+    pub mission: Option<PathBuf>,
+    /// Printed size of the markers (outer edge of the black border, across the columns), metres
+    /// (0.20 for 20 cm): adds "pose" to each detection and distance and bearing to the summary.
+    #[arg(long, value_name = "METRES", value_parser = super::marker_size_arg)]
     pub marker_size: Option<f64>,
     /// The camera for --marker-size: 'tello' (a published Tello calibration, the default),
     /// 'tello-ideal' (the renders' and simulator's camera) or a TOML file ('hopdrone calibrate'
@@ -334,6 +340,27 @@ fn write_debug(
     Ok(())
 }
 
+/// The hint for a frame that gave no marker of `grid` while squares in it read under `h.grid`.
+fn grid_hint_text(source: &str, frame: u64, grid: GridSize, h: GridHint, patterns: bool) -> String {
+    let squares = if h.squares == 1 {
+        "1 marker-shaped square reads".to_string()
+    } else {
+        format!("{} marker-shaped squares read", h.squares)
+    };
+    let what = if patterns {
+        format!(
+            "the patterns are {grid}: recognise them against patterns of {g} (hopdrone patterns generate --grid {g})",
+            g = h.grid
+        )
+    } else {
+        format!("try --grid {}", h.grid)
+    };
+    format!(
+        "hint: {source} [frame {frame}]: no {grid} marker, but {squares} as a {} marker: {what}",
+        h.grid
+    )
+}
+
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     match run_inner(args) {
         // The reader went away (`hopdrone detect … | head`): stop quietly, like other filters.
@@ -347,19 +374,66 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// The patterns to recognise: a file, or `builtin`, the built-in set under the default
+/// mission's names, so that `detect` says `takeoff` where `fly` and `demo` do.
 fn load_patterns(path: &Path) -> anyhow::Result<PatternSet> {
-    if path == Path::new("builtin") {
-        return Ok(PatternSet::builtin());
+    if path == Path::new("builtin") && !path.exists() {
+        return Ok(Mission::builtin().patterns);
     }
     Ok(PatternSet::load(path)?)
 }
 
+/// The first error of each input, and how many more it had: one line per bad input, and the
+/// count of inputs (not errors) that failed.
+#[derive(Default)]
+struct Failures {
+    inputs: usize,
+    /// Errors of the current input after its first (undecodable pictures of a stream).
+    more: usize,
+    current_failed: bool,
+}
+
+impl Failures {
+    fn start_input(&mut self) {
+        self.current_failed = false;
+        self.more = 0;
+    }
+
+    fn report(&mut self, path: &Path, e: anyhow::Error) {
+        if self.current_failed {
+            self.more += 1;
+            return;
+        }
+        eprintln!("error: {}: {e:#}", path.display());
+        self.current_failed = true;
+        self.inputs += 1;
+    }
+
+    fn end_input(&mut self, path: &Path) {
+        if self.more > 0 {
+            eprintln!(
+                "note: {}: {} more error{} after the first (pictures skipped)",
+                path.display(),
+                self.more,
+                if self.more == 1 { "" } else { "s" }
+            );
+        }
+    }
+}
+
+/// Frames of one input with no marker that are searched for markers of another grid before
+/// giving up on a hint (each search costs a traced detection and reads every rejected square
+/// under every grid).
+const HINT_TRIES_PER_INPUT: usize = 3;
+
 fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
-    let recognizer = match &args.patterns {
-        Some(p) => Some(Recognizer::new(
-            load_patterns(p)?,
-            RecognizerConfig::default(),
-        )?),
+    let set = match (&args.patterns, &args.mission) {
+        (Some(p), _) => Some(load_patterns(p)?),
+        (None, Some(m)) => Some(super::mission::load(Some(m))?.patterns),
+        (None, None) => None,
+    };
+    let recognizer = match set {
+        Some(s) => Some(Recognizer::new(s, RecognizerConfig::default())?),
         None => None,
     };
     let mut cfg = match &args.config {
@@ -380,9 +454,6 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
     let grid = cfg.grid;
     let camera = match (&args.marker_size, &args.camera) {
         (None, _) => None,
-        (Some(m), _) if !(m.is_finite() && *m > 0.0 && *m <= 100.0) => {
-            anyhow::bail!("--marker-size must be a positive number of metres (got {m})")
-        }
         (Some(_), Some(c)) => Some(Camera::from_arg(c)?),
         (Some(_), None) => Some(Camera::tello_calibrated()),
     };
@@ -390,28 +461,26 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
     let mut scratch = Scratch::default();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    let mut failed = 0usize;
-    let mut report = |path: &Path, e: anyhow::Error| {
-        eprintln!("error: {}: {e:#}", path.display());
-        failed += 1;
-    };
+    let mut failures = Failures::default();
     for item in expand_paths(&args.paths) {
+        failures.start_input();
         let path = match item {
             Ok(p) => p,
             Err((p, e)) => {
-                report(&p, e);
+                failures.report(&p, e);
                 continue;
             }
         };
         let frames = match open_frames(&path) {
             Ok(f) => f,
             Err(e) => {
-                report(&path, e);
+                failures.report(&path, e);
                 continue;
             }
         };
         let source = path.display().to_string();
         let mut pictures = 0usize;
+        let mut hint_tries = 0usize;
         for frame in frames {
             let InputFrame {
                 index,
@@ -420,7 +489,7 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
             } = match frame {
                 Ok(f) => f,
                 Err(e) => {
-                    report(&path, e);
+                    failures.report(&path, e);
                     continue;
                 }
             };
@@ -436,7 +505,7 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
                 let cam = match cam.for_image(img.width(), img.height()) {
                     Ok(c) => c,
                     Err(e) => {
-                        report(&path, e.into());
+                        failures.report(&path, e.into());
                         continue;
                     }
                 };
@@ -508,22 +577,35 @@ fn run_inner(args: Args) -> anyhow::Result<ExitCode> {
                     }
                 }
             }
+            if dets.is_empty() && hint_tries < HINT_TRIES_PER_INPUT {
+                hint_tries += 1;
+                if let Some(h) = hint::suggest_grid(&det, &img) {
+                    hint_tries = HINT_TRIES_PER_INPUT;
+                    eprintln!(
+                        "{}",
+                        grid_hint_text(&source, index, grid, h, recognizer.is_some())
+                    );
+                }
+            }
             if let Some(dir) = &args.debug_dir {
                 if let Err(e) = write_debug(dir, &path, index, &det, &img) {
-                    report(&path, e);
+                    failures.report(&path, e);
                 }
             }
         }
-        if pictures == 0 && ext_in(&path, &VIDEO_EXTS) {
-            report(
+        // A stream whose pictures all failed has said why already.
+        if pictures == 0 && ext_in(&path, &VIDEO_EXTS) && !failures.current_failed {
+            failures.report(
                 &path,
                 anyhow::anyhow!(
                     "no picture in it could be decoded: is it a Baseline or Main profile H.264 Annex-B stream (not MP4, not cut before its first SPS/PPS and key frame)?"
                 ),
             );
         }
+        failures.end_input(&path);
     }
     out.flush()?;
+    let failed = failures.inputs;
     if failed > 0 {
         eprintln!(
             "{failed} input{} failed",
