@@ -31,7 +31,12 @@ fn the_readme_mission_loads_and_its_keys_are_all_listed() {
     // What the example says it does.
     assert_eq!(m.name, "my course");
     assert_eq!((m.vote.need, m.vote.window), (3, 5));
-    let names: Vec<&str> = m.patterns.patterns.iter().map(|p| p.name.as_str()).collect();
+    let names: Vec<&str> = m
+        .patterns
+        .patterns
+        .iter()
+        .map(|p| p.name.as_str())
+        .collect();
     assert_eq!(names, ["takeoff", "go-over", "land", "spare"]);
     assert_eq!(m.commands(0).len(), 1);
     assert_eq!(m.commands(1).len(), 3);
