@@ -179,3 +179,50 @@ fn scene_refuses_bad_numbers_with_a_clear_error() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn a_sheet_goes_where_o_says_and_several_pages_are_named() {
+    let dir = temp_dir("sheet-files");
+    let mut checked = 0;
+    // The default mission at 150 mm takes ten pages: each is a file, and the message says so
+    // and how to get one file.
+    let out = run_ok(
+        hopdrone()
+            .args(["render", "sheet", "-o"])
+            .arg(dir.join("sheet.svg")),
+    );
+    for i in 1..=10 {
+        assert!(dir.join(format!("sheet-{i}.svg")).is_file(), "page {i}");
+        checked += 1;
+    }
+    assert!(!dir.join("sheet.svg").exists());
+    assert!(
+        out.contains("on 10 pages")
+            && out.contains("sheet-1.svg … ")
+            && out.contains("sheet-10.svg, not ")
+            && out.contains("--one-page puts them all in"),
+        "{out}"
+    );
+    // --one-page: exactly the file -o names, every marker on it, at the size the message says.
+    for ext in ["svg", "png"] {
+        let file = dir.join(format!("one.{ext}"));
+        let out = run_ok(
+            hopdrone()
+                .args(["render", "sheet", "--one-page", "-o"])
+                .arg(&file),
+        );
+        assert!(file.is_file() && out.contains("on 1 page,"), "{out}");
+        assert!(!out.contains("a file of its own"), "{out}");
+        let desc = hopdrone::render::sheet::SheetDescription::from_toml(
+            &std::fs::read_to_string(dir.join("one.layout.toml")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(desc.markers.len(), 10);
+        assert!(desc.markers.iter().all(|m| m.page == 1));
+        let mm = desc.markers[0].width_mm;
+        assert!(out.contains(&format!("border {mm} mm")) && (30.0..=60.0).contains(&mm));
+        checked += 1;
+    }
+    assert_eq!(checked, 12);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,7 +5,9 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context};
 use glam::Vec2;
-use hopdrone::render::sheet::{sheet_png, sheet_svg, SheetDescription, SheetItem, SheetLayout};
+use hopdrone::render::sheet::{
+    layout, sheet_png, sheet_svg, SheetDescription, SheetItem, SheetLayout,
+};
 use hopdrone::render::{
     marker::{marker_svg, png_with_resolution, printable_marker},
     Background, Camera, Lighting, MarkerPlacement, Scene,
@@ -37,15 +39,42 @@ pub struct SheetArgs {
     /// Outer edge of each marker's black border on paper, millimetres.
     #[arg(long, default_value_t = 150.0)]
     size_mm: f64,
+    /// Put every marker on one page, as large as fits (the one file -o names).
+    #[arg(long, conflicts_with = "size_mm")]
+    one_page: bool,
     /// Paper size.
     #[arg(long, value_enum, default_value_t = Paper::A4)]
     paper: Paper,
     /// Resolution of PNG pages.
     #[arg(long, default_value_t = 150.0)]
     dpi: f64,
-    /// Output: NAME.svg or NAME.png; several pages become NAME-1.svg, NAME-2.svg, ….
+    /// Output: NAME.svg or NAME.png. A sheet of one page is that file; an SVG or PNG holds one
+    /// page, so a sheet of several is NAME-1.svg, NAME-2.svg, … (the message lists them;
+    /// --one-page or a smaller --size-mm gives one file).
     #[arg(short, long)]
     output: PathBuf,
+}
+
+/// The page layout for `paper` at `marker_mm`.
+fn sheet_layout(paper: Paper, marker_mm: f64) -> SheetLayout {
+    match paper {
+        Paper::A4 => SheetLayout::a4(marker_mm),
+        Paper::Letter => SheetLayout::letter(marker_mm),
+    }
+}
+
+/// Pages the items take at `marker_mm` (`None` when a marker does not fit a page at all).
+fn pages_at(items: &[SheetItem], paper: Paper, marker_mm: f64) -> Option<usize> {
+    let placed = layout(items, &sheet_layout(paper, marker_mm)).ok()?;
+    Some(placed.iter().map(|p| p.0 + 1).max().unwrap_or(0))
+}
+
+/// The largest whole-millimetre marker size (5 to 150 mm) at which every item fits one page.
+fn one_page_size_mm(items: &[SheetItem], paper: Paper) -> Option<f64> {
+    (5..=150)
+        .rev()
+        .map(f64::from)
+        .find(|&mm| pages_at(items, paper, mm) == Some(1))
 }
 
 #[derive(clap::Args, Debug)]
@@ -229,10 +258,17 @@ fn run_sheet(a: SheetArgs) -> anyhow::Result<ExitCode> {
             },
         })
         .collect();
-    let layout = match a.paper {
-        Paper::A4 => SheetLayout::a4(a.size_mm),
-        Paper::Letter => SheetLayout::letter(a.size_mm),
+    let size_mm = if a.one_page {
+        one_page_size_mm(&items, a.paper).with_context(|| {
+            format!(
+                "the {} markers do not fit on one page even at 5 mm: leave out --one-page",
+                items.len()
+            )
+        })?
+    } else {
+        a.size_mm
     };
+    let layout = sheet_layout(a.paper, size_mm);
     let ext = extension(&a.output);
     let files: Vec<(PathBuf, Vec<u8>)> = match ext.as_str() {
         "svg" => {
@@ -275,12 +311,27 @@ fn run_sheet(a: SheetArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("cannot write {}", desc.display()))?;
     println!("wrote {}", desc.display());
     println!(
-        "{} markers of mission '{}' on {} page(s), border {} mm: print at actual size",
+        "{} markers of mission '{}' on {} page{}, border {size_mm} mm: print at actual size",
         items.len(),
         mission.name,
         files.len(),
-        a.size_mm
+        if files.len() == 1 { "" } else { "s" },
     );
+    if files.len() > 1 {
+        let (first, last) = (&files[0].0, &files[files.len() - 1].0);
+        let fit = one_page_size_mm(&items, a.paper).map_or(String::new(), |mm| {
+            format!(
+                "; --one-page puts them all in {} ({mm} mm markers)",
+                a.output.display()
+            )
+        });
+        println!(
+            "an .{ext} file holds one page, so each page is a file of its own: {} … {}, not {}{fit}",
+            first.display(),
+            last.display(),
+            a.output.display()
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

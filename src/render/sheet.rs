@@ -205,6 +205,102 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// Width a label may take: its marker's and most of the gap to the next, so that labels of
+/// neighbours never run into each other.
+fn label_w_mm(l: &SheetLayout, g: &BitGrid) -> f64 {
+    l.marker_mm + 0.5 * l.gap_mm(g)
+}
+
+/// The caption broken into lines of at most `max_chars`, at ", " between commands first and at
+/// spaces within one; a word longer than a line is cut.
+fn wrap(text: &str, max_chars: usize) -> Vec<String> {
+    let max = max_chars.max(1);
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for (i, part) in text.split(", ").enumerate() {
+        let piece = if i + 1 < text.split(", ").count() {
+            format!("{part},")
+        } else {
+            part.to_string()
+        };
+        for word in piece.split(' ') {
+            let need = if cur.is_empty() {
+                word.chars().count()
+            } else {
+                cur.chars().count() + 1 + word.chars().count()
+            };
+            if need <= max {
+                if !cur.is_empty() {
+                    cur.push(' ');
+                }
+                cur.push_str(word);
+                continue;
+            }
+            if !cur.is_empty() {
+                lines.push(std::mem::take(&mut cur));
+            }
+            let chars: Vec<char> = word.chars().collect();
+            for chunk in chars.chunks(max) {
+                cur = chunk.iter().collect();
+                if chunk.len() == max {
+                    lines.push(std::mem::take(&mut cur));
+                }
+            }
+        }
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
+}
+
+/// The largest font (from `max` down to `min`, in `step`s; sizes in one unit) at which `text`,
+/// wrapped, fits `w` × `h` with characters `char_w` font sizes wide and lines `line_h` font sizes
+/// apart, and its lines; at `min` the lines that fit, the last one ending in "...".
+fn fit_text(
+    text: &str,
+    w: f64,
+    h: f64,
+    (max, min, step): (f64, f64, f64),
+    (char_w, line_h): (f64, f64),
+) -> (f64, Vec<String>) {
+    let lines_at = |font: f64| wrap(text, (w / (char_w * font)).floor() as usize);
+    let mut font = max;
+    while font > min {
+        let lines = lines_at(font);
+        if lines.len() as f64 * line_h * font <= h {
+            return (font, lines);
+        }
+        font -= step;
+    }
+    let mut lines = lines_at(min);
+    let keep = ((h / (line_h * min)).floor() as usize).max(1);
+    if lines.len() > keep {
+        lines.truncate(keep);
+        let max_chars = (w / (char_w * min)).floor() as usize;
+        let last = &mut lines[keep - 1];
+        let cut: String = last.chars().take(max_chars.saturating_sub(3)).collect();
+        *last = format!("{cut}...");
+    }
+    (min, lines)
+}
+
+/// The title's font: its size when it fits the label's width on one line, else smaller.
+fn fit_title(text: &str, w: f64, max: f64, min: f64, char_w: f64) -> f64 {
+    let n = text.chars().count().max(1) as f64;
+    (w / (n * char_w)).min(max).max(min)
+}
+
+/// A `textLength` that squeezes `text` into `w` when its estimated width (`char_w` a glyph)
+/// runs over; nothing when it fits, so that text is never stretched.
+fn held_to(text: &str, char_w: f64, w: f64) -> String {
+    if text.chars().count() as f64 * char_w > w {
+        format!(r#" textLength="{w:.2}" lengthAdjust="spacingAndGlyphs""#)
+    } else {
+        String::new()
+    }
+}
+
 /// One SVG document per page, in millimetres.
 pub fn sheet_svg(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<String>, SheetError> {
     let places = layout(items, l)?;
@@ -245,18 +341,34 @@ pub fn sheet_svg(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<String>, Sh
                 r##"<path fill="#000" shape-rendering="crispEdges" d="{d}"/>"##
             );
             let ty = y + l.marker_h_mm(g) + l.gap_mm(g);
+            // Sans-serif glyphs average about 0.55 em, bold 0.6: sized by that, and held to the
+            // label's width by textLength when a font runs wider.
+            let w = label_w_mm(l, g);
+            let title_font = fit_title(&item.title, w, 5.0, 2.0, 0.62);
             let _ = writeln!(
                 s,
-                r##"<text x="{x:.3}" y="{:.3}" font-family="sans-serif" font-size="5" font-weight="bold">{}</text>"##,
-                ty + 6.0,
+                r##"<text x="{x:.3}" y="{:.3}" font-family="sans-serif" font-size="{title_font:.2}" font-weight="bold"{}>{}</text>"##,
+                ty + title_font + 1.0,
+                held_to(&item.title, 0.62 * title_font, w),
                 escape(&item.title)
             );
-            let _ = writeln!(
-                s,
-                r##"<text x="{x:.3}" y="{:.3}" font-family="sans-serif" font-size="3.5">{}</text>"##,
-                ty + 11.0,
-                escape(&item.caption)
+            let cap_top = ty + 7.0;
+            let (font, lines) = fit_text(
+                &item.caption,
+                w,
+                l.label_mm - 7.0,
+                (3.5, 1.5, 0.25),
+                (0.58, 1.2),
             );
+            for (k, line) in lines.iter().enumerate() {
+                let _ = writeln!(
+                    s,
+                    r##"<text x="{x:.3}" y="{:.3}" font-family="sans-serif" font-size="{font:.2}"{}>{}</text>"##,
+                    cap_top + font * (1.2 * k as f64 + 0.95),
+                    held_to(line, 0.58 * font, w),
+                    escape(line)
+                );
+            }
         }
         s.push_str("</svg>\n");
         out.push(s);
@@ -296,22 +408,33 @@ pub fn sheet_png(
                 }
             }
             let ty = y + l.marker_h_mm(g) + l.gap_mm(g);
-            let big = (px(4.5) / 8.0).round().max(1.0) as u32;
-            let small = (px(3.0) / 8.0).round().max(1.0) as u32;
+            // The bitmap font in whole pixels per font pixel: a glyph is 8 of them wide, a line
+            // 9 tall; shrunk (and the caption wrapped) until the label fits its place.
+            let w = px(label_w_mm(l, g));
+            let big = fit_title(&item.title, w, (px(4.5) / 8.0).round(), 1.0, 8.0).floor();
             draw_text(
                 &mut img,
                 px(x) as i64,
                 px(ty + 2.0) as i64,
-                big,
+                big.max(1.0) as u32,
                 &item.title,
             );
-            draw_text(
-                &mut img,
-                px(x) as i64,
-                px(ty + 8.0) as i64,
-                small,
+            let (small, lines) = fit_text(
                 &item.caption,
+                w,
+                px(l.label_mm - 7.5),
+                ((px(3.0) / 8.0).round().max(1.0), 1.0, 1.0),
+                (8.0, 9.0),
             );
+            for (k, line) in lines.iter().enumerate() {
+                draw_text(
+                    &mut img,
+                    px(x) as i64,
+                    (px(ty + 7.5) + k as f64 * 9.0 * small) as i64,
+                    small.max(1.0) as u32,
+                    line,
+                );
+            }
         }
         out.push(img);
     }
@@ -446,6 +569,57 @@ mod tests {
             .filter(|&(xx, yy)| img.get_pixel(xx, yy).0[0] == 0)
             .count();
         assert!(ink > 20, "label ink: {ink}");
+    }
+
+    #[test]
+    fn png_labels_stay_in_their_marker_column_at_small_sizes() {
+        let mut checked = 0;
+        for (marker_mm, dpi) in [(40.0, 72.0), (40.0, 150.0), (30.0, 100.0), (60.0, 300.0)] {
+            let mut its = items(10);
+            for (i, it) in its.iter_mut().enumerate() {
+                it.title = format!("go-around-{i}");
+                it.caption = "left 30, forward 60, right 30, flip f, land".into();
+            }
+            let l = SheetLayout::a4(marker_mm);
+            let page = &sheet_png(&its, &l, dpi).unwrap()[0];
+            let px = |mm: f64| (mm * dpi / 25.4) as i64;
+            let g = &its[0].grid;
+            for &(_, x, y) in layout(&its, &l).unwrap().iter().filter(|p| p.0 == 0) {
+                let ty = y + l.marker_h_mm(g) + l.gap_mm(g);
+                // In the label's band, from the label's start to the next marker's column:
+                // ink only within the label's width (the caption wrapped or shrunk to it).
+                let (x0, x1) = (px(x), px(x + label_w_mm(&l, g)) + 1);
+                let next = px(x + l.marker_mm + l.gap_mm(g)).min(page.width() as i64);
+                let (mut inside, mut outside) = (0, 0);
+                for yy in px(ty)..px(ty + l.label_mm) {
+                    for xx in x0..next {
+                        if page.get_pixel(xx as u32, yy as u32).0[0] == 0 {
+                            if xx <= x1 {
+                                inside += 1;
+                            } else {
+                                outside += 1;
+                            }
+                        }
+                    }
+                }
+                assert!(inside > 0, "{marker_mm} mm at {dpi} dpi: no label");
+                assert_eq!(outside, 0, "{marker_mm} mm at {dpi} dpi: label spills over");
+                checked += 1;
+            }
+        }
+        assert!(checked >= 4 * 8, "{checked}");
+    }
+
+    #[test]
+    fn long_captions_wrap_at_commands_and_shrink_to_fit() {
+        let lines = wrap("up 30, forward 60, down 30", 18);
+        assert_eq!(lines, ["up 30, forward 60,", "down 30"]);
+        assert_eq!(wrap("takeoff", 3), ["tak", "eof", "f"]);
+        let (font, lines) = fit_text("a, b, c, d, e, f", 10.0, 4.0, (2.0, 1.0, 0.5), (1.0, 1.0));
+        assert!(lines.len() as f64 * font <= 4.0, "{font} {lines:?}");
+        let (font, lines) = fit_text(&"word ".repeat(40), 10.0, 2.0, (2.0, 1.0, 0.5), (1.0, 1.0));
+        assert_eq!((font, lines.len()), (1.0, 2));
+        assert!(lines[1].ends_with("..."), "{lines:?}");
     }
 
     #[test]
