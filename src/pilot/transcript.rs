@@ -187,6 +187,9 @@ pub struct Transcript {
     out: LineSink,
     log: Option<LineSink>,
     frames: Option<Recorder>,
+    /// This frame's recognised patterns and their votes (the events come before the frame),
+    /// for the recorded frame's labels.
+    votes: Vec<(u64, String, usize)>,
 }
 
 impl Transcript {
@@ -196,17 +199,24 @@ impl Transcript {
             out,
             log: None,
             frames: None,
+            votes: Vec::new(),
         }
     }
 
     /// Also records into `dir` (created if needed): `transcript.txt` and at most
-    /// [`MAX_RECORDED`] annotated frames (`frame-NNNNNN.png`), one in 15 and every frame with a
-    /// marker.
+    /// [`MAX_RECORDED`] annotated frames (`frame-NNNNNN.png`), every frame with a marker and
+    /// one in [`RECORD_EVERY`] of the others. Says so in the transcript, and again when the cap
+    /// is reached.
     pub fn recording(mut self, dir: &Path) -> std::io::Result<Transcript> {
         std::fs::create_dir_all(dir)?;
         let file = std::fs::File::create(dir.join("transcript.txt"))?;
-        self.log = Some(LineSink::spawn("transcript-file", file, LINE_QUEUE));
-        self.frames = Some(Recorder::start(dir, self.out.clone())?);
+        let log = LineSink::spawn("transcript-file", file, LINE_QUEUE);
+        self.frames = Some(Recorder::start(dir, vec![self.out.clone(), log.clone()])?);
+        self.log = Some(log);
+        self.line(format!(
+            "recording into {}: transcript.txt, and annotated frames (frame-NNNNNN.png): every frame with a marker and one in {RECORD_EVERY} of the others, the first {MAX_RECORDED} such frames at most",
+            dir.display()
+        ));
         Ok(self)
     }
 
@@ -243,6 +253,16 @@ impl Transcript {
 
 impl Observer for Transcript {
     fn event(&mut self, e: &Event) {
+        if let (
+            Some(_),
+            Event::Recognized {
+                frame, name, votes, ..
+            },
+        ) = (&self.frames, e)
+        {
+            self.votes.retain(|v| v.0 == *frame);
+            self.votes.push((*frame, name.clone(), *votes));
+        }
         match describe(e) {
             Some(line) => self.line(line),
             None => tracing::debug!("{e:?}"),
@@ -251,13 +271,18 @@ impl Observer for Transcript {
 
     fn frame(&mut self, frame: &Frame, outcome: &FrameOutcome) {
         if let Some(r) = &self.frames {
-            r.offer(frame, outcome);
+            self.votes.retain(|v| v.0 == frame.index);
+            r.offer(frame, outcome, &self.votes);
         }
     }
 }
 
 /// Frames written into one recording at most, so that a long flight does not fill the disk.
 pub const MAX_RECORDED: u64 = 600;
+
+/// Of the frames without a marker, one in this many is recorded (half a second at 30 fps):
+/// enough to see what the camera saw, a fifteenth of the disk.
+pub const RECORD_EVERY: u64 = 15;
 
 /// Frames waiting for the recording's writer; more are left out (and counted) rather than
 /// queued, since each is a full picture.
@@ -270,10 +295,12 @@ struct ToSave {
     marks: Vec<Mark>,
 }
 
-/// A marker's outline on a recorded frame.
+/// A marker's outline on a recorded frame, and its label: the pattern's name and votes, or
+/// "unknown".
 struct Mark {
     corners: [glam::Vec2; 4],
     known: bool,
+    label: String,
 }
 
 struct Recorder {
@@ -305,7 +332,7 @@ impl RecorderShared {
 }
 
 impl Recorder {
-    fn start(dir: &Path, notes: LineSink) -> std::io::Result<Recorder> {
+    fn start(dir: &Path, notes: Vec<LineSink>) -> std::io::Result<Recorder> {
         let (tx, rx) = sync_channel::<ToSave>(FRAME_QUEUE);
         let shared = Arc::new(RecorderShared::default());
         let s = shared.clone();
@@ -318,15 +345,19 @@ impl Recorder {
                             Ok(()) => {
                                 let n = s.saved.fetch_add(1, Ordering::Relaxed) + 1;
                                 if n == MAX_RECORDED {
-                                    notes.line(format!("recording: {MAX_RECORDED} frames saved, the most one recording keeps; the transcript goes on"));
+                                    for out in &notes {
+                                        out.line(format!("recording: {MAX_RECORDED} frames saved, the most one recording keeps: no more frames are saved; the transcript goes on"));
+                                    }
                                 }
                             }
                             Err(e) => {
                                 s.failed.store(true, Ordering::Relaxed);
-                                notes.line(format!(
-                                    "recording stopped: cannot write {}: {e}",
-                                    job.path.display()
-                                ));
+                                for out in &notes {
+                                    out.line(format!(
+                                        "recording stopped: cannot write {}: {e}",
+                                        job.path.display()
+                                    ));
+                                }
                             }
                         }
                     }
@@ -341,9 +372,9 @@ impl Recorder {
     }
 
     /// Queues the frame if it is worth keeping and the writer keeps up; never blocks.
-    fn offer(&self, frame: &Frame, outcome: &FrameOutcome) {
+    fn offer(&self, frame: &Frame, outcome: &FrameOutcome, votes: &[(u64, String, usize)]) {
         let s = &self.shared;
-        let interesting = !outcome.sightings.is_empty() || frame.index.is_multiple_of(15);
+        let interesting = !outcome.sightings.is_empty() || frame.index.is_multiple_of(RECORD_EVERY);
         if !interesting
             || s.failed.load(Ordering::Relaxed)
             || s.offered.load(Ordering::Relaxed) >= MAX_RECORDED
@@ -357,9 +388,20 @@ impl Recorder {
             marks: outcome
                 .sightings
                 .iter()
-                .map(|m| Mark {
-                    corners: m.detection.corners,
-                    known: matches!(m.recognition, Recognition::Known { .. }),
+                .map(|m| match &m.recognition {
+                    Recognition::Known { name, .. } => {
+                        let n = votes.iter().find(|v| v.1 == **name).map_or(0, |v| v.2);
+                        Mark {
+                            corners: m.detection.corners,
+                            known: true,
+                            label: format!("{name} {n} vote{}", if n == 1 { "" } else { "s" }),
+                        }
+                    }
+                    Recognition::Unknown { .. } => Mark {
+                        corners: m.detection.corners,
+                        known: false,
+                        label: "unknown".into(),
+                    },
                 })
                 .collect(),
         };
@@ -385,8 +427,12 @@ impl Recorder {
     }
 }
 
-/// The frame in colour with each marker outlined: green when recognised (a dot on the printed
-/// top-left), red when rejected.
+/// Half the outline's thickness in pixels (a 5 px line: seen on a 960×720 frame at a glance).
+const OUTLINE_HALF_PX: i32 = 2;
+
+/// The frame in colour with each marker outlined thickly, green when recognised (a dot on the
+/// printed top-left) and red when rejected, and labelled above its top corner with the
+/// pattern's name and votes, or "unknown".
 fn annotate(gray: &GrayImage, marks: &[Mark]) -> RgbImage {
     let mut img = RgbImage::from_fn(gray.width(), gray.height(), |x, y| {
         let v = gray.get_pixel(x, y).0[0];
@@ -401,8 +447,19 @@ fn annotate(gray: &GrayImage, marks: &[Mark]) -> RgbImage {
         let c = m.corners;
         for i in 0..4 {
             let (a, b) = (c[i], c[(i + 1) % 4]);
-            imageproc::drawing::draw_line_segment_mut(&mut img, (a.x, a.y), (b.x, b.y), colour);
+            for dy in -OUTLINE_HALF_PX..=OUTLINE_HALF_PX {
+                for dx in -OUTLINE_HALF_PX..=OUTLINE_HALF_PX {
+                    let (ox, oy) = (dx as f32, dy as f32);
+                    imageproc::drawing::draw_line_segment_mut(
+                        &mut img,
+                        (a.x + ox, a.y + oy),
+                        (b.x + ox, b.y + oy),
+                        colour,
+                    );
+                }
+            }
         }
+        label(&mut img, &c, &m.label, colour);
         if m.known {
             imageproc::drawing::draw_filled_circle_mut(
                 &mut img,
@@ -413,6 +470,38 @@ fn annotate(gray: &GrayImage, marks: &[Mark]) -> RgbImage {
         }
     }
     img
+}
+
+/// Writes `text` in `colour` on a black box just above the marker's topmost corner (below it
+/// when the marker touches the top of the frame), in the 8×8 font at 2 px a font pixel.
+fn label(img: &mut RgbImage, corners: &[glam::Vec2; 4], text: &str, colour: Rgb<u8>) {
+    const SCALE: u32 = 2;
+    let (w, h) = (text.chars().count() as u32 * 8 * SCALE + 4, 8 * SCALE + 4);
+    // The sheets' bitmap font, black on white: black is ink.
+    let mut ink = GrayImage::from_pixel(w, h, image::Luma([255]));
+    crate::render::sheet::draw_text(&mut ink, 2, 2, SCALE, text);
+    let left = corners.iter().map(|p| p.x).fold(f32::INFINITY, f32::min);
+    let top = corners.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let bottom = corners
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::NEG_INFINITY, f32::max);
+    let gap = (OUTLINE_HALF_PX + 3) as f32;
+    let y0 = if top - gap - h as f32 >= 0.0 {
+        top - gap - h as f32
+    } else {
+        bottom + gap
+    };
+    let x0 = left.clamp(0.0, img.width().saturating_sub(w) as f32) as i64;
+    let y0 = y0.clamp(0.0, img.height().saturating_sub(h) as f32) as i64;
+    for (x, y, p) in ink.enumerate_pixels() {
+        let (px, py) = (x0 + x as i64, y0 + y as i64);
+        if px < 0 || py < 0 || px >= img.width() as i64 || py >= img.height() as i64 {
+            continue;
+        }
+        let out = if p.0[0] == 0 { colour } else { Rgb([0, 0, 0]) };
+        img.put_pixel(px as u32, py as u32, out);
+    }
 }
 
 #[cfg(test)]
@@ -521,5 +610,99 @@ mod tests {
             votes: 2,
         };
         assert_eq!(describe(&again), None);
+    }
+
+    #[test]
+    fn a_recording_says_what_it_keeps_and_labels_each_marker() {
+        use crate::detect::Detection;
+        use crate::grid::{BitGrid, GridSize};
+        use crate::pilot::perceive::Sighting;
+        let dir = std::env::temp_dir().join(format!("hopdrone-record-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let out = LineSink::spawn("test-out", std::io::sink(), 64);
+        let mut t = Transcript::new(out).recording(&dir).unwrap();
+        let corners = [(40.0, 40.0), (120.0, 40.0), (120.0, 120.0), (40.0, 120.0)]
+            .map(|(x, y)| glam::Vec2::new(x, y));
+        let det = Detection::new(corners, BitGrid::filled(GridSize::DEFAULT, true), 1.0, 1.0);
+        let known = Sighting {
+            detection: det.clone(),
+            recognition: Recognition::Known {
+                index: 0,
+                name: "takeoff".into(),
+                rotation: 0,
+                distance: 0,
+                iterations: 1,
+            },
+            pose: None,
+        };
+        let outcome = |s: Vec<Sighting>| FrameOutcome {
+            sightings: s,
+            candidate: None,
+            detect: Duration::ZERO,
+            recognize: Duration::ZERO,
+        };
+        // Frame 0: one recognised marker with 3 votes. Then frames without markers until the
+        // cap: one in RECORD_EVERY is kept.
+        t.event(&Event::Recognized {
+            frame: 0,
+            name: "takeoff".into(),
+            rotation: 0,
+            distance: 0,
+            votes: 3,
+        });
+        let image = GrayImage::from_pixel(320, 240, image::Luma([128]));
+        let frame = |index| Frame {
+            index,
+            image: image.clone(),
+            arrived: Instant::now(),
+        };
+        t.frame(&frame(0), &outcome(vec![known]));
+        t.flush(Duration::from_secs(10));
+        let labelled = image::open(dir.join("frame-000000.png"))
+            .unwrap()
+            .into_rgb8();
+        let green = |p: &Rgb<u8>| p.0 == [0, 220, 0];
+        // The outline is thick: across the top edge, at least 5 green rows.
+        let rows = (30..50)
+            .filter(|&y| green(labelled.get_pixel(80, y)))
+            .count();
+        assert!(rows >= 5, "outline {rows} px thick");
+        // The label, in green on black, sits above the marker, as wide as its 15 characters.
+        let label_px: Vec<u32> = (0..320)
+            .filter(|&x| (0..30).any(|y| green(labelled.get_pixel(x, y))))
+            .collect();
+        let width = label_px.last().unwrap() - label_px.first().unwrap();
+        assert!(
+            width > 15 * 16 - 20 && width <= 15 * 16,
+            "label {width} px wide"
+        );
+        let mut saved = 1;
+        for i in 1..(MAX_RECORDED + 10) * RECORD_EVERY {
+            t.frame(&frame(i), &outcome(vec![]));
+            if i % RECORD_EVERY == 0 {
+                // The writer keeps up with one frame in RECORD_EVERY when given a moment.
+                t.flush(Duration::from_secs(10));
+                saved += 1;
+            }
+        }
+        t.flush(Duration::from_secs(10));
+        assert_eq!(t.recorded(), (MAX_RECORDED, 0), "offered {saved}");
+        let files = std::fs::read_dir(&dir).unwrap().count() as u64;
+        assert_eq!(files, MAX_RECORDED + 1, "frames and transcript.txt");
+        assert!(dir.join(format!("frame-{:06}.png", RECORD_EVERY)).is_file());
+        assert!(!dir.join("frame-000001.png").exists());
+        // Both what is kept and the cap are in the transcript.
+        let text = std::fs::read_to_string(dir.join("transcript.txt")).unwrap();
+        let first = text.lines().next().unwrap();
+        assert!(
+            first.contains("every frame with a marker and one in 15")
+                && first.contains("600 such frames at most"),
+            "{first}"
+        );
+        assert!(
+            text.contains("600 frames saved") && text.contains("no more frames are saved"),
+            "{text}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
