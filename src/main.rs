@@ -27,6 +27,12 @@ enum Command {
     /// Find markers in images, folders of images or .h264 files.
     Detect(cli::detect::Args),
     /// Find the camera's intrinsics and lens distortion from photos of a printed sheet.
+    #[command(after_help = "Without a camera, try it on renders of the sheet through a known camera:\n  \
+        hopdrone render sheet --size-mm 40 -o calib.svg\n  \
+        hopdrone render views --sheet calib.svg -o views    (15 photos, views/true-camera.toml)\n  \
+        hopdrone calibrate views --sheet calib.svg -o camera.toml\n\
+        The Tello camera comes back within 0.04 % in fx and fy, 0.3 px in cx and cy, 0.09 px RMS \
+        (docs/experiments.md).")]
     Calibrate(cli::calibrate::Args),
     /// Draw printable markers, mission sheets or camera scenes.
     #[command(subcommand)]

@@ -212,3 +212,59 @@ fn the_command_reads_the_sheet_render_wrote_and_writes_a_camera() {
     assert!(err.contains("take 10–30 photos"), "{err}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn render_views_gives_photos_that_calibrate_back_to_their_camera() {
+    let dir = temp_dir("views");
+    let sheet = dir.join("calib.svg");
+    run_ok(
+        hopdrone()
+            .args(["render", "sheet", "--size-mm", "40", "-o"])
+            .arg(&sheet),
+    );
+    let views = dir.join("views");
+    let out = run_ok(
+        hopdrone()
+            .args(["render", "views", "--count", "12", "--sheet"])
+            .arg(&sheet)
+            .arg("-o")
+            .arg(&views),
+    );
+    assert!(
+        out.contains("wrote 12 photos") && out.contains("hopdrone calibrate"),
+        "{out}"
+    );
+    let photos = (1..=12)
+        .filter(|i| views.join(format!("{i:02}.png")).is_file())
+        .count();
+    assert_eq!(photos, 12);
+    let truth = Camera::load(&views.join("true-camera.toml")).unwrap();
+    // The default camera is the published Tello calibration, lens distortion and all.
+    assert_eq!(truth, Camera::tello_calibrated());
+    let cam_file = dir.join("camera.toml");
+    let out = run_ok(
+        hopdrone()
+            .arg("calibrate")
+            .arg(&views)
+            .arg("--sheet")
+            .arg(&sheet)
+            .arg("-o")
+            .arg(&cam_file),
+    );
+    assert!(out.contains("in 12 photos"), "{out}");
+    let cam = Camera::load(&cam_file).unwrap();
+    let mut checked = 0;
+    for (name, got, want, tol) in [
+        ("fx", cam.fx, truth.fx, 0.002 * truth.fx),
+        ("fy", cam.fy, truth.fy, 0.002 * truth.fy),
+        ("cx", cam.cx, truth.cx, 1.0),
+        ("cy", cam.cy, truth.cy, 1.0),
+        ("k1", cam.k1, truth.k1, 0.01),
+        ("k2", cam.k2, truth.k2, 0.03),
+    ] {
+        assert!((got - want).abs() < tol, "{name} {got} vs {want}");
+        checked += 1;
+    }
+    assert_eq!(checked, 6);
+    let _ = std::fs::remove_dir_all(&dir);
+}

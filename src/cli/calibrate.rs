@@ -33,7 +33,8 @@ pub struct Args {
     pub output: PathBuf,
 }
 
-fn load_sheet(path: &Path) -> anyhow::Result<SheetDescription> {
+/// The layout of a sheet that 'render sheet' wrote, from NAME.svg, NAME.png or the layout file.
+pub fn load_sheet(path: &Path) -> anyhow::Result<SheetDescription> {
     let layout = if path.extension().and_then(|e| e.to_str()) == Some("toml") {
         path.to_path_buf()
     } else {

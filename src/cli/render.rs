@@ -23,6 +23,32 @@ pub enum Command {
     Scene(SceneArgs),
     /// Draw every marker of a mission on printable pages, labelled with its name and commands.
     Sheet(SheetArgs),
+    /// Photos of a printed sheet taken by a known camera from varied poses, to try
+    /// 'hopdrone calibrate' without a camera (the true camera is written beside them).
+    Views(ViewsArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ViewsArgs {
+    /// The sheet: NAME.svg, NAME.png or NAME.layout.toml, as 'render sheet' wrote it.
+    #[arg(long, value_name = "SHEET")]
+    sheet: PathBuf,
+    /// Which page of the sheet.
+    #[arg(long, default_value_t = 1)]
+    page: usize,
+    /// The camera that takes the photos: 'tello' (a published Tello calibration, with its lens
+    /// distortion), 'tello-ideal' or a TOML file ('hopdrone calibrate' writes one).
+    #[arg(long, default_value = "tello", value_name = "FILE.toml|tello")]
+    camera: String,
+    /// Number of photos (calibrate wants 10 to 30).
+    #[arg(long, default_value_t = 15)]
+    count: usize,
+    /// Seed of the poses and the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Folder for NN.png and true-camera.toml.
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
 }
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -222,6 +248,7 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
         Command::Marker(a) => run_marker(a),
         Command::Scene(a) => run_scene(a),
         Command::Sheet(a) => run_sheet(a),
+        Command::Views(a) => run_views(a),
     }
 }
 
@@ -332,6 +359,59 @@ fn run_sheet(a: SheetArgs) -> anyhow::Result<ExitCode> {
             a.output.display()
         );
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_views(a: ViewsArgs) -> anyhow::Result<ExitCode> {
+    use hopdrone::render::views::{calibration_poses, sheet_view};
+    let sheet = super::calibrate::load_sheet(&a.sheet)?;
+    if !sheet.markers.iter().any(|m| m.page == a.page) {
+        bail!("page {} of the sheet has no markers", a.page);
+    }
+    if a.count == 0 || a.count > 200 {
+        bail!("--count must be 1 to 200 (got {})", a.count);
+    }
+    let camera = hopdrone::camera::Camera::from_arg(&a.camera)?;
+    std::fs::create_dir_all(&a.output)
+        .with_context(|| format!("cannot create {}", a.output.display()))?;
+    let poses = calibration_poses(&sheet, a.page, &camera, a.count, a.seed);
+    for (i, pose) in poses.iter().enumerate() {
+        let img = sheet_view(&sheet, a.page, camera, *pose, a.seed.wrapping_add(i as u64))?
+            .render()
+            .image;
+        let path = a.output.join(format!("{:02}.png", i + 1));
+        img.save(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    let truth = a.output.join("true-camera.toml");
+    camera
+        .save(
+            &truth,
+            &format!(
+                "hopdrone render views: the camera that took the {} photos beside this file",
+                a.count
+            ),
+        )
+        .with_context(|| format!("cannot write {}", truth.display()))?;
+    let c = &camera;
+    println!(
+        "wrote {} photos of page {} ({}x{}) to {}, and the camera that took them to {}",
+        a.count,
+        a.page,
+        c.width,
+        c.height,
+        a.output.display(),
+        truth.display()
+    );
+    println!(
+        "true camera: fx {:.2} fy {:.2} cx {:.2} cy {:.2} k1 {:.5} k2 {:.5} p1 {:.5} p2 {:.5}",
+        c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2
+    );
+    println!(
+        "next: hopdrone calibrate {} --sheet {} -o camera.toml",
+        a.output.display(),
+        a.sheet.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 

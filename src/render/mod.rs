@@ -39,6 +39,7 @@ mod raster;
 pub mod realism;
 pub mod scene;
 pub mod sheet;
+pub mod views;
 
 pub use background::Background;
 pub use effects::Lighting;
