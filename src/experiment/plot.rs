@@ -34,6 +34,9 @@ pub struct ChartOptions {
     /// rates per background, told apart by dashes); otherwise each series has its own.
     pub colour_by_group: bool,
     pub legend: Legend,
+    /// The quantity's own limits (a count out of k: 0 to k): the axis and the ±σ bands stop
+    /// there, with a little room so that a curve at a limit is not hidden by the frame.
+    pub bounds: Option<(f64, f64)>,
 }
 
 /// Where the legend goes: away from where the lines are.
@@ -377,6 +380,9 @@ pub fn line_chart_with(
     if x1 == x0 {
         x1 = x0 + 1.0;
     }
+    if let Some((lo, hi)) = opts.bounds {
+        (y0, y1) = (y0.max(lo), y1.min(hi));
+    }
     if let Some(r) = opts.y_range {
         (y0, y1) = r;
     } else {
@@ -459,7 +465,8 @@ impl Chart for LineChart<'_> {
                 .filter_map(|&(x, m, sd)| sd.map(|sd| (x, m, sd)))
                 .collect();
             if band.len() >= 2 {
-                let clip = |v: f64| v.clamp(y0, y1);
+                let (lo, hi) = opts.bounds.unwrap_or((y0, y1));
+                let clip = |v: f64| v.clamp(y0.max(lo), y1.min(hi));
                 let mut poly: Vec<(f64, f64)> =
                     band.iter().map(|&(x, m, sd)| (x, clip(m + sd))).collect();
                 poly.extend(band.iter().rev().map(|&(x, m, sd)| (x, clip(m - sd))));
@@ -490,9 +497,29 @@ impl Chart for LineChart<'_> {
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
             }
             if opts.markers {
-                chart
-                    .draw_series(line.iter().map(|&p| Circle::new(p, 3, colour.filled())))
-                    .map_err(&e)?;
+                // Each series its own shape, and moved sideways by a fraction of a point's
+                // spacing, so that curves on top of each other (all at 10 of 10) stay visible.
+                let n = series.len() as f64;
+                let dodge = (x1 - x0) / (4.0 * s.points.len().max(2) as f64 * n.max(1.0));
+                let dx = (i as f64 - (n - 1.0) / 2.0) * dodge;
+                let at = |&(x, y): &(f64, f64)| (x + dx, y);
+                match i % 3 {
+                    0 => chart
+                        .draw_series(line.iter().map(|p| Circle::new(at(p), 3, colour.filled())))
+                        .map_err(&e)?,
+                    1 => chart
+                        .draw_series(
+                            line.iter()
+                                .map(|p| TriangleMarker::new(at(p), 4, colour.filled())),
+                        )
+                        .map_err(&e)?,
+                    _ => chart
+                        .draw_series(
+                            line.iter()
+                                .map(|p| Cross::new(at(p), 3, colour.stroke_width(2))),
+                        )
+                        .map_err(&e)?,
+                };
             }
         }
         chart

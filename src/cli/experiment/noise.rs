@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use hopdrone::experiment::plot::{line_chart, Series};
+use hopdrone::experiment::plot::{line_chart_with, ChartOptions, Series};
 use hopdrone::experiment::recall::{
     noise, NoiseConfig, PatternSource, NOISE_HEADER, PAPER_FIG12, PAPER_FIG13,
 };
@@ -108,12 +108,17 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                 ""
             }
         );
-        line_chart(
+        line_chart_with(
             plot,
             &title,
             "flipped bits",
             "correct patterns (mean ± std)",
             &series,
+            &ChartOptions {
+                bounds: Some((0.0, k as f64)),
+                markers: true,
+                ..ChartOptions::default()
+            },
         )?;
         eprintln!("wrote {}", plot.display());
     }
