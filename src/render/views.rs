@@ -12,7 +12,9 @@ use crate::grid::{BitGrid, GridSize};
 /// One view: the page's rotation (page → camera) and where its centre is (camera frame, m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SheetPose {
+    /// Page → camera: the page's x (right) and y (down) axes in camera coordinates.
     pub rotation: DMat3,
+    /// The page's centre in the camera frame, metres (z forward).
     pub centre: DVec3,
 }
 
