@@ -5,7 +5,9 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context};
 use glam::Vec2;
-use hopdrone::render::sheet::{sheet_png, sheet_svg, SheetDescription, SheetItem, SheetLayout};
+use hopdrone::render::sheet::{
+    layout, sheet_png, sheet_svg, SheetDescription, SheetItem, SheetLayout,
+};
 use hopdrone::render::{
     marker::{marker_svg, png_with_resolution, printable_marker},
     Background, Camera, Lighting, MarkerPlacement, Scene,
@@ -21,6 +23,32 @@ pub enum Command {
     Scene(SceneArgs),
     /// Draw every marker of a mission on printable pages, labelled with its name and commands.
     Sheet(SheetArgs),
+    /// Photos of a printed sheet taken by a known camera from varied poses, to try
+    /// 'hopdrone calibrate' without a camera (the true camera is written beside them).
+    Views(ViewsArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ViewsArgs {
+    /// The sheet: NAME.svg, NAME.png or NAME.layout.toml, as 'render sheet' wrote it.
+    #[arg(long, value_name = "SHEET")]
+    sheet: PathBuf,
+    /// Which page of the sheet.
+    #[arg(long, default_value_t = 1)]
+    page: usize,
+    /// The camera that takes the photos: 'tello' (a published Tello calibration, with its lens
+    /// distortion), 'tello-ideal' or a TOML file ('hopdrone calibrate' writes one).
+    #[arg(long, default_value = "tello", value_name = "FILE.toml|tello")]
+    camera: String,
+    /// Number of photos (calibrate wants 10 to 30).
+    #[arg(long, default_value_t = 15)]
+    count: usize,
+    /// Seed of the poses and the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Folder for NN.png and true-camera.toml.
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
 }
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,15 +65,42 @@ pub struct SheetArgs {
     /// Outer edge of each marker's black border on paper, millimetres.
     #[arg(long, default_value_t = 150.0)]
     size_mm: f64,
+    /// Put every marker on one page, as large as fits (the one file -o names).
+    #[arg(long, conflicts_with = "size_mm")]
+    one_page: bool,
     /// Paper size.
     #[arg(long, value_enum, default_value_t = Paper::A4)]
     paper: Paper,
     /// Resolution of PNG pages.
     #[arg(long, default_value_t = 150.0)]
     dpi: f64,
-    /// Output: NAME.svg or NAME.png; several pages become NAME-1.svg, NAME-2.svg, ….
+    /// Output: NAME.svg or NAME.png. A sheet of one page is that file; an SVG or PNG holds one
+    /// page, so a sheet of several is NAME-1.svg, NAME-2.svg, … (the message lists them;
+    /// --one-page or a smaller --size-mm gives one file).
     #[arg(short, long)]
     output: PathBuf,
+}
+
+/// The page layout for `paper` at `marker_mm`.
+fn sheet_layout(paper: Paper, marker_mm: f64) -> SheetLayout {
+    match paper {
+        Paper::A4 => SheetLayout::a4(marker_mm),
+        Paper::Letter => SheetLayout::letter(marker_mm),
+    }
+}
+
+/// Pages the items take at `marker_mm` (`None` when a marker does not fit a page at all).
+fn pages_at(items: &[SheetItem], paper: Paper, marker_mm: f64) -> Option<usize> {
+    let placed = layout(items, &sheet_layout(paper, marker_mm)).ok()?;
+    Some(placed.iter().map(|p| p.0 + 1).max().unwrap_or(0))
+}
+
+/// The largest whole-millimetre marker size (5 to 150 mm) at which every item fits one page.
+fn one_page_size_mm(items: &[SheetItem], paper: Paper) -> Option<f64> {
+    (5..=150)
+        .rev()
+        .map(f64::from)
+        .find(|&mm| pages_at(items, paper, mm) == Some(1))
 }
 
 #[derive(clap::Args, Debug)]
@@ -99,7 +154,7 @@ pub struct SceneArgs {
     #[arg(long, default_value = "10x10")]
     grid: GridSize,
     /// Outer edge of the black border, metres.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = super::marker_size_arg)]
     marker_size: f64,
     /// Distance from the camera to the marker's centre along the optical axis, metres.
     #[arg(
@@ -193,6 +248,7 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
         Command::Marker(a) => run_marker(a),
         Command::Scene(a) => run_scene(a),
         Command::Sheet(a) => run_sheet(a),
+        Command::Views(a) => run_views(a),
     }
 }
 
@@ -229,10 +285,17 @@ fn run_sheet(a: SheetArgs) -> anyhow::Result<ExitCode> {
             },
         })
         .collect();
-    let layout = match a.paper {
-        Paper::A4 => SheetLayout::a4(a.size_mm),
-        Paper::Letter => SheetLayout::letter(a.size_mm),
+    let size_mm = if a.one_page {
+        one_page_size_mm(&items, a.paper).with_context(|| {
+            format!(
+                "the {} markers do not fit on one page even at 5 mm: leave out --one-page",
+                items.len()
+            )
+        })?
+    } else {
+        a.size_mm
     };
+    let layout = sheet_layout(a.paper, size_mm);
     let ext = extension(&a.output);
     let files: Vec<(PathBuf, Vec<u8>)> = match ext.as_str() {
         "svg" => {
@@ -275,11 +338,79 @@ fn run_sheet(a: SheetArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("cannot write {}", desc.display()))?;
     println!("wrote {}", desc.display());
     println!(
-        "{} markers of mission '{}' on {} page(s), border {} mm: print at actual size",
+        "{} markers of mission '{}' on {} page{}, border {size_mm} mm: print at actual size",
         items.len(),
         mission.name,
         files.len(),
-        a.size_mm
+        if files.len() == 1 { "" } else { "s" },
+    );
+    if files.len() > 1 {
+        let (first, last) = (&files[0].0, &files[files.len() - 1].0);
+        let fit = one_page_size_mm(&items, a.paper).map_or(String::new(), |mm| {
+            format!(
+                "; --one-page puts them all in {} ({mm} mm markers)",
+                a.output.display()
+            )
+        });
+        println!(
+            "an .{ext} file holds one page, so each page is a file of its own: {} … {}, not {}{fit}",
+            first.display(),
+            last.display(),
+            a.output.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_views(a: ViewsArgs) -> anyhow::Result<ExitCode> {
+    use hopdrone::render::views::{calibration_poses, sheet_view};
+    let sheet = super::calibrate::load_sheet(&a.sheet)?;
+    if !sheet.markers.iter().any(|m| m.page == a.page) {
+        bail!("page {} of the sheet has no markers", a.page);
+    }
+    if a.count == 0 || a.count > 200 {
+        bail!("--count must be 1 to 200 (got {})", a.count);
+    }
+    let camera = hopdrone::camera::Camera::from_arg(&a.camera)?;
+    std::fs::create_dir_all(&a.output)
+        .with_context(|| format!("cannot create {}", a.output.display()))?;
+    let poses = calibration_poses(&sheet, a.page, &camera, a.count, a.seed);
+    for (i, pose) in poses.iter().enumerate() {
+        let img = sheet_view(&sheet, a.page, camera, *pose, a.seed.wrapping_add(i as u64))?
+            .render()
+            .image;
+        let path = a.output.join(format!("{:02}.png", i + 1));
+        img.save(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    let truth = a.output.join("true-camera.toml");
+    camera
+        .save(
+            &truth,
+            &format!(
+                "hopdrone render views: the camera that took the {} photos beside this file",
+                a.count
+            ),
+        )
+        .with_context(|| format!("cannot write {}", truth.display()))?;
+    let c = &camera;
+    println!(
+        "wrote {} photos of page {} ({}x{}) to {}, and the camera that took them to {}",
+        a.count,
+        a.page,
+        c.width,
+        c.height,
+        a.output.display(),
+        truth.display()
+    );
+    println!(
+        "true camera: fx {:.2} fy {:.2} cx {:.2} cy {:.2} k1 {:.5} k2 {:.5} p1 {:.5} p2 {:.5}",
+        c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2
+    );
+    println!(
+        "next: hopdrone calibrate {} --sheet {} -o camera.toml",
+        a.output.display(),
+        a.sheet.display()
     );
     Ok(ExitCode::SUCCESS)
 }
@@ -354,12 +485,6 @@ fn run_scene(a: SceneArgs) -> anyhow::Result<ExitCode> {
             BitGrid::new(a.grid, bits)?
         }
     };
-    if !(a.marker_size.is_finite() && a.marker_size > 0.0) {
-        bail!(
-            "--marker-size must be a positive number of metres (got {})",
-            a.marker_size
-        );
-    }
     if !a.distance.is_finite() || a.distance <= 0.0 {
         bail!(
             "--distance must be a positive number of metres (got {})",

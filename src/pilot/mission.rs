@@ -69,8 +69,9 @@ pub struct Binding {
     pub marker_size: Option<f64>,
 }
 
-/// Marker sizes a mission may give (m): a stamp to a wall poster.
-pub const MARKER_SIZE_M: (f64, f64) = (0.01, 10.0);
+/// Marker sizes a mission may give (m): a stamp to a wall poster (the sizes every command takes,
+/// `detect::marker_size`).
+pub const MARKER_SIZE_M: (f64, f64) = crate::detect::marker_size::PLAUSIBLE_M;
 
 /// A loaded, checked mission.
 #[derive(Debug, Clone, PartialEq)]
@@ -152,7 +153,7 @@ pub enum MissionError {
     #[error("mission vote: {0}")]
     BadVote(String),
     /// A marker size outside a stamp to a wall poster (often centimetres given as metres).
-    #[error("mission {what}: marker_size must be a number of metres between {} and {} (the outer edge of the black border), got {value}", MARKER_SIZE_M.0, MARKER_SIZE_M.1)]
+    #[error("mission {what}{}marker_size: {}", if what.is_empty() { "" } else { ": " }, crate::detect::marker_size::explain(*value))]
     BadMarkerSize {
         /// Whose size: the mission's or a pattern's.
         what: String,
