@@ -504,3 +504,46 @@ fn bind_failure_names_the_port() {
     let e = Client::connect(cfg).err().unwrap();
     assert!(e.to_string().contains("another program"), "{e}");
 }
+
+/// A `land` answered `ok` while the telemetry still showed the drone up, then the telemetry
+/// stalled: the `ok` cannot be trusted, and every later `land` is answered `error Motor stop`,
+/// which a Tello says with its motors off. That ends the landing at once, not at its deadline
+/// ("landing failed" after 4 s here, 30 s by default).
+#[test]
+fn land_answered_motor_stop_ends_the_landing_as_down() {
+    let mut lands = 0;
+    let peer = Peer::start(Box::new(move |text, from, s| {
+        let reply: &[u8] = match text {
+            "land" => {
+                lands += 1;
+                if lands == 1 {
+                    b"ok"
+                } else {
+                    b"error Motor stop"
+                }
+            }
+            _ => b"ok",
+        };
+        s.send_to(reply, from).unwrap();
+    }));
+    let mut cfg = config(peer.addr);
+    cfg.landing_retry_for = Duration::from_secs(4);
+    let c = Client::connect(cfg).unwrap();
+    let (telemetry, feed) = hopdrone::tello::state::Telemetry::manual();
+    c.attach_telemetry(telemetry);
+    c.takeoff().unwrap();
+    // Up, then nothing more: the telemetry stalls.
+    let up = State::parse_str("h:80;tof:90;bat:80;vgx:0;vgy:0;vgz:0;").unwrap();
+    feed.publish(up, peer.addr);
+    let t = Instant::now();
+    let landed = c.land_safely();
+    assert!(landed.is_ok(), "{landed:?}");
+    assert!(t.elapsed() < Duration::from_secs(3), "{:?}", t.elapsed());
+    assert!(peer.count("land") >= 2, "{:?}", peer.received());
+    assert!(!c.is_airborne());
+    let steps = c.take_landing_steps();
+    assert!(
+        steps.iter().any(|s| matches!(s, hopdrone::tello::client::LandingStep::Note { text } if text.contains("motors are off"))),
+        "{steps:?}"
+    );
+}

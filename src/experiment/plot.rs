@@ -599,6 +599,40 @@ pub fn heat_maps(
     write_chart(path, &HeatMaps { title, maps, range })
 }
 
+/// Height of the colour scale under the heat maps (pixels).
+const SCALE_PX: i32 = 44;
+
+/// The colour scale of [`heat_maps`]: the ramp from `range.0` to `range.1` with five values
+/// under it, so that a colour can be read without the cell's own label.
+fn colour_scale<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    range: (f64, f64),
+    path: &Path,
+) -> anyhow::Result<()> {
+    let e = plot_err(path);
+    let (w, _) = area.dim_in_pixel();
+    let (x0, x1) = (w as i32 / 4, w as i32 * 3 / 4);
+    const STEPS: i32 = 100;
+    for i in 0..STEPS {
+        let a = x0 + (x1 - x0) * i / STEPS;
+        let b = x0 + (x1 - x0) * (i + 1) / STEPS;
+        let colour = colormap(i as f64 / (STEPS - 1) as f64);
+        area.draw(&Rectangle::new([(a, 4), (b + 1, 20)], colour.filled()))
+            .map_err(&e)?;
+    }
+    for k in 0..=4 {
+        let v = range.0 + (range.1 - range.0) * k as f64 / 4.0;
+        let x = x0 + (x1 - x0) * k / 4;
+        let style = ("sans-serif", 12)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        area.draw(&Text::new(format!("{v:.3}"), (x, 24), style))
+            .map_err(&e)?;
+    }
+    Ok(())
+}
+
 /// The integer range for `n` heat-map cells. plotters' integer ranges include their end, so
 /// `0..n-1` holds `n` cells; a single cell needs `0..1` (one empty half), since a segmented
 /// range of one value has no width.
@@ -622,7 +656,7 @@ impl HeatMaps<'_> {
 impl Chart for HeatMaps<'_> {
     fn size(&self) -> (u32, u32) {
         let (rows, cols) = self.grid();
-        (420 * cols as u32, 360 * rows as u32 + 50)
+        (420 * cols as u32, 360 * rows as u32 + 50 + SCALE_PX as u32)
     }
 
     fn draw<DB: DrawingBackend>(
@@ -634,7 +668,10 @@ impl Chart for HeatMaps<'_> {
         let (rows, cols) = self.grid();
         let e = plot_err(path);
         let root = root.titled(title, ("sans-serif", 22)).map_err(&e)?;
-        let panels = root.split_evenly((rows, cols));
+        let (_, h) = root.dim_in_pixel();
+        let (top, scale) = root.split_vertically(h as i32 - SCALE_PX);
+        colour_scale(&scale, range, path)?;
+        let panels = top.split_evenly((rows, cols));
         for (map, area) in maps.iter().zip(panels.iter()) {
             let ny = map.cells.len();
             let nx = map.cells.first().map_or(0, |r| r.len());
@@ -736,7 +773,12 @@ mod tests {
         };
         let hp = dir.join("h.svg");
         heat_maps(&hp, "caps", &[hm], (0.0, 0.5)).unwrap();
-        assert!(std::fs::read_to_string(&hp).unwrap().contains("0.10"));
+        let svg = std::fs::read_to_string(&hp).unwrap();
+        assert!(svg.contains("0.10"));
+        // The colour scale: its five values, the ends and the middle of the range.
+        for v in ["0.000", "0.125", "0.250", "0.375", "0.500"] {
+            assert!(svg.contains(v), "colour scale value {v}");
+        }
         let err = line_chart(&dir.join("c.gif"), "t", "x", "y", &[s("a", 1.0)]).unwrap_err();
         assert!(err.to_string().contains(".svg or .png"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
@@ -825,7 +867,14 @@ mod tests {
         };
         heat_maps(&hp, "caps", &[hm.clone(), hm], (0.0, 0.5)).unwrap();
         let img = image::open(&hp).unwrap().to_rgb8();
-        assert_eq!(img.dimensions(), (840, 410));
+        assert_eq!(img.dimensions(), (840, 454));
+        // The colour scale under the panels: its ramp runs dark blue to yellow.
+        let ramp = |x: u32| img.get_pixel(x, 454 - SCALE_PX as u32 + 12).0;
+        let (left, right) = (ramp(840 / 4 + 2), ramp(840 * 3 / 4 - 2));
+        assert!(
+            left[2] > left[1] && right[0] > 200 && right[1] > 200,
+            "{left:?} {right:?}"
+        );
         // The unmeasured cell is light grey with a dark dash in its middle.
         let grey = img.pixels().filter(|p| p.0 == [230, 230, 230]).count();
         assert!(grey > 5000, "no empty cells: {grey}");

@@ -10,7 +10,8 @@
 //!   earlier command is claimed by that command first (when the stop got no reply within its
 //!   wait, it stays remembered for `landing_late_reply`), and an `ok` while fresh telemetry
 //!   still shows the drone in the air counts only once the telemetry agrees; or
-//! - fresh telemetry shows the drone on the ground; or
+//! - fresh telemetry shows the drone on the ground, or a `land` is answered `error Motor stop`
+//!   (the Tello's answer when its motors are off); or
 //! - the deadline passes: `landing_retry_for` (30 s) from the first landing request, whoever
 //!   made it, however long the link has been silent.
 
@@ -362,6 +363,22 @@ impl Inner {
                                 continue;
                             }
                             tracing::debug!("< ok (land)");
+                            self.touch();
+                            self.remember_unanswered(io, &a);
+                            return Ok(());
+                        }
+                        // The Tello answers `error Motor stop` when its motors are off: on the
+                        // ground. After a `land` that is the landing's end, whatever an earlier
+                        // `ok` was taken for (its telemetry may have stalled before showing it).
+                        Reply::Error(ref why)
+                            if why.to_ascii_lowercase().contains("motor stop") =>
+                        {
+                            tracing::info!(
+                                "'land' answered '{reply}': the motors are off, the drone is down"
+                            );
+                            self.log_landing(LandingStep::Note {
+                                text: format!("'{reply}': the motors are off, the drone is down"),
+                            });
                             self.touch();
                             self.remember_unanswered(io, &a);
                             return Ok(());
