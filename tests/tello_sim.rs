@@ -88,7 +88,7 @@ fn silent_until_command_then_answers_the_sender() {
     assert_eq!(raw.ask("command").as_deref(), Some("ok"));
     let b: i32 = raw.ask("battery?").unwrap().parse().unwrap();
     assert!((85..=90).contains(&b), "{b}");
-    assert_eq!(raw.ask("sdk?").as_deref(), Some("20"));
+    assert_eq!(raw.ask("sdk?").as_deref(), Some("30"));
     assert_eq!(raw.ask("speed?").as_deref(), Some("100.0"));
     let rec = s.record();
     assert!(rec.any(|e| matches!(e, EventKind::Ignored { text, .. } if text == "battery?")));
@@ -648,4 +648,62 @@ fn with_replies_late_and_no_state_the_landing_ends_only_once_the_drone_is_down()
     // Counted: the stop's reply was taken as such, and the landing needed more than its 1.5 s.
     assert!(c.stats().stale_replies >= 1, "{:?}", c.stats());
     assert!(took > Duration::from_millis(1500), "{took:?}");
+}
+
+/// SDK 3.0: `sdk?` answers 30, `sn?` the serial, `port` moves the state packets to another
+/// port, and the video settings are taken; an SDK 2.0 drone answers them `unknown command`, and
+/// the client's check then says it cannot stream in a swarm.
+#[test]
+fn sdk30_port_and_video_settings_and_the_clients_check() {
+    let first = listener();
+    let second = listener();
+    let mut cfg = SimConfig::for_tests(10.0, first.local_addr().port());
+    cfg.serial = "0TQZK7EDU0042".into();
+    let s = Simulator::start(cfg, exact()).unwrap();
+    let c = client(&s);
+    c.enter_sdk_mode().unwrap();
+    assert_eq!(c.require_sdk30().unwrap(), 30);
+    c.require_serial("0tqzk7edu0042").unwrap();
+    let wrong = c.require_serial("0TQOTHER").unwrap_err().to_string();
+    assert!(wrong.contains("'0TQZK7EDU0042', not '0TQOTHER'"), "{wrong}");
+    let mut checked = 3;
+    assert!(
+        first.wait_newer(None, Duration::from_secs(2)).is_some(),
+        "state on the first port"
+    );
+    let port = format!("port {} 11999", second.local_addr().port());
+    for text in [
+        port.as_str(),
+        "setfps middle",
+        "setbitrate 2",
+        "setresolution low",
+    ] {
+        assert_eq!(c.send_text(text).unwrap(), Reply::Ok, "{text}");
+        checked += 1;
+    }
+    let got = second.wait_newer(None, Duration::from_secs(2));
+    assert!(
+        got.is_some(),
+        "state packets follow 'port' to the second listener"
+    );
+    checked += 1;
+    drop(c);
+    drop(s);
+
+    let mut cfg = SimConfig::for_tests(10.0, 9);
+    cfg.sdk_version = 20;
+    let old = Simulator::start(cfg, exact()).unwrap();
+    let c = client(&old);
+    c.enter_sdk_mode().unwrap();
+    let e = c.require_sdk30().unwrap_err();
+    assert!(matches!(e, TelloError::NoSdk30 { .. }), "{e:?}");
+    let text = e.to_string();
+    assert!(
+        text.contains("speaks SDK '20', not 3.0: it cannot stream in a swarm"),
+        "{text}"
+    );
+    let e = c.send_text("port 9000 11200").unwrap_err().to_string();
+    assert!(e.contains("unknown command"), "{e}");
+    checked += 2;
+    assert_eq!(checked, 10);
 }

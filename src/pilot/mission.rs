@@ -198,6 +198,10 @@ fn allowed_in_mission(cmd: &Command) -> bool {
             | Command::Mon
             | Command::Moff
             | Command::MDirection(_)
+            | Command::Port { .. }
+            | Command::SetFps(_)
+            | Command::SetBitrate(_)
+            | Command::SetResolution(_)
     )
 }
 

@@ -48,6 +48,14 @@ pub enum TelloError {
         after: Duration,
         last: String,
     },
+    #[error("the drone at {drone} speaks SDK '{reply}', not 3.0: it cannot stream in a swarm (SDK 2.0 turns video off in station mode, and only SDK 3.0's 'port' gives each drone its own video port). Update the Tello EDU's firmware with the Tello EDU app, then check with 'hopdrone tello --drone IP command sdk?' (it answers 30)")]
+    NoSdk30 { drone: SocketAddr, reply: String },
+    #[error("the drone at {drone} has serial '{got}', not '{expected}' as the swarm file says: is the address right (see the router's list of clients)?")]
+    WrongSerial {
+        drone: SocketAddr,
+        expected: String,
+        got: String,
+    },
     #[error("socket error while waiting for the reply to '{command}': {source}")]
     Io {
         command: String,

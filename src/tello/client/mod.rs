@@ -246,6 +246,38 @@ impl Client {
         }
     }
 
+    /// Checks with `sdk?` that the drone speaks SDK 3.0 (the reply is `30` or more), which a
+    /// swarm needs: only SDK 3.0's `port` gives each drone its own video port in station mode.
+    /// A drone that does not know `sdk?`, or answers less, is [`TelloError::NoSdk30`].
+    pub fn require_sdk30(&self) -> Result<u32, TelloError> {
+        let drone = self.inner.cfg.drone;
+        let no = |reply: String| TelloError::NoSdk30 { drone, reply };
+        match self.send(&Command::Read(Query::Sdk)) {
+            Ok(Reply::Value(v)) => match v.trim().parse::<u32>() {
+                Ok(n) if n >= 30 => Ok(n),
+                _ => Err(no(v)),
+            },
+            Ok(other) => Err(no(other.to_string())),
+            Err(TelloError::Refused { reply, .. }) => Err(no(reply.to_string())),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Checks with `sn?` that the drone is the one expected (a swarm file may name each serial,
+    /// so that two drones swapped by the router's DHCP are not flown each other's missions).
+    pub fn require_serial(&self, expected: &str) -> Result<(), TelloError> {
+        let got = self.query(Query::Sn)?;
+        if got.trim().eq_ignore_ascii_case(expected.trim()) {
+            Ok(())
+        } else {
+            Err(TelloError::WrongSerial {
+                drone: self.inner.cfg.drone,
+                expected: expected.to_string(),
+                got: got.trim().to_string(),
+            })
+        }
+    }
+
     /// Battery percentage (also remembered for the low-battery check).
     pub fn battery(&self) -> Result<i32, TelloError> {
         let cmd = Command::Read(Query::Battery);

@@ -1,4 +1,5 @@
-//! Typed Tello SDK 2.0 commands.
+//! Typed Tello SDK 2.0 commands, and the SDK 3.0 settings a swarm needs (`port`, `setfps`,
+//! `setbitrate`, `setresolution`: each drone its own ports and a video light enough for many).
 //!
 //! A [`Command`] is checked against the SDK's argument ranges ([`Command::validate`]) before the
 //! client sends it, so that a typo in a mission file is a clear local error instead of an
@@ -35,6 +36,74 @@ pub const DEAD_ZONE_CM: i32 = 20;
 pub const CURVE_RADIUS_CM: (f64, f64) = (50.0, 1000.0);
 /// `rc` channel range.
 pub const RC_RANGE: i32 = 100;
+/// Ports SDK 3.0's `port` accepts (the privileged ones are refused).
+pub const PORT_RANGE: (u16, u16) = (1025, 65535);
+/// `setbitrate` codes: 0 lets the drone choose, 1..=5 are Mbit/s.
+pub const BITRATE_CODES: (u8, u8) = (0, 5);
+
+/// SDK 3.0 `setfps`: the camera's frame rate, by name as the SDK spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Fps {
+    /// 5 frames per second.
+    Low,
+    /// 15 frames per second.
+    Middle,
+    /// 30 frames per second (the drone's default).
+    High,
+}
+
+impl Fps {
+    /// Every setting, in the SDK's order.
+    pub const ALL: [Fps; 3] = [Fps::Low, Fps::Middle, Fps::High];
+
+    /// The SDK keyword.
+    pub fn word(self) -> &'static str {
+        match self {
+            Fps::Low => "low",
+            Fps::Middle => "middle",
+            Fps::High => "high",
+        }
+    }
+
+    /// Frames per second this setting streams.
+    pub fn per_second(self) -> u32 {
+        match self {
+            Fps::Low => 5,
+            Fps::Middle => 15,
+            Fps::High => 30,
+        }
+    }
+}
+
+/// SDK 3.0 `setresolution`: 480p or 720p video.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Resolution {
+    /// 480p.
+    Low,
+    /// 720p (960×720, the drone's default).
+    High,
+}
+
+impl Resolution {
+    /// Every setting, in the SDK's order.
+    pub const ALL: [Resolution; 2] = [Resolution::Low, Resolution::High];
+
+    /// The SDK keyword.
+    pub fn word(self) -> &'static str {
+        match self {
+            Resolution::Low => "low",
+            Resolution::High => "high",
+        }
+    }
+
+    /// Width and height of the stream in pixels (the Tello's 4:3 picture).
+    pub fn size(self) -> (u32, u32) {
+        match self {
+            Resolution::Low => (640, 480),
+            Resolution::High => (960, 720),
+        }
+    }
+}
 
 /// Direction of a straight move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -273,6 +342,18 @@ pub enum Command {
     },
     /// A read command (`battery?` …).
     Read(Query),
+    /// SDK 3.0: where the drone sends its state and its video, so that several drones on one
+    /// network can each have their own ports.
+    Port {
+        state: u32,
+        video: u32,
+    },
+    /// SDK 3.0: the camera's frame rate.
+    SetFps(Fps),
+    /// SDK 3.0: the video bit rate, 0 (the drone chooses) or 1..=5 Mbit/s.
+    SetBitrate(u8),
+    /// SDK 3.0: the video resolution.
+    SetResolution(Resolution),
 }
 
 /// How the client may treat a command: whether it moves the drone decides retries and timeouts.
@@ -321,6 +402,13 @@ pub enum CommandError {
     BadPad(String),
     #[error("'{0}': Wi-Fi name and password must be non-empty and without spaces")]
     BadCredentials(String),
+    #[error("'{command}': {what} '{value}' is not one of {choices}")]
+    BadChoice {
+        command: String,
+        what: &'static str,
+        value: String,
+        choices: String,
+    },
 }
 
 fn in_dead_zone(x: i32, y: i32, z: i32) -> bool {
@@ -449,7 +537,11 @@ impl Command {
             | Command::Speed(_)
             | Command::Mon
             | Command::Moff
-            | Command::MDirection(_) => CommandClass::Setting,
+            | Command::MDirection(_)
+            | Command::Port { .. }
+            | Command::SetFps(_)
+            | Command::SetBitrate(_)
+            | Command::SetResolution(_) => CommandClass::Setting,
             Command::Rc { .. } => CommandClass::Joystick,
             Command::Read(_) => CommandClass::Read,
         }
@@ -675,6 +767,63 @@ mod tests {
         .validate()
         .unwrap_err();
         assert_eq!(e, CommandError::BadCredentials("wifi".into()));
+    }
+
+    #[test]
+    fn sdk30_settings_parse_print_and_check_their_ranges() {
+        let mut checked = 0;
+        for (text, want) in [
+            (
+                "port 9000 11200",
+                Command::Port {
+                    state: 9000,
+                    video: 11200,
+                },
+            ),
+            ("setfps middle", Command::SetFps(Fps::Middle)),
+            ("SETFPS High", Command::SetFps(Fps::High)),
+            ("setbitrate 0", Command::SetBitrate(0)),
+            ("setbitrate 5", Command::SetBitrate(5)),
+            ("setresolution low", Command::SetResolution(Resolution::Low)),
+        ] {
+            let c = p(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert_eq!(c, want, "{text}");
+            assert_eq!(c.to_string(), text.to_ascii_lowercase());
+            assert_eq!(c.class(), CommandClass::Setting, "{text}");
+            checked += 1;
+        }
+        for (text, want) in [
+            (
+                "port 80 11111",
+                "'port': state port = 80 is out of range 1025..=65535",
+            ),
+            (
+                "port 9000 70000",
+                "'port': video port = 70000 is out of range 1025..=65535",
+            ),
+            (
+                "setbitrate 6",
+                "'setbitrate': bit rate (0 auto, 1..=5 Mbit/s) = 6 is out of range 0..=5",
+            ),
+            (
+                "setfps fast",
+                "'setfps': frame rate 'fast' is not one of low, middle, high",
+            ),
+            (
+                "setresolution 1080p",
+                "'setresolution': resolution '1080p' is not one of low, high",
+            ),
+            (
+                "port 9000",
+                "'port' takes 2 arguments: state port 1025..=65535, video port 1025..=65535, got 1",
+            ),
+        ] {
+            assert_eq!(p(text).unwrap_err().to_string(), want, "{text}");
+            checked += 1;
+        }
+        assert_eq!(Fps::Middle.per_second(), 15);
+        assert_eq!(Resolution::High.size(), (960, 720));
+        assert_eq!(checked, 12);
     }
 
     proptest! {

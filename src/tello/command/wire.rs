@@ -6,8 +6,8 @@ use std::fmt;
 use std::str::FromStr;
 
 use super::{
-    Command, CommandError, Direction, FlipDir, MissionPad, Query, COORD_CM, CURVE_SPEED_CM_S,
-    MOVE_CM, RC_RANGE, SPEED_CM_S, TURN_DEG,
+    Command, CommandError, Direction, FlipDir, Fps, MissionPad, Query, Resolution, BITRATE_CODES,
+    COORD_CM, CURVE_SPEED_CM_S, MOVE_CM, PORT_RANGE, RC_RANGE, SPEED_CM_S, TURN_DEG,
 };
 
 /// How one wire argument is read and named in errors; numbers carry the range the SDK accepts.
@@ -25,6 +25,11 @@ pub(super) enum Arg {
     Pad(&'static str),
     /// A Wi-Fi name or password: not empty, no spaces.
     Word(&'static str),
+    /// One of a few keywords (`setfps low|middle|high`), matched without regard to case.
+    Choice {
+        what: &'static str,
+        words: &'static [&'static str],
+    },
 }
 
 const fn num(what: &'static str, (min, max): (i64, i64)) -> Arg {
@@ -42,6 +47,7 @@ const COORD: (i64, i64) = (-(COORD_CM as i64), COORD_CM as i64);
 const STICK: (i64, i64) = (-(RC_RANGE as i64), RC_RANGE as i64);
 const XYZ: [Arg; 3] = [num("x", COORD), num("y", COORD), num("z", COORD)];
 const SSID_PASS: &[Arg] = &[Arg::Word("ssid"), Arg::Word("password")];
+const PORT: (i64, i64) = (PORT_RANGE.0 as i64, PORT_RANGE.1 as i64);
 
 /// One command word of the SDK: its arguments in wire order, of which the last `optional` may
 /// be left out. Parsing, `Display` and the per-argument range checks all follow this table, so
@@ -90,6 +96,12 @@ static SPECS: &[Spec] = &[
     cmd("speed?", &[]), cmd("battery?", &[]), cmd("time?", &[]), cmd("wifi?", &[]),
     cmd("sdk?", &[]), cmd("sn?", &[]), cmd("height?", &[]), cmd("temp?", &[]),
     cmd("attitude?", &[]), cmd("baro?", &[]), cmd("acceleration?", &[]), cmd("tof?", &[]),
+    // SDK 3.0.
+    cmd("port", &[num("state port", PORT), num("video port", PORT)]),
+    cmd("setfps", &[Arg::Choice { what: "frame rate", words: &["low", "middle", "high"] }]),
+    cmd("setbitrate", &[num("bit rate (0 auto, 1..=5 Mbit/s)",
+        (BITRATE_CODES.0 as i64, BITRATE_CODES.1 as i64))]),
+    cmd("setresolution", &[Arg::Choice { what: "resolution", words: &["low", "high"] }]),
 ];
 
 impl Spec {
@@ -127,6 +139,7 @@ impl fmt::Display for Arg {
             Arg::Flip => f.write_str("direction l, r, f or b"),
             Arg::Pad(what) => write!(f, "{what} m1..m8"),
             Arg::Word(what) => f.write_str(what),
+            Arg::Choice { what, words } => write!(f, "{what} {}", words.join("|")),
         }
     }
 }
@@ -170,6 +183,20 @@ impl<'a> Value<'a> {
             }
             Arg::Pad(_) => Value::Pad(text.parse()?),
             Arg::Word(_) => Value::Word(text),
+            Arg::Choice { what, words } => {
+                let t = text.to_ascii_lowercase();
+                let word =
+                    words
+                        .iter()
+                        .find(|w| **w == t)
+                        .ok_or_else(|| CommandError::BadChoice {
+                            command: command.to_string(),
+                            what,
+                            value: text.to_string(),
+                            choices: words.join(", "),
+                        })?;
+                Value::Word(*word)
+            }
         })
     }
 }
@@ -244,6 +271,12 @@ impl Command {
             Command::Rc { a, b, c, d } => ("rc", nums(&[i(*a), i(*b), i(*c), i(*d)])),
             Command::Wifi { ssid, pass } => ("wifi", vec![Value::Word(ssid), Value::Word(pass)]),
             Command::Ap { ssid, pass } => ("ap", vec![Value::Word(ssid), Value::Word(pass)]),
+            Command::Port { state, video } => {
+                ("port", nums(&[i64::from(*state), i64::from(*video)]))
+            }
+            Command::SetFps(f) => ("setfps", vec![Value::Word(f.word())]),
+            Command::SetBitrate(b) => ("setbitrate", nums(&[i64::from(*b)])),
+            Command::SetResolution(r) => ("setresolution", vec![Value::Word(r.word())]),
         }
     }
 }
@@ -380,6 +413,21 @@ fn build(name: &str, v: &[Value]) -> Option<Command> {
             ssid: word(0)?,
             pass: word(1)?,
         },
+        "port" => Command::Port {
+            state: u(0)?,
+            video: u(1)?,
+        },
+        "setfps" => Command::SetFps(
+            Fps::ALL
+                .into_iter()
+                .find(|f| Some(f.word()) == word(0).as_deref())?,
+        ),
+        "setbitrate" => Command::SetBitrate(u8::try_from(num(0)?.clamp(0, 255)).unwrap_or(u8::MAX)),
+        "setresolution" => Command::SetResolution(
+            Resolution::ALL
+                .into_iter()
+                .find(|r| Some(r.word()) == word(0).as_deref())?,
+        ),
         _ => return None,
     })
 }
@@ -401,6 +449,7 @@ mod tests {
                     Arg::Flip => "f".into(),
                     Arg::Pad(_) => "m1".into(),
                     Arg::Word(w) => w.to_string(),
+                    Arg::Choice { words, .. } => words[0].to_string(),
                 })
                 .collect();
             let text = std::iter::once(spec.name.to_string())
@@ -504,6 +553,10 @@ mod tests {
             (arb_word(), arb_word()).prop_map(|(ssid, pass)| Command::Wifi { ssid, pass }),
             (arb_word(), arb_word()).prop_map(|(ssid, pass)| Command::Ap { ssid, pass }),
             (0usize..12).prop_map(|i| Command::Read(Query::ALL[i])),
+            (0u32..=70000, 0u32..=70000).prop_map(|(state, video)| Command::Port { state, video }),
+            (0usize..3).prop_map(|i| Command::SetFps(Fps::ALL[i])),
+            (0u8..=7).prop_map(Command::SetBitrate),
+            (0usize..2).prop_map(|i| Command::SetResolution(Resolution::ALL[i])),
         ]
     }
 

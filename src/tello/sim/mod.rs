@@ -70,6 +70,12 @@ pub struct SimConfig {
     pub fps: u32,
     /// Renders and streams the camera on `streamon`; `None` = no video (streamon still `ok`).
     pub video: Option<Arc<dyn VideoBackend>>,
+    /// The SDK the firmware speaks, as `sdk?` answers it: 30 (an EDU with SDK 3.0, which also
+    /// takes `port`, `setfps`, `setbitrate` and `setresolution`) or 20 (those four are answered
+    /// `unknown command`, as older firmware does).
+    pub sdk_version: u32,
+    /// What `sn?` answers.
+    pub serial: String,
 }
 
 impl std::fmt::Debug for SimConfig {
@@ -84,6 +90,8 @@ impl std::fmt::Debug for SimConfig {
             .field("auto_land_after", &self.auto_land_after)
             .field("fps", &self.fps)
             .field("video", &self.video.is_some())
+            .field("sdk_version", &self.sdk_version)
+            .field("serial", &self.serial)
             .finish()
     }
 }
@@ -100,9 +108,14 @@ impl Default for SimConfig {
             auto_land_after: Duration::from_secs(15),
             fps: 30,
             video: None,
+            sdk_version: 30,
+            serial: DEFAULT_SERIAL.into(),
         }
     }
 }
+
+/// What a simulated drone answers to `sn?` unless told otherwise.
+pub const DEFAULT_SERIAL: &str = "0TQHOPDRONESIM";
 
 impl SimConfig {
     /// Loopback, any free command port, the given clock speed: what tests want.
@@ -182,6 +195,16 @@ struct World {
     lands_refused: u32,
     /// Whether the `takeoff_error_but_rises` fault has answered its take-off.
     takeoff_misanswered: bool,
+    /// Ports on the client's host that state and video go to (SDK 3.0 `port` changes them).
+    state_port: u16,
+    video_port: u16,
+    /// The camera's frame rate (`setfps` changes it for the next `streamon`).
+    video_fps: u32,
+    /// `setresolution`'s picture size and `setbitrate`'s rate (bit/s), for the next `streamon`.
+    video_size: Option<(u32, u32)>,
+    video_bitrate_bps: Option<u32>,
+    sdk_version: u32,
+    serial: String,
 }
 
 fn lock(w: &Mutex<World>) -> MutexGuard<'_, World> {
@@ -192,6 +215,36 @@ impl World {
     fn log(&mut self, kind: EventKind) {
         let t = self.clock.now();
         self.record.events.push(Event { t, kind });
+    }
+}
+
+fn status_of(world: &Mutex<World>) -> SimStatus {
+    let w = lock(world);
+    let now = w.clock.now();
+    SimStatus {
+        pose: w.pose_at(now).wrapped(),
+        nominal: w.nominal_at(now).wrapped(),
+        battery: w.battery,
+        sdk_mode: w.sdk,
+        motors_on: w.motors_on,
+        flying: w.flying,
+        moving: w.motion.is_some(),
+        streaming: w.streaming,
+        speed_cm_s: w.speed_cm_s,
+        sim_time: now,
+    }
+}
+
+/// Reads a simulator's status from another thread ([`Simulator::status_feed`]).
+#[derive(Clone)]
+pub struct StatusFeed {
+    world: Arc<Mutex<World>>,
+}
+
+impl StatusFeed {
+    /// As [`Simulator::status`].
+    pub fn status(&self) -> SimStatus {
+        status_of(&self.world)
     }
 }
 
@@ -264,6 +317,13 @@ impl Simulator {
             drift: Drift::new(&scenario.drift, scenario.seed),
             lands_refused: 0,
             takeoff_misanswered: false,
+            state_port: cfg.state_port,
+            video_port: cfg.video_port,
+            video_fps: cfg.fps,
+            video_size: None,
+            video_bitrate_bps: None,
+            sdk_version: cfg.sdk_version,
+            serial: cfg.serial.clone(),
         }));
         {
             let mut w = lock(&world);
@@ -308,20 +368,7 @@ impl Simulator {
     }
 
     pub fn status(&self) -> SimStatus {
-        let w = lock(&self.world);
-        let now = w.clock.now();
-        SimStatus {
-            pose: w.pose_at(now).wrapped(),
-            nominal: w.nominal_at(now).wrapped(),
-            battery: w.battery,
-            sdk_mode: w.sdk,
-            motors_on: w.motors_on,
-            flying: w.flying,
-            moving: w.motion.is_some(),
-            streaming: w.streaming,
-            speed_cm_s: w.speed_cm_s,
-            sim_time: now,
-        }
+        status_of(&self.world)
     }
 
     /// Where the drone really is now: what the camera sees from, drift and all.
@@ -332,6 +379,14 @@ impl Simulator {
     /// Where dead reckoning of the commands puts the drone now.
     pub fn nominal_pose(&self) -> Pose {
         self.status().nominal
+    }
+
+    /// A handle that reads [`Simulator::status`] from another thread (the fleet's separation
+    /// sampler) without owning the simulator.
+    pub fn status_feed(&self) -> StatusFeed {
+        StatusFeed {
+            world: self.world.clone(),
+        }
     }
 
     /// Sets the battery (%), e.g. to test the low-battery paths.
@@ -445,10 +500,9 @@ fn state_loop(socket: UdpSocket, world: Arc<Mutex<World>>, stop: Arc<AtomicBool>
                 w.advance(t);
                 let stalled = faults::FaultSpec::stalled(&w.scenario.faults.state_stalls, t);
                 match (w.sdk && !stalled, w.client) {
-                    (true, Some(c)) => Some((
-                        SocketAddr::new(c.ip(), cfg.state_port),
-                        w.state(t).to_wire(),
-                    )),
+                    (true, Some(c)) => {
+                        Some((SocketAddr::new(c.ip(), w.state_port), w.state(t).to_wire()))
+                    }
                     _ => None,
                 }
             };

@@ -1,4 +1,4 @@
-//! The SDK 2.0 protocol as the drone speaks it: commands in, `ok`/`error …` and read values out,
+//! The SDK 2.0 protocol (and SDK 3.0's settings) as the drone speaks it: commands in, `ok`/`error …` and read values out,
 //! state packets, and the queue of replies that faults may delay or lose.
 
 use std::net::{SocketAddr, UdpSocket};
@@ -128,8 +128,8 @@ impl World {
             Query::Battery => v(s.bat).to_string(),
             Query::Time => format!("{}s", v(s.time)),
             Query::Wifi => "90".into(),
-            Query::Sdk => "20".into(),
-            Query::Sn => "0TQHOPDRONESIM".into(),
+            Query::Sdk => self.sdk_version.to_string(),
+            Query::Sn => self.serial.clone(),
             Query::Height => format!("{}dm", v(s.h) / 10),
             Query::Temp => format!("{}~{}C", v(s.templ), v(s.temph)),
             Query::Attitude => format!("pitch:{};roll:{};yaw:{};", v(s.pitch), v(s.roll), v(s.yaw)),
@@ -194,7 +194,8 @@ impl World {
             self.reply(from, &format!("error out of range: {e}"));
             return VideoAction::None;
         }
-        if self.scenario.faults.old_firmware && sdk20_addition(&cmd) {
+        let old = self.scenario.faults.old_firmware && sdk20_addition(&cmd);
+        if old || (self.sdk_version < 30 && sdk30_addition(&cmd)) {
             self.reply(from, &format!("unknown command: {text}"));
             return VideoAction::None;
         }
@@ -353,9 +354,39 @@ impl World {
                 let v = self.read_value(*q, now);
                 self.reply(from, &v);
             }
+            // SDK 3.0: taken for the next packet (state) and the next `streamon` (video).
+            // In range: validate() checked 1025..=65535.
+            Command::Port { state, video } => {
+                self.state_port = u16::try_from(*state).unwrap_or(self.state_port);
+                self.video_port = u16::try_from(*video).unwrap_or(self.video_port);
+                self.reply(from, "ok");
+            }
+            Command::SetFps(f) => {
+                self.video_fps = f.per_second();
+                self.reply(from, "ok");
+            }
+            Command::SetBitrate(b) => {
+                self.video_bitrate_bps = (*b > 0).then(|| u32::from(*b) * 1_000_000);
+                self.reply(from, "ok");
+            }
+            Command::SetResolution(r) => {
+                self.video_size = Some(r.size());
+                self.reply(from, "ok");
+            }
         }
         VideoAction::None
     }
+}
+
+/// Commands that SDK 3.0 added, which SDK 2.0 firmware answers `unknown command`.
+fn sdk30_addition(c: &Command) -> bool {
+    matches!(
+        c,
+        Command::Port { .. }
+            | Command::SetFps(_)
+            | Command::SetBitrate(_)
+            | Command::SetResolution(_)
+    )
 }
 
 /// Commands that SDK 2.0 added, which old firmware does not know.

@@ -48,6 +48,10 @@ pub struct VideoContext {
     pub scenario: Arc<Scenario>,
     pub fps: u32,
     pub time_scale: f64,
+    /// The picture size `setresolution` asked for (`None`: the backend's own).
+    pub size: Option<(u32, u32)>,
+    /// The bit rate `setbitrate` asked for, bit/s (`None`: the backend's own).
+    pub bitrate_bps: Option<u32>,
 }
 
 /// Reads the simulated drone's current pose (for the camera).
@@ -93,7 +97,11 @@ pub(super) fn start_stream(
     world: &Arc<Mutex<World>>,
     client: SocketAddr,
 ) -> Option<Box<dyn VideoStream>> {
-    let dest = SocketAddr::new(client.ip(), cfg.video_port);
+    let (port, fps, size, bitrate_bps) = {
+        let w = lock(world);
+        (w.video_port, w.video_fps, w.video_size, w.video_bitrate_bps)
+    };
+    let dest = SocketAddr::new(client.ip(), port);
     let Some(backend) = &cfg.video else {
         lock(world).log(EventKind::StreamOn { to: dest });
         return None;
@@ -103,8 +111,10 @@ pub(super) fn start_stream(
         bind: cfg.bind,
         feed: CameraFeed::new(world.clone()),
         scenario: lock(world).scenario.clone(),
-        fps: cfg.fps,
+        fps,
         time_scale: cfg.time_scale,
+        size,
+        bitrate_bps,
     };
     match backend.start(ctx) {
         Ok(s) => {
@@ -192,7 +202,13 @@ impl Drop for Running {
 
 impl VideoBackend for RenderedVideo {
     fn start(&self, ctx: VideoContext) -> Result<Box<dyn VideoStream>, String> {
-        let s = self.settings;
+        let mut s = self.settings;
+        if let Some((width, height)) = ctx.size {
+            (s.width, s.height) = (width, height);
+        }
+        if let Some(b) = ctx.bitrate_bps {
+            s.bitrate_bps = b;
+        }
         let fps = ctx.fps.max(1);
         let mut encoder = Encoder::new(
             s.width,
