@@ -11,6 +11,7 @@
 //! [`Outcome::LandingFailed`], never in success.
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 pub use super::report::{
@@ -19,16 +20,17 @@ pub use super::report::{
 pub use super::signals::{ctrl_c_flag, landing_signal, note_landing_requested, request_landing};
 
 use super::approach::{ApproachConfig, PoseFeed};
+use super::guard::MoveGuard;
 use super::mission::{Action, Mission};
 use super::perceive::{FrameOutcome, Perception};
 use super::sequence::{panic_message, Progress, Runner, Step};
 use super::signals::suspend_requested;
 use crate::camera::Camera;
 use crate::hopfield::Recognition;
-use crate::tello::state::TimedState;
+use crate::tello::state::{Telemetry, TimedState};
 use crate::tello::{Client, Command, StateListener, TelloError};
 use crate::video::latest::{Latest, WaitError};
-use crate::video::source::Frame;
+use crate::video::source::{thread_cpu_time, Frame};
 
 /// Limits of the flight loop; defaults suit a real Tello.
 #[derive(Debug, Clone)]
@@ -59,6 +61,13 @@ pub struct FlightConfig {
     /// Detector settings (`--detector FILE.toml`); `None` for the defaults. The grid always
     /// comes from the mission's patterns.
     pub detector: Option<crate::detect::DetectorConfig>,
+    /// Asked before every take-off and move ([`MoveGuard`]); `None` for a drone flying alone.
+    /// The swarm's separation check is one.
+    pub guard: Option<Arc<dyn MoveGuard>>,
+    /// The thread pool that detection and recognition run on; `None`: the calling thread (and
+    /// rayon's global pool). Several flights sharing one pool share its cores, whatever their
+    /// number (a swarm).
+    pub pool: Option<Arc<rayon::ThreadPool>>,
 }
 
 /// Where [`FlightConfig::inject_panic`] panics.
@@ -85,6 +94,8 @@ impl Default for FlightConfig {
             camera: Camera::tello_calibrated(),
             approach: ApproachConfig::default(),
             detector: None,
+            guard: None,
+            pool: None,
         }
     }
 }
@@ -188,6 +199,29 @@ pub fn fly(
     config: &FlightConfig,
     observer: &mut dyn Observer,
 ) -> Result<FlightReport, FlightError> {
+    fly_with_telemetry(
+        mission,
+        frames,
+        client,
+        &state.telemetry(),
+        cancel,
+        config,
+        observer,
+    )
+}
+
+/// [`fly`] with telemetry from anywhere: a listener of the drone's own
+/// ([`StateListener::telemetry`]) or one state socket shared by several drones and sorted by
+/// sender ([`Telemetry::manual`]), as a swarm has.
+pub fn fly_with_telemetry(
+    mission: &Mission,
+    frames: &Latest<Frame>,
+    client: &Client,
+    state: &Telemetry,
+    cancel: &AtomicBool,
+    config: &FlightConfig,
+    observer: &mut dyn Observer,
+) -> Result<FlightReport, FlightError> {
     let perception = match &config.detector {
         Some(d) => Perception::with_configs(
             mission,
@@ -202,7 +236,7 @@ pub fn fly(
     .map_err(|e| FlightError::Perception(e.to_string()))?
     .with_camera(config.camera);
     let feed = PoseFeed::new();
-    client.attach_telemetry(state.telemetry());
+    client.attach_telemetry(state.clone());
     // Whatever happens below, a panic that unwinds out of this function lands first.
     let guard = LandingGuard(client);
     let started = if config.start_link {
@@ -228,7 +262,8 @@ pub fn fly(
         cancel,
         config,
         perception,
-        runner: Runner::with_feed(feed.clone(), config.approach.clone()),
+        runner: Runner::with_feed(feed.clone(), config.approach.clone())
+            .with_guard(config.guard.clone()),
         feed,
         report: FlightReport::empty(Outcome::Cancelled),
         pending_latency: None,
@@ -343,7 +378,7 @@ struct Flight<'a> {
     mission: &'a Mission,
     frames: &'a Latest<Frame>,
     client: &'a Client,
-    state: &'a StateListener,
+    state: &'a Telemetry,
     cancel: &'a AtomicBool,
     config: &'a FlightConfig,
     perception: Perception,
@@ -453,7 +488,17 @@ impl Flight<'_> {
             {
                 panic!("injected panic in perception at frame {}", frame.index);
             }
-            let out = self.perception.observe(&frame.image);
+            let perception = &mut self.perception;
+            let mut timed = || {
+                let cpu = thread_cpu_time();
+                let out = perception.observe(&frame.image);
+                (out, thread_cpu_time().saturating_sub(cpu))
+            };
+            let (out, cpu) = match &config.pool {
+                Some(pool) => pool.install(timed),
+                None => timed(),
+            };
+            self.report.perception_cpu += cpu;
             self.report.processing.record(out.detect + out.recognize);
             tracing::debug!(
                 frame = frame.index,

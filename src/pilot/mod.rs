@@ -10,6 +10,7 @@ pub mod mission;
 
 pub use mission::{Action, Binding, Mission, MissionError};
 pub mod flight;
+pub mod guard;
 pub mod perceive;
 mod report;
 pub mod sequence;
@@ -17,9 +18,10 @@ mod signals;
 pub mod transcript;
 
 pub use flight::{
-    fly, Event, FlightConfig, FlightError, FlightReport, Histogram, InjectPanic, Observer, Outcome,
-    LANDING_FAILED,
+    fly, fly_with_telemetry, Event, FlightConfig, FlightError, FlightReport, Histogram,
+    InjectPanic, Observer, Outcome, LANDING_FAILED,
 };
+pub use guard::MoveGuard;
 pub use perceive::{FrameOutcome, Perception, Sighting};
 pub use transcript::{LineSink, Transcript};
 pub mod link;

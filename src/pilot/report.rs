@@ -54,6 +54,9 @@ pub struct FlightReport {
     /// Detect + recognise per frame, as a fixed-size histogram: a long flight must not grow a
     /// list by one entry per frame.
     pub processing: Histogram,
+    /// Detect + recognise summed over the frames, as CPU time of the thread that did it (a
+    /// swarm's per-drone cost, apart from the other drones sharing the cores).
+    pub perception_cpu: Duration,
     /// Peak resident memory of the process, when the OS tells.
     pub peak_rss_bytes: Option<u64>,
 }
@@ -67,6 +70,7 @@ impl FlightReport {
             fired: Vec::new(),
             latencies: Vec::new(),
             processing: Histogram::new(),
+            perception_cpu: Duration::ZERO,
             peak_rss_bytes: peak_rss_bytes(),
         }
     }

@@ -30,6 +30,7 @@ use std::time::{Duration, Instant};
 
 use super::action::Action;
 use super::approach::{fly_to, ApproachConfig, Body, Measured, PoseFeed, Target};
+use super::guard::{guarded, MoveGuard};
 use crate::tello::{Client, Command, Reply};
 
 /// One step of a bound sequence.
@@ -116,6 +117,8 @@ pub struct StepContext<'a> {
     approach: &'a ApproachConfig,
     /// When the last command's reply came (frames before it settles are not measured).
     last_reply: Option<Instant>,
+    /// Asked before every take-off and move ([`MoveGuard`]).
+    guard: Option<&'a dyn MoveGuard>,
 }
 
 impl StepContext<'_> {
@@ -126,12 +129,24 @@ impl StepContext<'_> {
             return Err(format!("'{cmd}' not sent: the flight is landing"));
         }
         let text = cmd.to_string();
+        let guard = self.guard.filter(|_| guarded(cmd) || *cmd == Command::Land);
+        if let Some(g) = guard.filter(|_| guarded(cmd)) {
+            if let Err(why) = g.before(cmd) {
+                let text = format!("'{cmd}' refused by the move guard: {why}");
+                tracing::warn!("{text}");
+                let _ = self.tx.send(Progress::Note { text: text.clone() });
+                return Err(text);
+            }
+        }
         let at = Instant::now();
         let _ = self.tx.send(Progress::Sent {
             command: text.clone(),
             at,
         });
         let result = self.client.send(cmd).map_err(|e| e.to_string());
+        if let Some(g) = guard {
+            g.after(cmd, result.is_ok());
+        }
         self.last_reply = Some(Instant::now());
         let _ = self.tx.send(Progress::Replied {
             command: text,
@@ -209,6 +224,7 @@ pub struct Runner {
     running: Option<(usize, JoinHandle<()>)>,
     feed: Option<PoseFeed>,
     approach: ApproachConfig,
+    guard: Option<Arc<dyn MoveGuard>>,
 }
 
 impl Default for Runner {
@@ -227,7 +243,13 @@ impl Runner {
             running: None,
             feed: None,
             approach: ApproachConfig::default(),
+            guard: None,
         }
+    }
+
+    /// The same runner, asking `guard` before every take-off and move of its sequences.
+    pub fn with_guard(self, guard: Option<Arc<dyn MoveGuard>>) -> Self {
+        Runner { guard, ..self }
     }
 
     /// A runner whose guided steps measure on `feed`'s poses with `approach`'s settings.
@@ -266,6 +288,7 @@ impl Runner {
         }
         let (client, tx, stop) = (client.clone(), self.tx.clone(), self.stop.clone());
         let (feed, approach) = (self.feed.clone(), self.approach.clone());
+        let guard = self.guard.clone();
         let handle = std::thread::Builder::new()
             .name("pilot-sequence".into())
             .spawn(move || {
@@ -278,6 +301,7 @@ impl Runner {
                     feed: feed.as_ref(),
                     approach: &approach,
                     last_reply: None,
+                    guard: guard.as_deref(),
                 };
                 let run = catch_unwind(AssertUnwindSafe(|| {
                     for (i, step) in steps.iter().enumerate() {

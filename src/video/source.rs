@@ -37,6 +37,48 @@ pub struct SourceStats {
     pub assembler: AssemblerStats,
     /// Frames decoded but replaced by a newer one before the consumer took them.
     pub skipped: u64,
+    /// CPU time the decoding took, summed over every access unit (thread CPU time of whichever
+    /// thread decoded it; live UDP sources only), for the swarm's cost per frame.
+    pub decode_cpu: Duration,
+}
+
+/// A rayon pool that several sources decode on (a swarm's drones share one sized by the cores),
+/// compared by identity.
+#[derive(Clone)]
+pub struct SharedPool(pub Arc<rayon::ThreadPool>);
+
+impl PartialEq for SharedPool {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl Eq for SharedPool {}
+
+impl std::fmt::Debug for SharedPool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "SharedPool({} threads)", self.0.current_num_threads())
+    }
+}
+
+/// CPU time the calling thread has used (zero where the system cannot say): what one frame's
+/// work costs, apart from the other threads sharing the cores.
+pub fn thread_cpu_time() -> Duration {
+    #[cfg(unix)]
+    {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: clock_gettime writes one timespec, which `t` is.
+        if unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0 {
+            return Duration::new(
+                t.tv_sec.max(0) as u64,
+                t.tv_nsec.clamp(0, 999_999_999) as u32,
+            );
+        }
+    }
+    Duration::ZERO
 }
 
 /// A source of grayscale frames.
@@ -180,6 +222,7 @@ impl FrameSource for H264FileSource {
             decoder: self.decoder.stats().clone(),
             assembler: self.assembler.stats(),
             skipped: 0,
+            decode_cpu: Duration::ZERO,
         }
     }
 
@@ -277,6 +320,9 @@ pub struct UdpConfig {
     /// How long [`FrameSource::next_frame`] waits before reporting that no video arrives.
     pub frame_timeout: Duration,
     pub decoder: DecoderOptions,
+    /// Decode on this shared pool instead of the source's own thread doing the work (the
+    /// thread then only waits for it), so that many sources share the cores.
+    pub pool: Option<SharedPool>,
 }
 
 impl Default for UdpConfig {
@@ -287,6 +333,7 @@ impl Default for UdpConfig {
             only_from: None,
             frame_timeout: Duration::from_secs(2),
             decoder: DecoderOptions::default(),
+            pool: None,
         }
     }
 }
@@ -347,9 +394,10 @@ impl UdpSource {
         };
         let decoder_thread = {
             let (latest, shared, stop) = (latest.clone(), shared.clone(), stop.clone());
+            let pool = config.pool.clone();
             std::thread::Builder::new()
                 .name("video-decode".into())
-                .spawn(move || decode_loop(rx, decoder, &latest, &shared, &stop))
+                .spawn(move || decode_loop(rx, decoder, pool, &latest, &shared, &stop))
                 .map_err(spawn_err)?
         };
         Ok(UdpSource {
@@ -455,6 +503,7 @@ fn trim_backlog(backlog: &mut VecDeque<AccessUnit>, max: usize) -> (u64, bool) {
 fn decode_loop(
     rx: mpsc::Receiver<AccessUnit>,
     mut decoder: Decoder,
+    pool: Option<SharedPool>,
     latest: &Latest<Frame>,
     shared: &Shared,
     stop: &AtomicBool,
@@ -487,11 +536,23 @@ fn decode_loop(
         if unit.has_picture() {
             pictures += 1;
         }
-        let result = decoder.decode_unit(&unit);
+        let timed = |decoder: &mut Decoder| {
+            let cpu = thread_cpu_time();
+            let r = decoder.decode_unit(&unit);
+            (r, thread_cpu_time().saturating_sub(cpu))
+        };
+        let (result, cpu) = match &pool {
+            Some(p) => {
+                let d = &mut decoder;
+                p.0.install(|| timed(d))
+            }
+            None => timed(&mut decoder),
+        };
         {
             let mut s = lock(&shared.stats);
             s.decoder.clone_from(decoder.stats());
             s.decoder.dropped += cut;
+            s.decode_cpu += cpu;
         }
         match result {
             Ok(Some(image)) => latest.publish(Frame {
