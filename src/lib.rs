@@ -18,6 +18,7 @@ pub mod pilot;
 pub mod render;
 pub mod rig;
 pub mod simd;
+pub mod swarm;
 pub mod tello;
 pub mod video;
 pub mod view;

@@ -43,6 +43,8 @@ enum Command {
     Sim(cli::sim::Args),
     /// Fly a Tello (or a simulator) with a mission.
     Fly(cli::fly::Args),
+    /// Fly several Tello EDUs at once, each by its own cards (SDK 3.0, station mode).
+    Swarm(cli::swarm::Args),
     /// Inspect missions.
     #[command(subcommand)]
     Mission(cli::mission::Command),
@@ -57,7 +59,7 @@ fn main() -> ExitCode {
     // process (the drone would be left in the air). Every other command stops quietly on a
     // closed pipe, as Unix tools do (`hopdrone … | head`).
     match cli.command {
-        Command::Fly(_) | Command::Demo(_) => outlive_the_terminal(),
+        Command::Fly(_) | Command::Demo(_) | Command::Swarm(_) => outlive_the_terminal(),
         _ => restore_sigpipe(),
     }
     cli::init_logging(cli.verbose, cli.quiet);
@@ -71,6 +73,7 @@ fn main() -> ExitCode {
         Command::Tello(a) => cli::tello::run(a),
         Command::Sim(a) => cli::sim::run(a),
         Command::Fly(a) => cli::fly::run(a),
+        Command::Swarm(a) => cli::swarm::run(a),
         Command::Mission(c) => cli::mission::run(c),
         Command::Bench(c) => cli::bench::run(c),
     };

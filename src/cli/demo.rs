@@ -52,6 +52,26 @@ pub struct Args {
     pub view: super::view::ViewArgs,
     #[command(flatten)]
     pub detector: super::detector::DetectorArgs,
+    /// Fly a swarm of this many simulated drones (1..=64, on 127.0.0.2, 127.0.0.3, …), each
+    /// the default mission by its own cards, neighbours 1 m apart (docs/swarm.md).
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "4")]
+    pub drones: Option<usize>,
+    /// With --drones: what one drone's failure does to the others.
+    #[arg(
+        long,
+        value_name = "land-all|land-one",
+        default_value = "land-all",
+        requires = "drones"
+    )]
+    pub on_drone_failure: String,
+    /// With --drones: the simulated cameras' picture size.
+    #[arg(
+        long,
+        value_name = "WxH",
+        default_value = "960x720",
+        requires = "drones"
+    )]
+    pub video_size: String,
 }
 
 /// One demo flight's result.
@@ -63,6 +83,9 @@ struct Flown {
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if let Some(n) = args.drones {
+        return swarm_demo(n, &args);
+    }
     let mission = super::mission::load(args.mission.as_deref())?;
     let scenario = match &args.scenario {
         Some(p) => Scenario::load(p)?,
@@ -101,6 +124,53 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         super::view::linger(v, &cancel, outcome);
     }
     Ok(code)
+}
+
+/// `demo --drones N`.
+fn swarm_demo(n: usize, args: &Args) -> anyhow::Result<ExitCode> {
+    if args.mission.is_some() || args.scenario.is_some() {
+        anyhow::bail!("--drones flies the default mission by each drone's own cards: leave out --mission and --scenario");
+    }
+    if !(args.time_scale.is_finite() && (0.01..=100.0).contains(&args.time_scale)) {
+        anyhow::bail!(
+            "--time-scale must be between 0.01 and 100, got {}",
+            args.time_scale
+        );
+    }
+    let on_drone_failure =
+        hopdrone::rig::swarm::policy(&args.on_drone_failure).with_context(|| {
+            format!(
+                "--on-drone-failure must be land-all or land-one, got '{}'",
+                args.on_drone_failure
+            )
+        })?;
+    let (width, height) = args
+        .video_size
+        .split_once('x')
+        .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
+        .filter(|&(w, h)| (64..=1920).contains(&w) && (48..=1440).contains(&h) && w % 16 == 0 && h % 16 == 0)
+        .with_context(|| {
+            format!(
+                "--video-size must be WIDTHxHEIGHT, multiples of 16 within 64x48..1920x1440, got '{}'",
+                args.video_size
+            )
+        })?;
+    let cfg = hopdrone::rig::swarm::SwarmDemoConfig {
+        drones: n,
+        time_scale: args.time_scale,
+        fps: args.fps,
+        video: hopdrone::tello::sim::video::VideoSettings {
+            width,
+            height,
+            ..Default::default()
+        },
+        safety: hopdrone::swarm::Safety {
+            on_drone_failure,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    super::swarm::demo(&cfg)
 }
 
 /// The built-in course, flown blind or with approach: its end is compared with where it should be.

@@ -13,6 +13,7 @@ pub mod mission;
 pub mod patterns;
 pub mod render;
 pub mod sim;
+pub mod swarm;
 pub mod tello;
 pub mod view;
 

@@ -53,6 +53,11 @@ pub struct Args {
     /// Stop after this many seconds (0 = until Ctrl-C).
     #[arg(long, default_value_t = 0.0)]
     pub duration: f64,
+    /// Run this many simulated EDUs (SDK 3.0) on 127.0.0.2, 127.0.0.3, … in one shared world,
+    /// each with its own cards (neighbours 1 m apart, the default mission's course), and print
+    /// a swarm file that flies them ('hopdrone swarm --drones FILE --listen 127.0.0.1').
+    #[arg(long, value_name = "N")]
+    pub drones: Option<usize>,
     /// The view shows the simulator's camera, state and transcript; its LAND sends the
     /// simulated drone 'stop' and 'land' (the simulator keeps running).
     #[command(flatten)]
@@ -84,6 +89,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.show_scenario {
         print!("{}", scenario.to_toml_string());
         return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(n) = args.drones {
+        return fleet(n, &args, &mission, scenario);
     }
     let cfg = SimConfig {
         bind: args.bind,
@@ -141,6 +149,84 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         std::fs::write(path, rec.to_json())
             .with_context(|| format!("cannot write the record to {}", path.display()))?;
         println!("record written to {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `sim --drones N`: a fleet on 127.0.0.2, … until Ctrl-C, then the closest two came.
+fn fleet(
+    n: usize,
+    args: &Args,
+    mission: &hopdrone::pilot::Mission,
+    scenario: Scenario,
+) -> anyhow::Result<ExitCode> {
+    use hopdrone::rig::swarm::{moved_to, start_of, MAX_DEMO_DRONES};
+    use hopdrone::tello::sim::fleet::{Fleet, FleetConfig, FleetDrone};
+    if n == 0 || n > MAX_DEMO_DRONES {
+        anyhow::bail!("--drones must be 1..={MAX_DEMO_DRONES}, got {n}");
+    }
+    if args.view.view.is_some() {
+        anyhow::bail!("--view shows one simulated drone; leave it out with --drones");
+    }
+    let drones: Vec<FleetDrone> = Fleet::addresses(n)
+        .into_iter()
+        .enumerate()
+        .map(|(i, bind)| FleetDrone {
+            bind,
+            scenario: moved_to(scenario.clone(), start_of(i, 1.0)),
+            serial: format!("0TQSIM{:04}", i + 1),
+        })
+        .collect();
+    let fleet = Fleet::start(
+        drones,
+        &FleetConfig {
+            command_port: args.port,
+            time_scale: args.time_scale,
+            fps: args.fps,
+            ..FleetConfig::default()
+        },
+    )?;
+    println!("# {n} simulated EDUs (SDK 3.0); a swarm file that flies them:");
+    for (i, sim) in fleet.sims().iter().enumerate() {
+        let s = start_of(i, 1.0);
+        println!(
+            "[[drone]]\nname = \"d{}\"\naddress = \"{}\"\nmission = \"{}\"\nstart = {{ x = {:.1}, y = {:.1}, yaw = {:.1} }}\nserial = \"0TQSIM{:04}\"\n",
+            i + 1,
+            sim.command_addr(),
+            mission.name,
+            s.x,
+            s.y,
+            s.yaw,
+            i + 1
+        );
+    }
+    let stop = super::stop_flag();
+    let start = std::time::Instant::now();
+    let mut shown = vec![0usize; n];
+    while !stop.load(Ordering::SeqCst)
+        && (args.duration <= 0.0 || start.elapsed().as_secs_f64() < args.duration)
+    {
+        std::thread::sleep(Duration::from_millis(50));
+        for (i, sim) in fleet.sims().iter().enumerate() {
+            let rec = sim.record();
+            for e in &rec.events[shown[i].min(rec.events.len())..] {
+                if let Some(line) = describe(&e.kind) {
+                    println!("[d{}] {:8.2}  {line}", i + 1, e.t);
+                }
+            }
+            shown[i] = rec.events.len();
+        }
+    }
+    let (_, sep) = fleet.shutdown();
+    match sep.min() {
+        Some(m) => println!(
+            "closest two drones came: {:.2} m (d{} and d{}, at {:.1} s simulated)",
+            m.distance_m,
+            m.a + 1,
+            m.b + 1,
+            m.sim_time
+        ),
+        None => println!("no two drones were in the air together"),
     }
     Ok(ExitCode::SUCCESS)
 }

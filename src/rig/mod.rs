@@ -9,3 +9,4 @@
 
 pub mod chaos;
 pub mod demo;
+pub mod swarm;

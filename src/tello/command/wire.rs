@@ -195,7 +195,7 @@ impl<'a> Value<'a> {
                             value: text.to_string(),
                             choices: words.join(", "),
                         })?;
-                Value::Word(*word)
+                Value::Word(word)
             }
         })
     }

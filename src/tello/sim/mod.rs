@@ -24,6 +24,7 @@
 
 pub mod drift;
 pub mod faults;
+pub mod fleet;
 mod flight;
 pub mod pose;
 mod protocol;
