@@ -374,3 +374,37 @@ fn bad_swarm_files_give_errors_that_name_the_key() {
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(checked, 6);
 }
+
+/// The swarm's chaos suite, as `hopdrone bench chaos --drones 4 --runs 10` runs it: random
+/// faults on random drones, and no violation of the per-drone or the swarm's invariants.
+#[test]
+fn swarm_chaos_of_four_drones_for_ten_runs_keeps_every_invariant() {
+    use hopdrone::rig::swarm_chaos::{run, SwarmChaosConfig};
+    let cfg = SwarmChaosConfig {
+        drones: 4,
+        runs: 10,
+        seed: 7,
+        ..SwarmChaosConfig::default()
+    };
+    let stop = AtomicBool::new(false);
+    let report = run(&cfg, &stop, &mut |_| {});
+    assert_eq!(report.runs.len(), 10);
+    let violations = report.violations();
+    assert!(violations.is_empty(), "{violations:#?}");
+    let faults: usize = report.runs.iter().map(|r| r.faults.len()).sum();
+    assert!(faults >= 5, "faults were injected: {faults}");
+    let completed: usize = report.runs.iter().map(|r| r.completed).sum();
+    assert!(
+        completed >= 10,
+        "most missions still complete: {completed} of 40"
+    );
+    let sampled = report
+        .runs
+        .iter()
+        .filter(|r| r.min_separation_m.is_some())
+        .count();
+    assert!(
+        sampled >= 8,
+        "separation sampled in the air in {sampled} runs"
+    );
+}

@@ -12,6 +12,7 @@ use hopdrone::tello::sim::Scenario;
 
 mod decode;
 pub(crate) mod flight;
+mod swarm;
 
 use flight::{fly, hover_scenario};
 
@@ -25,6 +26,9 @@ pub enum Command {
     /// Fly the default mission against the simulator N times with random faults and check the
     /// safety invariants from the simulator's record (exit 1 on any violation).
     Chaos(ChaosArgs),
+    /// What N simulated drones cost one pilot process: per drone frames decoded and processed
+    /// per second, CPU per frame, frame-to-command latency; peak memory; the simulator's cost.
+    Swarm(swarm::SwarmArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -44,6 +48,10 @@ pub struct ChaosArgs {
     /// Print every run, not only those with a violation.
     #[arg(long)]
     pub verbose_runs: bool,
+    /// Fly a swarm of this many simulated drones in each run, with faults on random drones,
+    /// and check the swarm's invariants too (separation, land-all).
+    #[arg(long, value_name = "N")]
+    pub drones: Option<usize>,
 }
 
 #[derive(clap::Args, Debug)]
@@ -72,6 +80,7 @@ pub fn run(command: Command) -> anyhow::Result<ExitCode> {
         Command::Pilot(a) => pilot(a),
         Command::Decode(a) => decode::run(a),
         Command::Chaos(a) => chaos(a),
+        Command::Swarm(a) => swarm::swarm(a),
     }
 }
 
@@ -200,6 +209,12 @@ fn chaos(a: ChaosArgs) -> anyhow::Result<ExitCode> {
     }
     if a.runs == 0 {
         anyhow::bail!("--runs must be at least 1");
+    }
+    if let Some(n) = a.drones {
+        if !(1..=16).contains(&n) {
+            anyhow::bail!("--drones must be 1..=16, got {n}");
+        }
+        return swarm::chaos(n, a.runs, a.seed, a.first, a.time_scale, a.verbose_runs);
     }
     // The flights' cancel flag is the signal flag, so that the suite's SIGTERM lands a flight
     // instead of ending the process.

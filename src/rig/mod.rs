@@ -10,3 +10,4 @@
 pub mod chaos;
 pub mod demo;
 pub mod swarm;
+pub mod swarm_chaos;

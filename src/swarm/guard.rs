@@ -5,9 +5,12 @@
 //! reckoning), with height and heading taken from its telemetry whenever that is fresh. Before
 //! a take-off or move, the guard computes the path the command flies from the drone's estimate
 //! and the closest that path comes to every other drone: to where it is, and, while that drone
-//! is moving, to the whole path of its move. A command that would come closer than
-//! `min_separation_m` is refused (not sent) and logged. Check and reservation happen under one
-//! lock, so two drones cannot both be let into the same space.
+//! is moving, to the whole path of its move. Every drone also owns the column below it, from the
+//! ground to its height (at least the take-off height): it lands straight down and takes off
+//! straight up, and its downwash pushes down whatever flies under it; so no drone may end a move
+//! above another, nor fly into a grounded drone's take-off column. A command that would come
+//! closer than `min_separation_m` is refused (not sent) and logged. Check and reservation happen
+//! under one lock, so two drones cannot both be let into the same space.
 //!
 //! A move whose reply never came keeps its whole path reserved: the drone may be anywhere on it.
 
@@ -147,16 +150,17 @@ impl Positions {
                 "'{cmd}' cannot be checked against the other drones (moves relative to a mission pad are not allowed in a swarm)"
             ));
         };
+        let mine = with_columns(&path);
         for (j, other) in tracks.iter().enumerate() {
             if j == i {
                 continue;
             }
             let theirs = match &other.pending {
-                Some(p) => p.clone(),
-                None => vec![other.pos],
+                Some(p) => with_columns(p),
+                None => with_columns(&[other.pos]),
             };
-            let now = polyline_distance(&[me.pos], &theirs);
-            let d = polyline_distance(&path, &theirs);
+            let now = shapes_distance(&with_columns(&[me.pos]), &theirs);
+            let d = shapes_distance(&mine, &theirs);
             // A drone already too close (drift, a neighbour's move) may still move away.
             if d < self.min_separation_m && d < now - 0.01 {
                 let refusal = Refusal {
@@ -335,6 +339,32 @@ pub fn segment_distance(p0: Point, p1: Point, q0: Point, q1: Point) -> f64 {
     dot(sub(cp, cq), sub(cp, cq)).sqrt()
 }
 
+/// A path as segments, with the column below its start and its end (ground to the point's
+/// height, at least the take-off height).
+fn with_columns(path: &[Point]) -> Vec<(Point, Point)> {
+    let column = |p: Point| ([p[0], p[1], 0.0], [p[0], p[1], p[2].max(TAKEOFF_HEIGHT_M)]);
+    let mut segs: Vec<(Point, Point)> = match path.len() {
+        0 => return Vec::new(),
+        1 => Vec::new(),
+        _ => path.windows(2).map(|w| (w[0], w[1])).collect(),
+    };
+    segs.push(column(path[0]));
+    if let Some(last) = path.last() {
+        segs.push(column(*last));
+    }
+    segs
+}
+
+fn shapes_distance(a: &[(Point, Point)], b: &[(Point, Point)]) -> f64 {
+    let mut best = f64::INFINITY;
+    for (p0, p1) in a {
+        for (q0, q1) in b {
+            best = best.min(segment_distance(*p0, *p1, *q0, *q1));
+        }
+    }
+    best
+}
+
 /// Closest distance between two polylines (a single point is a polyline too).
 pub fn polyline_distance(a: &[Point], b: &[Point]) -> f64 {
     let segs = |p: &[Point]| -> Vec<(Point, Point)> {
@@ -436,6 +466,34 @@ mod tests {
     }
 
     #[test]
+    fn a_grounded_drones_take_off_column_stays_clear() {
+        let names = ["a".to_string(), "b".to_string()];
+        let starts = [
+            StartPose {
+                x: 0.0,
+                y: 0.0,
+                yaw: 90.0,
+            },
+            StartPose {
+                x: 1.0,
+                y: 0.0,
+                yaw: 0.0,
+            },
+        ];
+        let pos = Positions::new(&names, &starts, vec![None, None], 0.5);
+        let a = pos.guard(0);
+        a.before(&Command::Takeoff).unwrap();
+        a.after(&Command::Takeoff, true);
+        // Facing +x: forward 80 ends 0.2 m beside b's column (b is on the ground, 0.82 m away).
+        let e = a
+            .before(&Command::Move(Direction::Forward, 80))
+            .unwrap_err();
+        assert!(e.contains("0.20 m from drone 'b'"), "{e}");
+        a.before(&Command::Move(Direction::Forward, 40)).unwrap();
+        assert_eq!(pos.refusals().len(), 1);
+    }
+
+    #[test]
     fn a_move_into_a_neighbour_is_refused_and_one_that_keeps_away_is_not() {
         let names = ["a".to_string(), "b".to_string()];
         let starts = [
@@ -474,12 +532,15 @@ mod tests {
             close(at[0], 0.4) && close(at[2], TAKEOFF_HEIGHT_M),
             "{at:?}"
         );
-        // Up and over is fine: 1 m above b's height.
+        // Up and over is not: b would hover 1 m above a, in the column a lands and takes off in.
         b.before(&Command::Move(Direction::Up, 100)).unwrap();
         b.after(&Command::Move(Direction::Up, 100), true);
-        b.before(&Command::Move(Direction::Left, 60)).unwrap();
+        let e = b.before(&Command::Move(Direction::Left, 60)).unwrap_err();
+        assert!(e.contains("0.00 m from drone 'a'"), "{e}");
+        // Away from a is fine.
+        b.before(&Command::Move(Direction::Right, 50)).unwrap();
         checked += 2;
-        assert_eq!(pos.refusals().len(), 2);
+        assert_eq!(pos.refusals().len(), 3);
         assert_eq!(pos.refusals()[0].neighbour, 1);
         assert_eq!(checked, 6);
     }
