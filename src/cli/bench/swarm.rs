@@ -6,10 +6,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use hopdrone::pilot::flight::peak_rss_bytes;
-use hopdrone::pilot::Mission;
 use hopdrone::rig::swarm::{SwarmDemo, SwarmDemoConfig};
 use hopdrone::swarm::fly_swarm;
-use hopdrone::tello::sim::scenario::MarkerSpec;
 use hopdrone::tello::sim::video::VideoSettings;
 
 #[derive(clap::Args, Debug)]
@@ -17,8 +15,8 @@ pub struct SwarmArgs {
     /// Simulated drones (on 127.0.0.2, 127.0.0.3, …).
     #[arg(long, default_value_t = 4)]
     pub drones: usize,
-    /// Seconds to measure.
-    #[arg(long, default_value_t = 30.0)]
+    /// Seconds to measure at most (the missions end sooner on a fast machine).
+    #[arg(long, default_value_t = 60.0)]
     pub seconds: f64,
     /// Camera frames per second of every drone.
     #[arg(long, default_value_t = 15)]
@@ -48,9 +46,9 @@ fn parse_size(s: &str) -> anyhow::Result<(u32, u32)> {
         })
 }
 
-/// Every drone on the ground in front of a card bound to `battery?`: each vote fires a read,
-/// so frames, decisions and commands keep coming for as long as the bench runs, and nothing
-/// flies.
+/// Every drone flies the default mission by its own cards (the demo's layout, time x2), for at
+/// most `--seconds`: frames are decoded and processed all along, and each of the seven firings
+/// of a drone is one frame-to-command latency.
 pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
     let (width, height) = parse_size(&a.video_size)?;
     if !(a.seconds.is_finite() && (1.0..=600.0).contains(&a.seconds)) {
@@ -59,26 +57,18 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
     if a.fps == 0 || a.fps > 60 {
         anyhow::bail!("--fps must be 1..=60, got {}", a.fps);
     }
-    let mut mission = Mission::builtin();
-    if let Some(b) = mission.bindings.iter_mut().find(|b| b.name == "spare-1") {
-        b.commands = vec!["battery?".parse()?];
-    }
     let cfg = SwarmDemoConfig {
         drones: a.drones,
-        time_scale: 1.0,
+        time_scale: 2.0,
         fps: a.fps,
         video: VideoSettings {
             width,
             height,
             ..VideoSettings::default()
         },
-        missions: vec![Some(mission); a.drones],
         ..SwarmDemoConfig::default()
     };
-    let mut demo = SwarmDemo::start(&cfg, &mut |i, s| {
-        let x = hopdrone::rig::swarm::start_of(i, cfg.spacing_m).x;
-        s.markers = vec![MarkerSpec::card("spare-1", 0.2, [x, 1.0, 0.2], 180.0)];
-    })?;
+    let mut demo = SwarmDemo::start(&cfg, &mut |_, _| {})?;
     demo.config.threads = a.threads;
     println!(
         "bench swarm: {} simulated drones, {width}x{height} at {} fps, {:.0} s, one pilot process on {} cores",
@@ -103,6 +93,11 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
         r
     })?;
     let secs = started.elapsed().as_secs_f64().min(a.seconds + 1.0);
+    println!(
+        "{} of {} drones completed their missions in {secs:.1} s",
+        report.completed(),
+        report.drones.len()
+    );
     println!(
         "{:<5} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>9} {:>9}",
         "drone",
@@ -156,7 +151,7 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
         )
     });
     println!(
-        "simulator: {frames} frames rendered and encoded, {:.2} ms each, {:.2} cores busy",
+        "simulator: {frames} frames rendered and encoded, {:.2} ms of wall time each, {:.2} render-thread seconds per second (above the cores when its threads wait for them)",
         work_us as f64 / 1e3 / frames.max(1) as f64,
         work_us as f64 / 1e6 / secs
     );
