@@ -27,13 +27,17 @@ pub const MAX_DEMO_DRONES: usize = 64;
 /// How the swarm demo is laid out and how its simulators run.
 #[derive(Debug, Clone)]
 pub struct SwarmDemoConfig {
+    /// How many drones (1..=64).
     pub drones: usize,
     /// Distance between two neighbours' starts (m).
     pub spacing_m: f64,
+    /// Simulated seconds per real second (tests fly faster).
     pub time_scale: f64,
+    /// Camera frames per second of every drone until `setfps`.
     pub fps: u32,
     /// The simulators' camera.
     pub video: video::VideoSettings,
+    /// The swarm's rules (the file's `[safety]`).
     pub safety: Safety,
     /// SDK 3.0 settings the pilots send (none by default: the simulator's own video).
     pub video_settings: VideoSettings,
@@ -78,7 +82,9 @@ pub enum SwarmDemoError {
 
 /// The fleet and the swarm that flies it.
 pub struct SwarmDemo {
+    /// The simulated drones, with the separation record.
     pub fleet: Fleet,
+    /// What the pilots fly: as a swarm file would say it, with the fleet's addresses.
     pub swarm: Swarm,
     /// How the pilots listen (loopback, any free ports).
     pub config: SwarmConfig,

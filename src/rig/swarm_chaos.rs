@@ -36,13 +36,21 @@ use crate::tello::sim::EventKind;
 /// How the suite runs.
 #[derive(Debug, Clone)]
 pub struct SwarmChaosConfig {
+    /// Drones in every run.
     pub drones: usize,
+    /// Runs to fly.
     pub runs: usize,
+    /// Index of the first run (to repeat run `i`: `first = i`, `runs = 1`).
     pub first: usize,
+    /// Seed of every run's draws.
     pub seed: u64,
+    /// Simulated seconds per real second.
     pub time_scale: f64,
+    /// Camera frames per second, and the cameras' size (small keeps runs cheap).
     pub fps: u32,
+    /// Camera width (px).
     pub width: u32,
+    /// Camera height (px).
     pub height: u32,
     /// A run still going after this many simulated seconds is cancelled (and lands).
     pub run_limit_s: f64,
@@ -67,26 +75,33 @@ impl Default for SwarmChaosConfig {
 /// One run's result.
 #[derive(Debug, Clone)]
 pub struct SwarmRun {
+    /// The run's index (its seed follows from it).
     pub index: usize,
     /// Faults injected: the drone (`None`: the swarm), the kind, its parameters.
     pub faults: Vec<(Option<usize>, &'static str, String)>,
+    /// The run's `on_drone_failure`.
     pub policy: OnFailure,
     /// Drones that completed their missions and landed.
     pub completed: usize,
+    /// Why every drone was landed, if that happened.
     pub land_all: Option<String>,
     /// The closest two drones came (m).
     pub min_separation_m: Option<f64>,
+    /// Each broken invariant, in a sentence.
     pub violations: Vec<String>,
+    /// Wall time of the run.
     pub real_time: Duration,
 }
 
 /// The suite's result.
 #[derive(Debug, Clone, Default)]
 pub struct SwarmChaosReport {
+    /// Every run, in order.
     pub runs: Vec<SwarmRun>,
 }
 
 impl SwarmChaosReport {
+    /// Every violation with its run's index.
     pub fn violations(&self) -> Vec<(usize, &str)> {
         self.runs
             .iter()

@@ -65,6 +65,7 @@ impl std::fmt::Display for OnFailure {
 pub struct Safety {
     /// No take-off or move may bring a drone closer than this to another's estimated position.
     pub min_separation_m: f64,
+    /// What one drone's failure does to the others.
     pub on_drone_failure: OnFailure,
 }
 
@@ -80,9 +81,11 @@ impl Default for Safety {
 /// SDK 3.0 video settings sent to every drone before `streamon`; `None` leaves the drone's own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct VideoSettings {
+    /// `setfps`: fewer frames per drone let more drones share the link and the cores.
     pub fps: Option<Fps>,
     /// `setbitrate` code: 0 (auto) or Mbit/s.
     pub bitrate: Option<u8>,
+    /// `setresolution`: a smaller picture costs less to send, decode and detect.
     pub resolution: Option<Resolution>,
 }
 
@@ -91,8 +94,11 @@ pub struct VideoSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StartPose {
+    /// Metres along the world's x axis.
     pub x: f64,
+    /// Metres along the world's y axis.
     pub y: f64,
+    /// Compass heading (degrees, clockwise, 0 = +y); 0 when left out.
     #[serde(default)]
     pub yaw: f64,
 }
@@ -104,9 +110,11 @@ pub struct SwarmDrone {
     pub name: String,
     /// Its command address (port 8889 unless given).
     pub address: SocketAddr,
+    /// What it flies, loaded and checked with the file.
     pub mission: Mission,
     /// What the file said for the mission (a built-in name or a path), for messages.
     pub mission_source: String,
+    /// Where it stands when the swarm starts: the guard's first estimate.
     pub start: StartPose,
     /// Checked with `sn?` at connect, when given.
     pub serial: Option<String>,
@@ -119,8 +127,11 @@ pub struct SwarmDrone {
 /// A loaded, checked swarm.
 #[derive(Debug, Clone)]
 pub struct Swarm {
+    /// In file order: the order of the transcript's names and the video ports.
     pub drones: Vec<SwarmDrone>,
+    /// The rules every drone flies under.
     pub safety: Safety,
+    /// Sent to every drone before `streamon`.
     pub video: VideoSettings,
 }
 

@@ -38,9 +38,11 @@ const FRESH: Duration = Duration::from_secs(1);
 pub struct Refusal {
     /// The drone that would have moved.
     pub drone: usize,
+    /// The refused command's wire text.
     pub command: String,
     /// The drone it would have come too close to, and how close (m).
     pub neighbour: usize,
+    /// How close its path would have come (m).
     pub distance_m: f64,
 }
 

@@ -91,6 +91,7 @@ impl<F: Fn(&SwarmEvent) + Sync> SwarmObserver for F {
 /// How one drone's part ended.
 #[derive(Debug, Clone)]
 pub struct DroneReport {
+    /// The drone's name in the swarm file.
     pub name: String,
     /// The flight's report, when the flight started (`None`: it failed before, see `error`).
     pub flight: Option<FlightReport>,
@@ -125,11 +126,13 @@ impl DroneReport {
 /// How the whole swarm ended.
 #[derive(Debug, Clone)]
 pub struct SwarmReport {
+    /// One per drone, in file order.
     pub drones: Vec<DroneReport>,
     /// Why every drone was landed, when that happened.
     pub land_all: Option<String>,
     /// Moves the separation guard refused.
     pub refusals: Vec<Refusal>,
+    /// Wall time from set-up to the last drone's end.
     pub elapsed: Duration,
 }
 

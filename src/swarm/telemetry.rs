@@ -115,6 +115,7 @@ impl StateHub {
         self.telemetry.get(i)
     }
 
+    /// What the socket has received so far, for logs and tests.
     pub fn stats(&self) -> HubStats {
         HubStats {
             packets: self.counters.packets.load(Ordering::Relaxed),

@@ -33,6 +33,7 @@ pub struct FleetDrone {
 pub struct FleetConfig {
     /// Command port of each drone (8889 like a real one; 0 = any free port, for tests).
     pub command_port: u16,
+    /// Simulated seconds per real second, the same for every drone: one shared world clock.
     pub time_scale: f64,
     /// Frames per second until `setfps` says otherwise.
     pub fps: u32,
@@ -60,7 +61,9 @@ impl Default for FleetConfig {
 /// The closest two drones came.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairMin {
+    /// The pair, by drone index (`a < b`).
     pub a: usize,
+    /// The other drone of the pair.
     pub b: usize,
     /// True distance (m).
     pub distance_m: f64,
