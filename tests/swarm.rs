@@ -398,10 +398,10 @@ fn swarm_chaos_of_four_drones_for_ten_runs_keeps_every_invariant() {
     let faults: usize = report.runs.iter().map(|r| r.faults.len()).sum();
     assert!(faults >= 5, "faults were injected: {faults}");
     let completed: usize = report.runs.iter().map(|r| r.completed).sum();
-    assert!(
-        completed >= 10,
-        "most missions still complete: {completed} of 40"
-    );
+    // Under land-all one failure lands all four, so most runs end early; some still complete.
+    assert!(completed >= 4, "missions still complete: {completed} of 40");
+    let land_alls = report.runs.iter().filter(|r| r.land_all.is_some()).count();
+    assert!(land_alls >= 1, "the land-all path was exercised");
     let sampled = report
         .runs
         .iter()
