@@ -11,6 +11,7 @@
 //! [`Outcome::LandingFailed`], never in success.
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 pub use super::observe::{Event, Observer};
@@ -22,6 +23,7 @@ pub use super::signals::{
 };
 
 use super::approach::{ApproachConfig, PoseFeed};
+use super::guard::MoveGuard;
 use super::mission::{Action, Mission};
 use super::perceive::{FrameOutcome, Perception};
 use super::sequence::{panic_message, Progress, Runner, Step};
@@ -29,9 +31,10 @@ use super::signals::suspend_requested;
 use crate::camera::Camera;
 use crate::hopfield::Recognition;
 use crate::tello::client::LandingStep;
+use crate::tello::state::Telemetry;
 use crate::tello::{Client, Command, StateListener, TelloError};
 use crate::video::latest::{Latest, WaitError};
-use crate::video::source::Frame;
+use crate::video::source::{thread_cpu_time, Frame};
 
 /// Limits of the flight loop; defaults suit a real Tello.
 #[derive(Debug, Clone)]
@@ -68,6 +71,13 @@ pub struct FlightConfig {
     /// End the flight (landing if airborne) when no pattern has fired for this long (`fly
     /// --timeout`; `None`: wait for ever on the ground, `max_airborne` in the air).
     pub idle_timeout: Option<Duration>,
+    /// Asked before every take-off and move ([`MoveGuard`]); `None` for a drone flying alone.
+    /// The swarm's separation check is one.
+    pub guard: Option<Arc<dyn MoveGuard>>,
+    /// The thread pool that detection and recognition run on; `None`: the calling thread (and
+    /// rayon's global pool). Several flights sharing one pool share its cores, whatever their
+    /// number (a swarm).
+    pub pool: Option<Arc<rayon::ThreadPool>>,
 }
 
 /// Where [`FlightConfig::inject_panic`] panics.
@@ -104,6 +114,8 @@ impl Default for FlightConfig {
             detector: None,
             waiting_notice: Some(Duration::from_secs(5)),
             idle_timeout: None,
+            guard: None,
+            pool: None,
         }
     }
 }
@@ -136,6 +148,29 @@ pub fn fly(
     config: &FlightConfig,
     observer: &mut dyn Observer,
 ) -> Result<FlightReport, FlightError> {
+    fly_with_telemetry(
+        mission,
+        frames,
+        client,
+        &state.telemetry(),
+        cancel,
+        config,
+        observer,
+    )
+}
+
+/// [`fly`] with telemetry from anywhere: a listener of the drone's own
+/// ([`StateListener::telemetry`]) or one state socket shared by several drones and sorted by
+/// sender ([`Telemetry::manual`]), as a swarm has.
+pub fn fly_with_telemetry(
+    mission: &Mission,
+    frames: &Latest<Frame>,
+    client: &Client,
+    state: &Telemetry,
+    cancel: &AtomicBool,
+    config: &FlightConfig,
+    observer: &mut dyn Observer,
+) -> Result<FlightReport, FlightError> {
     let perception = match &config.detector {
         Some(d) => Perception::with_configs(
             mission,
@@ -150,7 +185,7 @@ pub fn fly(
     .map_err(|e| FlightError::Perception(e.to_string()))?
     .with_camera(config.camera);
     let feed = PoseFeed::new();
-    client.attach_telemetry(state.telemetry());
+    client.attach_telemetry(state.clone());
     // Whatever happens below, a panic that unwinds out of this function lands first.
     let guard = LandingGuard(client);
     let started = if config.start_link {
@@ -176,7 +211,8 @@ pub fn fly(
         cancel,
         config,
         perception,
-        runner: Runner::with_feed(feed.clone(), config.approach.clone()),
+        runner: Runner::with_feed(feed.clone(), config.approach.clone())
+            .with_guard(config.guard.clone()),
         feed,
         report: FlightReport::empty(Outcome::Cancelled),
         pending_latency: None,
@@ -297,7 +333,7 @@ struct Flight<'a> {
     mission: &'a Mission,
     frames: &'a Latest<Frame>,
     client: &'a Client,
-    state: &'a StateListener,
+    state: &'a Telemetry,
     cancel: &'a AtomicBool,
     config: &'a FlightConfig,
     perception: Perception,
@@ -442,7 +478,17 @@ impl Flight<'_> {
             {
                 panic!("injected panic in perception at frame {}", frame.index);
             }
-            let out = self.perception.observe(&frame.image);
+            let perception = &mut self.perception;
+            let mut timed = || {
+                let cpu = thread_cpu_time();
+                let out = perception.observe(&frame.image);
+                (out, thread_cpu_time().saturating_sub(cpu))
+            };
+            let (out, cpu) = match &config.pool {
+                Some(pool) => pool.install(timed),
+                None => timed(),
+            };
+            self.report.perception_cpu += cpu;
             self.report.processing.record(out.detect + out.recognize);
             self.idle.frames += 1;
             self.idle.markers += out.sightings.len() as u64;

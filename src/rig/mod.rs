@@ -9,3 +9,5 @@
 
 pub mod chaos;
 pub mod demo;
+pub mod swarm;
+pub mod swarm_chaos;

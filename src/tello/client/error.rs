@@ -88,6 +88,24 @@ pub enum TelloError {
         /// The last attempt's error.
         last: String,
     },
+    /// A swarm drone without SDK 3.0's `port`.
+    #[error("the drone at {drone} speaks SDK '{reply}', not 3.0: it cannot stream in a swarm (SDK 2.0 turns video off in station mode, and only SDK 3.0's 'port' gives each drone its own video port). Update the Tello EDU's firmware with the Tello EDU app, then check with 'hopdrone tello --drone IP command sdk?' (it answers 30)")]
+    NoSdk30 {
+        /// The drone.
+        drone: SocketAddr,
+        /// What it answered to `sdk?`.
+        reply: String,
+    },
+    /// A swarm drone whose serial is not the swarm file's.
+    #[error("the drone at {drone} has serial '{got}', not '{expected}' as the swarm file says: is the address right (see the router's list of clients)?")]
+    WrongSerial {
+        /// The drone.
+        drone: SocketAddr,
+        /// The serial the swarm file gives.
+        expected: String,
+        /// What the drone answered to `sn?`.
+        got: String,
+    },
     /// The socket failed while waiting for a reply.
     #[error("socket error while waiting for the reply to '{command}': {source}")]
     Io {
