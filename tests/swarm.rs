@@ -377,10 +377,6 @@ fn bad_swarm_files_give_errors_that_name_the_key() {
 
 /// The swarm's chaos suite, as `hopdrone bench chaos --drones 4 --runs 10` runs it: random
 /// faults on random drones, and no violation of the per-drone or the swarm's invariants.
-/// Seed 7's run 1 (`bench chaos --drones 4 --seed 7 --first 1 --runs 1 --time-scale 8`) fails
-/// now and then in the client's landing path, not the swarm's: the `land`'s `ok` comes while the
-/// telemetry still shows the drone up, the telemetry then stalls, the `ok` is dropped, and every
-/// later `land` is answered `error Motor stop` until the deadline (docs/swarm.md).
 #[test]
 fn swarm_chaos_of_four_drones_for_ten_runs_keeps_every_invariant() {
     use hopdrone::rig::swarm_chaos::{run, SwarmChaosConfig};

@@ -267,8 +267,23 @@ impl Drop for LandingGuard<'_> {
 }
 
 /// `command`, then `streamon` (each retried for up to 21 s when no drone answers), abandoned as
-/// soon as `cancel` is set: a watcher interrupts whatever is in flight until both are done.
+/// soon as `cancel` is set.
 fn start_link(client: &Client, cancel: &AtomicBool) -> Result<(), TelloError> {
+    interruptible(client, cancel, || {
+        client
+            .enter_sdk_mode()
+            .and_then(|()| client.send(&Command::StreamOn).map(|_| ()))
+    })
+}
+
+/// Runs `steps` (a link's set-up commands, which may each be retried for seconds) with a
+/// watcher that interrupts whatever `client` has in flight as soon as `cancel` is set, so that
+/// Ctrl-C before take-off quits at once.
+pub fn interruptible<T>(
+    client: &Client,
+    cancel: &AtomicBool,
+    steps: impl FnOnce() -> Result<T, TelloError>,
+) -> Result<T, TelloError> {
     let done = AtomicBool::new(false);
     std::thread::scope(|s| {
         s.spawn(|| {
@@ -279,9 +294,7 @@ fn start_link(client: &Client, cancel: &AtomicBool) -> Result<(), TelloError> {
                 std::thread::sleep(Duration::from_millis(20));
             }
         });
-        let r = client
-            .enter_sdk_mode()
-            .and_then(|()| client.send(&Command::StreamOn).map(|_| ()));
+        let r = steps();
         done.store(true, Ordering::SeqCst);
         r
     })

@@ -614,7 +614,7 @@ fn fly_drone(
             .observer
             .event(&SwarmEvent::Notice { drone: i, text });
     };
-    let started = start_link(client, cancel, || {
+    let started = crate::pilot::flight::interruptible(client, cancel, || {
         client.enter_sdk_mode()?;
         let sdk = client.require_sdk30()?;
         if let Some(sn) = &drone.serial {
@@ -660,26 +660,4 @@ fn fly_drone(
         Ok(r) => (Some(r), None),
         Err(e) => (None, Some(e.to_string())),
     }
-}
-
-/// Runs `steps` (the link's set-up commands), interrupted at once when `cancel` is set.
-fn start_link<T>(
-    client: &Client,
-    cancel: &AtomicBool,
-    steps: impl FnOnce() -> Result<T, TelloError>,
-) -> Result<T, TelloError> {
-    let done = AtomicBool::new(false);
-    std::thread::scope(|s| {
-        s.spawn(|| {
-            while !done.load(Ordering::SeqCst) {
-                if cancel.load(Ordering::SeqCst) {
-                    client.interrupt();
-                }
-                std::thread::sleep(Duration::from_millis(20));
-            }
-        });
-        let r = steps();
-        done.store(true, Ordering::SeqCst);
-        r
-    })
 }
