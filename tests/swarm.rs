@@ -183,9 +183,11 @@ fn cancel_lands_all_four_at_once() {
         .collect();
     let spread = times.iter().cloned().fold(f64::MIN, f64::max)
         - times.iter().cloned().fold(f64::MAX, f64::min);
-    // Simulated seconds; their clocks start within milliseconds of each other.
+    // Simulated seconds; their clocks start within milliseconds of each other. One landing after
+    // another would spread them over several seconds (a landing takes 1–2 s); 1 s of wall time
+    // leaves room for a loaded machine's scheduling.
     assert!(
-        spread / SCALE < 0.5,
+        spread / SCALE < 1.0,
         "land commands {times:?} spread {:.2} s (wall)",
         spread / SCALE
     );
