@@ -91,10 +91,12 @@ put("pattern_toml", "small", 'size = "4x4"\n[[pattern]]\nname = "a"\nbits = "101
 
 put("mission_toml", "inline",
     'name = "my course"\nsize = "4x4"\n[vote]\nneed = 3\nwindow = 5\n'
-    '[[pattern]]\nname = "takeoff"\nbits = "1010 0101 1010 0101"\ncommands = ["takeoff"]\n'
-    '[[pattern]]\nname = "go-over"\nbits = "1100 0011 1100 0011"\n'
+    # hopdrone patterns generate --grid 4x4 --count 3 --seed 1: 6 bits apart in every rotation
+    # (a mission refuses patterns it cannot tell apart).
+    '[[pattern]]\nname = "takeoff"\nbits = "0101 0010 0110 1101"\ncommands = ["takeoff"]\n'
+    '[[pattern]]\nname = "go-over"\nbits = "1010 0000 0011 1111"\n'
     'commands = ["up 30", "forward 60", "down 30"]\n'
-    '[[pattern]]\nname = "spare"\nbits = "1111 0000 1111 0000"\ncommands = []\n')
+    '[[pattern]]\nname = "spare"\nbits = "1010 0111 0101 0100"\ncommands = []\n')
 put("mission_toml", "file-ref", 'patterns = "patterns.toml"\n[[pattern]]\nname = "p0"\n'
     'commands = ["land"]\n')
 
