@@ -33,12 +33,12 @@ pub struct DecodeParams {
     pub quiet_min_light: f32,
     /// Blurs to try undoing before reading, in cells (0 = as sampled).
     pub deblur_sigmas: Vec<f32>,
-    /// Floor on each data cell's certainty under the forward model ([`explain`]).
+    /// Floor on each data cell's certainty under the forward model (`explain`).
     pub min_certainty: f32,
     /// Each data cell's certainty must also reach this many times its spread under the
-    /// residual noise ([`explain`]).
+    /// residual noise (`explain`).
     pub certainty_z: f32,
-    /// The most a data cell's patch may vary, over the contrast ([`untextured`]; 0 = off).
+    /// The most a data cell's patch may vary, over the contrast (`untextured`; 0 = off).
     pub max_cell_spread: f32,
 }
 
@@ -77,9 +77,9 @@ pub enum Reject {
     /// Data cells all (or all but a few) of one colour: a plain dark or framed rectangle.
     Uniform,
     /// A reading was made, but the sampled cells do not rule out some data cell being the other
-    /// colour (the forward model of [`explain`]): not reported as bits.
+    /// colour (the forward model of `explain`): not reported as bits.
     Uncertain,
-    /// A data cell's middle is not of one grey ([`untextured`]): the quad lies over a scene
+    /// A data cell's middle is not of one grey (`untextured`): the quad lies over a scene
     /// whose light and dark parts do not follow the cell grid.
     Textured,
 }
@@ -95,11 +95,11 @@ pub struct Decoded {
     pub contrast: f32,
     /// The black/white split, in grey levels.
     pub threshold: f32,
-    /// How well the reading explains the sampled cells ([`explain`]).
+    /// How well the reading explains the sampled cells (`explain`).
     pub certainty: Certainty,
 }
 
-/// How well a reading explains the sampled cells under the forward model of [`explain`].
+/// How well a reading explains the sampled cells under the forward model of `explain`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Certainty {
     /// The least certain data cell's certainty (1: nothing against the reading; 0: the other
@@ -603,7 +603,7 @@ pub fn decode<C: super::Pixels>(
     confirm(best, lay, prm, s).and_then(|d| untextured(img, h, lay, &patch, prm, d))
 }
 
-/// Cells smaller than this (px, along either axis) are not judged by [`untextured`]: their
+/// Cells smaller than this (px, along either axis) are not judged by `untextured`: their
 /// patch's samples are a pixel or less apart and take in the neighbours' blur, so a correct
 /// reading's spread says nothing (on the real photos it reaches 0.88 at 1.4 px per cell).
 const TEXTURE_MIN_CELL_PX: f32 = 4.0;
@@ -651,7 +651,7 @@ fn untextured<C: super::Pixels>(
 }
 
 /// A reading is reported only when the sampled cells rule out every single flipped bit: under
-/// the forward model of [`explain`], every data cell's certainty reaches `min_certainty` and
+/// the forward model of `explain`, every data cell's certainty reaches `min_certainty` and
 /// `certainty_z` times its spread under the fit's residual noise. Otherwise it is
 /// [`Reject::Uncertain`]: the deblurring picks the reading whose least certain cell is most
 /// certain among several blurs, so a misregistered or badly blurred marker can reach

@@ -1,7 +1,7 @@
 //! Several drones from one process, each flying its own mission by its own cards, under rules
 //! they share: a layer over the library's public API, above [`crate::pilot`].
 //!
-//! - [`file`]: the swarm file (drones, missions, start poses, `[safety]`, `[video]`).
+//! - [`file`](mod@file): the swarm file (drones, missions, start poses, `[safety]`, `[video]`).
 //! - [`telemetry`]: one state socket for every drone, sorted by the sender's address.
 //! - [`guard`]: each drone's estimated position, and the move guard that keeps the drones
 //!   `min_separation_m` apart ([`crate::pilot::MoveGuard`]).

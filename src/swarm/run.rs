@@ -6,7 +6,7 @@
 //!   has shown it speaks SDK 3.0 (and `sn?` that it is the drone the file names).
 //! - **CPU.** Decoding and detection of every drone run on one rayon pool sized by the cores
 //!   (the drones' own threads only wait for it), so N drones never mean N busy threads.
-//! - **Separation.** Every take-off and move first passes the drone's [`SeparationGuard`].
+//! - **Separation.** Every take-off and move first passes the drone's [`SeparationGuard`](super::guard::SeparationGuard).
 //! - **Landing.** Ctrl-C, SIGTERM, SIGHUP (the cancel flag), a panic of the runner, or
 //!   [`SwarmControl::land_all`] (the view's LAND ALL) lands every drone at once: one thread per
 //!   drone runs its client's safety path ([`Client::land_safely`]) at the same moment, and its
