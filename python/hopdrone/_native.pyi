@@ -25,7 +25,8 @@ class TelloError(HopdroneError):
     one (``"error Motor stop"``); ``kind``: ``refused``, ``timeout``, ``lost`` (a move with no
     reply and no motion: never re-sent), ``low_battery``, ``aborted`` (abandoned for a
     landing), ``landing_failed``, ``not_ready`` (take-off without fresh telemetry and a battery
-    reading), ``no_state``, ``no_video``, ``send``, ``io``, ``bind``, ``ended``,
+    reading), ``no_state``, ``no_video``, ``send``, ``io``, ``bind``, ``ended``, ``no_sdk30`` and
+    ``wrong_serial`` (a swarm drone without SDK 3.0, or not the serial given),
     ``refused_here`` (``emergency()`` without ``allow_emergency``), ``busy`` (the simulator has a
     client already), ``other``."""
 

@@ -55,6 +55,12 @@ pub(crate) fn client_err(py: Python<'_>, e: LibTelloError) -> PyErr {
         LibTelloError::Send { command, .. } => (Some(command.clone()), None, "send"),
         LibTelloError::Io { command, .. } => (Some(command.clone()), None, "io"),
         LibTelloError::Bind { .. } => (None, None, "bind"),
+        LibTelloError::NoSdk30 { reply, .. } => {
+            (Some("sdk?".into()), Some(reply.clone()), "no_sdk30")
+        }
+        LibTelloError::WrongSerial { got, .. } => {
+            (Some("sn?".into()), Some(got.clone()), "wrong_serial")
+        }
     };
     tello_error(py, msg, command, reply, kind)
 }
