@@ -10,13 +10,8 @@ use std::sync::{Arc, Mutex};
 use hopdrone::camera::Camera as LibCamera;
 use hopdrone::pilot::flight::median_p95;
 use hopdrone::pilot::transcript::LINE_QUEUE;
-use hopdrone::pilot::{
-    Event, FlightConfig, FlightReport, FrameOutcome, LineSink, Mission, Observer, Outcome,
-    Transcript,
-};
-use hopdrone::tello::state::TimedState;
-use hopdrone::video::source::Frame;
-use hopdrone::view::{About, View, ViewConfig, ViewObserver, DEFAULT_ADDR};
+use hopdrone::pilot::{FlightConfig, FlightReport, LineSink, Mission, Outcome, Transcript};
+use hopdrone::view::{About, Tee, View, ViewConfig, DEFAULT_ADDR};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -175,33 +170,6 @@ impl Lines {
         let text = String::from_utf8_lossy(&b).into_owned();
         b.clear();
         text
-    }
-}
-
-/// The transcript and the view, both watching one flight (the CLI's `Tee`).
-struct Tee<'a> {
-    first: &'a mut dyn Observer,
-    view: Option<ViewObserver>,
-}
-
-impl Observer for Tee<'_> {
-    fn event(&mut self, e: &Event) {
-        self.first.event(e);
-        if let Some(v) = &mut self.view {
-            v.event(e);
-        }
-    }
-    fn frame(&mut self, frame: &Frame, outcome: &FrameOutcome) {
-        self.first.frame(frame, outcome);
-        if let Some(v) = &mut self.view {
-            v.frame(frame, outcome);
-        }
-    }
-    fn telemetry(&mut self, state: &TimedState) {
-        self.first.telemetry(state);
-        if let Some(v) = &mut self.view {
-            v.telemetry(state);
-        }
     }
 }
 

@@ -9,10 +9,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use hopdrone::pilot::{Event, FrameOutcome, Observer, Outcome};
-use hopdrone::tello::state::TimedState;
-use hopdrone::video::source::Frame;
-use hopdrone::view::{About, View, ViewConfig, ViewObserver, DEFAULT_ADDR};
+use hopdrone::pilot::Outcome;
+use hopdrone::view::{About, View, ViewConfig, DEFAULT_ADDR};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct ViewArgs {
@@ -91,34 +89,7 @@ pub fn linger(view: &View, cancel: &AtomicBool, outcome: &Outcome) {
     }
 }
 
-/// The terminal transcript and the view, both watching one flight.
-pub struct Tee<'a> {
-    pub first: &'a mut dyn Observer,
-    pub view: Option<ViewObserver>,
-}
-
-impl Observer for Tee<'_> {
-    fn event(&mut self, e: &Event) {
-        self.first.event(e);
-        if let Some(v) = &mut self.view {
-            v.event(e);
-        }
-    }
-
-    fn frame(&mut self, frame: &Frame, outcome: &FrameOutcome) {
-        self.first.frame(frame, outcome);
-        if let Some(v) = &mut self.view {
-            v.frame(frame, outcome);
-        }
-    }
-
-    fn telemetry(&mut self, state: &TimedState) {
-        self.first.telemetry(state);
-        if let Some(v) = &mut self.view {
-            v.telemetry(state);
-        }
-    }
-}
+pub use hopdrone::view::Tee;
 
 #[cfg(test)]
 mod tests {

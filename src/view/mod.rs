@@ -37,7 +37,7 @@ use std::time::Duration;
 
 pub use camera::CameraConfig;
 pub use json::{reply_ok, PoseJson};
-pub use observer::ViewObserver;
+pub use observer::{Tee, ViewObserver};
 
 use crate::pilot::{FlightConfig, FlightReport, Mission};
 use hub::Shared;

@@ -60,3 +60,35 @@ impl Observer for ViewObserver {
         self.send(Msg::Telemetry(state.clone()));
     }
 }
+
+/// The terminal transcript and the view, both watching one flight: what `fly --view` and the
+/// Python package's `fly(view=...)` hand the pilot.
+pub struct Tee<'a> {
+    /// The first watcher (the transcript).
+    pub first: &'a mut dyn Observer,
+    /// The view, when there is one.
+    pub view: Option<ViewObserver>,
+}
+
+impl Observer for Tee<'_> {
+    fn event(&mut self, e: &Event) {
+        self.first.event(e);
+        if let Some(v) = &mut self.view {
+            v.event(e);
+        }
+    }
+
+    fn frame(&mut self, frame: &Frame, outcome: &FrameOutcome) {
+        self.first.frame(frame, outcome);
+        if let Some(v) = &mut self.view {
+            v.frame(frame, outcome);
+        }
+    }
+
+    fn telemetry(&mut self, state: &TimedState) {
+        self.first.telemetry(state);
+        if let Some(v) = &mut self.view {
+            v.telemetry(state);
+        }
+    }
+}
