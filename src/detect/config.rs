@@ -153,7 +153,7 @@ pub struct DetectorConfig {
     pub deblur_sigmas: Vec<f32>,
     /// A reading is reported only when every data cell's certainty under the forward model (the
     /// reading blurred by a fitted 3×3 kernel, shaded and fitted to the sampled cells;
-    /// `decode.rs`, `explain`) reaches this: 1 when the cells say nothing against the reading,
+    /// `decode/certainty.rs`, `explain`) reaches this: 1 when the cells say nothing against the reading,
     /// 0 when the other colour of that cell would fit them as well. Default 0.3.
     pub min_certainty: f32,
     /// ... and this many times the spread that the fit's residual noise gives that certainty.
@@ -162,7 +162,7 @@ pub struct DetectorConfig {
     /// A reading whose cells are at least 4 px is reported only when no data cell's middle (the
     /// patch's samples) spans more than this fraction of the marker's contrast: a marker's cell
     /// is one grey there, while a dark square holding a small card or a light shape whose edges
-    /// do not follow the grid is not (`decode.rs`, `untextured`). The largest spread of a
+    /// do not follow the grid is not (`decode/mod.rs`, `untextured`). The largest spread of a
     /// correct reading on both photo sets is 0.83; a dark clutter square holding the range
     /// sweep's marker 1.36 and 1.28. Default 1 (0 = off).
     pub max_cell_spread: f32,
