@@ -3,36 +3,24 @@
 //! Each drone's pilot and client read it as ordinary [`Telemetry`]; a packet from an address
 //! that is no drone of the swarm is counted and dropped.
 
-use std::net::{IpAddr, SocketAddr, UdpSocket};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::net::{IpAddr, SocketAddr};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
-use std::time::Duration;
 
-use crate::tello::state::{ListenError, State, Telemetry, TelemetryFeed};
+use crate::tello::state::{
+    spawn_receiver, ListenError, StateCounts, StateStats, Telemetry, TelemetryFeed,
+};
 
-/// Counters of the shared socket.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct HubStats {
-    /// Packets handed to a drone.
-    pub packets: u64,
-    /// Packets from a drone's address that could not be read.
-    pub malformed: u64,
-    /// Packets from an address that is no drone of the swarm.
-    pub foreign: u64,
-}
-
-struct Counters {
-    packets: AtomicU64,
-    malformed: AtomicU64,
-    foreign: AtomicU64,
-}
+/// Counters of the shared socket: packets handed to a drone, packets from a drone's address
+/// that could not be read, and packets from an address that is no drone of the swarm.
+pub type HubStats = StateStats;
 
 /// The shared state socket and its receiving thread. Dropping it stops the thread.
 pub struct StateHub {
     local: SocketAddr,
     telemetry: Vec<Telemetry>,
-    counters: Arc<Counters>,
+    counters: Arc<StateCounts>,
     stop: Arc<AtomicBool>,
     thread: Option<JoinHandle<()>>,
 }
@@ -41,61 +29,25 @@ impl StateHub {
     /// Binds `bind` and sorts what arrives by sender: packets from `drones[i]` become drone
     /// `i`'s telemetry.
     pub fn start(bind: SocketAddr, drones: &[IpAddr]) -> Result<StateHub, ListenError> {
-        let err = |source| ListenError { addr: bind, source };
-        let socket = UdpSocket::bind(bind).map_err(err)?;
-        socket
-            .set_read_timeout(Some(Duration::from_millis(50)))
-            .map_err(err)?;
-        let local = socket.local_addr().map_err(err)?;
         let (telemetry, feeds): (Vec<Telemetry>, Vec<TelemetryFeed>) =
             drones.iter().map(|_| Telemetry::manual()).unzip();
         let routes: Vec<(IpAddr, TelemetryFeed)> = drones.iter().copied().zip(feeds).collect();
-        let counters = Arc::new(Counters {
-            packets: AtomicU64::new(0),
-            malformed: AtomicU64::new(0),
-            foreign: AtomicU64::new(0),
-        });
+        let counters = Arc::new(StateCounts::default());
         let stop = Arc::new(AtomicBool::new(false));
-        let (c, s) = (counters.clone(), stop.clone());
-        let thread = std::thread::Builder::new()
-            .name("swarm-state".into())
-            .spawn(move || {
-                let mut buf = [0u8; 2048];
-                while !s.load(Ordering::Relaxed) {
-                    let (n, from) = match socket.recv_from(&mut buf) {
-                        Ok(x) => x,
-                        Err(e)
-                            if matches!(
-                                e.kind(),
-                                std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
-                            ) =>
-                        {
-                            continue
-                        }
-                        Err(e) => {
-                            tracing::debug!("swarm state socket: {e}");
-                            std::thread::sleep(Duration::from_millis(10));
-                            continue;
-                        }
-                    };
-                    let Some((_, feed)) = routes.iter().find(|(ip, _)| *ip == from.ip()) else {
-                        c.foreign.fetch_add(1, Ordering::Relaxed);
-                        tracing::debug!("state packet from {from} ignored (no drone of the swarm)");
-                        continue;
-                    };
-                    match State::parse(&buf[..n]) {
-                        Ok(state) => {
-                            c.packets.fetch_add(1, Ordering::Relaxed);
-                            feed.publish(state, from);
-                        }
-                        Err(e) => {
-                            c.malformed.fetch_add(1, Ordering::Relaxed);
-                            tracing::debug!("{from}: {e}");
-                        }
-                    }
-                }
-            })
-            .map_err(err)?;
+        let s = stop.clone();
+        let (local, thread) = spawn_receiver(
+            "swarm-state",
+            bind,
+            move || s.load(Ordering::Relaxed),
+            counters.clone(),
+            move |from| {
+                routes
+                    .iter()
+                    .find(|(ip, _)| *ip == from.ip())
+                    .map(|(_, feed)| feed.clone())
+            },
+            |feed, state, from, arrived| feed.publish_at(state, from, arrived),
+        )?;
         Ok(StateHub {
             local,
             telemetry,
@@ -117,11 +69,7 @@ impl StateHub {
 
     /// What the socket has received so far, for logs and tests.
     pub fn stats(&self) -> HubStats {
-        HubStats {
-            packets: self.counters.packets.load(Ordering::Relaxed),
-            malformed: self.counters.malformed.load(Ordering::Relaxed),
-            foreign: self.counters.foreign.load(Ordering::Relaxed),
-        }
+        self.counters.snapshot()
     }
 }
 
@@ -137,6 +85,8 @@ impl Drop for StateHub {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::net::UdpSocket;
+    use std::time::Duration;
     use std::time::Instant;
 
     #[test]

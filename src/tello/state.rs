@@ -334,10 +334,102 @@ pub struct ListenError {
 
 struct Shared {
     latest: Mutex<Option<TimedState>>,
+    counts: Arc<StateCounts>,
+    stop: AtomicBool,
+}
+
+/// What a state socket received, counted by its receiving thread.
+#[derive(Debug, Default)]
+pub(crate) struct StateCounts {
     packets: AtomicU64,
     malformed: AtomicU64,
     foreign: AtomicU64,
-    stop: AtomicBool,
+}
+
+impl StateCounts {
+    /// The counters as they stand.
+    pub(crate) fn snapshot(&self) -> StateStats {
+        StateStats {
+            packets: self.packets.load(Ordering::Relaxed),
+            malformed: self.malformed.load(Ordering::Relaxed),
+            foreign: self.foreign.load(Ordering::Relaxed),
+        }
+    }
+}
+
+/// Binds a state socket and receives on a thread named `name` until `stop` is set: one drone's
+/// listener and a swarm's shared socket differ only in where a packet goes. `route` says whose
+/// packet a sender's is (`None`: no drone's, counted as foreign and dropped); `deliver` gets each
+/// readable packet with its route and arrival time. The short read timeout lets the thread see
+/// `stop`; a socket error is logged and the loop goes on, since telemetry that stops is what the
+/// client watches for, not a reason to end the thread.
+pub(crate) fn spawn_receiver<R>(
+    name: &str,
+    bind: SocketAddr,
+    stop: impl Fn() -> bool + Send + 'static,
+    counts: Arc<StateCounts>,
+    route: impl Fn(SocketAddr) -> Option<R> + Send + 'static,
+    deliver: impl Fn(R, State, SocketAddr, Instant) + Send + 'static,
+) -> Result<(SocketAddr, JoinHandle<()>), ListenError> {
+    let err = |source| ListenError { addr: bind, source };
+    let socket = UdpSocket::bind(bind).map_err(err)?;
+    socket
+        .set_read_timeout(Some(Duration::from_millis(50)))
+        .map_err(err)?;
+    let local = socket.local_addr().map_err(err)?;
+    let thread = std::thread::Builder::new()
+        .name(name.into())
+        .spawn(move || {
+            let mut buf = [0u8; 2048];
+            while !stop() {
+                let (n, from) = match socket.recv_from(&mut buf) {
+                    Ok(x) => x,
+                    Err(e)
+                        if matches!(
+                            e.kind(),
+                            std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                        ) =>
+                    {
+                        continue
+                    }
+                    Err(e) => {
+                        tracing::debug!("state socket {local}: {e}");
+                        std::thread::sleep(Duration::from_millis(10));
+                        continue;
+                    }
+                };
+                let arrived = Instant::now();
+                let Some(to) = route(from) else {
+                    counts.foreign.fetch_add(1, Ordering::Relaxed);
+                    tracing::debug!("state packet from {from} ignored (no drone of ours)");
+                    continue;
+                };
+                match State::parse(&buf[..n]) {
+                    Ok(state) => {
+                        counts.packets.fetch_add(1, Ordering::Relaxed);
+                        deliver(to, state, from, arrived);
+                    }
+                    Err(e) => {
+                        counts.malformed.fetch_add(1, Ordering::Relaxed);
+                        tracing::debug!("{from}: {e}");
+                    }
+                }
+            }
+        })
+        .map_err(err)?;
+    Ok((local, thread))
+}
+
+impl Shared {
+    fn store(&self, state: State, from: SocketAddr, arrived: Instant) {
+        if let Ok(mut l) = self.latest.lock() {
+            *l = Some(TimedState {
+                state,
+                arrived,
+                from,
+            });
+        }
+    }
 }
 
 /// A read-only view of a listener's newest packet that any thread can hold: the client watches
@@ -358,9 +450,7 @@ impl Telemetry {
     pub fn manual() -> (Telemetry, TelemetryFeed) {
         let shared = Arc::new(Shared {
             latest: Mutex::new(None),
-            packets: AtomicU64::new(0),
-            malformed: AtomicU64::new(0),
-            foreign: AtomicU64::new(0),
+            counts: Arc::default(),
             stop: AtomicBool::new(false),
         });
         (
@@ -381,14 +471,13 @@ pub struct TelemetryFeed {
 impl TelemetryFeed {
     /// Makes `state` the newest packet, arrived now from `from`.
     pub fn publish(&self, state: State, from: SocketAddr) {
-        self.shared.packets.fetch_add(1, Ordering::Relaxed);
-        if let Ok(mut l) = self.shared.latest.lock() {
-            *l = Some(TimedState {
-                state,
-                arrived: Instant::now(),
-                from,
-            });
-        }
+        self.publish_at(state, from, Instant::now());
+    }
+
+    /// Makes `state` the newest packet, arrived at `arrived` (when a socket read it).
+    pub(crate) fn publish_at(&self, state: State, from: SocketAddr, arrived: Instant) {
+        self.shared.counts.packets.fetch_add(1, Ordering::Relaxed);
+        self.shared.store(state, from, arrived);
     }
 }
 
@@ -410,70 +499,21 @@ pub struct StateListener {
 impl StateListener {
     /// Binds and starts the receiving thread.
     pub fn start(cfg: StateListenerConfig) -> Result<StateListener, ListenError> {
-        let err = |source| ListenError {
-            addr: cfg.bind,
-            source,
-        };
-        let socket = UdpSocket::bind(cfg.bind).map_err(err)?;
-        socket
-            .set_read_timeout(Some(Duration::from_millis(50)))
-            .map_err(err)?;
-        let local = socket.local_addr().map_err(err)?;
         let shared = Arc::new(Shared {
             latest: Mutex::new(None),
-            packets: AtomicU64::new(0),
-            malformed: AtomicU64::new(0),
-            foreign: AtomicU64::new(0),
+            counts: Arc::default(),
             stop: AtomicBool::new(false),
         });
-        let sh = shared.clone();
         let from_ip = cfg.from_ip;
-        let thread = std::thread::Builder::new()
-            .name("tello-state".into())
-            .spawn(move || {
-                let mut buf = [0u8; 2048];
-                while !sh.stop.load(Ordering::Relaxed) {
-                    let (n, from) = match socket.recv_from(&mut buf) {
-                        Ok(x) => x,
-                        Err(e)
-                            if matches!(
-                                e.kind(),
-                                std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
-                            ) =>
-                        {
-                            continue
-                        }
-                        Err(e) => {
-                            tracing::debug!("state socket: {e}");
-                            std::thread::sleep(Duration::from_millis(10));
-                            continue;
-                        }
-                    };
-                    let arrived = Instant::now();
-                    if from_ip.is_some_and(|ip| ip != from.ip()) {
-                        sh.foreign.fetch_add(1, Ordering::Relaxed);
-                        tracing::debug!("state packet from {from} ignored (not the drone)");
-                        continue;
-                    }
-                    match State::parse(&buf[..n]) {
-                        Ok(state) => {
-                            sh.packets.fetch_add(1, Ordering::Relaxed);
-                            if let Ok(mut l) = sh.latest.lock() {
-                                *l = Some(TimedState {
-                                    state,
-                                    arrived,
-                                    from,
-                                });
-                            }
-                        }
-                        Err(e) => {
-                            sh.malformed.fetch_add(1, Ordering::Relaxed);
-                            tracing::debug!("{e}");
-                        }
-                    }
-                }
-            })
-            .map_err(err)?;
+        let (stop, sh) = (shared.clone(), shared.clone());
+        let (local, thread) = spawn_receiver(
+            "tello-state",
+            cfg.bind,
+            move || stop.stop.load(Ordering::Relaxed),
+            shared.counts.clone(),
+            move |from| from_ip.is_none_or(|ip| ip == from.ip()).then_some(()),
+            move |(), state, from, arrived| sh.store(state, from, arrived),
+        )?;
         Ok(StateListener {
             shared,
             local,
@@ -528,11 +568,7 @@ impl StateListener {
 
     /// Counters so far, for logs and tests.
     pub fn stats(&self) -> StateStats {
-        StateStats {
-            packets: self.shared.packets.load(Ordering::Relaxed),
-            malformed: self.shared.malformed.load(Ordering::Relaxed),
-            foreign: self.shared.foreign.load(Ordering::Relaxed),
-        }
+        self.shared.counts.snapshot()
     }
 }
 
