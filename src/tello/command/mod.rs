@@ -732,61 +732,61 @@ mod tests {
         assert_eq!(p("rc 0 0 0 0").unwrap().to_string(), "rc 0 0 0 0");
     }
 
+    /// The variant's name, so a table can say which rejection it expects.
+    fn kind(r: &Result<Command, CommandError>) -> &'static str {
+        match r {
+            Ok(_) => "ok",
+            Err(CommandError::OutOfRange { .. }) => "range",
+            Err(CommandError::DeadZone(_)) => "dead zone",
+            Err(CommandError::BadFlip(_)) => "flip",
+            Err(CommandError::BadPad(_)) => "pad",
+            Err(CommandError::Arity { .. }) => "arity",
+            Err(CommandError::NotANumber { .. }) => "number",
+            Err(CommandError::Unknown(_)) => "unknown",
+            Err(CommandError::Empty) => "empty",
+            Err(_) => "other",
+        }
+    }
+
     #[test]
     fn ranges_are_enforced() {
-        assert!(matches!(
-            p("forward 19"),
-            Err(CommandError::OutOfRange { .. })
-        ));
-        assert!(matches!(
-            p("forward 501"),
-            Err(CommandError::OutOfRange { .. })
-        ));
-        assert!(p("forward 20").is_ok() && p("back 500").is_ok());
-        assert!(matches!(p("cw 0"), Err(CommandError::OutOfRange { .. })));
-        assert!(matches!(p("ccw 361"), Err(CommandError::OutOfRange { .. })));
-        assert!(matches!(p("speed 9"), Err(CommandError::OutOfRange { .. })));
-        assert!(matches!(
-            p("speed 101"),
-            Err(CommandError::OutOfRange { .. })
-        ));
-        assert!(matches!(
-            p("go 10 -20 5 50"),
-            Err(CommandError::DeadZone(_))
-        ));
-        assert!(p("go 21 0 0 50").is_ok());
-        assert!(matches!(
-            p("go 501 0 0 50"),
-            Err(CommandError::OutOfRange { .. })
-        ));
-        assert!(matches!(
-            p("go 100 0 0 101"),
-            Err(CommandError::OutOfRange { .. })
-        ));
-        assert!(matches!(
-            p("rc 0 101 0 0"),
-            Err(CommandError::OutOfRange { .. })
-        ));
-        assert!(matches!(p("flip x"), Err(CommandError::BadFlip(_))));
-        assert!(matches!(p("go 50 0 0 20 m9"), Err(CommandError::BadPad(_))));
-        assert!(matches!(p("forward"), Err(CommandError::Arity { .. })));
-        assert!(matches!(
-            p("forward ten"),
-            Err(CommandError::NotANumber { .. })
-        ));
-        assert!(matches!(p("takeoff now"), Err(CommandError::Arity { .. })));
-        assert!(matches!(p("hover"), Err(CommandError::Unknown(_))));
-        assert!(matches!(p("fly?"), Err(CommandError::Unknown(_))));
-        assert!(matches!(p("   "), Err(CommandError::Empty)));
-        // A huge number is an out-of-range error, not a wrap-around.
-        assert!(matches!(
-            p("forward 99999999999"),
-            Err(CommandError::OutOfRange { .. })
-        ));
-        assert!(matches!(
-            p("forward -30"),
-            Err(CommandError::OutOfRange { .. })
-        ));
+        let table = [
+            ("forward 19", "range"),
+            ("forward 501", "range"),
+            ("forward 20", "ok"),
+            ("back 500", "ok"),
+            ("cw 0", "range"),
+            ("ccw 361", "range"),
+            ("speed 9", "range"),
+            ("speed 101", "range"),
+            ("go 10 -20 5 50", "dead zone"),
+            ("go 21 0 0 50", "ok"),
+            ("go 501 0 0 50", "range"),
+            ("go 100 0 0 101", "range"),
+            ("rc 0 101 0 0", "range"),
+            ("flip x", "flip"),
+            ("go 50 0 0 20 m9", "pad"),
+            ("forward", "arity"),
+            ("forward ten", "number"),
+            ("takeoff now", "arity"),
+            ("hover", "unknown"),
+            ("fly?", "unknown"),
+            ("   ", "empty"),
+            // A huge number is an out-of-range error, not a wrap-around.
+            ("forward 99999999999", "range"),
+            ("forward -30", "range"),
+        ];
+        let wrong: Vec<_> = table
+            .iter()
+            .filter(|(cmd, want)| kind(&p(cmd)) != *want)
+            .map(|(cmd, want)| format!("{cmd:?}: want {want}, got {:?}", p(cmd)))
+            .collect();
+        assert!(
+            wrong.is_empty(),
+            "{} of {}: {wrong:#?}",
+            wrong.len(),
+            table.len()
+        );
     }
 
     #[test]
