@@ -29,8 +29,6 @@ pub(crate) struct Shared {
     changed: Condvar,
     pub camera: Arc<Camera>,
     pub stop: AtomicBool,
-    /// Storing `true` lands (the flight's cancel flag for `fly` and `demo`).
-    pub land: Arc<AtomicBool>,
     /// Set when the view itself asked for the landing.
     pub land_requested: AtomicBool,
     pub tx: SyncSender<Msg>,
@@ -64,7 +62,6 @@ impl Shared {
     pub fn new(
         about: &About,
         camera: Arc<Camera>,
-        land: Arc<AtomicBool>,
         tx: SyncSender<Msg>,
         dropped: Arc<AtomicU64>,
     ) -> Shared {
@@ -77,7 +74,6 @@ impl Shared {
             changed: Condvar::new(),
             camera,
             stop: AtomicBool::new(false),
-            land,
             land_requested: AtomicBool::new(false),
             tx,
             viewers: AtomicU64::new(0),
@@ -135,6 +131,34 @@ impl Shared {
                 .unwrap_or_else(|p| p.into_inner())
                 .0;
         }
+    }
+
+    /// Hands `m` to the hub, or counts it dropped when the hub is behind.
+    pub fn publish(&self, m: Msg) {
+        if self.tx.try_send(m).is_err() {
+            self.dropped.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    /// How this share's view has done so far.
+    pub fn stats(&self) -> super::ViewStats {
+        let c = &self.camera.counters;
+        let encoded = c.encoded.load(Ordering::Relaxed);
+        super::ViewStats {
+            dropped: self.dropped.load(Ordering::Relaxed),
+            frames_taken: c.taken.load(Ordering::Relaxed),
+            frames_busy: c.busy.load(Ordering::Relaxed),
+            jpegs_encoded: encoded,
+            encode_ms: c.encode_us.load(Ordering::Relaxed) as f64 / 1e3 / encoded.max(1) as f64,
+            jpegs_sent: self.jpegs_sent.load(Ordering::Relaxed),
+            events_sent: self.sse_messages.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Notes that `by` asked the view to land (shown before the landing it starts).
+    pub fn land_requested_by(&self, by: &str) {
+        self.publish(Msg::LandRequested(by.into()));
+        self.land_requested.store(true, Ordering::SeqCst);
     }
 
     /// Wakes every waiting client (the view is stopping).
@@ -205,20 +229,36 @@ const POLL: Duration = Duration::from_millis(10);
 
 /// The hub thread: applies messages until every sender is gone or the view stops.
 pub(crate) fn run(shared: &Shared, rx: Receiver<Msg>) {
+    run_all(&[(shared, rx)]);
+}
+
+/// One hub thread for several views' shares (a swarm's drones): each turn collects what every
+/// loop handed over, until every sender is gone or every view stops.
+pub(crate) fn run_all<S: std::ops::Deref<Target = Shared>>(hubs: &[(S, Receiver<Msg>)]) {
     let mut batch = Vec::new();
-    while !shared.stop.load(Ordering::SeqCst) {
-        loop {
-            match rx.try_recv() {
-                Ok(m) => batch.push(m),
-                Err(TryRecvError::Empty) => break,
-                Err(TryRecvError::Disconnected) => {
-                    shared.apply(std::mem::take(&mut batch));
-                    return;
+    let mut open = vec![true; hubs.len()];
+    while open.iter().any(|o| *o) {
+        for ((shared, rx), open) in hubs.iter().zip(open.iter_mut()) {
+            if !*open {
+                continue;
+            }
+            if shared.stop.load(Ordering::SeqCst) {
+                *open = false;
+                continue;
+            }
+            loop {
+                match rx.try_recv() {
+                    Ok(m) => batch.push(m),
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => {
+                        *open = false;
+                        break;
+                    }
                 }
             }
-        }
-        if !batch.is_empty() {
-            shared.apply(std::mem::take(&mut batch));
+            if !batch.is_empty() {
+                shared.apply(std::mem::take(&mut batch));
+            }
         }
         std::thread::sleep(POLL);
     }

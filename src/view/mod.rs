@@ -27,6 +27,7 @@ mod msg;
 mod observer;
 mod server;
 pub mod sim;
+mod swarm;
 
 use std::net::{SocketAddr, TcpListener};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -38,6 +39,7 @@ use std::time::Duration;
 pub use camera::CameraConfig;
 pub use json::{reply_ok, PoseJson};
 pub use observer::{Tee, ViewObserver};
+pub use swarm::{SwarmView, SwarmViewObserver};
 
 use crate::pilot::{FlightConfig, FlightReport, Mission};
 use hub::Shared;
@@ -191,10 +193,25 @@ fn bind_hint(e: &std::io::Error) -> &'static str {
     }
 }
 
-impl View {
-    /// Binds, then starts the hub, the JPEG encoder and the server. `land` is the flag LAND
-    /// sets (the flight's cancel flag, to land as Ctrl-C does).
-    pub fn start(cfg: ViewConfig, about: About, land: Arc<AtomicBool>) -> Result<View, ViewError> {
+/// A thread of the view's, or why it could not start.
+fn spawn<F: FnOnce() + Send + 'static>(name: &str, f: F) -> Result<JoinHandle<()>, ViewError> {
+    std::thread::Builder::new()
+        .name(name.into())
+        .spawn(f)
+        .map_err(|e| ViewError::Start(e.to_string()))
+}
+
+/// The listening socket and who may use it, before anything serves.
+struct Bound {
+    listener: TcpListener,
+    addr: SocketAddr,
+    token: Option<String>,
+    loopback: bool,
+}
+
+impl Bound {
+    /// Binds `cfg.addr`; a token is made off loopback unless one is given.
+    fn bind(cfg: &ViewConfig) -> Result<Bound, ViewError> {
         let bind_err = |source: std::io::Error| ViewError::Bind {
             addr: cfg.addr,
             hint: bind_hint(&source),
@@ -208,29 +225,75 @@ impl View {
             (None, true) => None,
             (None, false) => Some(make_token()?),
         };
-        let start_err = |e: std::io::Error| ViewError::Start(e.to_string());
-        let (cam, feed, jpeg_thread) = camera::start(cfg.camera).map_err(start_err)?;
+        Ok(Bound {
+            listener,
+            addr,
+            token,
+            loopback,
+        })
+    }
+
+    /// Serves `site` on the server's own thread, under the access rules.
+    fn serve(self, site: server::Site, max_clients: usize) -> Result<JoinHandle<()>, ViewError> {
+        let http = server::Http::new(
+            site,
+            server::Access {
+                token: self.token,
+                loopback: self.loopback,
+            },
+            max_clients.max(1),
+        );
+        let listener = self.listener;
+        let t = spawn("view-http", move || http.run(listener))?;
+        tracing::info!("view serving on {}", self.addr);
+        Ok(t)
+    }
+}
+
+/// One flight's part of a view: its hub's share, its camera and the channel its observer fills.
+struct Part {
+    shared: Arc<Shared>,
+    feed: camera::Feed,
+    rx: mpsc::Receiver<Msg>,
+    jpeg_thread: JoinHandle<()>,
+}
+
+impl Part {
+    fn start(camera: CameraConfig, about: &About) -> Result<Part, ViewError> {
+        let (cam, feed, jpeg_thread) =
+            camera::start(camera).map_err(|e| ViewError::Start(e.to_string()))?;
         let (tx, rx) = mpsc::sync_channel::<Msg>(QUEUE);
         let dropped = Arc::new(AtomicU64::new(0));
-        let shared = Arc::new(Shared::new(&about, cam, land, tx, dropped));
+        let shared = Arc::new(Shared::new(about, cam, tx, dropped));
+        Ok(Part {
+            shared,
+            feed,
+            rx,
+            jpeg_thread,
+        })
+    }
+}
+
+impl View {
+    /// Binds, then starts the hub, the JPEG encoder and the server. `land` is the flag LAND
+    /// sets (the flight's cancel flag, to land as Ctrl-C does).
+    pub fn start(cfg: ViewConfig, about: About, land: Arc<AtomicBool>) -> Result<View, ViewError> {
+        let bound = Bound::bind(&cfg)?;
+        let part = Part::start(cfg.camera, &about)?;
+        let Part {
+            shared,
+            feed,
+            rx,
+            jpeg_thread,
+        } = part;
         let s = shared.clone();
-        let hub_thread = std::thread::Builder::new()
-            .name("view-hub".into())
-            .spawn(move || hub::run(&s, rx))
-            .map_err(start_err)?;
-        let http = server::Http::new(
-            shared.clone(),
-            server::Access {
-                token: token.clone(),
-                loopback,
-            },
-            cfg.max_clients.max(1),
-        );
-        let http_thread = std::thread::Builder::new()
-            .name("view-http".into())
-            .spawn(move || http.run(listener))
-            .map_err(start_err)?;
-        tracing::info!("view serving on {addr}");
+        let hub_thread = spawn("view-hub", move || hub::run(&s, rx))?;
+        let site = server::Site::One {
+            shared: shared.clone(),
+            land,
+        };
+        let (addr, token) = (bound.addr, bound.token.clone());
+        let http_thread = bound.serve(site, cfg.max_clients)?;
         Ok(View {
             shared,
             addr,
@@ -271,9 +334,7 @@ impl View {
     }
 
     pub(crate) fn publish(&self, m: Msg) {
-        if self.shared.tx.try_send(m).is_err() {
-            self.shared.dropped.fetch_add(1, Ordering::Relaxed);
-        }
+        self.shared.publish(m);
     }
 
     /// Adds the flight's summary to the state (`/api/state`'s `report`).
@@ -305,17 +366,7 @@ impl View {
 
     /// How the view has done so far.
     pub fn stats(&self) -> ViewStats {
-        let c = &self.shared.camera.counters;
-        let encoded = c.encoded.load(Ordering::Relaxed);
-        ViewStats {
-            dropped: self.shared.dropped.load(Ordering::Relaxed),
-            frames_taken: c.taken.load(Ordering::Relaxed),
-            frames_busy: c.busy.load(Ordering::Relaxed),
-            jpegs_encoded: encoded,
-            encode_ms: c.encode_us.load(Ordering::Relaxed) as f64 / 1e3 / encoded.max(1) as f64,
-            jpegs_sent: self.shared.jpegs_sent.load(Ordering::Relaxed),
-            events_sent: self.shared.sse_messages.load(Ordering::Relaxed),
-        }
+        self.shared.stats()
     }
 }
 

@@ -7,16 +7,30 @@
 
 use std::io::Write;
 use std::net::{IpAddr, SocketAddr, TcpListener};
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
 use super::http::{self, Conn, Method, Request};
 use super::hub::{Batch, Shared};
-use super::msg::Msg;
+use super::swarm::{LandOne, SwarmSite};
 
 /// The page: one file, no build step, nothing fetched from elsewhere.
 const PAGE: &str = include_str!("page.html");
+/// The swarm's grid page, likewise (its tiles are filled in per swarm).
+pub(crate) const SWARM_PAGE: &str = include_str!("swarm.html");
+
+/// What one server shows.
+pub(crate) enum Site {
+    /// One flight (`fly`, `demo`, `sim`): LAND stores `true` in `land` (the flight's cancel
+    /// flag).
+    One {
+        shared: Arc<Shared>,
+        land: Arc<AtomicBool>,
+    },
+    /// A swarm: one hub per drone under `/api/drone/{i}/`, landed through the swarm's handle.
+    Swarm(Arc<SwarmSite>),
+}
 
 /// How the server checks who asks.
 pub(crate) struct Access {
@@ -28,7 +42,7 @@ pub(crate) struct Access {
 }
 
 pub(crate) struct Http {
-    pub shared: Arc<Shared>,
+    pub site: Site,
     pub access: Access,
     pub max_clients: usize,
 }
@@ -85,10 +99,33 @@ fn host_is_literal(host: &str) -> bool {
     name.eq_ignore_ascii_case("localhost") || name.parse::<IpAddr>().is_ok()
 }
 
+/// The answer to a page: no caching, no framing by other sites, no referrer.
+fn page(conn: &mut Conn, html: &str) {
+    let _ = conn.respond(
+        200,
+        &[
+            ("Content-Type", "text/html; charset=utf-8"),
+            ("Cache-Control", "no-store"),
+            ("X-Frame-Options", "DENY"),
+            ("Referrer-Policy", "no-referrer"),
+        ],
+        html.as_bytes(),
+    );
+}
+
+/// Who a `POST` to land came from, for the transcript.
+fn land_by(req: &Request, path: &str) -> String {
+    if req.header("Origin").is_some() {
+        "the browser".into()
+    } else {
+        format!("POST {path}")
+    }
+}
+
 impl Http {
-    pub fn new(shared: Arc<Shared>, access: Access, max_clients: usize) -> Http {
+    pub fn new(site: Site, access: Access, max_clients: usize) -> Http {
         Http {
-            shared,
+            site,
             access,
             max_clients,
         }
@@ -96,11 +133,21 @@ impl Http {
 
     /// Serves requests until the view stops.
     pub fn run(self, listener: TcpListener) {
-        let shared = self.shared.clone();
         let max_clients = self.max_clients;
-        http::serve(listener, &shared.stop, max_clients, move |conn, req| {
-            self.handle(conn, req)
-        });
+        match &self.site {
+            Site::One { shared, .. } => {
+                let shared = shared.clone();
+                http::serve(listener, &shared.stop, max_clients, move |conn, req| {
+                    self.handle(conn, req)
+                });
+            }
+            Site::Swarm(site) => {
+                let site = site.clone();
+                http::serve(listener, &site.stop, max_clients, move |conn, req| {
+                    self.handle(conn, req)
+                });
+            }
+        }
     }
 
     /// Refuses what the access rules refuse; `None` lets the request through.
@@ -149,61 +196,41 @@ impl Http {
             text(conn, status, why);
             return;
         }
-        let since = param(&params, "since").and_then(|s| s.parse::<u64>().ok());
-        let after = param(&params, "after").and_then(|s| s.parse::<u64>().ok());
-        match (req.method, path) {
-            (Method::Get | Method::Head, "/") => {
-                self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                let _ = conn.respond(
-                    200,
-                    &[
-                        ("Content-Type", "text/html; charset=utf-8"),
-                        ("Cache-Control", "no-store"),
-                        ("X-Frame-Options", "DENY"),
-                        ("Referrer-Policy", "no-referrer"),
-                    ],
-                    PAGE.as_bytes(),
-                );
-            }
-            (Method::Get, "/api/state") => {
-                // `?transcript=N`: at most the newest N entries (the page asks for none when it
-                // only refreshes the mission and the landing).
-                let entries = param(&params, "transcript").and_then(|s| s.parse().ok());
-                json(conn, 200, &self.shared.snapshot_json(entries));
-            }
-            (Method::Post, "/api/land") => {
-                let by = if req.header("Origin").is_some() {
-                    "the browser"
-                } else {
-                    "POST /api/land"
-                };
-                // Said first, so that the transcript shows the request before the landing.
-                let _ = self.shared.tx.try_send(Msg::LandRequested(by.into()));
-                self.shared.land_requested.store(true, Ordering::SeqCst);
-                // The landing's cause, unless a signal came first: a Ctrl-C that follows keeps
-                // the flight's exit code 1, not 130.
-                crate::pilot::flight::note_landing_requested();
-                self.shared.land.store(true, Ordering::SeqCst);
-                tracing::warn!("view: landing requested by {by}");
-                json(conn, 202, "{\"landing\":\"requested\"}");
-            }
-            (Method::Get, "/events") => {
-                self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                let resume = req.header("Last-Event-ID").and_then(|s| s.parse().ok());
-                self.events(conn, resume.or(since));
-            }
-            (Method::Get, "/stream.mjpg") => {
-                self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                self.mjpeg(conn);
-            }
-            (Method::Get, "/frame.jpg") => {
-                self.shared.viewers.fetch_add(1, Ordering::SeqCst);
-                self.frame(conn, after.unwrap_or(0));
-            }
-            (_, "/" | "/api/state" | "/api/land" | "/events" | "/stream.mjpg" | "/frame.jpg") => {
-                text(conn, 405, "method not allowed here\n");
-            }
-            _ => {
+        match &self.site {
+            Site::One { shared, land } => one(shared, land, conn, req, path, &params),
+            Site::Swarm(site) => swarm(site, conn, req, path, &params),
+        }
+    }
+}
+
+/// The single flight's endpoints.
+fn one(
+    shared: &Shared,
+    land: &AtomicBool,
+    conn: &mut Conn,
+    req: &Request,
+    path: &str,
+    params: &[(&str, &str)],
+) {
+    match (req.method, path) {
+        (Method::Get | Method::Head, "/") => {
+            shared.viewers.fetch_add(1, Ordering::SeqCst);
+            page(conn, PAGE);
+        }
+        (Method::Post, "/api/land") => {
+            let by = land_by(req, path);
+            // Said first, so that the transcript shows the request before the landing.
+            shared.land_requested_by(&by);
+            // The landing's cause, unless a signal came first: a Ctrl-C that follows keeps
+            // the flight's exit code 1, not 130.
+            crate::pilot::flight::note_landing_requested();
+            land.store(true, Ordering::SeqCst);
+            tracing::warn!("view: landing requested by {by}");
+            json(conn, 202, "{\"landing\":\"requested\"}");
+        }
+        (_, "/" | "/api/land") => text(conn, 405, "method not allowed here\n"),
+        _ => {
+            if !drone(shared, conn, req, path, params, Duration::from_secs(2)) {
                 text(
                     conn,
                     404,
@@ -212,113 +239,222 @@ impl Http {
             }
         }
     }
+}
 
-    /// The newest JPEG newer than `after` (waiting up to 2 s), or 204 when none came.
-    fn frame(&self, conn: &mut Conn, after: u64) {
-        let camera = &self.shared.camera;
-        camera.polled();
-        match camera.wait_newer(after, Duration::from_secs(2)) {
-            Some(j) => {
-                let sent = conn.respond(
-                    200,
-                    &[
-                        ("Content-Type", "image/jpeg"),
-                        ("Cache-Control", "no-store"),
-                        ("X-Seq", &j.seq.to_string()),
-                        ("X-Frame", &j.frame.to_string()),
-                        (
-                            "X-Source-Size",
-                            &format!("{}x{}", j.source_width, j.source_height),
-                        ),
-                    ],
-                    &j.bytes,
+/// One drone's reading endpoints (`/api/state`, `/events`, `/stream.mjpg`, `/frame.jpg`), the
+/// single view's and each of a swarm's under `/api/drone/{i}`; `false` when `path` is none of
+/// them. `wait`: how long `/frame.jpg` waits for a new picture.
+fn drone(
+    shared: &Shared,
+    conn: &mut Conn,
+    req: &Request,
+    path: &str,
+    params: &[(&str, &str)],
+    wait: Duration,
+) -> bool {
+    let since = param(params, "since").and_then(|s| s.parse::<u64>().ok());
+    let after = param(params, "after").and_then(|s| s.parse::<u64>().ok());
+    match (req.method, path) {
+        (Method::Get, "/api/state") => {
+            // `?transcript=N`: at most the newest N entries (the page asks for none when it
+            // only refreshes the mission and the landing).
+            let entries = param(params, "transcript").and_then(|s| s.parse().ok());
+            json(conn, 200, &shared.snapshot_json(entries));
+        }
+        (Method::Get, "/events") => {
+            shared.viewers.fetch_add(1, Ordering::SeqCst);
+            let resume = req.header("Last-Event-ID").and_then(|s| s.parse().ok());
+            events(shared, conn, resume.or(since));
+        }
+        (Method::Get, "/stream.mjpg") => {
+            shared.viewers.fetch_add(1, Ordering::SeqCst);
+            mjpeg(shared, conn);
+        }
+        (Method::Get, "/frame.jpg") => {
+            shared.viewers.fetch_add(1, Ordering::SeqCst);
+            frame(shared, conn, after.unwrap_or(0), wait);
+        }
+        (_, "/api/state" | "/events" | "/stream.mjpg" | "/frame.jpg") => {
+            text(conn, 405, "method not allowed here\n");
+        }
+        _ => return false,
+    }
+    true
+}
+
+/// The swarm's endpoints: `/` (the grid), `/api/swarm` (every drone's state), `POST /api/land`
+/// (LAND ALL), and per drone `/api/drone/{i}/state`, `/frame.jpg`, `/stream.mjpg`, `/events`
+/// and `POST /api/drone/{i}/land`.
+fn swarm(site: &SwarmSite, conn: &mut Conn, req: &Request, path: &str, params: &[(&str, &str)]) {
+    const NOT_FOUND: &str = "not found: this swarm view serves /, /api/swarm, POST /api/land (every drone), and per drone i /api/drone/i/state, /api/drone/i/frame.jpg, /api/drone/i/stream.mjpg, /api/drone/i/events and POST /api/drone/i/land\n";
+    match (req.method, path) {
+        (Method::Get | Method::Head, "/") => {
+            site.watched();
+            page(conn, &site.page);
+        }
+        (Method::Get, "/api/swarm") => json(conn, 200, &site.snapshot_json()),
+        (Method::Post, "/api/land") => {
+            site.land_all(&land_by(req, path));
+            json(conn, 202, "{\"landing\":\"requested\",\"drones\":\"all\"}");
+        }
+        (_, "/" | "/api/swarm" | "/api/land") => text(conn, 405, "method not allowed here\n"),
+        _ => {
+            let Some((i, rest)) = path
+                .strip_prefix("/api/drone/")
+                .and_then(|p| p.split_once('/'))
+            else {
+                text(conn, 404, NOT_FOUND);
+                return;
+            };
+            let Some(shared) = i.parse::<usize>().ok().and_then(|i| site.drone(i)) else {
+                let why = format!(
+                    "no drone '{i}': this swarm's drones are 0 to {}\n",
+                    site.len().saturating_sub(1)
                 );
-                if sent.is_ok() {
-                    self.shared.jpegs_sent.fetch_add(1, Ordering::Relaxed);
+                text(conn, 404, &why);
+                return;
+            };
+            let i: usize = i.parse().unwrap_or(0);
+            match (req.method, rest) {
+                (Method::Post, "land") => match site.land_one(i, &land_by(req, path)) {
+                    LandOne::Requested => json(conn, 202, "{\"landing\":\"requested\"}"),
+                    LandOne::NotFlying => text(
+                        conn,
+                        409,
+                        "this drone is not flying yet (the swarm has not started): LAND ALL stops the whole swarm\n",
+                    ),
+                },
+                (_, "land") => text(conn, 405, "method not allowed here\n"),
+                // The page's own name for the state; the single view's `/api/state` too.
+                (_, "state") => {
+                    drone(shared, conn, req, "/api/state", params, wait(params));
                 }
-            }
-            None => {
-                let _ = conn.respond(204, &[("Cache-Control", "no-store")], b"");
+                (_, r) => {
+                    let r = format!("/{r}");
+                    if !drone(shared, conn, req, &r, params, wait(params)) {
+                        text(conn, 404, NOT_FOUND);
+                    }
+                }
             }
         }
     }
+}
 
-    fn mjpeg(&self, conn: &mut Conn) {
-        let camera = self.shared.camera.clone();
-        let _watching = camera.stream_guard();
-        if conn
-            .start_stream("multipart/x-mixed-replace; boundary=hopdroneframe", "")
-            .is_err()
-        {
-            return;
+/// `?wait_ms=`: how long a swarm drone's `/frame.jpg` waits for a new picture (0 to 2000 ms;
+/// 2000 by default, as the single view's). The grid page asks for 0, so that a few
+/// connections carry every drone's pictures.
+fn wait(params: &[(&str, &str)]) -> Duration {
+    let ms = param(params, "wait_ms")
+        .and_then(|s| s.parse::<u64>().ok())
+        .unwrap_or(2000)
+        .min(2000);
+    Duration::from_millis(ms)
+}
+
+/// The newest JPEG newer than `after` (waiting up to `wait`), or 204 when none came.
+fn frame(shared: &Shared, conn: &mut Conn, after: u64, wait: Duration) {
+    let camera = &shared.camera;
+    camera.polled();
+    match camera.wait_newer(after, wait) {
+        Some(j) => {
+            let sent = conn.respond(
+                200,
+                &[
+                    ("Content-Type", "image/jpeg"),
+                    ("Cache-Control", "no-store"),
+                    ("X-Seq", &j.seq.to_string()),
+                    ("X-Frame", &j.frame.to_string()),
+                    (
+                        "X-Source-Size",
+                        &format!("{}x{}", j.source_width, j.source_height),
+                    ),
+                ],
+                &j.bytes,
+            );
+            if sent.is_ok() {
+                shared.jpegs_sent.fetch_add(1, Ordering::Relaxed);
+            }
         }
-        let mut part = Vec::new();
-        let mut last = 0;
-        let mut sent_at = std::time::Instant::now();
-        while !self.shared.stop.load(Ordering::SeqCst) {
-            let j = match camera.wait_newer(last, Duration::from_millis(500)) {
+        None => {
+            let _ = conn.respond(204, &[("Cache-Control", "no-store")], b"");
+        }
+    }
+}
+
+fn mjpeg(shared: &Shared, conn: &mut Conn) {
+    let camera = shared.camera.clone();
+    let _watching = camera.stream_guard();
+    if conn
+        .start_stream("multipart/x-mixed-replace; boundary=hopdroneframe", "")
+        .is_err()
+    {
+        return;
+    }
+    let mut part = Vec::new();
+    let mut last = 0;
+    let mut sent_at = std::time::Instant::now();
+    while !shared.stop.load(Ordering::SeqCst) {
+        let j = match camera.wait_newer(last, Duration::from_millis(500)) {
+            Some(j) => j,
+            // Nothing new (the flight is over, or no video yet): send the newest again every
+            // few seconds so that a closed connection is noticed and a new tab shows it.
+            None if sent_at.elapsed() >= Duration::from_secs(3) => match camera.newest() {
                 Some(j) => j,
-                // Nothing new (the flight is over, or no video yet): send the newest again every
-                // few seconds so that a closed connection is noticed and a new tab shows it.
-                None if sent_at.elapsed() >= Duration::from_secs(3) => match camera.newest() {
-                    Some(j) => j,
-                    None => continue,
-                },
                 None => continue,
-            };
-            last = j.seq;
-            part.clear();
-            let _ = write!(
+            },
+            None => continue,
+        };
+        last = j.seq;
+        part.clear();
+        let _ = write!(
                 part,
                 "--hopdroneframe\r\nContent-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n\r\n",
                 j.bytes.len(),
                 j.frame
             );
-            part.extend_from_slice(&j.bytes);
-            part.extend_from_slice(b"\r\n");
-            if conn.send(&part).is_err() {
-                return;
-            }
-            sent_at = std::time::Instant::now();
-            self.shared.jpegs_sent.fetch_add(1, Ordering::Relaxed);
-        }
-    }
-
-    fn events(&self, conn: &mut Conn, since: Option<u64>) {
-        if conn
-            .start_stream("text/event-stream", "retry: 1000\n\n")
-            .is_err()
-        {
+        part.extend_from_slice(&j.bytes);
+        part.extend_from_slice(b"\r\n");
+        if conn.send(&part).is_err() {
             return;
         }
-        let shared = &self.shared;
-        // A cursor from the future (an id from before the server restarted) means "from now".
-        let mut cursor = since.map_or(shared.seq(), |s| s.min(shared.seq()));
-        let mut out = Vec::with_capacity(16 * 1024);
-        while !shared.stop.load(Ordering::SeqCst) {
-            out.clear();
-            match shared.events_after(cursor, Duration::from_secs(10), 256) {
-                Batch::Events(v) => {
-                    for (seq, text) in &v {
-                        let _ = write!(out, "id: {seq}\ndata: {text}\n\n");
-                        cursor = *seq;
-                    }
-                    shared
-                        .sse_messages
-                        .fetch_add(v.len() as u64, Ordering::Relaxed);
+        sent_at = std::time::Instant::now();
+        shared.jpegs_sent.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+fn events(shared: &Shared, conn: &mut Conn, since: Option<u64>) {
+    if conn
+        .start_stream("text/event-stream", "retry: 1000\n\n")
+        .is_err()
+    {
+        return;
+    }
+    // A cursor from the future (an id from before the server restarted) means "from now".
+    let mut cursor = since.map_or(shared.seq(), |s| s.min(shared.seq()));
+    let mut out = Vec::with_capacity(16 * 1024);
+    while !shared.stop.load(Ordering::SeqCst) {
+        out.clear();
+        match shared.events_after(cursor, Duration::from_secs(10), 256) {
+            Batch::Events(v) => {
+                for (seq, text) in &v {
+                    let _ = write!(out, "id: {seq}\ndata: {text}\n\n");
+                    cursor = *seq;
                 }
-                Batch::Lagged { seq } => {
-                    let _ = write!(
-                        out,
-                        "id: {seq}\ndata: {{\"type\":\"resync\",\"seq\":{seq}}}\n\n"
-                    );
-                    cursor = seq;
-                }
-                Batch::Idle => out.extend_from_slice(b": still here\n\n"),
+                shared
+                    .sse_messages
+                    .fetch_add(v.len() as u64, Ordering::Relaxed);
             }
-            if conn.send(&out).is_err() {
-                return;
+            Batch::Lagged { seq } => {
+                let _ = write!(
+                    out,
+                    "id: {seq}\ndata: {{\"type\":\"resync\",\"seq\":{seq}}}\n\n"
+                );
+                cursor = seq;
             }
+            Batch::Idle => out.extend_from_slice(b": still here\n\n"),
+        }
+        if conn.send(&out).is_err() {
+            return;
         }
     }
 }
