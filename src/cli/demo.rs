@@ -170,7 +170,7 @@ fn swarm_demo(n: usize, args: &Args) -> anyhow::Result<ExitCode> {
         },
         ..Default::default()
     };
-    super::swarm::demo(&cfg)
+    super::swarm::demo(&cfg, &args.view)
 }
 
 /// The built-in course, flown blind or with approach: its end is compared with where it should be.

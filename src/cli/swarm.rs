@@ -5,12 +5,17 @@ use std::net::IpAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 use anyhow::Context;
+use hopdrone::pilot::perceive::FrameOutcome;
 use hopdrone::pilot::transcript::describe;
 use hopdrone::pilot::LANDING_FAILED;
 use hopdrone::rig::swarm::{SwarmDemo, SwarmDemoConfig};
-use hopdrone::swarm::{fly_swarm, Swarm, SwarmConfig, SwarmEvent, SwarmReport};
+use hopdrone::swarm::{fly_swarm, Swarm, SwarmConfig, SwarmEvent, SwarmObserver, SwarmReport};
+use hopdrone::tello::state::TimedState;
+use hopdrone::video::source::Frame;
+use hopdrone::view::{SwarmView, SwarmViewObserver};
 
 use super::console;
 
@@ -29,6 +34,9 @@ pub struct Args {
     /// Threads of the shared decode and detection pool (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Every drone's camera in a grid, with LAND ALL and a land button per drone.
+    #[command(flatten)]
+    pub view: super::view::ViewArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -40,11 +48,46 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         threads: args.threads,
         ..SwarmConfig::default()
     };
-    let Some(report) = fly_with_transcript(&swarm, &cancel, &cfg) else {
+    let view = super::view::start_swarm(&args.view, &swarm, &cfg, cancel.clone())?;
+    let Some(report) = fly_with_transcript(&swarm, &cancel, &cfg, view.as_ref()) else {
         return Ok(ExitCode::from(super::EXIT_FAILURE));
     };
     print_summary(&report, &[]);
-    Ok(exit_code(&report))
+    // Decided before the view lingers: the Ctrl-C that ends the lingering is no part of it.
+    let code = exit_code(&report);
+    if let Some(v) = &view {
+        super::view::linger_swarm(v, &cancel, &report);
+    }
+    Ok(code)
+}
+
+/// The transcript and the grid view, both watching the swarm.
+struct WithView<'a> {
+    transcript: &'a dyn SwarmObserver,
+    view: Option<SwarmViewObserver>,
+}
+
+impl SwarmObserver for WithView<'_> {
+    fn event(&self, e: &SwarmEvent) {
+        self.transcript.event(e);
+        if let Some(v) = &self.view {
+            v.event(e);
+        }
+    }
+
+    fn frame(&self, drone: usize, frame: &Frame, outcome: &FrameOutcome) {
+        self.transcript.frame(drone, frame, outcome);
+        if let Some(v) = &self.view {
+            v.frame(drone, frame, outcome);
+        }
+    }
+
+    fn telemetry(&self, drone: usize, state: &TimedState) {
+        self.transcript.telemetry(drone, state);
+        if let Some(v) = &self.view {
+            v.telemetry(drone, state);
+        }
+    }
 }
 
 /// The swarm's transcript line for one event, tagged with the drone's name.
@@ -58,12 +101,14 @@ pub fn line(names: &[String], e: &SwarmEvent) -> Option<String> {
     })
 }
 
-/// Flies, printing the transcript as it happens; `None` (with the error and the last line
-/// printed) when the swarm could not be set up.
+/// Flies, printing the transcript as it happens (and showing it in `view`, which gets the
+/// swarm's landing for its buttons); `None` (with the error and the last line printed) when
+/// the swarm could not be set up.
 pub fn fly_with_transcript(
     swarm: &Swarm,
     cancel: &AtomicBool,
     cfg: &SwarmConfig,
+    view: Option<&SwarmView>,
 ) -> Option<SwarmReport> {
     let names: Vec<String> = swarm.drones.iter().map(|d| d.name.clone()).collect();
     let out = console::out();
@@ -79,13 +124,27 @@ pub fn fly_with_transcript(
         swarm.safety.min_separation_m,
         swarm.safety.on_drone_failure
     ));
-    let observer = |e: &SwarmEvent| {
+    let transcript = |e: &SwarmEvent| {
         if let Some(l) = line(&names, e) {
             out.line(l);
         }
     };
-    let report = match fly_swarm(swarm, cancel, cfg, &observer, &mut |_| {}) {
-        Ok(r) => r,
+    let observer = WithView {
+        transcript: &transcript,
+        view: view.map(SwarmView::observer),
+    };
+    let mut attach = |control| {
+        if let Some(v) = view {
+            v.attach(control);
+        }
+    };
+    let report = match fly_swarm(swarm, cancel, cfg, &observer, &mut attach) {
+        Ok(r) => {
+            if let Some(v) = view {
+                v.finish(&r);
+            }
+            r
+        }
         Err(e) => {
             console::err().line(format!("error: {e}"));
             out.line(format!(
@@ -144,11 +203,26 @@ pub fn print_summary(report: &SwarmReport, extra: &[String]) {
 /// `hopdrone demo --drones N`: N simulated drones on 127.0.0.2, … each flying the default
 /// mission by its own cards ([`hopdrone::rig::swarm`]); the simulator's separation record
 /// printed before the last line.
-pub fn demo(cfg: &SwarmDemoConfig) -> anyhow::Result<ExitCode> {
-    let cancel =
+/// With `--view`, the swarm flies once a browser (or script) opens the view, and the view keeps
+/// showing it until Ctrl-C.
+pub fn demo(cfg: &SwarmDemoConfig, view: &super::view::ViewArgs) -> anyhow::Result<ExitCode> {
+    let cancel: Arc<AtomicBool> =
         hopdrone::pilot::flight::ctrl_c_flag().context("installing the signal handlers")?;
     let demo = SwarmDemo::start(cfg, &mut |_, _| {})?;
-    let Some(report) = fly_with_transcript(&demo.swarm, &cancel, &demo.config) else {
+    let view = super::view::start_swarm(view, &demo.swarm, &demo.config, cancel.clone())?;
+    if let Some(v) = &view {
+        crate::say!("view: the swarm flies when the page opens (Ctrl-C quits)");
+        if !v.wait_for_viewer(&cancel) {
+            crate::say!("no browser opened the view; nothing flew");
+            let _ = demo.fleet.shutdown();
+            return Ok(super::fly::exit_code(
+                &hopdrone::pilot::Outcome::Cancelled,
+                false,
+            ));
+        }
+    }
+    let Some(report) = fly_with_transcript(&demo.swarm, &cancel, &demo.config, view.as_ref())
+    else {
         return Ok(ExitCode::from(super::EXIT_FAILURE));
     };
     let down = demo
@@ -175,10 +249,16 @@ pub fn demo(cfg: &SwarmDemoConfig) -> anyhow::Result<ExitCode> {
     let kept = sep
         .min()
         .is_none_or(|m| m.distance_m >= demo.swarm.safety.min_separation_m);
-    if !(down && kept) && report.completed() == report.drones.len() {
-        return Ok(ExitCode::from(super::EXIT_FAILURE));
+    let code = if !(down && kept) && report.completed() == report.drones.len() {
+        ExitCode::from(super::EXIT_FAILURE)
+    } else {
+        exit_code(&report)
+    };
+    // Decided before the view lingers: the Ctrl-C that ends the lingering is no part of it.
+    if let Some(v) = &view {
+        super::view::linger_swarm(v, &cancel, &report);
     }
-    Ok(exit_code(&report))
+    Ok(code)
 }
 
 /// 0 only when every drone completed; 3 when any landing failed; 128 + n after a signal.

@@ -1,4 +1,4 @@
-//! `--view [ADDR]` on `fly`, `demo` and `sim`: the argument and the wiring of the browser view
+//! `--view [ADDR]` on `fly`, `demo`, `sim` and `swarm`: the argument and the wiring of the browser view
 //! (the view itself is the library's `view` module), and its benchmark.
 
 mod bench;
@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use hopdrone::pilot::Outcome;
-use hopdrone::view::{About, View, ViewConfig, DEFAULT_ADDR};
+use hopdrone::view::{About, SwarmView, View, ViewConfig, DEFAULT_ADDR};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct ViewArgs {
@@ -52,16 +52,58 @@ pub fn start(args: &ViewArgs, about: About, land: Arc<AtomicBool>) -> anyhow::Re
         return Ok(None);
     };
     let view = View::start(ViewConfig::at(addr), about, land)?;
-    crate::say!("view: {}", view.url());
-    if view.addr().ip().is_unspecified() {
+    announce(&view.url(), view.addr(), view.token());
+    Ok(Some(view))
+}
+
+/// Where the view is, how to reach it from elsewhere, and its token.
+fn announce(url: &str, addr: SocketAddr, token: Option<&str>) {
+    crate::say!("view: {url}");
+    if addr.ip().is_unspecified() {
         crate::say!("view: open it from another machine with this one's address in place of THIS-MACHINE ('hostname -I' lists them)");
     }
-    if view.token().is_some() {
+    if let Some(token) = token {
         crate::say!(
-            "view: not on loopback, so every request needs this token (scripts: header 'Authorization: Bearer {}')",
-            view.token().unwrap_or_default()
+            "view: not on loopback, so every request needs this token (scripts: header 'Authorization: Bearer {token}')"
         );
     }
+}
+
+/// What a swarm drone's panel says its land button does.
+const SWARM_LAND_MEANS: &str = "land lands this drone alone, through the swarm's landing; LAND ALL (or Escape) lands every drone at once, as Ctrl-C does";
+
+/// Starts the swarm's grid view when `--view` was given and prints where it is. Each drone's
+/// camera gets an equal share of about 60 JPEGs a second (15 each up to 4 drones, 2 at least),
+/// so that N drones cost the encoder what 4 do.
+pub fn start_swarm(
+    args: &ViewArgs,
+    swarm: &hopdrone::swarm::Swarm,
+    cfg: &hopdrone::swarm::SwarmConfig,
+    cancel: Arc<AtomicBool>,
+) -> anyhow::Result<Option<SwarmView>> {
+    let Some(addr) = args.view else {
+        return Ok(None);
+    };
+    let n = swarm.drones.len().max(1);
+    let abouts = swarm
+        .drones
+        .iter()
+        .map(|d| {
+            let mut a = About::flight(
+                &d.name,
+                &d.mission,
+                &cfg.flight,
+                cfg.client.low_battery_percent,
+            );
+            a.land_means = SWARM_LAND_MEANS.into();
+            a
+        })
+        .collect();
+    let mut view_cfg = ViewConfig::at(addr);
+    view_cfg.camera.max_fps = (60 / n as u32).clamp(2, 15);
+    let title = format!("{} drones", swarm.drones.len());
+    let view = SwarmView::start(view_cfg, &title, abouts, cancel)?;
+    announce(&view.url(), view.addr(), view.token());
     Ok(Some(view))
 }
 
@@ -70,20 +112,44 @@ pub fn start(args: &ViewArgs, about: About, land: Arc<AtomicBool>) -> anyhow::Re
 /// by Ctrl-C itself (not by the page's LAND) quits at once, as without the view, and so does
 /// one whose landing failed: the user needs the terminal, and the failure's line stays last.
 pub fn linger(view: &View, cancel: &AtomicBool, outcome: &Outcome) {
-    if outcome.landing_failed() || (cancel.load(Ordering::SeqCst) && !view.land_requested()) {
+    linger_at(
+        &view.url(),
+        cancel,
+        outcome.landing_failed(),
+        view.land_requested(),
+        "the drone is",
+    );
+}
+
+/// [`linger`] for a swarm's view: likewise, and not at all when any drone's landing failed.
+pub fn linger_swarm(view: &SwarmView, cancel: &AtomicBool, report: &hopdrone::swarm::SwarmReport) {
+    linger_at(
+        &view.url(),
+        cancel,
+        report.any_landing_failed(),
+        view.land_requested(),
+        "every drone is",
+    );
+}
+
+fn linger_at(
+    url: &str,
+    cancel: &AtomicBool,
+    landing_failed: bool,
+    land_requested: bool,
+    down: &str,
+) {
+    if landing_failed || (cancel.load(Ordering::SeqCst) && !land_requested) {
         return;
     }
     // The flag landed the drone (or was never set). From here only a signal quits: the view's
     // LAND sets the same flag, and after the flight it has nothing to land.
     let signals = hopdrone::pilot::flight::signals_received();
     cancel.store(false, Ordering::SeqCst);
-    crate::say!(
-        "view: still showing the flight at {}; Ctrl-C quits",
-        view.url()
-    );
+    crate::say!("view: still showing the flight at {url}; Ctrl-C quits");
     while hopdrone::pilot::flight::signals_received() == signals {
         if cancel.swap(false, Ordering::SeqCst) {
-            crate::say!("view: LAND after the flight: the drone is already down; Ctrl-C quits");
+            crate::say!("view: LAND after the flight: {down} already down; Ctrl-C quits");
         }
         std::thread::sleep(Duration::from_millis(100));
     }
