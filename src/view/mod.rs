@@ -14,6 +14,9 @@
 //! Endpoints (see the README): `/` (the page), `/stream.mjpg`, `/frame.jpg?after=SEQ`,
 //! `/events` (server-sent events), `/api/state`, `POST /api/land`.
 //!
+//! A swarm's view ([`SwarmView`]) is these parts once per drone behind one server: a grid page,
+//! `/api/swarm`, `/api/drone/{i}/…`, LAND ALL and a land button per drone (docs/swarm.md).
+//!
 //! Safe by default: on loopback no token is needed but only `Host` names that DNS cannot
 //! rebind are served; on any other address every request needs the token printed at start.
 //! A `POST` whose `Origin` is not the page's own is refused either way.
@@ -193,6 +196,17 @@ fn bind_hint(e: &std::io::Error) -> &'static str {
     }
 }
 
+/// Waits until `watched()`; `false` if `cancel` was set first.
+fn wait_for_viewer(watched: impl Fn() -> bool, cancel: &AtomicBool) -> bool {
+    while !watched() {
+        if cancel.load(Ordering::SeqCst) {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    true
+}
+
 /// A thread of the view's, or why it could not start.
 fn spawn<F: FnOnce() + Send + 'static>(name: &str, f: F) -> Result<JoinHandle<()>, ViewError> {
     std::thread::Builder::new()
@@ -355,13 +369,7 @@ impl View {
 
     /// Waits until someone watches; `false` if `cancel` was set first.
     pub fn wait_for_viewer(&self, cancel: &AtomicBool) -> bool {
-        while !self.has_viewer() {
-            if cancel.load(Ordering::SeqCst) {
-                return false;
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-        true
+        wait_for_viewer(|| self.has_viewer(), cancel)
     }
 
     /// How the view has done so far.

@@ -12,7 +12,7 @@
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use serde::Serialize;
 
@@ -329,13 +329,7 @@ impl SwarmView {
 
     /// Waits until someone watches; `false` if `cancel` was set first.
     pub fn wait_for_viewer(&self, cancel: &AtomicBool) -> bool {
-        while !self.has_viewer() {
-            if cancel.load(Ordering::SeqCst) {
-                return false;
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-        true
+        super::wait_for_viewer(|| self.has_viewer(), cancel)
     }
 
     /// How drone `i`'s part of the view has done so far.
