@@ -650,6 +650,16 @@ fn reregister(
     };
     let mut off = [0f32; 4];
     let mut best = score(q);
+    // The ascent steps back onto offsets it has scored (the way it came): scored once.
+    let mut seen: Vec<([f32; 4], f32)> = Vec::new();
+    let mut score_at = |o: &[f32; 4]| {
+        if let Some(&(_, s)) = seen.iter().find(|(k, _)| k == o) {
+            return Some(s);
+        }
+        let s = score(&corners(o)?);
+        seen.push((*o, s));
+        Some(s)
+    };
     for step in [0.25, 0.125, 0.0625] {
         let step = step * cell;
         loop {
@@ -661,8 +671,7 @@ fn reregister(
                     if o[i].abs() > 0.5 * cell {
                         continue;
                     }
-                    if let Some(c) = corners(&o) {
-                        let s = score(&c);
+                    if let Some(s) = score_at(&o) {
                         if s > best {
                             (best, off, moved) = (s, o, true);
                             break;

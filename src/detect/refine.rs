@@ -104,10 +104,19 @@ pub fn edge_along_normal<C: super::Pixels>(
 ) -> Option<f32> {
     const STEP: f32 = 0.5;
     let n = ((search / STEP).ceil() as i32).clamp(1, 200);
-    // Profile at s = k·STEP for k in −n−1 ..= n+1.
-    let mut prof = [0f32; 403];
+    // Profile at s = k·STEP for k in −n−1 ..= n+1. Refinement searches a few pixels, so the
+    // profile fits a short array; zeroing the longest one (403 values) on every call was a
+    // tenth of the stage.
     let len = (2 * n + 3) as usize;
-    for (i, v) in prof[..len].iter_mut().enumerate() {
+    let mut short = [0f32; 64];
+    let mut long = Vec::new();
+    let prof: &mut [f32] = if len <= short.len() {
+        &mut short[..len]
+    } else {
+        long.resize(len, 0.0);
+        &mut long
+    };
+    for (i, v) in prof.iter_mut().enumerate() {
         let s = (i as i32 - n - 1) as f32 * STEP;
         let q = p + normal * s;
         *v = bilinear(img, q.x, q.y);

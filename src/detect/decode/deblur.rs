@@ -139,18 +139,21 @@ pub(super) fn fit_axis_blurs(
         }
     }
     let mut best: Option<(f32, f32, f32)> = None;
+    // The template blurred along x depends on the x blur alone: once per x blur, not per pair.
+    let mut xb = vec![0f32; gw * gh];
     for &su in sigmas {
-        for &sv in sigmas {
-            let (wu, wv) = (blur_weights(su), blur_weights(sv));
-            // Blur the template along x then y.
-            work.clear();
-            work.extend_from_slice(&t);
-            for (out, src) in work.chunks_exact_mut(gw).zip(t.chunks_exact(gw)) {
-                for (c, o) in out.iter_mut().enumerate().take(gw - 1).skip(1) {
-                    *o = wu.1 * (src[c - 1] + src[c + 1]) + wu.0 * src[c];
-                }
+        let wu = blur_weights(su);
+        xb.copy_from_slice(&t);
+        for (out, src) in xb.chunks_exact_mut(gw).zip(t.chunks_exact(gw)) {
+            for (c, o) in out.iter_mut().enumerate().take(gw - 1).skip(1) {
+                *o = wu.1 * (src[c - 1] + src[c + 1]) + wu.0 * src[c];
             }
-            let xb = work.clone();
+        }
+        for &sv in sigmas {
+            let wv = blur_weights(sv);
+            // Then along y.
+            work.clear();
+            work.extend_from_slice(&xb);
             for c in 1..gw - 1 {
                 for r in 1..gh - 1 {
                     let i = r * gw + c;
