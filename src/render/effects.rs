@@ -69,13 +69,29 @@ impl Lighting {
 
     /// Applies the lighting to a row-major buffer in place.
     pub fn apply(&self, buf: &mut [f32], width: usize, height: usize) {
-        if self.is_identity() || width == 0 {
+        self.apply_in(buf, (0, 0, width), width, height);
+    }
+
+    /// Applies the lighting to a buffer holding the columns `x0..x0 + win_width` of some rows
+    /// of a `width × height` image, starting at row `y0` (`window = (x0, y0, win_width)`): the
+    /// same values [`Lighting::apply`] gives those pixels, so a frame can be lit in parts.
+    pub(crate) fn apply_in(
+        &self,
+        buf: &mut [f32],
+        window: (usize, usize, usize),
+        width: usize,
+        height: usize,
+    ) {
+        let (x0, y0, win_width) = window;
+        if self.is_identity() || win_width == 0 {
             return;
         }
         let (cx, cy) = (width as f32 / 2.0, height as f32 / 2.0);
-        for (y, row) in buf.chunks_exact_mut(width).enumerate() {
+        for (j, row) in buf.chunks_exact_mut(win_width).enumerate() {
+            let y = y0 + j;
             let gy = 1.0 + self.gradient[1] * (y as f32 + 0.5 - cy);
-            for (x, v) in row.iter_mut().enumerate() {
+            for (i, v) in row.iter_mut().enumerate() {
+                let x = x0 + i;
                 let g = (gy + self.gradient[0] * (x as f32 + 0.5 - cx)).max(0.0);
                 *v = *v * self.gain * g + self.offset;
             }
@@ -83,13 +99,23 @@ impl Lighting {
     }
 }
 
+/// How far [`gaussian_blur`] reaches from a pixel (its kernel radius), 0 when it does nothing:
+/// a frame redrawn in parts must redraw this much around what changed.
+pub(crate) fn blur_reach(sigma: f32) -> usize {
+    if sigma.is_nan() || sigma < 0.05 {
+        0
+    } else {
+        (3.0 * sigma).ceil() as usize
+    }
+}
+
 /// Separable Gaussian blur with standard deviation `sigma` pixels (edges clamped). A `sigma`
 /// below 0.05 (or NaN) does nothing.
 pub fn gaussian_blur(buf: &mut [f32], width: usize, height: usize, sigma: f32) {
-    if sigma.is_nan() || sigma < 0.05 || width == 0 || height == 0 {
+    let r = blur_reach(sigma);
+    if r == 0 || width == 0 || height == 0 {
         return;
     }
-    let r = (3.0 * sigma).ceil() as usize;
     let mut k: Vec<f32> = (0..=2 * r)
         .map(|i| {
             let d = i as f32 - r as f32;
@@ -144,15 +170,20 @@ pub fn add_noise(buf: &mut [f32], sigma: f32, seed: u64) {
 
 /// Rounds (half to even) and clamps to 8 bits; NaN becomes 0.
 pub fn quantize(buf: &[f32]) -> Vec<u8> {
+    let mut out = vec![0u8; buf.len()];
+    quantize_into(buf, &mut out);
+    out
+}
+
+/// [`quantize`] into an existing buffer (as many values as the shorter of the two holds).
+pub(crate) fn quantize_into(buf: &[f32], out: &mut [u8]) {
     // Branch-free so that it vectorises: the comparisons map NaN to 0, and adding 2^23 to a
     // value in 0..=255 leaves its nearest integer in the low mantissa bits.
-    buf.iter()
-        .map(|&v| {
-            let c = if v > 0.0 { v } else { 0.0 };
-            let c = if c < 255.0 { c } else { 255.0 };
-            ((c + 8_388_608.0).to_bits() & 0xff) as u8
-        })
-        .collect()
+    for (o, &v) in out.iter_mut().zip(buf) {
+        let c = if v > 0.0 { v } else { 0.0 };
+        let c = if c < 255.0 { c } else { 255.0 };
+        *o = ((c + 8_388_608.0).to_bits() & 0xff) as u8;
+    }
 }
 
 #[cfg(test)]

@@ -31,6 +31,15 @@ pub(crate) struct Layer<'a> {
     pub lens: Option<&'a LensMap>,
 }
 
+/// The part of an image a buffer holds: columns `x0..x0 + width`, rows `y0..y0 + height`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Window {
+    pub x0: usize,
+    pub y0: usize,
+    pub width: usize,
+    pub height: usize,
+}
+
 impl Layer<'_> {
     #[inline]
     fn colour(&self, c: i64, r: i64) -> f32 {
@@ -44,17 +53,49 @@ impl Layer<'_> {
     /// Draws the layer over `buf` (row-major, `width × height`), blending edge pixels with what is
     /// already there. `aa` is the number of sub-samples per axis on edges (at least 1).
     pub fn draw(&self, buf: &mut [f32], width: usize, height: usize, aa: u32) {
+        let whole = Window {
+            x0: 0,
+            y0: 0,
+            width,
+            height,
+        };
+        self.draw_in(buf, whole, width, height, aa);
+    }
+
+    /// Draws the part of the layer inside `win` into `buf`, which holds only that window of a
+    /// `width × height` image: the same pixels [`Layer::draw`] would give there, so a frame can
+    /// be redrawn around its markers alone.
+    pub fn draw_in(&self, buf: &mut [f32], win: Window, width: usize, height: usize, aa: u32) {
         // Two instances, so that the pinhole path compiles exactly as it did before lenses.
         match self.lens {
-            None => self.draw_with::<false>(buf, width, height, aa),
-            Some(_) => self.draw_with::<true>(buf, width, height, aa),
+            None => self.draw_with::<false>(buf, win, width, height, aa),
+            Some(_) => self.draw_with::<true>(buf, win, width, height, aa),
         }
     }
 
-    fn draw_with<const LENS: bool>(&self, buf: &mut [f32], width: usize, height: usize, aa: u32) {
+    /// The pixel range `[x0, x1) × [y0, y1)` the layer can touch in a `width × height` image.
+    pub fn bounds(&self, width: usize, height: usize) -> Option<(usize, usize, usize, usize)> {
+        self.pixel_bounds(width, height)
+    }
+
+    fn draw_with<const LENS: bool>(
+        &self,
+        buf: &mut [f32],
+        win: Window,
+        width: usize,
+        height: usize,
+        aa: u32,
+    ) {
         let Some((x0, y0, x1, y1)) = self.pixel_bounds(width, height) else {
             return;
         };
+        // Clipped to the window; a window that holds the whole layer changes nothing below, so
+        // its pixels are exactly the whole image's.
+        let (x0, y0) = (x0.max(win.x0), y0.max(win.y0));
+        let (x1, y1) = (x1.min(win.x0 + win.width), y1.min(win.y0 + win.height));
+        if x0 >= x1 || y0 >= y1 || buf.len() < win.width * win.height {
+            return;
+        }
         let aa = aa.max(1) as usize;
         let n = x1 - x0 + 1; // pixel corners per row
                              // Cell index of each pixel corner of the current top and bottom corner rows.
@@ -90,8 +131,9 @@ impl Layer<'_> {
         fill_row(&mut top, y0);
         for y in y0..y1 {
             fill_row(&mut bottom, y + 1);
-            let line = &mut buf[y * width..(y + 1) * width];
-            for (x, px) in line.iter_mut().enumerate().take(x1).skip(x0) {
+            let start = (y - win.y0) * win.width;
+            let line = &mut buf[start..start + win.width];
+            for (x, px) in (x0..x1).zip(&mut line[x0 - win.x0..x1 - win.x0]) {
                 let i = x - x0;
                 let corners = [top[i], top[i + 1], bottom[i], bottom[i + 1]];
                 let v = if corners[1] == corners[0]

@@ -30,7 +30,7 @@ use super::background::Background;
 use super::effects::{self, Lighting};
 use super::lens::LensMap;
 use super::marker::{layout_cell, layout_cells};
-use super::raster::Layer;
+use super::raster::{Layer, Window};
 use super::realism::Realism;
 use geometry::Geometry;
 
@@ -183,12 +183,7 @@ pub fn render(scene: &Scene) -> RenderedScene {
     let cam = &scene.camera;
     let (w, h) = (cam.width as usize, cam.height as usize);
     let lens = cam.is_distorted().then(|| LensMap::for_camera(cam));
-    let mut buf = scene.background.render(w, h, scene.seed);
-    if let Some(lens) = &lens {
-        if !matches!(scene.background, Background::Flat(_)) {
-            buf = lens.warp(&buf);
-        }
-    }
+    let mut buf = backdrop_raw(scene, lens.as_deref());
     let geoms: Vec<Geometry> = scene.markers.iter().map(|m| scene.geometry(m)).collect();
     let truths: Vec<MarkerTruth> = scene
         .markers
@@ -196,6 +191,186 @@ pub fn render(scene: &Scene) -> RenderedScene {
         .zip(&geoms)
         .map(|(m, g)| g.truth(m, cam))
         .collect();
+    for_each_layer(scene, &geoms, lens.as_deref(), &mut |layer| {
+        layer.draw(&mut buf, w, h, scene.antialias)
+    });
+    scene.lighting.apply(&mut buf, w, h);
+    effects::gaussian_blur(&mut buf, w, h, scene.blur_sigma);
+    scene.realism.apply_analog(&mut buf, w, h, scene.seed);
+    effects::add_noise(&mut buf, scene.noise_sigma, scene.seed ^ 0x6e_6f69_7365);
+    let image = GrayImage::from_raw(cam.width, cam.height, effects::quantize(&buf))
+        .expect("buffer has width × height pixels");
+    let image = scene.realism.compress(image);
+    RenderedScene {
+        image,
+        markers: truths,
+    }
+}
+
+/// The background as the lens sees it, before lighting: what every frame starts from.
+fn backdrop_raw(scene: &Scene, lens: Option<&LensMap>) -> Vec<f32> {
+    let cam = &scene.camera;
+    let buf = scene
+        .background
+        .render(cam.width as usize, cam.height as usize, scene.seed);
+    match lens {
+        Some(lens) if !matches!(scene.background, Background::Flat(_)) => lens.warp(&buf),
+        _ => buf,
+    }
+}
+
+/// A camera's frame without its markers, kept so that [`Scene::render_on`] redraws only the
+/// pixels around the markers: the simulator renders one camera 15 to 30 times a second, and
+/// most of each frame is the same background under the same light.
+#[derive(Debug, Clone)]
+pub struct Backdrop {
+    camera: Camera,
+    background: Background,
+    lighting: Lighting,
+    blur_sigma: f32,
+    /// The seed, for the backgrounds drawn from it (`None`: the background ignores it).
+    seed: Option<u64>,
+    /// The background before lighting, as [`render`] starts from it.
+    raw: Vec<f32>,
+    /// The finished frame with no markers.
+    empty: Vec<u8>,
+}
+
+impl Backdrop {
+    /// Whether `scene` is drawn on this backdrop: same camera, background, light and blur, and
+    /// nothing drawn per frame over the whole image (no noise, no [`Realism`]).
+    pub fn fits(&self, scene: &Scene) -> bool {
+        scene.in_parts()
+            && self.camera == scene.camera
+            && self.background == scene.background
+            && self.lighting == scene.lighting
+            && self.blur_sigma.to_bits() == scene.blur_sigma.to_bits()
+            && self.seed == scene.background_seed()
+    }
+}
+
+impl Scene {
+    /// Whether a frame can be drawn in parts: everything after the geometry is local (lighting,
+    /// blur), not drawn over the whole image from the seed (noise, the realistic camera).
+    fn in_parts(&self) -> bool {
+        !(self.noise_sigma > 0.0) && self.realism == Realism::default()
+    }
+
+    /// The seed as far as the background depends on it.
+    fn background_seed(&self) -> Option<u64> {
+        match self.background {
+            Background::Flat(_) | Background::Image(_) => None,
+            _ => Some(self.seed),
+        }
+    }
+
+    /// This scene's frame without its markers, for [`Scene::render_on`]; `None` when frames
+    /// cannot be drawn in parts (sensor noise or [`Realism`] cover the whole image anew).
+    pub fn backdrop(&self) -> Option<Backdrop> {
+        if !self.in_parts() {
+            return None;
+        }
+        let lens = self.camera.is_distorted().then(|| LensMap::for_camera(&self.camera));
+        let raw = backdrop_raw(self, lens.as_deref());
+        let empty = Scene {
+            markers: Vec::new(),
+            ..self.clone()
+        }
+        .render()
+        .image
+        .into_raw();
+        Some(Backdrop {
+            camera: self.camera,
+            background: self.background.clone(),
+            lighting: self.lighting,
+            blur_sigma: self.blur_sigma,
+            seed: self.background_seed(),
+            raw,
+            empty,
+        })
+    }
+
+    /// Renders the frame on `backdrop`, redrawing only the rectangle the markers touch (grown by
+    /// the blur's reach): pixel for pixel what [`render`] gives, for a fraction of the work when
+    /// the markers fill a small part of the view. A backdrop that does not
+    /// [fit](Backdrop::fits) the scene is ignored and the whole frame rendered.
+    pub fn render_on(&self, backdrop: &Backdrop) -> RenderedScene {
+        if !backdrop.fits(self) {
+            return render(self);
+        }
+        let cam = &self.camera;
+        let (w, h) = (cam.width as usize, cam.height as usize);
+        let lens = cam.is_distorted().then(|| LensMap::for_camera(cam));
+        let geoms: Vec<Geometry> = self.markers.iter().map(|m| self.geometry(m)).collect();
+        let truths: Vec<MarkerTruth> = self
+            .markers
+            .iter()
+            .zip(&geoms)
+            .map(|(m, g)| g.truth(m, cam))
+            .collect();
+        let mut touched: Option<(usize, usize, usize, usize)> = None;
+        for_each_layer(self, &geoms, lens.as_deref(), &mut |layer| {
+            if let Some((x0, y0, x1, y1)) = layer.bounds(w, h) {
+                touched = Some(match touched {
+                    None => (x0, y0, x1, y1),
+                    Some((a, b, c, d)) => (a.min(x0), b.min(y0), c.max(x1), d.max(y1)),
+                });
+            }
+        });
+        let mut image = backdrop.empty.clone();
+        if let Some(t) = touched {
+            let reach = effects::blur_reach(self.blur_sigma);
+            let grow = |(x0, y0, x1, y1): (usize, usize, usize, usize)| {
+                (
+                    x0.saturating_sub(reach),
+                    y0.saturating_sub(reach),
+                    (x1 + reach).min(w),
+                    (y1 + reach).min(h),
+                )
+            };
+            // The pixels that change, and around them what their blur reads.
+            let (cx0, cy0, cx1, cy1) = grow(t);
+            let (bx0, by0, bx1, by1) = grow((cx0, cy0, cx1, cy1));
+            let win = Window {
+                x0: bx0,
+                y0: by0,
+                width: bx1 - bx0,
+                height: by1 - by0,
+            };
+            let mut buf = Vec::with_capacity(win.width * win.height);
+            for y in by0..by1 {
+                buf.extend_from_slice(&backdrop.raw[y * w + bx0..y * w + bx1]);
+            }
+            for_each_layer(self, &geoms, lens.as_deref(), &mut |layer| {
+                layer.draw_in(&mut buf, win, w, h, self.antialias)
+            });
+            self.lighting.apply_in(&mut buf, (bx0, by0, win.width), w, h);
+            effects::gaussian_blur(&mut buf, win.width, win.height, self.blur_sigma);
+            for y in cy0..cy1 {
+                let from = (y - by0) * win.width + (cx0 - bx0);
+                effects::quantize_into(
+                    &buf[from..from + (cx1 - cx0)],
+                    &mut image[y * w + cx0..y * w + cx1],
+                );
+            }
+        }
+        RenderedScene {
+            image: GrayImage::from_raw(cam.width, cam.height, image)
+                .expect("the backdrop has width × height pixels"),
+            markers: truths,
+        }
+    }
+}
+
+/// Calls `f` with every layer the markers draw, far to near: for each marker that faces the
+/// camera, its paper sheet (on [`Background::PaperOnTable`]) and then its cells with their quiet
+/// zone. [`render`] draws them; [`Scene::render_on`] first asks where they go.
+fn for_each_layer(
+    scene: &Scene,
+    geoms: &[Geometry],
+    lens: Option<&LensMap>,
+    f: &mut dyn FnMut(&Layer),
+) {
     let mut order: Vec<usize> = (0..scene.markers.len()).collect();
     order.sort_by(|&a, &b| geoms[b].distance.total_cmp(&geoms[a].distance));
     let paper = match scene.background {
@@ -222,7 +397,7 @@ pub fn render(scene: &Scene) -> RenderedScene {
             let sw = qc as f64 * cell.x * 1.1;
             let sh = sw * std::f64::consts::SQRT_2;
             let colours = [p];
-            Layer {
+            f(&Layer {
                 hinv,
                 h: g.h,
                 origin: DVec2::new(-sw / 2.0, -sh / 2.0),
@@ -230,9 +405,8 @@ pub fn render(scene: &Scene) -> RenderedScene {
                 cols: 1,
                 rows: 1,
                 colours: &colours,
-                lens: lens.as_deref(),
-            }
-            .draw(&mut buf, w, h, scene.antialias);
+                lens,
+            });
         }
         let (lc, lr) = layout_cells(&m.grid, m.quiet_cells);
         let white = paper.unwrap_or(255.0);
@@ -245,7 +419,7 @@ pub fn render(scene: &Scene) -> RenderedScene {
             })
             .collect();
         let q = m.quiet_cells as f64;
-        Layer {
+        f(&Layer {
             hinv,
             h: g.h,
             origin: DVec2::new(-half.x - q * cell.x, -half.y - q * cell.y),
@@ -253,20 +427,8 @@ pub fn render(scene: &Scene) -> RenderedScene {
             cols: lc as usize,
             rows: lr as usize,
             colours: &colours,
-            lens: lens.as_deref(),
-        }
-        .draw(&mut buf, w, h, scene.antialias);
-    }
-    scene.lighting.apply(&mut buf, w, h);
-    effects::gaussian_blur(&mut buf, w, h, scene.blur_sigma);
-    scene.realism.apply_analog(&mut buf, w, h, scene.seed);
-    effects::add_noise(&mut buf, scene.noise_sigma, scene.seed ^ 0x6e_6f69_7365);
-    let image = GrayImage::from_raw(cam.width, cam.height, effects::quantize(&buf))
-        .expect("buffer has width × height pixels");
-    let image = scene.realism.compress(image);
-    RenderedScene {
-        image,
-        markers: truths,
+            lens,
+        });
     }
 }
 

@@ -476,3 +476,53 @@ fn lighting_extremes_bound_the_luma() {
     let quiet = |p: Vec2, dx: f32| grad.image.get_pixel((p.x + dx) as u32, p.y as u32)[0];
     assert!(quiet(l, -5.0) + 20 < quiet(r, 5.0));
 }
+
+#[test]
+fn a_frame_drawn_on_its_backdrop_is_the_whole_render_pixel_for_pixel() {
+    let g = grid();
+    let near = || MarkerPlacement::at_distance(g.clone(), 0.2, 0.8).angles(25.0, -10.0, 33.0);
+    let far = || MarkerPlacement::at_distance(g.clone(), 0.15, 2.0).angles(-30.0, 5.0, 0.0);
+    let at_edge = || MarkerPlacement::facing(g.clone(), 300.0, Vec2::new(40.0, 700.0), 12.0);
+    let straddling = || MarkerPlacement::at_distance(g.clone(), 0.2, 0.05).angles(80.0, 0.0, 0.0);
+    let lit = Lighting::levels(30.0, 220.0).with_gradient(0.4 / 480.0, -0.2 / 360.0);
+    let room = Background::clutter().prerendered(960, 720, 3);
+    let scenes = [
+        Scene::new().marker(near()),
+        Scene::new().background(room.clone()).marker(near()).marker(far()),
+        Scene::new()
+            .background(Background::paper_on_table())
+            .marker(far())
+            .blur(1.3)
+            .seed(9),
+        Scene::new().background(Background::clutter()).marker(at_edge()).lighting(lit).blur(0.7),
+        Scene::new().marker(straddling()),
+        Scene::new().background(room).lighting(lit),
+        Scene::new().camera(fisheye()).background(Background::clutter()).marker(near()),
+    ];
+    let mut checked = 0;
+    for (i, scene) in scenes.iter().enumerate() {
+        let backdrop = scene.backdrop().expect("no noise, no realism: drawn in parts");
+        assert!(backdrop.fits(scene));
+        let (whole, parts) = (scene.render(), scene.render_on(&backdrop));
+        let differ = whole.image.iter().zip(parts.image.iter()).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "scene {i}: {differ} pixels differ");
+        assert_eq!(whole.markers, parts.markers, "scene {i}");
+        checked += 1;
+    }
+    assert_eq!(checked, scenes.len());
+    // The marker moved: the same backdrop still fits, and the frame follows the marker.
+    let moved = Scene::new().marker(near().angles(10.0, -10.0, 33.0));
+    let backdrop = scenes[0].backdrop().unwrap();
+    assert!(backdrop.fits(&moved));
+    assert_eq!(moved.render_on(&backdrop).image, moved.render().image);
+    assert_ne!(moved.render_on(&backdrop).image, scenes[0].render().image);
+    // Noise and the realistic camera cover the whole frame anew: no backdrop, and a backdrop
+    // made for another scene is ignored rather than drawn on.
+    let noisy = Scene::new().marker(near()).noise(2.0).seed(4);
+    assert!(noisy.backdrop().is_none() && !backdrop.fits(&noisy));
+    assert_eq!(noisy.render_on(&backdrop).image, noisy.render().image);
+    assert!(Scene::new().realistic_tello().backdrop().is_none());
+    let other = Scene::new().background(Background::Flat(90)).marker(near());
+    assert!(!backdrop.fits(&other));
+    assert_eq!(other.render_on(&backdrop).image, other.render().image);
+}
