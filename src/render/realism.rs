@@ -318,6 +318,7 @@ fn h264_round_trip(img: &GrayImage, bitrate_bps: u32, fps: f32) -> Result<GrayIm
             30.0
         },
         idr_interval: 30,
+        low_complexity: false,
     };
     let mut enc = Encoder::new(ew, eh, settings).map_err(|e| e.to_string())?;
     let frame = enc.encode(&padded).map_err(|e| e.to_string())?;

@@ -6,8 +6,8 @@
 
 use image::GrayImage;
 use openh264::encoder::{
-    BitRate, EncoderConfig as H264Config, FrameRate, FrameType, IntraFramePeriod, Profile,
-    RateControlMode, UsageType,
+    BitRate, Complexity, EncoderConfig as H264Config, FrameRate, FrameType, IntraFramePeriod,
+    Profile, RateControlMode, UsageType,
 };
 use openh264::formats::YUVSource;
 
@@ -24,6 +24,10 @@ pub struct EncoderSettings {
     /// An IDR picture every this many frames (0: only the first). Short intervals recover
     /// from loss sooner at the cost of bits.
     pub idr_interval: u32,
+    /// openh264's lowest complexity (fewer modes tried per macroblock): the simulator, which
+    /// encodes one stream per drone on the pilot's own cores, trades a little picture quality
+    /// per bit for CPU.
+    pub low_complexity: bool,
 }
 
 impl Default for EncoderSettings {
@@ -32,6 +36,7 @@ impl Default for EncoderSettings {
             bitrate_bps: 4_000_000,
             fps: 30.0,
             idr_interval: 30,
+            low_complexity: false,
         }
     }
 }
@@ -101,7 +106,12 @@ impl Encoder {
             .skip_frames(false)
             .scene_change_detect(false)
             .num_threads(1)
-            .intra_frame_period(IntraFramePeriod::from_num_frames(settings.idr_interval));
+            .intra_frame_period(IntraFramePeriod::from_num_frames(settings.idr_interval))
+            .complexity(if settings.low_complexity {
+                Complexity::Low
+            } else {
+                Complexity::Medium
+            });
         let mut inner = openh264::encoder::Encoder::with_api_config(
             openh264::OpenH264API::from_source(),
             config,

@@ -144,16 +144,19 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
             println!("      {}: {e}", d.name);
         }
     }
-    let (frames, work_us): (u64, u64) = demo.fleet.cameras().iter().fold((0, 0), |(f, w), c| {
-        (
-            f + c.counters.frames.load(Ordering::Relaxed),
-            w + c.counters.work_us.load(Ordering::Relaxed),
-        )
-    });
+    let (mut frames, mut work_us, mut cpu_us, mut rendered) = (0u64, 0u64, 0u64, 0u64);
+    for c in demo.fleet.cameras() {
+        frames += c.counters.frames.load(Ordering::Relaxed);
+        work_us += c.counters.work_us.load(Ordering::Relaxed);
+        cpu_us += c.counters.cpu_us.load(Ordering::Relaxed);
+        rendered += c.counters.rendered.load(Ordering::Relaxed);
+    }
+    let per_frame = |us: u64| us as f64 / 1e3 / frames.max(1) as f64;
     println!(
-        "simulator: {frames} frames rendered and encoded, {:.2} ms of wall time each, {:.2} render-thread seconds per second (above the cores when its threads wait for them)",
-        work_us as f64 / 1e3 / frames.max(1) as f64,
-        work_us as f64 / 1e6 / secs
+        "simulator: {frames} frames sent ({rendered} rendered anew, the rest an unchanged view's picture with fresh noise); render and encode {:.2} ms of CPU per frame ({:.2} ms of wall time, with the waits for a core); {:.2} CPU seconds per second",
+        per_frame(cpu_us),
+        per_frame(work_us),
+        cpu_us as f64 / 1e6 / secs
     );
     if let Some(peak) = peak_rss_bytes() {
         println!(

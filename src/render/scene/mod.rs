@@ -231,9 +231,38 @@ pub struct Backdrop {
     /// The seed, for the backgrounds drawn from it (`None`: the background ignores it).
     seed: Option<u64>,
     /// The background before lighting, as [`render`] starts from it.
-    raw: Vec<f32>,
+    raw: Raw,
     /// The finished frame with no markers.
     empty: Vec<u8>,
+}
+
+/// The background before lighting: as bytes when every value is a whole luma (flat walls and
+/// prerendered images: a quarter of the memory, kept once per simulated camera), else as floats.
+#[derive(Debug, Clone)]
+enum Raw {
+    Bytes(Vec<u8>),
+    Floats(Vec<f32>),
+}
+
+impl Raw {
+    fn new(buf: Vec<f32>) -> Raw {
+        if buf
+            .iter()
+            .all(|&v| (0.0..=255.0).contains(&v) && v.fract() == 0.0)
+        {
+            Raw::Bytes(buf.iter().map(|&v| v as u8).collect())
+        } else {
+            Raw::Floats(buf)
+        }
+    }
+
+    /// Appends the pixels `from..to` to `out`.
+    fn extend(&self, out: &mut Vec<f32>, from: usize, to: usize) {
+        match self {
+            Raw::Bytes(b) => out.extend(b[from..to].iter().map(|&v| v as f32)),
+            Raw::Floats(f) => out.extend_from_slice(&f[from..to]),
+        }
+    }
 }
 
 impl Backdrop {
@@ -253,7 +282,7 @@ impl Scene {
     /// Whether a frame can be drawn in parts: everything after the geometry is local (lighting,
     /// blur), not drawn over the whole image from the seed (noise, the realistic camera).
     fn in_parts(&self) -> bool {
-        !(self.noise_sigma > 0.0) && self.realism == Realism::default()
+        (self.noise_sigma.is_nan() || self.noise_sigma <= 0.0) && self.realism == Realism::default()
     }
 
     /// The seed as far as the background depends on it.
@@ -270,8 +299,11 @@ impl Scene {
         if !self.in_parts() {
             return None;
         }
-        let lens = self.camera.is_distorted().then(|| LensMap::for_camera(&self.camera));
-        let raw = backdrop_raw(self, lens.as_deref());
+        let lens = self
+            .camera
+            .is_distorted()
+            .then(|| LensMap::for_camera(&self.camera));
+        let raw = Raw::new(backdrop_raw(self, lens.as_deref()));
         let empty = Scene {
             markers: Vec::new(),
             ..self.clone()
@@ -339,12 +371,13 @@ impl Scene {
             };
             let mut buf = Vec::with_capacity(win.width * win.height);
             for y in by0..by1 {
-                buf.extend_from_slice(&backdrop.raw[y * w + bx0..y * w + bx1]);
+                backdrop.raw.extend(&mut buf, y * w + bx0, y * w + bx1);
             }
             for_each_layer(self, &geoms, lens.as_deref(), &mut |layer| {
                 layer.draw_in(&mut buf, win, w, h, self.antialias)
             });
-            self.lighting.apply_in(&mut buf, (bx0, by0, win.width), w, h);
+            self.lighting
+                .apply_in(&mut buf, (bx0, by0, win.width), w, h);
             effects::gaussian_blur(&mut buf, win.width, win.height, self.blur_sigma);
             for y in cy0..cy1 {
                 let from = (y - by0) * win.width + (cx0 - bx0);

@@ -488,23 +488,40 @@ fn a_frame_drawn_on_its_backdrop_is_the_whole_render_pixel_for_pixel() {
     let room = Background::clutter().prerendered(960, 720, 3);
     let scenes = [
         Scene::new().marker(near()),
-        Scene::new().background(room.clone()).marker(near()).marker(far()),
+        Scene::new()
+            .background(room.clone())
+            .marker(near())
+            .marker(far()),
         Scene::new()
             .background(Background::paper_on_table())
             .marker(far())
             .blur(1.3)
             .seed(9),
-        Scene::new().background(Background::clutter()).marker(at_edge()).lighting(lit).blur(0.7),
+        Scene::new()
+            .background(Background::clutter())
+            .marker(at_edge())
+            .lighting(lit)
+            .blur(0.7),
         Scene::new().marker(straddling()),
         Scene::new().background(room).lighting(lit),
-        Scene::new().camera(fisheye()).background(Background::clutter()).marker(near()),
+        Scene::new()
+            .camera(fisheye())
+            .background(Background::clutter())
+            .marker(near()),
     ];
     let mut checked = 0;
     for (i, scene) in scenes.iter().enumerate() {
-        let backdrop = scene.backdrop().expect("no noise, no realism: drawn in parts");
+        let backdrop = scene
+            .backdrop()
+            .expect("no noise, no realism: drawn in parts");
         assert!(backdrop.fits(scene));
         let (whole, parts) = (scene.render(), scene.render_on(&backdrop));
-        let differ = whole.image.iter().zip(parts.image.iter()).filter(|(a, b)| a != b).count();
+        let differ = whole
+            .image
+            .iter()
+            .zip(parts.image.iter())
+            .filter(|(a, b)| a != b)
+            .count();
         assert_eq!(differ, 0, "scene {i}: {differ} pixels differ");
         assert_eq!(whole.markers, parts.markers, "scene {i}");
         checked += 1;

@@ -20,9 +20,10 @@ use super::record::EventKind;
 use super::scenario::{BackgroundSpec, Scenario};
 use super::{lock, SimConfig, World};
 use crate::grid::BitGrid;
-use crate::render::scene::{Camera, CameraPose, MarkerPlacement, Scene};
+use crate::render::scene::{Backdrop, Camera, CameraPose, MarkerPlacement, Scene};
 use crate::render::{Background, Lighting};
 use crate::video::encode::{packetize, Encoder, EncoderSettings};
+use crate::video::source::thread_cpu_time;
 use glam::DVec3;
 use image::GrayImage;
 use rand::{Rng, SeedableRng};
@@ -174,6 +175,11 @@ pub struct VideoCounters {
     pub lost: AtomicU64,
     /// Wall-clock microseconds spent rendering plus encoding, summed.
     pub work_us: AtomicU64,
+    /// CPU microseconds of the stream's thread spent rendering plus encoding, summed: the
+    /// simulator's own cost, apart from the time its thread waits for a core.
+    pub cpu_us: AtomicU64,
+    /// Frames whose picture was rendered anew (the rest reused an unchanged view's).
+    pub rendered: AtomicU64,
 }
 
 /// Longest wall time between two IDR pictures, whatever the frame rate achieved.
@@ -232,6 +238,9 @@ impl VideoBackend for RenderedVideo {
                 fps: fps as f32,
                 // At least one IDR a second.
                 idr_interval: fps,
+                // N cameras share the pilot's cores: the cheapest encoder that still streams
+                // what the Tello does (Baseline, the same bit rate and IDR period).
+                low_complexity: true,
             },
         )
         .map_err(|e| e.to_string())?;
@@ -268,6 +277,7 @@ impl VideoBackend for RenderedVideo {
                         next = now + period;
                     }
                     let t0 = Instant::now();
+                    let cpu0 = thread_cpu_time();
                     let (pose, shown) = ctx.feed.view();
                     let image = world.frame_shown(&pose, index, &shown);
                     if last_idr.is_some_and(|t| t0 - t >= IDR_PERIOD) {
@@ -283,6 +293,13 @@ impl VideoBackend for RenderedVideo {
                     counters
                         .work_us
                         .fetch_add(t0.elapsed().as_micros() as u64, Ordering::Relaxed);
+                    counters.cpu_us.fetch_add(
+                        thread_cpu_time().saturating_sub(cpu0).as_micros() as u64,
+                        Ordering::Relaxed,
+                    );
+                    counters
+                        .rendered
+                        .store(world.renders().0, Ordering::Relaxed);
                     counters.frames.fetch_add(1, Ordering::Relaxed);
                     if encoded.is_idr {
                         last_idr = Some(t0);
@@ -358,6 +375,19 @@ pub struct WorldView {
     /// Whether the background is drawn from the seed each frame (so the noise seed must stay).
     fixed_seed: bool,
     camera_height_m: f64,
+    /// The frame without markers, when frames can be drawn in parts (no realistic camera).
+    backdrop: Option<Backdrop>,
+    /// The last picture before noise, with the pose and cards it shows.
+    last: Mutex<Option<Shown>>,
+    rendered: AtomicU64,
+    reused: AtomicU64,
+}
+
+/// A picture as rendered, before the per-frame noise: what an unchanged view reuses.
+struct Shown {
+    pose: Pose,
+    shown: Vec<bool>,
+    image: GrayImage,
 }
 
 impl WorldView {
@@ -416,7 +446,7 @@ impl WorldView {
             ),
         };
         let l = &scenario.lighting;
-        WorldView {
+        let mut view = WorldView {
             camera,
             markers,
             background,
@@ -439,7 +469,15 @@ impl WorldView {
             seed: scenario.seed,
             fixed_seed,
             camera_height_m: settings.camera_height_m,
-        }
+            backdrop: None,
+            last: Mutex::new(None),
+            rendered: AtomicU64::new(0),
+            reused: AtomicU64::new(0),
+        };
+        // Frame 0's seed is the scenario's: the one backgrounds drawn from the seed keep
+        // (`fixed_seed`); the others ignore it.
+        view.backdrop = view.scene(&Pose::default(), 0).backdrop();
+        view
     }
 
     /// The camera's pose in render's world convention for a drone pose.
@@ -484,8 +522,40 @@ impl WorldView {
     }
 
     /// A frame with only the markers whose `shown` entry is true, noise added.
+    ///
+    /// The picture before noise depends only on the pose and the cards up (when there is no
+    /// realistic camera), so while both stay exactly the same (on the ground, or between two
+    /// updates of the pose) the last one is reused; a drone that moves at all is rendered
+    /// anew. The noise is drawn for every frame either way.
     pub fn frame_shown(&self, pose: &Pose, index: u64, shown: &[bool]) -> GrayImage {
-        let mut img = self.scene_shown(pose, index, shown).render().image;
+        let mut img = match &self.backdrop {
+            Some(backdrop) => {
+                let mut last = self.last.lock().unwrap_or_else(|p| p.into_inner());
+                match last.as_ref() {
+                    Some(l) if l.pose == *pose && l.shown == shown => {
+                        self.reused.fetch_add(1, Ordering::Relaxed);
+                        l.image.clone()
+                    }
+                    _ => {
+                        self.rendered.fetch_add(1, Ordering::Relaxed);
+                        let image = self
+                            .scene_shown(pose, index, shown)
+                            .render_on(backdrop)
+                            .image;
+                        *last = Some(Shown {
+                            pose: *pose,
+                            shown: shown.to_vec(),
+                            image: image.clone(),
+                        });
+                        image
+                    }
+                }
+            }
+            None => {
+                self.rendered.fetch_add(1, Ordering::Relaxed);
+                self.scene_shown(pose, index, shown).render().image
+            }
+        };
         if let Some(table) = &self.noise {
             let n = img.as_raw().len();
             let spare = table.len().saturating_sub(n);
@@ -499,6 +569,14 @@ impl WorldView {
             }
         }
         img
+    }
+
+    /// Pictures rendered and pictures reused unchanged (before noise), so far.
+    pub fn renders(&self) -> (u64, u64) {
+        (
+            self.rendered.load(Ordering::Relaxed),
+            self.reused.load(Ordering::Relaxed),
+        )
     }
 }
 
@@ -588,6 +666,58 @@ mod tests {
         let right = v.scene(&Pose::new(-0.2, 0.0, 0.8, 0.0), 0).truths();
         let rx: f32 = right[0].corners.iter().map(|c| c.x).sum::<f32>() / 4.0;
         assert!(rx > 600.0, "{rx}");
+    }
+
+    #[test]
+    fn an_unchanged_view_reuses_its_picture_and_a_moving_one_is_rendered_anew() {
+        let mut sc = Scenario::builtin();
+        sc.markers = vec![
+            facing_the_start("1".repeat(50) + &"0".repeat(50), [0.0, 1.0, 0.85]),
+            facing_the_start("10".repeat(50), [0.3, 2.0, 0.85]),
+        ];
+        let view = WorldView::new(&sc, VideoSettings::default());
+        assert!(view.backdrop.is_some(), "flat wall, no realistic camera");
+        let hover = Pose::new(0.0, 0.0, 0.8, 0.0);
+        let both = [true, true];
+        let a = view.frame_shown(&hover, 0, &both);
+        let b = view.frame_shown(&hover, 1, &both);
+        assert_eq!(
+            view.renders(),
+            (1, 1),
+            "the second frame reuses the first's picture"
+        );
+        // The noise is still drawn per frame, and the reused picture is the one a fresh render
+        // gives: the cache changes nothing a receiver could see.
+        assert_ne!(a, b);
+        let fresh = WorldView::new(&sc, VideoSettings::default());
+        assert_eq!(fresh.frame_shown(&hover, 1, &both), b);
+        // A drone that moves, even by a millimetre, or a card that goes down: rendered anew.
+        let nudged = Pose::new(0.001, 0.0, 0.8, 0.0);
+        let moved = view.frame_shown(&nudged, 2, &both);
+        assert_eq!(view.renders(), (2, 1));
+        assert_eq!(fresh.frame_shown(&nudged, 2, &both), moved);
+        let one = view.frame_shown(&nudged, 3, &[true, false]);
+        assert_eq!(view.renders(), (3, 1));
+        // A real move changes the view: the first marker's image moves by about 46 px.
+        let ahead = view.frame_shown(&Pose::new(0.05, 0.0, 0.8, 0.0), 3, &[true, false]);
+        assert_eq!(view.renders(), (4, 1));
+        let differ = one
+            .iter()
+            .zip(ahead.iter())
+            .filter(|(p, q)| p.abs_diff(**q) > 40)
+            .count();
+        assert!(
+            differ > 5_000,
+            "{differ} pixels changed by more than the noise"
+        );
+        // The realistic camera draws its own noise in the render: never reused.
+        sc.camera.realistic = true;
+        let real = WorldView::new(&sc, VideoSettings::default());
+        assert!(real.backdrop.is_none());
+        for i in 0..3 {
+            real.frame_shown(&hover, i, &both);
+        }
+        assert_eq!(real.renders(), (3, 0));
     }
 
     #[test]
