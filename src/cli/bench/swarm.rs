@@ -27,6 +27,10 @@ pub struct SwarmArgs {
     /// Threads of the pilot's shared decode and detection pool (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Niceness of the simulated cameras' threads: above 0 they yield the cores to the pilot,
+    /// as real drones' cameras (on their own hardware) would not take them.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(i32).range(0..=19))]
+    pub sim_nice: i32,
 }
 
 fn ms(d: Duration) -> f64 {
@@ -64,6 +68,7 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
         video: VideoSettings {
             width,
             height,
+            nice: a.sim_nice,
             ..VideoSettings::default()
         },
         ..SwarmDemoConfig::default()
@@ -71,11 +76,12 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
     let mut demo = SwarmDemo::start(&cfg, &mut |_, _| {})?;
     demo.config.threads = a.threads;
     println!(
-        "bench swarm: {} simulated drones, {width}x{height} at {} fps, {:.0} s, one pilot process on {} cores",
+        "bench swarm: {} simulated drones, {width}x{height} at {} fps, {:.0} s, one pilot process on {} cores, simulated cameras at nice {}",
         a.drones,
         a.fps,
         a.seconds,
-        std::thread::available_parallelism().map_or(1, |p| p.get())
+        std::thread::available_parallelism().map_or(1, |p| p.get()),
+        a.sim_nice
     );
     let cancel = AtomicBool::new(false);
     let done = AtomicBool::new(false);

@@ -149,6 +149,11 @@ pub struct VideoSettings {
     pub bitrate_bps: u32,
     /// Camera height above the drone's reference point (m).
     pub camera_height_m: f64,
+    /// Niceness of the stream's thread (0: the process's own; higher: it yields the cores).
+    /// Real drones render on their own hardware; a simulator sharing the pilot's cores can
+    /// give them to the pilot first, so that a benchmark measures the pilot rather than the
+    /// fight for CPU. Linux only; ignored elsewhere.
+    pub nice: i32,
 }
 
 impl Default for VideoSettings {
@@ -158,6 +163,7 @@ impl Default for VideoSettings {
             height: 720,
             bitrate_bps: 4_000_000,
             camera_height_m: 0.05,
+            nice: 0,
         }
     }
 }
@@ -253,6 +259,7 @@ impl VideoBackend for RenderedVideo {
         let thread = std::thread::Builder::new()
             .name("sim-video".into())
             .spawn(move || {
+                yield_cores(s.nice);
                 let period = Duration::from_secs_f64(1.0 / fps as f64);
                 let mut faults =
                     Faults::new(&ctx.scenario.faults, ctx.scenario.seed, Stream::Video);
@@ -334,6 +341,24 @@ impl VideoBackend for RenderedVideo {
             thread: Some(thread),
         }))
     }
+}
+
+/// Lowers the calling thread's priority by `nice` (nothing when 0 or below, or not on Linux).
+fn yield_cores(nice: i32) {
+    #[cfg(target_os = "linux")]
+    if nice > 0 {
+        // SAFETY: gettid has no arguments; setpriority on one thread id changes only that
+        // thread's niceness (raising it needs no privilege). A refusal leaves it as it was.
+        let r = unsafe {
+            let tid = libc::syscall(libc::SYS_gettid) as libc::id_t;
+            libc::setpriority(libc::PRIO_PROCESS, tid, nice.min(19))
+        };
+        if r != 0 {
+            tracing::debug!("sim video: could not lower the thread's priority");
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = nice;
 }
 
 fn send(socket: &UdpSocket, d: &[u8], to: SocketAddr, counters: &VideoCounters) {
