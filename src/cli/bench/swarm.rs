@@ -27,6 +27,10 @@ pub struct SwarmArgs {
     /// Threads of the pilot's shared decode and detection pool (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Niceness of the simulated cameras' threads: above 0 they yield the cores to the pilot,
+    /// as real drones' cameras (on their own hardware) would not take them.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(i32).range(0..=19))]
+    pub sim_nice: i32,
 }
 
 fn ms(d: Duration) -> f64 {
@@ -64,6 +68,7 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
         video: VideoSettings {
             width,
             height,
+            nice: a.sim_nice,
             ..VideoSettings::default()
         },
         ..SwarmDemoConfig::default()
@@ -71,11 +76,12 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
     let mut demo = SwarmDemo::start(&cfg, &mut |_, _| {})?;
     demo.config.threads = a.threads;
     println!(
-        "bench swarm: {} simulated drones, {width}x{height} at {} fps, {:.0} s, one pilot process on {} cores",
+        "bench swarm: {} simulated drones, {width}x{height} at {} fps, {:.0} s, one pilot process on {} cores, simulated cameras at nice {}",
         a.drones,
         a.fps,
         a.seconds,
-        std::thread::available_parallelism().map_or(1, |p| p.get())
+        std::thread::available_parallelism().map_or(1, |p| p.get()),
+        a.sim_nice
     );
     let cancel = AtomicBool::new(false);
     let done = AtomicBool::new(false);
@@ -144,16 +150,19 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
             println!("      {}: {e}", d.name);
         }
     }
-    let (frames, work_us): (u64, u64) = demo.fleet.cameras().iter().fold((0, 0), |(f, w), c| {
-        (
-            f + c.counters.frames.load(Ordering::Relaxed),
-            w + c.counters.work_us.load(Ordering::Relaxed),
-        )
-    });
+    let (mut frames, mut work_us, mut cpu_us, mut rendered) = (0u64, 0u64, 0u64, 0u64);
+    for c in demo.fleet.cameras() {
+        frames += c.counters.frames.load(Ordering::Relaxed);
+        work_us += c.counters.work_us.load(Ordering::Relaxed);
+        cpu_us += c.counters.cpu_us.load(Ordering::Relaxed);
+        rendered += c.counters.rendered.load(Ordering::Relaxed);
+    }
+    let per_frame = |us: u64| us as f64 / 1e3 / frames.max(1) as f64;
     println!(
-        "simulator: {frames} frames rendered and encoded, {:.2} ms of wall time each, {:.2} render-thread seconds per second (above the cores when its threads wait for them)",
-        work_us as f64 / 1e3 / frames.max(1) as f64,
-        work_us as f64 / 1e6 / secs
+        "simulator: {frames} frames sent ({rendered} rendered anew, the rest an unchanged view's picture with fresh noise); render and encode {:.2} ms of CPU per frame ({:.2} ms of wall time, with the waits for a core); {:.2} CPU seconds per second",
+        per_frame(cpu_us),
+        per_frame(work_us),
+        cpu_us as f64 / 1e6 / secs
     );
     if let Some(peak) = peak_rss_bytes() {
         println!(
