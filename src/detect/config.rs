@@ -120,6 +120,13 @@ pub struct DetectorConfig {
     /// 0.70 → 0.85 (10×10), 14 px 0.25 → 0.40 (6×6); the range sweep's 20 cm marker on the
     /// wall and the sheet read to 8.2 and 8.5 m instead of 7.9 and 7.2. Default true.
     pub unstretch: bool,
+    /// A blurred candidate (the deblurring chose at least 0.35 cell) that is still rejected, or
+    /// read, is registered again under a motion streak (`motion.rs`): the four sides, the
+    /// streak's length and its direction that best explain the pixels with a grey level per
+    /// cell. Edge refinement leaves the sides across a streak of over a cell up to a quarter of
+    /// the streak too far out; this model puts them back. A read keeps its bits (it only moves
+    /// when the new corners read the same). Default true.
+    pub motion_fit: bool,
 
     /// Stage 7. Half-width of the averaged patch at each cell centre, as a fraction of the cell.
     /// Default 0.25 (the middle half of each cell, away from blurred edges).
@@ -200,6 +207,7 @@ impl Default for DetectorConfig {
             refine_min_inliers: 0.5,
             reregister: true,
             unstretch: true,
+            motion_fit: true,
             patch_half_cells: 0.25,
             patch_samples: 3,
             min_contrast: 10.0,

@@ -30,6 +30,7 @@ pub mod homography;
 pub mod lsq;
 pub mod marker_size;
 pub mod merge;
+pub mod motion;
 pub mod pose;
 pub mod quad;
 pub mod refine;
@@ -613,6 +614,11 @@ impl Detector {
                     refined = q;
                     outcome = Ok(d);
                 }
+            }
+        }
+        if cfg.motion_fit && !from_hull && blur >= UNSTRETCH_MIN_BLUR {
+            if let Some((q, o)) = motion::retry(img, &refined, grid, prm, dec, &outcome) {
+                (refined, outcome) = (q, o);
             }
         }
         times.decode += t.elapsed();
