@@ -35,7 +35,11 @@ pub struct MotionFit {
 
 /// About this many pixels are modelled per evaluation (the region is subsampled to it): enough
 /// that a side's ramp is sampled densely, few enough that a fit costs a few milliseconds.
-const TARGET_PIXELS: f32 = 2500.0;
+const TARGET_PIXELS: f32 = 1000.0;
+
+/// Most model evaluations of one fit (each a least-squares solve over the cells): the search
+/// stops where it is when they are spent.
+const MAX_EVALS: usize = 120;
 
 /// Sectors that share a grey level beyond the quiet zone.
 const SECTORS: usize = 8;
@@ -90,13 +94,19 @@ fn cost<C: Pixels>(
         } else if (-1..=w).contains(&c) && (-1..=hh).contains(&r) {
             1
         } else {
-            let a = (v - cv).atan2(u - cu) + std::f32::consts::PI;
-            let s = (a / std::f32::consts::TAU * SECTORS as f32) as usize;
-            2 + n_data + s.min(SECTORS - 1)
+            // The octant around the centre.
+            let (du, dv) = (u - cu, v - cv);
+            let s =
+                (du < 0.0) as usize * 4 + (dv < 0.0) as usize * 2 + (du.abs() < dv.abs()) as usize;
+            2 + n_data + s
         }
     };
     // The pixels over the marker and its quiet zone.
-    let outer = [(-1.0, -1.0), (w as f32 + 1.0, -1.0), (w as f32 + 1.0, hh as f32 + 1.0)];
+    let outer = [
+        (-1.0, -1.0),
+        (w as f32 + 1.0, -1.0),
+        (w as f32 + 1.0, hh as f32 + 1.0),
+    ];
     let mut lo = Vec2::splat(f32::INFINITY);
     let mut hi_p = Vec2::splat(f32::NEG_INFINITY);
     for (u, v) in outer.into_iter().chain([(-1.0, hh as f32 + 1.0)]) {
@@ -108,16 +118,12 @@ fn cost<C: Pixels>(
     if !(lo.x >= 0.0 && lo.y >= 0.0 && hi_p.x < iw && hi_p.y < ih) {
         return None;
     }
-    let n = if streak.length() < 0.5 {
-        1
-    } else {
-        (streak.length().ceil() as usize + 1).clamp(2, 25)
-    };
+    let short = streak.length() < 0.5;
     let raw = img.as_raw();
     let width = img.width() as usize;
     let (mut yy, mut npix) = (0f64, 0usize);
-    let mut terms: Vec<(usize, f64)> = Vec::with_capacity(n);
-    let inv_n = 1.0 / n as f64;
+    let mut terms: Vec<(usize, f64)> = Vec::with_capacity(16);
+    let mut cuts: Vec<f32> = Vec::with_capacity(16);
     let mut y = lo.y.floor() as u32;
     while (y as f32) <= hi_p.y {
         let mut x = lo.x.floor() as u32;
@@ -126,17 +132,35 @@ fn cost<C: Pixels>(
             if m.x >= -1.0 && m.y >= -1.0 && m.x <= w as f32 + 1.0 && m.y <= hh as f32 + 1.0 {
                 let g = raw[y as usize * width + x as usize] as f64;
                 terms.clear();
-                for i in 0..n {
-                    let t = if n == 1 {
-                        0.0
-                    } else {
-                        i as f32 / (n - 1) as f32 - 0.5
-                    };
-                    let s = m + db * t;
-                    let k = unknown(s.x, s.y);
-                    match terms.iter_mut().find(|e| e.0 == k) {
-                        Some(e) => e.1 += inv_n,
-                        None => terms.push((k, inv_n)),
+                if short {
+                    terms.push((unknown(m.x, m.y), 1.0));
+                } else {
+                    // The streak through the pixel, cut where it crosses cell lines: each piece's
+                    // share of its length goes to its cell (the box blur, exactly).
+                    let (a, b) = (m - 0.5 * db, m + 0.5 * db);
+                    cuts.clear();
+                    cuts.extend([0.0, 1.0]);
+                    for (lo, hi) in [(a.x, b.x), (a.y, b.y)] {
+                        let d = hi - lo;
+                        if d.abs() > 1e-6 {
+                            let (s0, s1) = (lo.min(hi).ceil() as i32, lo.max(hi).floor() as i32);
+                            for k in s0..=s1 {
+                                cuts.push((k as f32 - lo) / d);
+                            }
+                        }
+                    }
+                    cuts.sort_unstable_by(f32::total_cmp);
+                    for wnd in cuts.windows(2) {
+                        let len = (wnd[1] - wnd[0]) as f64;
+                        if len <= 0.0 {
+                            continue;
+                        }
+                        let mid = a + (b - a) * (0.5 * (wnd[0] + wnd[1]));
+                        let k = unknown(mid.x, mid.y);
+                        match terms.iter_mut().find(|e| e.0 == k) {
+                            Some(e) => e.1 += len,
+                            None => terms.push((k, len)),
+                        }
                     }
                 }
                 for &(a, fa) in &terms {
@@ -171,10 +195,17 @@ fn cost<C: Pixels>(
 }
 
 /// The direction (unit vector) along which the image varies least over the quad: a motion
-/// streak flattens the gradient along itself (the smaller eigenvector of the structure tensor).
-fn streak_direction<C: Pixels>(img: &ImageBuffer<Luma<u8>, C>, q: &[Vec2; 4]) -> Vec2 {
-    let lo = q.iter().copied().fold(Vec2::splat(f32::INFINITY), Vec2::min);
-    let hi = q.iter().copied().fold(Vec2::splat(f32::NEG_INFINITY), Vec2::max);
+/// streak flattens the gradient along itself (the smaller eigenvector of the structure tensor);
+/// and the ratio of the tensor's smaller eigenvalue to its larger (1: no direction stands out).
+fn streak_direction<C: Pixels>(img: &ImageBuffer<Luma<u8>, C>, q: &[Vec2; 4]) -> (Vec2, f32) {
+    let lo = q
+        .iter()
+        .copied()
+        .fold(Vec2::splat(f32::INFINITY), Vec2::min);
+    let hi = q
+        .iter()
+        .copied()
+        .fold(Vec2::splat(f32::NEG_INFINITY), Vec2::max);
     let (x0, y0) = ((lo.x.max(1.0)) as u32, (lo.y.max(1.0)) as u32);
     let x1 = (hi.x as u32).min(img.width().saturating_sub(2));
     let y1 = (hi.y as u32).min(img.height().saturating_sub(2));
@@ -191,17 +222,33 @@ fn streak_direction<C: Pixels>(img: &ImageBuffer<Luma<u8>, C>, q: &[Vec2; 4]) ->
     }
     // Angle of the larger eigenvector; the streak is across it.
     let a = 0.5 * (2.0 * sxy).atan2(sxx - syy) as f32 + std::f32::consts::FRAC_PI_2;
-    Vec2::new(a.cos(), a.sin())
+    let (m, d) = (
+        0.5 * (sxx + syy),
+        (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt(),
+    );
+    let ratio = if m + d > 0.0 {
+        ((m - d) / (m + d)) as f32
+    } else {
+        1.0
+    };
+    (Vec2::new(a.cos(), a.sin()), ratio)
 }
+
+/// Largest ratio of the structure tensor's eigenvalues ([`streak_direction`]) at which a fit is
+/// tried: a streak of over a cell flattens the gradient along itself; a sharp or defocused
+/// marker, and most clutter, have no such direction, and the fit's cost is not spent on them.
+const MAX_TENSOR_RATIO: f32 = 0.6;
 
 /// The quad (sides moved along their normals by up to a cell, then each corner by up to half a
 /// cell) and the motion
 /// streak under which the cell model best explains the pixels around `q`, a refined candidate of
-/// a `grid` marker. `None` when no model fits (a degenerate quad, a region cut by the frame).
+/// a `grid` marker. `None` when no model fits (a degenerate quad, a region cut by the frame) or
+/// the best streak at the start is under `min_streak_cells` (then the search is not worth it).
 pub fn fit_motion<C: Pixels>(
     img: &ImageBuffer<Luma<u8>, C>,
     q: &[Vec2; 4],
     grid: GridSize,
+    min_streak_cells: f32,
 ) -> Option<MotionFit> {
     let cell = cell_px(q, grid);
     if !cell.is_finite() || cell < 1.0 {
@@ -210,7 +257,10 @@ pub fn fit_motion<C: Pixels>(
     let cells = (grid.rows.max(grid.cols) + 4) as f32;
     let stride = ((cell * cells) / TARGET_PIXELS.sqrt()).floor().max(1.0) as u32;
     let mut nb = Normal::default();
-    let dir0 = streak_direction(img, q);
+    let (dir0, ratio) = streak_direction(img, q);
+    if min_streak_cells > 0.0 && ratio > MAX_TENSOR_RATIO {
+        return None;
+    }
     // The state: four side offsets along their normals, then each corner's own shift (x, y),
     // all in pixels; the streak's length (cells) and direction.
     let quad_of = |st: &[f32; 12]| -> Option<[Vec2; 4]> {
@@ -220,7 +270,12 @@ pub fn fit_motion<C: Pixels>(
         }
         super::quad::is_convex(&c).then_some(c)
     };
+    let mut evals = 0usize;
     let mut ev = |st: &[f32; 12], len: f32, ang: f32| -> Option<f32> {
+        evals += 1;
+        if evals > MAX_EVALS {
+            return None;
+        }
         let c = quad_of(st)?;
         let d = Vec2::new(ang.cos(), ang.sin()) * len * cell;
         cost(img, &c, grid, d, stride, &mut nb)
@@ -231,6 +286,15 @@ pub fn fit_motion<C: Pixels>(
     // corners, then length and direction again.
     let mut len = 0.0f32;
     let mut best = ev(&st, 0.0, ang)?;
+    // A first look at a streak of one and two cells: a sharp candidate stops here.
+    {
+        let at = |l: f32, ev: &mut dyn FnMut(&[f32; 12], f32, f32) -> Option<f32>| {
+            ev(&st, l, ang).unwrap_or(f32::INFINITY)
+        };
+        if at(1.0, &mut ev).min(at(2.0, &mut ev)) >= best {
+            return None;
+        }
+    }
     let mut l = 0.25;
     while l <= MAX_STREAK_CELLS + 1e-3 {
         if let Some(c) = ev(&st, l, ang) {
@@ -239,6 +303,9 @@ pub fn fit_motion<C: Pixels>(
             }
         }
         l += 0.25;
+    }
+    if len < min_streak_cells {
+        return None;
     }
     for round in 0..2 {
         if len > 0.0 {
@@ -308,6 +375,10 @@ pub fn fit_motion<C: Pixels>(
 /// corners are the better ones.
 const MOVE_READ_MIN_STREAK_CELLS: f32 = 0.75;
 
+/// Smallest cell, in pixels, on which a read candidate is registered again (on smaller cells a
+/// streak of a cell moves its corners by under a pixel or two).
+const MOVE_READ_MIN_CELL_PX: f32 = 3.0;
+
 /// The second look at a blurred candidate (`outcome` its reading at the refined quad `q`): the
 /// quad registered by [`fit_motion`] and read again. A rejected candidate (`LowMargin`,
 /// `Uncertain`) takes the new reading when it is accepted; a read one takes the new corners only
@@ -324,10 +395,18 @@ pub(super) fn retry<C: Pixels>(
     if !matches!(outcome, Ok(_) | Err(Reject::LowMargin | Reject::Uncertain)) {
         return None;
     }
-    let f = fit_motion(img, q, grid)?;
-    let long = f.streak.length() >= MOVE_READ_MIN_STREAK_CELLS * cell_px(q, grid);
+    let min = if outcome.is_ok() {
+        // A read's corners are off by more than its tolerance only on cells of several pixels.
+        if cell_px(q, grid) < MOVE_READ_MIN_CELL_PX {
+            return None;
+        }
+        MOVE_READ_MIN_STREAK_CELLS
+    } else {
+        0.25
+    };
+    let f = fit_motion(img, q, grid, min)?;
     match (outcome, read_quad(img, &f.corners, grid, prm, dec)) {
-        (Ok(a), Ok(b)) if long && a.bits == b.bits => Some((f.corners, Ok(b))),
+        (Ok(a), Ok(b)) if a.bits == b.bits => Some((f.corners, Ok(b))),
         (Err(_), Ok(b)) => Some((f.corners, Ok(b))),
         _ => None,
     }
@@ -405,12 +484,19 @@ mod tests {
                 truth[3] + Vec2::new(-push.x.abs(), push.y.abs()),
             ];
             let before = (0..4).map(|i| q[i].distance(truth[i])).fold(0.0, f32::max);
-            let f = fit_motion(&img, &q, GridSize::new(6, 6).expect("6×6")).expect("a fit");
+            let f = fit_motion(&img, &q, GridSize::new(6, 6).expect("6×6"), 0.0).expect("a fit");
             let after = (0..4)
                 .map(|i| f.corners[i].distance(truth[i]))
                 .fold(0.0, f32::max);
-            assert!(after < 1.5 && after < 0.5 * before, "{len} px at {deg}°: {before} → {after}");
-            assert!((f.streak.length() - len).abs() < 3.0, "{len}: {:?}", f.streak);
+            assert!(
+                after < 1.5 && after < 0.5 * before,
+                "{len} px at {deg}°: {before} → {after}"
+            );
+            assert!(
+                (f.streak.length() - len).abs() < 3.0,
+                "{len}: {:?}",
+                f.streak
+            );
             let a = f.streak.y.atan2(f.streak.x).to_degrees().rem_euclid(180.0);
             let da = (a - deg).rem_euclid(180.0);
             assert!(da.min(180.0 - da) < 10.0, "{deg}° vs {a}°");
@@ -422,7 +508,7 @@ mod tests {
     #[test]
     fn a_sharp_marker_stays_put() {
         let (img, truth) = marker(0.0, 0.0, 7);
-        let f = fit_motion(&img, &truth, GridSize::new(6, 6).expect("6×6")).expect("a fit");
+        let f = fit_motion(&img, &truth, GridSize::new(6, 6).expect("6×6"), 0.0).expect("a fit");
         for (a, b) in f.corners.iter().zip(&truth) {
             assert!(a.distance(*b) < 0.6, "{:?} vs {truth:?}", f.corners);
         }
