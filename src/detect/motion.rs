@@ -288,10 +288,9 @@ pub fn fit_motion<C: Pixels>(
     let mut best = ev(&st, 0.0, ang)?;
     // A first look at a streak of one and two cells: a sharp candidate stops here.
     if min_streak_cells > 0.0 {
-        let at = |l: f32, ev: &mut dyn FnMut(&[f32; 12], f32, f32) -> Option<f32>| {
-            ev(&st, l, ang).unwrap_or(f32::INFINITY)
-        };
-        if at(1.0, &mut ev).min(at(2.0, &mut ev)) >= best {
+        let one = ev(&st, 1.0, ang).unwrap_or(f32::INFINITY);
+        let two = ev(&st, 2.0, ang).unwrap_or(f32::INFINITY);
+        if one.min(two) >= best {
             return None;
         }
     }
