@@ -117,6 +117,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             &ChartOptions {
                 bounds: Some((0.0, k as f64)),
                 markers: true,
+                overlap: true,
                 ..ChartOptions::default()
             },
         )?;

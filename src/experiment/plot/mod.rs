@@ -3,8 +3,10 @@
 //! Every chart is drawn once, generically over the plotters backend ([`Chart`]), and written by
 //! [`write_chart`] as SVG or PNG by the path's extension. PNG is rasterised by plotters' bitmap
 //! backend and encoded by the `image` crate; its text is drawn with the public-domain 8×8 bitmap
-//! font (`font8x8`) by [`PixelFontBackend`], because plotters' own text rendering needs system font
-//! libraries (`ttf`) and this crate links none.
+//! font (`font8x8`) by [`TextBackend`], because plotters' own text rendering needs system font
+//! libraries (`ttf`) and this crate links none. Legends are drawn here (module `legend`), sized by the
+//! text's width as each backend will draw it: plotters' own legend measures with fixed metrics
+//! that the bitmap font (and a wide sans-serif) overrun.
 
 use std::path::Path;
 
@@ -13,6 +15,11 @@ use plotters::coord::ranged1d::SegmentValue;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+mod legend;
+mod text;
+
+use legend::{LineLook, Marker};
 
 /// One line of a chart: points `(x, mean, std)`; the band mean ± std is drawn where std is given.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,7 +47,20 @@ pub struct ChartOptions {
     /// The quantity's own limits (a count out of k: 0 to k): the axis and the ±σ bands stop
     /// there, with a little room so that a curve at a limit is not hidden by the frame.
     pub bounds: Option<(f64, f64)>,
+    /// Series may lie on one another (noise's engines, many at 10 of 10): each gets its own
+    /// dash pattern, and the lines drawn first are wider, so that each shows beside and between
+    /// those drawn over it, and markers (if drawn) take turns along the lines; `Series::dashed`
+    /// is then not used.
+    pub overlap: bool,
+    /// Picture size in pixels (default [`LINE_CHART_SIZE`]; at least [`MIN_LINE_CHART_SIZE`]).
+    pub size: Option<(u32, u32)>,
 }
+
+/// The line charts' size unless [`ChartOptions::size`] says otherwise.
+pub const LINE_CHART_SIZE: (u32, u32) = (960, 600);
+
+/// The smallest line chart drawn: below it the axis labels leave no plotting area.
+pub const MIN_LINE_CHART_SIZE: (u32, u32) = (320, 240);
 
 /// Where the legend goes: away from where the lines are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -122,7 +142,7 @@ pub fn write_chart(path: &Path, chart: &impl Chart) -> anyhow::Result<()> {
     let e = plot_err(path);
     match format {
         PlotFormat::Svg => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
+            let root = TextBackend::sans(SVGBackend::new(path, size)).into_drawing_area();
             root.fill(&WHITE).map_err(&e)?;
             chart.draw(&root, path)?;
             root.present().map_err(&e)?;
@@ -132,7 +152,7 @@ pub fn write_chart(path: &Path, chart: &impl Chart) -> anyhow::Result<()> {
             let (w, h) = size;
             let mut buf = vec![255u8; w as usize * h as usize * 3];
             {
-                let backend = PixelFontBackend::new(BitMapBackend::with_buffer(&mut buf, size));
+                let backend = TextBackend::pixel_font(BitMapBackend::with_buffer(&mut buf, size));
                 let root = backend.into_drawing_area();
                 root.fill(&WHITE).map_err(&e)?;
                 chart.draw(&root, path)?;
@@ -148,196 +168,7 @@ pub fn write_chart(path: &Path, chart: &impl Chart) -> anyhow::Result<()> {
     Ok(())
 }
 
-pub use pixel_font::PixelFontBackend;
-
-/// PNG text without a font rasteriser.
-mod pixel_font {
-    use plotters::prelude::DrawingBackend;
-    use plotters::style::text_anchor::{HPos, VPos};
-    use plotters::style::FontTransform;
-    use plotters_backend::{
-        BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
-    };
-
-    /// Wraps a pixel backend and draws its text with the 8×8 bitmap font, scaled by a whole number
-    /// to the requested size (crisp, and needing no font rasteriser); everything else is forwarded.
-    pub struct PixelFontBackend<DB> {
-        inner: DB,
-    }
-
-    impl<DB> PixelFontBackend<DB> {
-        /// Wraps `inner`.
-        pub fn new(inner: DB) -> Self {
-            PixelFontBackend { inner }
-        }
-    }
-
-    /// Font pixels per glyph pixel for a font of `size` px: about 10 px of font size per glyph scale.
-    fn glyph_scale(size: f64) -> i32 {
-        if size.is_finite() {
-            ((size / 10.0).round() as i32).clamp(1, 64)
-        } else {
-            1
-        }
-    }
-
-    /// The 8×8 glyph for `ch`: ASCII, Latin-1, Greek, box and block drawing; dashes as '-', the rest '?'.
-    fn glyph(ch: char) -> [u8; 8] {
-        use font8x8::UnicodeFonts;
-        let ch = match ch {
-            '\u{2010}'..='\u{2015}' | '\u{2212}' => '-',
-            c => c,
-        };
-        font8x8::BASIC_FONTS
-            .get(ch)
-            .or_else(|| font8x8::LATIN_FONTS.get(ch))
-            .or_else(|| font8x8::GREEK_FONTS.get(ch))
-            .or_else(|| font8x8::BOX_FONTS.get(ch))
-            .or_else(|| font8x8::BLOCK_FONTS.get(ch))
-            .or_else(|| font8x8::MISC_FONTS.get(ch))
-            .or_else(|| font8x8::BASIC_FONTS.get('?'))
-            .unwrap_or([0; 8])
-    }
-
-    impl<DB: DrawingBackend> PixelFontBackend<DB> {
-        /// The glyph scale for `style`, made smaller (down to 1) when the text would not fit
-        /// across the picture: the 8×8 font is wider than the sans-serif an SVG viewer uses.
-        fn fitted_scale<TStyle: BackendTextStyle>(&self, text: &str, style: &TStyle) -> i32 {
-            let (w, h) = self.inner.get_size();
-            let room = match style.transform() {
-                FontTransform::Rotate90 | FontTransform::Rotate270 => h,
-                _ => w,
-            } as i32;
-            let chars = text.chars().count().max(1) as i32;
-            glyph_scale(style.size()).min((room / (8 * chars)).max(1))
-        }
-    }
-
-    impl<DB: DrawingBackend> DrawingBackend for PixelFontBackend<DB> {
-        type ErrorType = DB::ErrorType;
-
-        fn get_size(&self) -> (u32, u32) {
-            self.inner.get_size()
-        }
-        fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.ensure_prepared()
-        }
-        fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.present()
-        }
-        fn draw_pixel(
-            &mut self,
-            point: BackendCoord,
-            color: BackendColor,
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.draw_pixel(point, color)
-        }
-        fn draw_line<S: BackendStyle>(
-            &mut self,
-            from: BackendCoord,
-            to: BackendCoord,
-            style: &S,
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.draw_line(from, to, style)
-        }
-        fn draw_rect<S: BackendStyle>(
-            &mut self,
-            upper_left: BackendCoord,
-            bottom_right: BackendCoord,
-            style: &S,
-            fill: bool,
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.draw_rect(upper_left, bottom_right, style, fill)
-        }
-        fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-            &mut self,
-            path: I,
-            style: &S,
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.draw_path(path, style)
-        }
-        fn draw_circle<S: BackendStyle>(
-            &mut self,
-            center: BackendCoord,
-            radius: u32,
-            style: &S,
-            fill: bool,
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.draw_circle(center, radius, style, fill)
-        }
-        fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-            &mut self,
-            vert: I,
-            style: &S,
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.fill_polygon(vert, style)
-        }
-        fn blit_bitmap(
-            &mut self,
-            pos: BackendCoord,
-            size: (u32, u32),
-            src: &[u8],
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            self.inner.blit_bitmap(pos, size, src)
-        }
-
-        fn draw_text<TStyle: BackendTextStyle>(
-            &mut self,
-            text: &str,
-            style: &TStyle,
-            pos: BackendCoord,
-        ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-            let color = style.color();
-            if color.alpha == 0.0 || text.is_empty() {
-                return Ok(());
-            }
-            let s = self.fitted_scale(text, style);
-            let width = 8 * s * text.chars().count() as i32;
-            let height = 8 * s;
-            // Anchor in the unrotated text box, then rotate about `pos`, as plotters' own text does.
-            let anchor = style.anchor();
-            let dx = match anchor.h_pos {
-                HPos::Left => 0,
-                HPos::Right => -width,
-                HPos::Center => -width / 2,
-            };
-            let dy = match anchor.v_pos {
-                VPos::Top => 0,
-                VPos::Center => -height / 2,
-                VPos::Bottom => -height,
-            };
-            let trans = style.transform();
-            for (i, ch) in text.chars().enumerate() {
-                let rows = glyph(ch);
-                for (gy, bits) in rows.iter().enumerate() {
-                    for gx in 0..8 {
-                        if bits & (1 << gx) == 0 {
-                            continue;
-                        }
-                        let x0 = (i as i32 * 8 + gx) * s + dx;
-                        let y0 = gy as i32 * s + dy;
-                        for py in 0..s {
-                            for px in 0..s {
-                                let (x, y) = trans.transform(x0 + px, y0 + py);
-                                self.inner.draw_pixel((pos.0 + x, pos.1 + y), color)?;
-                            }
-                        }
-                    }
-                }
-            }
-            Ok(())
-        }
-
-        fn estimate_text_size<TStyle: BackendTextStyle>(
-            &self,
-            text: &str,
-            style: &TStyle,
-        ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
-            let s = self.fitted_scale(text, style) as u32;
-            Ok((8 * s * text.chars().count() as u32, 8 * s))
-        }
-    }
-}
+pub use text::TextBackend;
 
 fn plot_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> anyhow::Error + '_ {
     move |e| anyhow!("cannot draw {}: {e}", path.display())
@@ -425,7 +256,8 @@ struct LineChart<'a> {
 
 impl Chart for LineChart<'_> {
     fn size(&self) -> (u32, u32) {
-        (960, 600)
+        let (w, h) = self.opts.size.unwrap_or(LINE_CHART_SIZE);
+        (w.max(MIN_LINE_CHART_SIZE.0), h.max(MIN_LINE_CHART_SIZE.1))
     }
 
     fn draw<DB: DrawingBackend>(
@@ -450,35 +282,48 @@ impl Chart for LineChart<'_> {
             .y_label_area_size(60)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(&e)?;
+        // As many tick labels as have room (plotters' 11 on each axis, fewer on a small chart).
+        let (w, h) = root.dim_in_pixel();
         chart
             .configure_mesh()
+            .x_labels((w as usize / 85).clamp(2, 11))
+            .y_labels((h as usize / 50).clamp(2, 11))
             .x_desc(x_label)
             .y_desc(y_label)
             .draw()
             .map_err(&e)?;
         let mut groups: Vec<&str> = Vec::new();
-        for (i, s) in series.iter().enumerate() {
-            let colour = if opts.colour_by_group {
-                let group = s.name.split(':').next().unwrap_or(&s.name);
-                let g = groups.iter().position(|g| *g == group).unwrap_or_else(|| {
-                    groups.push(group);
-                    groups.len() - 1
-                });
-                COLORS[g % COLORS.len()]
-            } else {
-                COLORS[i % COLORS.len()]
-            };
-            let band: Vec<(f64, f64, f64)> = s
-                .points
-                .iter()
-                .filter_map(|&(x, m, sd)| sd.map(|sd| (x, m, sd)))
-                .collect();
-            if band.len() >= 2 {
-                let (lo, hi) = opts.bounds.unwrap_or((y0, y1));
-                let clip = |v: f64| v.clamp(y0.max(lo), y1.min(hi));
-                let mut poly: Vec<(f64, f64)> =
-                    band.iter().map(|&(x, m, sd)| (x, clip(m + sd))).collect();
-                poly.extend(band.iter().rev().map(|&(x, m, sd)| (x, clip(m - sd))));
+        let colours: Vec<RGBColor> = series
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                if opts.colour_by_group {
+                    let group = s.name.split(':').next().unwrap_or(&s.name);
+                    let g = groups.iter().position(|g| *g == group).unwrap_or_else(|| {
+                        groups.push(group);
+                        groups.len() - 1
+                    });
+                    COLORS[g % COLORS.len()]
+                } else {
+                    COLORS[i % COLORS.len()]
+                }
+            })
+            .collect();
+        let looks: Vec<LineLook> = (0..series.len())
+            .map(|i| {
+                if opts.overlap {
+                    LineLook::overlapping(i, series.len())
+                } else {
+                    LineLook::plain(series[i].dashed)
+                }
+            })
+            .collect();
+        // Bands under every line, lines under every marker: nothing hides a line but a line.
+        let (lo, hi) = opts.bounds.unwrap_or((y0, y1));
+        let limits = (y0.max(lo), y1.min(hi));
+        for (s, colour) in series.iter().zip(&colours) {
+            let poly = band_polygon(&s.points, limits);
+            if !poly.is_empty() {
                 chart
                     .draw_series(std::iter::once(Polygon::new(
                         poly,
@@ -486,64 +331,82 @@ impl Chart for LineChart<'_> {
                     )))
                     .map_err(&e)?;
             }
+        }
+        for ((s, colour), look) in series.iter().zip(&colours).zip(&looks) {
             let line: Vec<(f64, f64)> = s.points.iter().map(|&(x, m, _)| (x, m)).collect();
-            let style = colour.stroke_width(2);
-            if s.dashed {
-                chart
-                    .draw_series(DashedLineSeries::new(line.clone(), 6, 4, style))
-                    .map_err(&e)?
-                    .label(s.name.as_str())
-                    .legend(move |(x, y)| {
-                        EmptyElement::at((x, y))
-                            + PathElement::new(vec![(0, 0), (7, 0)], style)
-                            + PathElement::new(vec![(13, 0), (20, 0)], style)
-                    });
-            } else {
-                chart
-                    .draw_series(LineSeries::new(line.clone(), style))
-                    .map_err(&e)?
-                    .label(s.name.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            }
-            if opts.markers {
-                // Each series its own shape, and moved sideways by a fraction of a point's
-                // spacing, so that curves on top of each other (all at 10 of 10) stay visible.
-                let n = series.len() as f64;
+            let style = colour.stroke_width(look.width);
+            match look.dash {
+                Some((dash, gap)) => chart
+                    .draw_series(DashedLineSeries::new(line, dash, gap, style))
+                    .map_err(&e)?,
+                None => chart
+                    .draw_series(LineSeries::new(line, style))
+                    .map_err(&e)?,
+            };
+        }
+        let n = series.len() as f64;
+        if opts.markers {
+            // Series that may overlap mark every n-th point, each from its own offset (the
+            // `markevery` of other plotting libraries): where n of them coincide, their markers
+            // take turns along the line instead of piling up on the same points.
+            let every = if opts.overlap { series.len().max(1) } else { 1 };
+            for (i, (s, colour)) in series.iter().zip(&colours).enumerate() {
+                // Otherwise each series is moved sideways by a fraction of a point's spacing.
                 let dodge = (x1 - x0) / (4.0 * s.points.len().max(2) as f64 * n.max(1.0));
-                let dx = (i as f64 - (n - 1.0) / 2.0) * dodge;
-                let at = |&(x, y): &(f64, f64)| (x + dx, y);
-                match i % 3 {
-                    0 => chart
-                        .draw_series(line.iter().map(|p| Circle::new(at(p), 3, colour.filled())))
-                        .map_err(&e)?,
-                    1 => chart
-                        .draw_series(
-                            line.iter()
-                                .map(|p| TriangleMarker::new(at(p), 4, colour.filled())),
-                        )
-                        .map_err(&e)?,
-                    _ => chart
-                        .draw_series(
-                            line.iter()
-                                .map(|p| Cross::new(at(p), 3, colour.stroke_width(2))),
-                        )
-                        .map_err(&e)?,
+                let dx = if opts.overlap {
+                    0.0
+                } else {
+                    (i as f64 - (n - 1.0) / 2.0) * dodge
                 };
+                let marker = Marker::of(i);
+                chart
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .enumerate()
+                            .filter(|(k, _)| k % every == i % every)
+                            .map(|(_, &(x, m, _))| marker.element((x + dx, m), *colour)),
+                    )
+                    .map_err(&e)?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(match opts.legend {
-                Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-                Legend::LowerMiddle => SeriesLabelPosition::LowerMiddle,
-                Legend::UpperRight => SeriesLabelPosition::UpperRight,
+        let entries: Vec<legend::Entry> = series
+            .iter()
+            .enumerate()
+            .map(|(i, s)| legend::Entry {
+                name: &s.name,
+                colour: colours[i],
+                line: looks[i],
+                marker: opts.markers.then(|| Marker::of(i)),
             })
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&e)?;
+            .collect();
+        legend::draw(
+            &chart.plotting_area().strip_coord_spec(),
+            &entries,
+            opts.legend,
+        )
+        .map_err(&e)?;
         Ok(())
     }
+}
+
+/// The ±std band of `points` as a polygon (upper edge left to right, lower edge back), held
+/// within `limits`: a count out of k or a rate cannot go below 0 or above its maximum, and the
+/// band says so rather than run off the axis. Empty when fewer than two points have a std.
+fn band_polygon(points: &[(f64, f64, Option<f64>)], limits: (f64, f64)) -> Vec<(f64, f64)> {
+    let band: Vec<(f64, f64, f64)> = points
+        .iter()
+        .filter_map(|&(x, m, sd)| sd.map(|sd| (x, m, sd)))
+        .filter(|&(x, m, sd)| x.is_finite() && m.is_finite() && sd.is_finite())
+        .collect();
+    if band.len() < 2 {
+        return Vec::new();
+    }
+    let (lo, hi) = limits;
+    let clip = |v: f64| v.max(lo).min(hi);
+    let mut poly: Vec<(f64, f64)> = band.iter().map(|&(x, m, sd)| (x, clip(m + sd))).collect();
+    poly.extend(band.iter().rev().map(|&(x, m, sd)| (x, clip(m - sd))));
+    poly
 }
 
 /// One panel of [`heat_maps`]: `cells[y][x]`, `None` where nothing was measured.
@@ -879,6 +742,275 @@ mod tests {
         let grey = img.pixels().filter(|p| p.0 == [230, 230, 230]).count();
         assert!(grey > 5000, "no empty cells: {grey}");
         assert!(dark(&img, (0, 0), (840, 50)) > 20, "no title");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A scratch directory of this process for one test.
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("hopdrone-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// Black or nearly: text and the legend's border, never a series' colour or the mesh.
+    fn is_ink(p: &image::Rgb<u8>) -> bool {
+        p.0.iter().all(|&v| v < 80)
+    }
+
+    /// The longest run of `true` in `it`.
+    fn longest_run(it: impl Iterator<Item = bool>) -> usize {
+        let (mut best, mut cur) = (0, 0);
+        for v in it {
+            cur = if v { cur + 1 } else { 0 };
+            best = best.max(cur);
+        }
+        best
+    }
+
+    #[test]
+    fn png_legend_box_holds_its_labels_at_every_size() {
+        let dir = scratch("plotlegend");
+        let long = "paper Fig. 13 (5 passes), WWW mmm: a long label";
+        let mut checked = 0usize;
+        let mut text_px = 0usize;
+        for (size, label) in [
+            (MIN_LINE_CHART_SIZE, long),
+            ((480, 300), long),
+            (LINE_CHART_SIZE, long),
+            ((1600, 1000), long),
+        ] {
+            // Two curves near the top, the legend at the lower left, where nothing else is drawn.
+            let series = |named: bool| -> Vec<Series> {
+                [label, "dense:1"]
+                    .iter()
+                    .enumerate()
+                    .map(|(i, name)| Series {
+                        name: if named {
+                            name.to_string()
+                        } else {
+                            String::new()
+                        },
+                        points: (0..10)
+                            .map(|x| (x as f64, 0.95 - 0.02 * i as f64, None))
+                            .collect(),
+                        dashed: false,
+                    })
+                    .collect()
+            };
+            let opts = ChartOptions {
+                y_range: Some((0.0, 1.0)),
+                markers: true,
+                overlap: true,
+                size: Some(size),
+                ..ChartOptions::default()
+            };
+            let render = |named: bool| {
+                let path = dir.join(format!("l{}-{named}.png", size.0));
+                line_chart_with(&path, "Legend", "x", "y", &series(named), &opts).unwrap();
+                image::open(&path).unwrap().to_rgb8()
+            };
+            let (with, without) = (render(true), render(false));
+            assert_eq!(with.dimensions(), size);
+            // The legend is what the labels add: ink that is not in the picture without them.
+            let (w, h) = size;
+            let added = |x: u32, y: u32| {
+                is_ink(with.get_pixel(x, y)) && with.get_pixel(x, y) != without.get_pixel(x, y)
+            };
+            // Its border: the rows with a long run of that ink, the columns with a tall one.
+            let rows: Vec<u32> = (0..h)
+                .filter(|&y| longest_run((0..w).map(|x| added(x, y))) >= 60)
+                .collect();
+            let cols: Vec<u32> = (0..w)
+                .filter(|&x| longest_run((0..h).map(|y| added(x, y))) >= 24)
+                .collect();
+            assert!(!rows.is_empty() && !cols.is_empty(), "{size:?}: no legend");
+            let (top, bottom) = (rows[0], *rows.last().unwrap());
+            let (left, right) = (cols[0], *cols.last().unwrap());
+            // The smallest chart cuts the label to its plotting area (about 20 characters).
+            assert!(
+                bottom - top >= 24 && right - left >= 8 * label.len().min(20) as u32,
+                "{size:?}: border {left}..{right} × {top}..{bottom}"
+            );
+            let (mut inside, mut outside) = (0, 0);
+            for y in 0..h {
+                for x in 0..w {
+                    checked += 1;
+                    if !added(x, y) {
+                        continue;
+                    }
+                    if (left..=right).contains(&x) && (top..=bottom).contains(&y) {
+                        inside += 1;
+                    } else {
+                        outside += 1;
+                    }
+                }
+            }
+            // Inside: the border (about 2·(w + h)) and the labels' glyphs.
+            let border = 2 * ((right - left) + (bottom - top)) as usize;
+            assert!(
+                inside > border + 10 * label.len().min(20),
+                "{size:?}: {inside} ink pixels"
+            );
+            assert_eq!(
+                outside, 0,
+                "{size:?}: {outside} legend pixels outside its border"
+            );
+            text_px += inside - border;
+        }
+        assert_eq!(checked, 320 * 240 + 480 * 300 + 960 * 600 + 1600 * 1000);
+        assert!(text_px > 4 * 400, "{text_px}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn svg_legend_box_holds_its_labels_in_dejavu_sans() {
+        let dir = scratch("plotlegendsvg");
+        let label = "WWW mmm: Storkey, MW wide";
+        let series = [Series {
+            name: label.into(),
+            points: vec![(0.0, 1.0, None), (1.0, 2.0, None)],
+            dashed: false,
+        }];
+        let path = dir.join("l.svg");
+        line_chart(&path, "t", "x", "y", &series).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let attr = |tag: &str, name: &str| -> f64 {
+            let at = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            tag[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        // The legend's border is the last unfilled rectangle; the label is the text after it.
+        let border = svg
+            .match_indices("<rect")
+            .map(|(i, _)| &svg[i..i + svg[i..].find("/>").unwrap()])
+            .filter(|t| t.contains("fill=\"none\""))
+            .last()
+            .unwrap();
+        let text_at = svg.find(label).unwrap();
+        let text = &svg[svg[..text_at].rfind("<text").unwrap()..text_at];
+        let right = attr(border, "x") + attr(border, "width");
+        let font = attr(text, "font-size");
+        let end = attr(text, "x") + text::sans_width(label, font);
+        assert!(end <= right, "label ends at {end:.1}, box at {right}");
+        // plotters' own estimate would have stopped the box short of the text in DejaVu Sans.
+        let naive = label.len() as f64 * 0.7 * 12.0 / 1.24 / 1.24;
+        assert!(text::sans_width(label, font) > naive + 10.0);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn bands_stop_at_the_bounds() {
+        let pts = |m: f64| -> Vec<(f64, f64, Option<f64>)> {
+            (0..5).map(|x| (x as f64, m, Some(2.0))).collect()
+        };
+        let (low, mid, high) = (pts(0.5), pts(5.0), pts(9.5));
+        for (p, want_lo, want_hi) in [(&low, 0.0, 2.5), (&mid, 3.0, 7.0), (&high, 7.5, 10.0)] {
+            let poly = band_polygon(p, (0.0, 10.0));
+            assert_eq!(poly.len(), 10);
+            let ys: Vec<f64> = poly.iter().map(|q| q.1).collect();
+            assert!(ys[..5].iter().all(|&y| y == want_hi), "{ys:?}");
+            assert!(ys[5..].iter().all(|&y| y == want_lo), "{ys:?}");
+        }
+        assert!(band_polygon(&low[..1], (0.0, 10.0)).is_empty());
+        let mut nan = low.clone();
+        nan[2].2 = Some(f64::NAN);
+        assert_eq!(band_polygon(&nan, (0.0, 10.0)).len(), 8);
+
+        // Drawn: a count at 0 and one at 10 of 10, each ± 2; no band beyond its line.
+        let dir = scratch("plotbands");
+        let path = dir.join("b.png");
+        let series = [(0.0, "zero"), (10.0, "ten")].map(|(m, name)| Series {
+            name: name.into(),
+            points: (0..=20).map(|x| (x as f64, m, Some(2.0))).collect(),
+            dashed: false,
+        });
+        let opts = ChartOptions {
+            bounds: Some((0.0, 10.0)),
+            legend: Legend::LowerMiddle,
+            ..ChartOptions::default()
+        };
+        line_chart_with(&path, "t", "x", "y", &series, &opts).unwrap();
+        let img = image::open(&path).unwrap().to_rgb8();
+        let mut checked = 0;
+        for (k, beyond_below) in [(0, true), (1, false)] {
+            let line = [COLORS[k].0, COLORS[k].1, COLORS[k].2];
+            // The band's colour over white, give or take rounding.
+            let tint = line.map(|c| 255.0 - (255.0 - c as f64) * 0.15);
+            let band = |p: &image::Rgb<u8>| {
+                p.0.iter()
+                    .zip(tint)
+                    .all(|(&v, t)| (v as f64 - t).abs() <= 2.0)
+            };
+            // Rows where the line is drawn, between the axes (x = 100..900).
+            let rows: Vec<u32> = (0..img.height())
+                .filter(|&y| {
+                    (100..900)
+                        .filter(|&x| img.get_pixel(x, y).0 == line)
+                        .count()
+                        > 500
+                })
+                .collect();
+            assert!(!rows.is_empty(), "series {k}: no line");
+            let (top, bottom) = (rows[0], *rows.last().unwrap());
+            let (mut within, mut beyond) = (0, 0);
+            for y in 0..img.height() {
+                for x in 100..900 {
+                    checked += 1;
+                    if !band(img.get_pixel(x, y)) {
+                        continue;
+                    }
+                    let out = if beyond_below { y > bottom } else { y < top };
+                    if out {
+                        beyond += 1;
+                    } else {
+                        within += 1;
+                    }
+                }
+            }
+            assert!(within > 20_000, "series {k}: {within} band pixels");
+            assert_eq!(beyond, 0, "series {k}: band beyond its bound");
+        }
+        assert_eq!(checked, 2 * 800 * 600);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn curves_on_one_another_all_show() {
+        // Three unnamed (no legend) series at 10 of 10: each colour must show along the line.
+        let dir = scratch("plotoverlap");
+        let series: Vec<Series> = (0..3)
+            .map(|_| Series {
+                name: String::new(),
+                points: (0..=20).map(|x| (x as f64, 10.0, None)).collect(),
+                dashed: false,
+            })
+            .collect();
+        let count = |overlap: bool| -> Vec<usize> {
+            let path = dir.join(format!("o{overlap}.png"));
+            let opts = ChartOptions {
+                bounds: Some((0.0, 10.0)),
+                y_range: Some((0.0, 10.5)),
+                overlap,
+                ..ChartOptions::default()
+            };
+            line_chart_with(&path, "t", "x", "y", &series, &opts).unwrap();
+            let img = image::open(&path).unwrap().to_rgb8();
+            (0..3)
+                .map(|k| {
+                    let c = [COLORS[k].0, COLORS[k].1, COLORS[k].2];
+                    img.pixels().filter(|p| p.0 == c).count()
+                })
+                .collect()
+        };
+        let (plain, distinct) = (count(false), count(true));
+        // Plain: the last line hides the others. Distinct looks: every one shows for much of
+        // the line's ~800 px length.
+        assert!(
+            plain[0] < 50 && plain[1] < 50 && plain[2] > 1000,
+            "{plain:?}"
+        );
+        for (k, &n) in distinct.iter().enumerate() {
+            assert!(n > 300, "series {k}: {n} pixels of {distinct:?}");
+        }
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
