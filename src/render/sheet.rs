@@ -287,11 +287,15 @@ fn fit_text(
     (max, min, step): (f64, f64, f64),
     (char_w, line_h): (f64, f64),
 ) -> (f64, Vec<String>) {
-    let lines_at = |font: f64| wrap(text, (w / (char_w * font)).floor() as usize);
+    let chars_at = |font: f64| (w / (char_w * font)).floor() as usize;
+    let lines_at = |font: f64| wrap(text, chars_at(font));
+    // Above the smallest font a word is never cut ("fli" / "p f"): a smaller font is tried.
+    let longest_word = text.split_whitespace().map(|t| t.chars().count()).max();
     let mut font = max;
     while font > min {
         let lines = lines_at(font);
-        if lines.len() as f64 * line_h * font <= h {
+        let whole = longest_word.unwrap_or(0) <= chars_at(font);
+        if whole && lines.len() as f64 * line_h * font <= h {
             return (font, lines);
         }
         font -= step;
@@ -399,6 +403,131 @@ pub fn sheet_svg(items: &[SheetItem], l: &SheetLayout) -> Result<Vec<String>, Sh
     Ok(out)
 }
 
+/// One line of a PNG label: `text` in the 8×8 font at `scale` pixels a font pixel, its top-left
+/// corner at `(x, y)` pixels.
+#[derive(Debug, Clone, PartialEq)]
+struct TextRun {
+    x: i64,
+    y: i64,
+    scale: u32,
+    text: String,
+}
+
+impl TextRun {
+    /// The pixels it covers: `(left, top, right, bottom)`, right and bottom excluded.
+    #[cfg(test)]
+    fn bounds(&self) -> (i64, i64, i64, i64) {
+        let s = self.scale as i64;
+        let w = 8 * s * self.text.chars().count() as i64;
+        (self.x, self.y, self.x + w, self.y + 8 * s)
+    }
+}
+
+/// A name broken into lines of at most `max_chars`, after '-', '_' or ' ' where it can be and
+/// cut where it cannot.
+fn wrap_name(name: &str, max_chars: usize) -> Vec<String> {
+    let max = max_chars.max(1);
+    let mut pieces: Vec<String> = vec![String::new()];
+    for c in name.chars() {
+        if let Some(p) = pieces.last_mut() {
+            p.push(c);
+        }
+        if matches!(c, '-' | '_' | ' ') {
+            pieces.push(String::new());
+        }
+    }
+    // Lengths without the trailing break character, which may end a line unseen.
+    let len = |s: &str| s.trim_end().chars().count();
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for piece in pieces.iter().filter(|p| !p.is_empty()) {
+        if !cur.is_empty() && cur.chars().count() + len(piece) > max {
+            lines.push(std::mem::take(&mut cur).trim_end().to_string());
+        }
+        cur.push_str(piece);
+        while len(&cur) > max {
+            let head: String = cur.chars().take(max).collect();
+            cur = cur.chars().skip(max).collect();
+            lines.push(head);
+        }
+    }
+    if !cur.trim_end().is_empty() {
+        lines.push(cur.trim_end().to_string());
+    }
+    lines
+}
+
+/// The lines of a marker's PNG label, the marker's left edge at `x_mm` and the label band
+/// (`label_mm` tall) from `ty_mm`. Title above caption, both within the label's width: the
+/// title as large as fits on one line, else wrapped in the smallest font; the caption no larger
+/// than the title, below it. Whatever does not fit the band is left out (and a width without
+/// room for one character gets no label), so labels never run into a neighbour or each other.
+/// `limit` caps the title's and the caption's scales (so that a sheet can use one size for all);
+/// returns the lines and the two scales used.
+fn png_label(
+    item: &SheetItem,
+    l: &SheetLayout,
+    dpi: f64,
+    (x_mm, ty_mm): (f64, f64),
+    limit: (f64, f64),
+) -> (Vec<TextRun>, f64, f64) {
+    let px = |mm: f64| mm * dpi / 25.4;
+    let g = &item.grid;
+    let w = px(label_w_mm(l, g));
+    let x = px(x_mm) as i64;
+    let (top, bottom) = (px(ty_mm), px(ty_mm + l.label_mm));
+    let cols = (w / 8.0).floor() as usize;
+    if cols == 0 {
+        return (Vec::new(), 1.0, 1.0);
+    }
+    // The bitmap font in whole pixels per font pixel: a glyph is 8 of them wide, a line 9 tall.
+    let mut runs = Vec::new();
+    let title_max = (px(4.5) / 8.0).round().min(limit.0).max(1.0);
+    let n = item.title.chars().count().max(1) as f64;
+    let one_line = (w / (8.0 * n)).floor().min(title_max);
+    let (big, title_lines) = if one_line >= 1.0 {
+        (one_line, vec![item.title.clone()])
+    } else {
+        (1.0, wrap_name(&item.title, cols))
+    };
+    // From 2 mm into the band, or higher when the band is too short to hold the title there.
+    let title_h = 9.0 * big * title_lines.len() as f64 - big;
+    let mut y = (top + px(2.0)).min(bottom - title_h).max(top);
+    for line in title_lines {
+        if y + 8.0 * big > bottom {
+            break;
+        }
+        runs.push(TextRun {
+            x,
+            y: y as i64,
+            scale: big as u32,
+            text: line,
+        });
+        y += 9.0 * big;
+    }
+    // The caption from 7.5 mm into the band, and a line's gap below the title.
+    let cap_top = px(ty_mm + 7.5).max(y).ceil();
+    let room = bottom - cap_top;
+    if room < 8.0 || item.caption.is_empty() {
+        return (runs, big, big);
+    }
+    let small_max = (px(3.0) / 8.0).round().min(limit.1).clamp(1.0, big);
+    let (small, lines) = fit_text(&item.caption, w, room, (small_max, 1.0, 1.0), (8.0, 9.0));
+    for (k, line) in lines.into_iter().enumerate() {
+        let ly = cap_top + k as f64 * 9.0 * small;
+        if ly + 8.0 * small > bottom {
+            break;
+        }
+        runs.push(TextRun {
+            x,
+            y: ly as i64,
+            scale: small as u32,
+            text: line,
+        });
+    }
+    (runs, big, small)
+}
+
 /// One grayscale image per page at `dpi`, labels in an 8×8 bitmap font.
 pub fn sheet_png(
     items: &[SheetItem],
@@ -412,6 +541,17 @@ pub fn sheet_png(
         px(l.page_w_mm).round() as u32,
         px(l.page_h_mm).round() as u32,
     );
+    // One title size and one caption size for the whole sheet, the largest that every label
+    // fits: labels of mixed sizes read as mixed importance.
+    let limit = items
+        .iter()
+        .zip(&places)
+        .map(|(item, &(_, x, y))| {
+            let ty = y + l.marker_h_mm(&item.grid) + l.gap_mm(&item.grid);
+            let (_, big, small) = png_label(item, l, dpi, (x, ty), (f64::MAX, f64::MAX));
+            (big, small)
+        })
+        .fold((f64::MAX, f64::MAX), |a, b| (a.0.min(b.0), a.1.min(b.1)));
     let mut out = Vec::with_capacity(pages);
     for page in 0..pages {
         let mut img = GrayImage::from_pixel(w, h, Luma([255]));
@@ -431,32 +571,8 @@ pub fn sheet_png(
                 }
             }
             let ty = y + l.marker_h_mm(g) + l.gap_mm(g);
-            // The bitmap font in whole pixels per font pixel: a glyph is 8 of them wide, a line
-            // 9 tall; shrunk (and the caption wrapped) until the label fits its place.
-            let w = px(label_w_mm(l, g));
-            let big = fit_title(&item.title, w, (px(4.5) / 8.0).round(), 1.0, 8.0).floor();
-            draw_text(
-                &mut img,
-                px(x) as i64,
-                px(ty + 2.0) as i64,
-                big.max(1.0) as u32,
-                &item.title,
-            );
-            let (small, lines) = fit_text(
-                &item.caption,
-                w,
-                px(l.label_mm - 7.5),
-                ((px(3.0) / 8.0).round().max(1.0), 1.0, 1.0),
-                (8.0, 9.0),
-            );
-            for (k, line) in lines.iter().enumerate() {
-                draw_text(
-                    &mut img,
-                    px(x) as i64,
-                    (px(ty + 7.5) + k as f64 * 9.0 * small) as i64,
-                    small.max(1.0) as u32,
-                    line,
-                );
+            for run in png_label(item, l, dpi, (x, ty), limit).0 {
+                draw_text(&mut img, run.x, run.y, run.scale, &run.text);
             }
         }
         out.push(img);
@@ -597,7 +713,15 @@ mod tests {
     #[test]
     fn png_labels_stay_in_their_marker_column_at_small_sizes() {
         let mut checked = 0;
-        for (marker_mm, dpi) in [(40.0, 72.0), (40.0, 150.0), (30.0, 100.0), (60.0, 300.0)] {
+        for (marker_mm, dpi) in [
+            (5.0, 150.0),
+            (10.0, 150.0),
+            (20.0, 72.0),
+            (40.0, 72.0),
+            (40.0, 150.0),
+            (30.0, 100.0),
+            (60.0, 300.0),
+        ] {
             let mut its = items(10);
             for (i, it) in its.iter_mut().enumerate() {
                 it.title = format!("go-around-{i}");
@@ -630,7 +754,85 @@ mod tests {
                 checked += 1;
             }
         }
-        assert!(checked >= 4 * 8, "{checked}");
+        assert!(checked >= 7 * 8, "{checked}");
+    }
+
+    #[test]
+    fn png_labels_fit_their_place_down_to_the_smallest_sheets() {
+        // The default mission's names and commands, on sheets down to 5 mm markers at 30 dpi:
+        // every line within the label's width and band, no two lines on one another.
+        let names = [
+            "takeoff",
+            "forward",
+            "go-over",
+            "turn",
+            "go-around",
+            "flip",
+            "land",
+        ];
+        let caps = [
+            "takeoff",
+            "forward 60",
+            "up 30, forward 60, down 30",
+            "cw 180",
+            "left 30, forward 60, right 30",
+            "flip f",
+            "land",
+        ];
+        let mut its = items(names.len());
+        for (it, (n, c)) in its.iter_mut().zip(names.iter().zip(caps)) {
+            it.title = n.to_string();
+            it.caption = c.to_string();
+        }
+        let (mut runs_checked, mut labelled) = (0, 0);
+        for (marker_mm, dpi) in [
+            (5.0, 30.0),
+            (5.0, 72.0),
+            (5.0, 150.0),
+            (10.0, 150.0),
+            (20.0, 72.0),
+            (20.0, 300.0),
+            (150.0, 150.0),
+        ] {
+            let l = SheetLayout::a4(marker_mm);
+            let px = |mm: f64| mm * dpi / 25.4;
+            for (it, &(_, x, y)) in its.iter().zip(&layout(&its, &l).unwrap()) {
+                let g = &it.grid;
+                let ty = y + l.marker_h_mm(g) + l.gap_mm(g);
+                let (runs, _, _) = png_label(it, &l, dpi, (x, ty), (f64::MAX, f64::MAX));
+                let (left, right) = (px(x) as i64, px(x) as i64 + px(label_w_mm(&l, g)) as i64);
+                let (top, bottom) = (px(ty) as i64, px(ty + l.label_mm).ceil() as i64);
+                for (k, r) in runs.iter().enumerate() {
+                    let (x0, y0, x1, y1) = r.bounds();
+                    assert!(
+                        x0 >= left && x1 <= right + 1 && y0 >= top && y1 <= bottom,
+                        "{marker_mm} mm at {dpi} dpi, {:?}: {r:?} outside {left}..{right} × {top}..{bottom}",
+                        it.title
+                    );
+                    for o in &runs[k + 1..] {
+                        let (a0, b0, a1, b1) = o.bounds();
+                        assert!(
+                            a1 <= x0 || x1 <= a0 || b1 <= y0 || y1 <= b0,
+                            "{marker_mm} mm at {dpi} dpi: {r:?} and {o:?} overlap"
+                        );
+                    }
+                    runs_checked += 1;
+                }
+                // The caption is never larger than the title.
+                if let Some(first) = runs.first() {
+                    assert!(runs.iter().all(|r| r.scale <= first.scale), "{runs:?}");
+                    labelled += 1;
+                }
+            }
+        }
+        // 5 mm at 30 dpi is 6 px a label: no room for a glyph, so no label; all others have one.
+        assert_eq!(labelled, 6 * names.len());
+        assert!(runs_checked > 6 * names.len() * 2, "{runs_checked}");
+        // A 40 mm label holds "go-around" on one line; a 5 mm one at 150 dpi breaks it after
+        // the '-', and cuts only what is longer than a line.
+        assert_eq!(wrap_name("go-around", 4), ["go-", "arou", "nd"]);
+        assert_eq!(wrap_name("go-around", 9), ["go-around"]);
+        assert_eq!(wrap_name("spare 3", 5), ["spare", "3"]);
     }
 
     #[test]
