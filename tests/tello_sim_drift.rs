@@ -283,7 +283,9 @@ fn the_record_and_status_hold_true_and_nominal_poses_after_every_move_and_at_the
     for t in &commands {
         c.send_text(t).unwrap();
         let st = s.status();
-        assert_eq!(st.pose, s.true_pose());
+        // Two reads, two instants: a hovering drone wanders between them (never beyond the
+        // hover bound); the nominal pose does not move while no command runs.
+        assert!(st.pose.distance(&s.true_pose()) <= sc_hover() + 1e-9);
         assert!(close(&st.nominal, &s.nominal_pose()));
         if st.pose.distance(&st.nominal) > 1e-3
             || wrap_deg(st.pose.yaw_deg - st.nominal.yaw_deg).abs() > 0.01

@@ -287,14 +287,17 @@ fn the_builtin_course_shows_the_right_marker_before_each_step() {
 fn an_idr_leaves_at_least_once_a_second_when_frames_fall_behind() {
     // 120 fps of 1920×1440 is more than rendering and encoding keep up with, so frames are
     // dropped and an IDR period of 120 frames would last seconds: the clock must force them.
+    // The realistic camera renders every frame anew (an unchanged view is otherwise reused).
     let video_rx = video_socket();
+    let mut scenario = Scenario::builtin();
+    scenario.camera.realistic = true;
     let backend = RenderedVideo::new(VideoSettings {
         width: 1920,
         height: 1440,
         ..VideoSettings::default()
     });
     let cfg = camera_config(&video_rx, &backend, 1.0, 120);
-    let sim = Simulator::start(cfg, Scenario::builtin()).unwrap();
+    let sim = Simulator::start(cfg, scenario).unwrap();
     let client = sdk_client(&sim);
     client.send_text("streamon").unwrap();
 
