@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use anyhow::bail;
-use hopdrone::experiment::plot::{line_chart, Series};
+use hopdrone::experiment::plot::{line_chart_with, ChartOptions, Series};
 use hopdrone::experiment::recall::{false_accept, FalseAcceptConfig, FALSE_ACCEPT_HEADER};
 use hopdrone::hopfield::codebook::{analyze, default_radius};
 use hopdrone::hopfield::Method;
@@ -78,7 +78,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                 dashed: false,
             })
             .collect();
-        line_chart(
+        line_chart_with(
             plot,
             &format!(
                 "False accepts of {} random inputs (upper 95 % bound)",
@@ -87,6 +87,11 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             "rejection radius (bits)",
             "log10 false-accept rate",
             &series,
+            // Methods that accept alike (dense:1 and nearest) draw one curve: each its own dash.
+            &ChartOptions {
+                overlap: true,
+                ..ChartOptions::default()
+            },
         )?;
         eprintln!("wrote {}", plot.display());
     }
