@@ -3,6 +3,8 @@
 //! shared state socket. The simulators' records and the fleet's separation record say what the
 //! drones did; nothing is sent outside 127.0.0.0/8.
 
+mod common_swarm;
+
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
@@ -13,27 +15,14 @@ use hopdrone::rig::demo::expected_commands;
 use hopdrone::rig::swarm::{SwarmDemo, SwarmDemoConfig};
 use hopdrone::swarm::{fly_swarm, OnFailure, Safety, SwarmEvent, SwarmReport};
 use hopdrone::tello::sim::fleet::SeparationRecord;
-use hopdrone::tello::sim::video::VideoSettings;
-use hopdrone::tello::sim::{EventKind, Record, Scenario};
+use hopdrone::tello::sim::{Record, Scenario};
 
 const BIN: &str = env!("CARGO_BIN_EXE_hopdrone");
 /// Simulated seconds per real second.
 const SCALE: f64 = 4.0;
 
 fn config(drones: usize) -> SwarmDemoConfig {
-    SwarmDemoConfig {
-        drones,
-        time_scale: SCALE,
-        fps: 10,
-        // Small pictures keep four drones' render, encode, decode and detection cheap.
-        video: VideoSettings {
-            width: 480,
-            height: 360,
-            bitrate_bps: 1_000_000,
-            ..VideoSettings::default()
-        },
-        ..SwarmDemoConfig::default()
-    }
+    common_swarm::config(drones, SCALE)
 }
 
 struct Flown {
@@ -89,13 +78,6 @@ fn fly(
 }
 
 /// Simulated time of drone record `r`'s first received `land`.
-fn land_time(r: &Record) -> Option<f64> {
-    r.events.iter().find_map(|e| match &e.kind {
-        EventKind::Received { text, .. } if text == "land" => Some(e.t),
-        _ => None,
-    })
-}
-
 #[test]
 fn a_swarm_of_four_flies_its_missions_end_to_end() {
     let f = fly(&config(4), &mut |_, _| {}, None);
@@ -179,7 +161,7 @@ fn cancel_lands_all_four_at_once() {
     let times: Vec<f64> = f
         .records
         .iter()
-        .map(|rec| land_time(rec).expect("land received"))
+        .map(|rec| common_swarm::land_time(rec).expect("land received"))
         .collect();
     let spread = times.iter().cloned().fold(f64::MIN, f64::max)
         - times.iter().cloned().fold(f64::MAX, f64::min);
@@ -237,7 +219,7 @@ fn a_lost_drone_lands_the_swarm_under_land_all_and_only_itself_under_land_one() 
                 "{} landed with the swarm, not after its mission",
                 d.name
             );
-            assert!(land_time(&f.records[i]).is_some());
+            assert!(common_swarm::land_time(&f.records[i]).is_some());
             checked += 1;
         }
     }

@@ -3,6 +3,8 @@
 //! Every connection goes to 127.0.0.1 only, even when the view is bound to 0.0.0.0 to make it
 //! need its token.
 
+mod common_swarm;
+
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::process::{Command, Stdio};
@@ -14,8 +16,7 @@ use hopdrone::pilot::{FlightConfig, Mission, Outcome};
 use hopdrone::rig::demo::expected_commands;
 use hopdrone::rig::swarm::{SwarmDemo, SwarmDemoConfig};
 use hopdrone::swarm::{fly_swarm, SwarmReport};
-use hopdrone::tello::sim::video::VideoSettings;
-use hopdrone::tello::sim::{EventKind, Record, Scenario};
+use hopdrone::tello::sim::{Record, Scenario};
 use hopdrone::view::{About, SwarmView, ViewConfig};
 use serde_json::Value;
 
@@ -23,18 +24,7 @@ use serde_json::Value;
 const SCALE: f64 = 3.0;
 
 fn config(drones: usize) -> SwarmDemoConfig {
-    SwarmDemoConfig {
-        drones,
-        time_scale: SCALE,
-        fps: 10,
-        video: VideoSettings {
-            width: 480,
-            height: 360,
-            bitrate_bps: 1_000_000,
-            ..VideoSettings::default()
-        },
-        ..SwarmDemoConfig::default()
-    }
+    common_swarm::config(drones, SCALE)
 }
 
 /// Drone `i`'s battery starts at 95 − 15·i % and its scene is 25·i brighter, so that each
@@ -142,13 +132,6 @@ fn wait_airborne(demo: &SwarmDemo, drones: &[usize]) {
 }
 
 /// Simulated time of the first `land` the drone received.
-fn land_time(r: &Record) -> Option<f64> {
-    r.events.iter().find_map(|e| match &e.kind {
-        EventKind::Received { text, .. } if text == "land" => Some(e.t),
-        _ => None,
-    })
-}
-
 fn mean(img: &image::DynamicImage) -> f64 {
     let g = img.to_luma8();
     g.as_raw().iter().map(|&p| p as f64).sum::<f64>() / g.as_raw().len() as f64
@@ -331,7 +314,7 @@ fn land_all_lands_every_drone_at_once_through_the_swarms_landing() {
     let times: Vec<f64> = f
         .records
         .iter()
-        .map(|rec| land_time(rec).expect("land received"))
+        .map(|rec| common_swarm::land_time(rec).expect("land received"))
         .collect();
     let spread = times.iter().cloned().fold(f64::MIN, f64::max)
         - times.iter().cloned().fold(f64::MAX, f64::min);

@@ -1,0 +1,32 @@
+//! Helpers shared by the swarm integration tests (`swarm.rs`, `swarm_view.rs`): a small, fast
+//! simulated swarm and when each drone was told to land.
+#![allow(dead_code)]
+
+use hopdrone::rig::swarm::SwarmDemoConfig;
+use hopdrone::tello::sim::video::VideoSettings;
+use hopdrone::tello::sim::{EventKind, Record};
+
+/// `drones` simulated drones at `time_scale` simulated seconds per real second, with small
+/// pictures so that four drones' render, encode, decode and detection stay cheap.
+pub fn config(drones: usize, time_scale: f64) -> SwarmDemoConfig {
+    SwarmDemoConfig {
+        drones,
+        time_scale,
+        fps: 10,
+        video: VideoSettings {
+            width: 480,
+            height: 360,
+            bitrate_bps: 1_000_000,
+            ..VideoSettings::default()
+        },
+        ..SwarmDemoConfig::default()
+    }
+}
+
+/// The simulated time at which the drone received its first `land`.
+pub fn land_time(r: &Record) -> Option<f64> {
+    r.events.iter().find_map(|e| match &e.kind {
+        EventKind::Received { text, .. } if text == "land" => Some(e.t),
+        _ => None,
+    })
+}
