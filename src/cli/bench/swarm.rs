@@ -146,6 +146,20 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
             lat.map_or("-".into(), |_| format!("{:.1} ms", ms(med))),
             lat.map_or("-".into(), |_| format!("{:.1} ms", ms(p95))),
         );
+        if sent > decoded {
+            // Where the frames went that the target counts: every frame sent must be decoded.
+            let units = d.video.assembler.units_out;
+            let ds = &d.video.decoder;
+            println!(
+                "      {}: {} sent but not decoded: {} never assembled (datagrams lost, or in flight when the run ended), {} failed, {} dropped until an IDR, {} held",
+                d.name,
+                sent - decoded,
+                sent.saturating_sub(units),
+                ds.failed,
+                ds.dropped,
+                ds.held
+            );
+        }
         if let Some(e) = &d.error {
             println!("      {}: {e}", d.name);
         }
