@@ -40,6 +40,7 @@ fn fly(
     tweak: &mut dyn FnMut(usize, &mut Scenario),
     cancel_when: Option<&(dyn Fn(&SwarmDemo) -> bool + Sync)>,
 ) -> Flown {
+    let _turn = common_swarm::one_at_a_time();
     let mut demo = SwarmDemo::start(cfg, tweak).unwrap();
     // The loop's limits on the simulator's clock, as bench chaos sets them.
     demo.config.flight.video_timeout = Duration::from_secs(1);
@@ -363,6 +364,7 @@ fn bad_swarm_files_give_errors_that_name_the_key() {
 /// faults on random drones, and no violation of the per-drone or the swarm's invariants.
 #[test]
 fn swarm_chaos_of_four_drones_for_ten_runs_keeps_every_invariant() {
+    let _turn = common_swarm::one_at_a_time();
     use hopdrone::rig::swarm_chaos::{run, SwarmChaosConfig};
     let cfg = SwarmChaosConfig {
         drones: 4,

@@ -89,6 +89,7 @@ fn fly_watched<T: Send>(
     drones: usize,
     watch: impl FnOnce(&str, &SwarmDemo) -> T + Send,
 ) -> (Flown, T) {
+    let _turn = common_swarm::one_at_a_time();
     let mut demo = SwarmDemo::start(&config(drones), &mut marked).unwrap();
     demo.config.flight.video_timeout = Duration::from_secs(1);
     demo.config.flight.state_timeout = Duration::from_secs_f64(3.0 / SCALE);
@@ -339,6 +340,7 @@ fn land_all_lands_every_drone_at_once_through_the_swarms_landing() {
 fn off_loopback_every_swarm_request_needs_the_token_and_a_foreign_origin_is_refused() {
     // Bound to every interface so that a token is needed; connected to through 127.0.0.1 only.
     // Nothing flies: the view alone, before the swarm hands it its landing.
+    let _turn = common_swarm::one_at_a_time();
     let demo = SwarmDemo::start(&config(2), &mut |_, _| {}).unwrap();
     let cancel = Arc::new(AtomicBool::new(false));
     let view = view_of(&demo, "0.0.0.0:0", cancel.clone());
@@ -420,6 +422,7 @@ fn off_loopback_every_swarm_request_needs_the_token_and_a_foreign_origin_is_refu
 
 #[test]
 fn demo_drones_view_flies_when_the_grid_opens_and_land_all_ends_it_with_exit_1() {
+    let _turn = common_swarm::one_at_a_time();
     let mut child = Command::new(env!("CARGO_BIN_EXE_hopdrone"))
         .args(["demo", "--drones", "2", "--view", "127.0.0.1:0"])
         .args([

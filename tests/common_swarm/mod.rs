@@ -30,3 +30,11 @@ pub fn land_time(r: &Record) -> Option<f64> {
         _ => None,
     })
 }
+
+/// One swarm at a time in a test binary: the tests' limits (a second without video fails a
+/// drone) are set for one swarm's cameras on 2 cores, not for two swarms flying side by side
+/// as the test harness's threads would have them.
+pub fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    static FLYING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    FLYING.lock().unwrap_or_else(|e| e.into_inner())
+}
