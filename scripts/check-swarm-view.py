@@ -83,12 +83,7 @@ def main():
             print(f"check-swarm-view: {t['name']}: {t['drawn']} pictures drawn, '{t['badge']}'")
         print(f"check-swarm-view: screenshot {a.screenshot}; ok")
     finally:
-        browser.terminate()
-        try:
-            browser.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            browser.kill()
-        shutil.rmtree(profile, ignore_errors=True)
+        check_view.close_browser(browser, profile)
 
 
 if __name__ == "__main__":

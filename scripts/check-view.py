@@ -180,6 +180,16 @@ def area_stats(png, rect):
     return mean, sd, lit, n
 
 
+def close_browser(browser, profile):
+    """Ends the headless browser (killed if it does not go in 10 s) and removes its profile."""
+    browser.terminate()
+    try:
+        browser.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        browser.kill()
+    shutil.rmtree(profile, ignore_errors=True)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("url")
@@ -251,12 +261,7 @@ def main():
             sys.exit(1)
         print("check-view: ok")
     finally:
-        browser.terminate()
-        try:
-            browser.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            browser.kill()
-        shutil.rmtree(profile, ignore_errors=True)
+        close_browser(browser, profile)
 
 
 if __name__ == "__main__":
