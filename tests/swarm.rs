@@ -145,9 +145,9 @@ fn a_swarm_of_four_flies_its_missions_end_to_end() {
 
 #[test]
 fn cancel_lands_all_four_at_once() {
-    // Cancel once every drone is in the air and its take-off climb is over (Ctrl-C sets the
-    // same flag). A cancel during one drone's climb landed that drone 1 s (wall) after the
-    // others in one CI run: the climb is finished first; that case is not what this test times.
+    // Cancel once every drone is in the air and none is moving (Ctrl-C sets the same flag).
+    // Cancelled as soon as all were flying, one drone's first `land` arrived 1 s (wall) after
+    // the others' in one CI run; why is not known (the simulator's `stop` cuts a climb short).
     let airborne = |d: &SwarmDemo| {
         d.fleet.sims().iter().all(|s| {
             let st = s.status();
