@@ -166,13 +166,7 @@ fn cancel_lands_all_four_at_once() {
     );
     assert!(!r.any_landing_failed());
     assert_eq!(r.completed(), 0);
-    let times: Vec<f64> = f
-        .records
-        .iter()
-        .map(|rec| common_swarm::land_time(rec).expect("land received"))
-        .collect();
-    let spread = times.iter().cloned().fold(f64::MIN, f64::max)
-        - times.iter().cloned().fold(f64::MAX, f64::min);
+    let (times, spread) = common_swarm::land_times(&f.records);
     // Simulated seconds; their clocks start within milliseconds of each other. One landing after
     // another would spread them over several seconds (a landing takes 1–2 s); 1 s of wall time
     // leaves room for a loaded machine's scheduling.

@@ -312,13 +312,7 @@ fn land_all_lands_every_drone_at_once_through_the_swarms_landing() {
         r.last_line(),
         "swarm: 0 of 3 drones completed their missions and landed"
     );
-    let times: Vec<f64> = f
-        .records
-        .iter()
-        .map(|rec| common_swarm::land_time(rec).expect("land received"))
-        .collect();
-    let spread = times.iter().cloned().fold(f64::MIN, f64::max)
-        - times.iter().cloned().fold(f64::MAX, f64::min);
+    let (times, spread) = common_swarm::land_times(&f.records);
     println!("LAND ALL: land commands at {times:.2?} s simulated");
     // At once, not one after another (a landing takes 1–2 s): within 1 s of wall time.
     assert!(spread / SCALE < 1.0, "land at {times:?} (simulated s)");

@@ -38,3 +38,15 @@ pub fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
     static FLYING: std::sync::Mutex<()> = std::sync::Mutex::new(());
     FLYING.lock().unwrap_or_else(|e| e.into_inner())
 }
+
+/// Every drone's first `land` (simulated seconds; each must have one) and their spread, latest
+/// minus earliest: what "landed at once" is judged by.
+pub fn land_times(records: &[Record]) -> (Vec<f64>, f64) {
+    let times: Vec<f64> = records
+        .iter()
+        .map(|rec| land_time(rec).expect("land received"))
+        .collect();
+    let spread = times.iter().cloned().fold(f64::MIN, f64::max)
+        - times.iter().cloned().fold(f64::MAX, f64::min);
+    (times, spread)
+}
