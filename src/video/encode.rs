@@ -213,8 +213,12 @@ impl YUVSource for GraySource {
 
 /// Splits an access unit into datagrams the way the Tello does: parameter sets each in their
 /// own datagram, then the picture in datagrams of `max` bytes, the last one always shorter than
-/// `max` (a frame whose size is an exact multiple gets a 1-byte tail) so the receiver's frame
-/// rule holds.
+/// `max` so the receiver's frame rule holds. A frame whose size is an exact multiple of `max`
+/// gets one more datagram holding a single zero byte: H.264's `trailing_zero_8bits` (Annex B.1),
+/// which the byte stream allows after any NAL unit and which decoders skip. Splitting the last
+/// full datagram instead (`max - 1` and 1 byte) would end the frame one datagram early, its
+/// last byte cut off: openh264 rejects such a picture, and every frame after it until the
+/// next IDR.
 pub fn packetize(access_unit: &[u8], max: usize) -> Vec<Vec<u8>> {
     let max = max.max(2);
     let nals = split_all(access_unit);
@@ -232,13 +236,10 @@ pub fn packetize(access_unit: &[u8], max: usize) -> Vec<Vec<u8>> {
     if rest.is_empty() {
         return out;
     }
-    let mut chunks: Vec<Vec<u8>> = rest.chunks(max).map(<[u8]>::to_vec).collect();
+    out.extend(rest.chunks(max).map(<[u8]>::to_vec));
     if rest.len().is_multiple_of(max) {
-        let last = chunks.last_mut().expect("rest is not empty");
-        let tail = last.split_off(max - 1);
-        chunks.push(tail);
+        out.push(vec![0]);
     }
-    out.extend(chunks);
     out
 }
 
@@ -267,8 +268,23 @@ mod tests {
         assert_eq!(d[0], nal(&[0x67, 1, 2]));
         assert_eq!(d[1], nal(&[0x68, 3]));
         let sizes: Vec<usize> = d[2..].iter().map(Vec::len).collect();
-        assert_eq!(sizes, vec![10, 9, 1], "exact multiple gets a short tail");
-        assert_eq!(d.concat(), au, "nothing lost or reordered");
+        assert_eq!(sizes, vec![10, 10, 1], "exact multiple gets a short tail");
+        assert_eq!(d[4], vec![0], "the tail is a trailing zero byte");
+        assert_eq!(d[..4].concat(), au, "nothing lost or reordered");
+
+        // The receiver's short-datagram rule closes the frame at the tail, with every byte.
+        let mut asm = crate::video::FrameAssembler::with_datagram_size(10);
+        let now = std::time::Instant::now();
+        for x in &d {
+            asm.push_datagram(x, now);
+        }
+        let unit = asm.pop().expect("the tail closes the frame");
+        assert_eq!(
+            unit.to_annex_b(),
+            au,
+            "the whole picture, the zero byte dropped"
+        );
+        assert!(asm.pop().is_none());
     }
 
     #[test]
