@@ -395,3 +395,60 @@ fn swarm_chaos_of_four_drones_for_ten_runs_keeps_every_invariant() {
         "separation sampled in the air in {sampled} runs"
     );
 }
+
+/// `hopdrone bench swarm`, small: both drones complete, each row counts frames sent while its
+/// drone flew (read at its `Finished` event) and decoded, and the summary says whether every
+/// one of them was decoded.
+#[test]
+fn bench_swarm_counts_each_drones_frames_while_it_flew() {
+    let _turn = common_swarm::one_at_a_time();
+    let out = Command::new(BIN)
+        .args([
+            "bench",
+            "swarm",
+            "--drones",
+            "2",
+            "--seconds",
+            "30",
+            "--video-size",
+            "320x240",
+            "--sim-nice",
+            "10",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("2 of 2 drones completed their missions"),
+        "{text}"
+    );
+    let mut rows = 0;
+    for name in ["d1", "d2"] {
+        let row = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .unwrap_or_else(|| panic!("a row for {name}: {text}"));
+        let v: Vec<f64> = row
+            .split_whitespace()
+            .skip(1)
+            .take(3)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let (sent, decoded, processed) = (v[0], v[1], v[2]);
+        assert!(sent > 1.0, "{name} sent frames while it flew: {row}");
+        assert!(decoded > 0.5 * sent, "{name} decoded most of them: {row}");
+        assert!(processed <= decoded + 1e-9, "{row}");
+        rows += 1;
+    }
+    assert_eq!(rows, 2);
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("every frame sent before its drone landed decoded: ")),
+        "{text}"
+    );
+}

@@ -2,12 +2,13 @@
 //! the swarm's chaos suite ([`hopdrone::rig::swarm_chaos`]).
 
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use hopdrone::pilot::flight::peak_rss_bytes;
+use hopdrone::pilot::Event;
 use hopdrone::rig::swarm::{SwarmDemo, SwarmDemoConfig};
-use hopdrone::swarm::fly_swarm;
+use hopdrone::swarm::{fly_swarm, SwarmEvent};
 use hopdrone::tello::sim::video::VideoSettings;
 
 #[derive(clap::Args, Debug)]
@@ -86,6 +87,22 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
     let cancel = AtomicBool::new(false);
     let done = AtomicBool::new(false);
     let started = Instant::now();
+    // Each camera's count of frames sent when its drone's flight ended (landed): the frames the
+    // pilot had to decode. The simulator streams on until the last drone is done, and those
+    // later frames reach a pilot that no longer reads them.
+    let cameras = demo.fleet.cameras();
+    let sent_in_flight: Vec<AtomicU64> = cameras.iter().map(|_| AtomicU64::new(0)).collect();
+    let observer = |e: &SwarmEvent| {
+        if let SwarmEvent::Drone {
+            drone,
+            event: Event::Finished { .. },
+        } = e
+        {
+            if let (Some(c), Some(n)) = (cameras.get(*drone), sent_in_flight.get(*drone)) {
+                n.store(c.counters.frames.load(Ordering::SeqCst), Ordering::SeqCst);
+            }
+        }
+    };
     let report = std::thread::scope(|s| {
         s.spawn(|| {
             let end = started + Duration::from_secs_f64(a.seconds);
@@ -94,7 +111,7 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
             }
             cancel.store(true, Ordering::SeqCst);
         });
-        let r = fly_swarm(&demo.swarm, &cancel, &demo.config, &|_: &_| {}, &mut |_| {});
+        let r = fly_swarm(&demo.swarm, &cancel, &demo.config, &observer, &mut |_| {});
         done.store(true, Ordering::SeqCst);
         r
     })?;
@@ -118,12 +135,11 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
     );
     let mut worst_p95 = Duration::ZERO;
     let mut all_processed = true;
+    let mut all_decoded = true;
     for (i, d) in report.drones.iter().enumerate() {
-        let sent = demo
-            .fleet
-            .cameras()
+        let sent = sent_in_flight
             .get(i)
-            .map_or(0, |c| c.counters.frames.load(Ordering::Relaxed));
+            .map_or(0, |n| n.load(Ordering::SeqCst));
         let decoded = d.video.decoder.decoded;
         let (processed, pcpu, lat) = match &d.flight {
             Some(f) => (f.frames, f.perception_cpu, f.latency_summary()),
@@ -146,18 +162,25 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
             lat.map_or("-".into(), |_| format!("{:.1} ms", ms(med))),
             lat.map_or("-".into(), |_| format!("{:.1} ms", ms(p95))),
         );
-        if sent > decoded {
-            // Where the frames went that the target counts: every frame sent must be decoded.
+        if sent > decoded || sent == 0 {
+            // Where the frames went that the target counts: every frame sent while the drone
+            // flew must be decoded. Lost: never assembled (datagrams lost), failed, or dropped
+            // until an IDR; the others were still on their way to the decoder when the drone's
+            // counters were read, a few milliseconds after it landed.
             let units = d.video.assembler.units_out;
             let ds = &d.video.decoder;
+            let never = sent.saturating_sub(units);
+            let lost = never + ds.failed + ds.dropped;
+            all_decoded &= lost == 0 && sent > 0;
             println!(
-                "      {}: {} sent but not decoded: {} never assembled (datagrams lost, or in flight when the run ended), {} failed, {} dropped until an IDR, {} held",
+                "      {}: {} sent before its flight ended but not decoded: {} lost ({never} never assembled, {} failed, {} dropped until an IDR), {} held, {} still on the way",
                 d.name,
-                sent - decoded,
-                sent.saturating_sub(units),
+                sent.saturating_sub(decoded),
+                lost,
                 ds.failed,
                 ds.dropped,
-                ds.held
+                ds.held,
+                sent.saturating_sub(decoded + lost + ds.held),
             );
         }
         if let Some(e) = &d.error {
@@ -185,7 +208,8 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
         );
     }
     println!(
-        "every frame processed: {}; worst p95 frame-to-command latency {:.1} ms",
+        "every frame sent before its drone landed decoded: {}; every decoded frame processed: {}; worst p95 frame-to-command latency {:.1} ms",
+        if all_decoded { "yes" } else { "no" },
         if all_processed {
             "yes"
         } else {
