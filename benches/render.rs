@@ -27,6 +27,14 @@ fn bench(c: &mut Criterion) {
     g.bench_function("clutter_noise6_blur1", |b| {
         b.iter(|| black_box(noisy.render()))
     });
+    // The simulator's path: the frame drawn on a cached backdrop (the scene without its
+    // markers), pixel for pixel the full render, redrawing only around the card.
+    let backdrop = clutter
+        .backdrop()
+        .expect("a noiseless scene renders in parts");
+    g.bench_function("clutter_marker_1m_on_backdrop", |b| {
+        b.iter(|| black_box(clutter.render_on(&backdrop)))
+    });
     g.finish();
 }
 

@@ -1,6 +1,7 @@
 //! Video decode benchmark: a 960×720 stream at a Tello-like 4 Mbit/s, decoded with openh264.
 //! Prints the median milliseconds per frame and the cost of datagram assembly and NAL
-//! splitting as a share of decode time (target: under 2 %).
+//! splitting as a share of decode time (target: under 2 %), then the simulator's encoder cost
+//! at openh264's default and lowest complexity.
 //!
 //! `cargo bench --bench video` (add `-- --quick` for a short run). Whether openh264 was built
 //! with nasm (its SIMD code) changes decode time (docs/video.md); the report says which, from the
@@ -39,6 +40,7 @@ fn main() {
     };
     let mut enc = Encoder::new(w, h, EncoderSettings::default()).expect("encoder");
     let mut units = Vec::new();
+    let mut images = Vec::new();
     let t0 = Instant::now();
     for t in 0..n_frames {
         let f = t as f32 / n_frames as f32;
@@ -61,6 +63,7 @@ fn main() {
             .render()
             .image;
         units.push(enc.encode(&img).expect("encode").data);
+        images.push(img);
     }
     let bytes: usize = units.iter().map(Vec::len).sum();
     let mbps = bytes as f64 * 8.0 * 30.0 / n_frames as f64 / 1e6;
@@ -115,4 +118,30 @@ fn main() {
         if ratio < 2.0 { "ok" } else { "OVER" }
     );
     println!("  {}", hopdrone::video::openh264_build().describe());
+
+    // Encode, as the simulator's cameras do it: openh264's default complexity against the
+    // lowest, which the simulator uses (the same bit rate, profile and IDR period), in
+    // alternating passes over the same frames.
+    let mut ms = [Vec::new(), Vec::new()];
+    let mut bytes = [0usize; 2];
+    for pass in 0..passes * 2 {
+        let low = pass % 2 == 1;
+        let settings = EncoderSettings {
+            low_complexity: low,
+            ..EncoderSettings::default()
+        };
+        let mut enc = Encoder::new(w, h, settings).expect("encoder");
+        for img in &images {
+            let t = Instant::now();
+            let n = enc.encode(img).expect("encode").data.len();
+            ms[low as usize].push(t.elapsed().as_secs_f64() * 1e3);
+            bytes[low as usize] += n;
+        }
+    }
+    let [medium, low] = ms.map(|mut v| median(&mut v));
+    println!(
+        "  encode: median {medium:.2} ms/frame at openh264's default complexity, {low:.2} at the lowest (the simulator's): {:.0} % less CPU, {:+.1} % bytes",
+        (1.0 - low / medium) * 100.0,
+        (bytes[1] as f64 / bytes[0] as f64 - 1.0) * 100.0
+    );
 }
