@@ -107,6 +107,31 @@ impl Shared {
         serde_json::to_string(&snap).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
     }
 
+    /// The `X-Overlay` header for a picture of frame `frame` ([`super::json::overlay_header`]):
+    /// that frame's own summary, never another's. The loop hands the summary over before the
+    /// picture, but this hub may apply it after the picture is encoded, so it waits up to
+    /// `wait` for one still to come; `None` when it fell out of the ring, was dropped, or
+    /// there are none (the simulator's camera).
+    pub fn overlay(&self, frame: u64, wait: Duration) -> Option<String> {
+        let deadline = Instant::now() + wait;
+        let mut g = self.lock();
+        loop {
+            if let Some(f) = g.model.summary(frame) {
+                return super::json::overlay_header(f);
+            }
+            let now = Instant::now();
+            if !g.model.awaits_summary(frame) || now >= deadline || self.stop.load(Ordering::SeqCst)
+            {
+                return None;
+            }
+            g = self
+                .changed
+                .wait_timeout(g, deadline - now)
+                .unwrap_or_else(|p| p.into_inner())
+                .0;
+        }
+    }
+
     /// Events after `cursor`, waiting up to `timeout` for one.
     pub fn events_after(&self, cursor: u64, timeout: Duration, max: usize) -> Batch {
         let deadline = Instant::now() + timeout;
@@ -261,5 +286,73 @@ pub(crate) fn run_all<S: std::ops::Deref<Target = Shared>>(hubs: &[(S, Receiver<
             }
         }
         std::thread::sleep(POLL);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pilot::{FlightConfig, Mission};
+    use std::sync::mpsc;
+
+    fn summary(frame: u64) -> Msg {
+        Msg::Frame(super::super::msg::FrameSummary {
+            frame,
+            processed: frame,
+            width: 480,
+            height: 360,
+            age: Duration::from_millis(5),
+            detect: Duration::from_millis(2),
+            recognize: Duration::from_micros(100),
+            sightings: vec![super::super::msg::SightingSummary {
+                corners: [[frame as f32, 1.0], [20.0, 1.0], [20.0, 9.0], [1.0, 9.0]],
+                known: None,
+                reason: Some("spurious".into()),
+                pose: None,
+            }],
+            candidate: None,
+        })
+    }
+
+    #[test]
+    fn a_pictures_overlay_waits_for_its_own_frames_summary_and_no_other() {
+        let (camera, _feed, encoder) =
+            super::super::camera::start(super::super::CameraConfig::default()).unwrap();
+        let (tx, _rx) = mpsc::sync_channel(16);
+        let about = About::flight("t", &Mission::builtin(), &FlightConfig::default(), 15);
+        let shared = Arc::new(Shared::new(
+            &about,
+            camera.clone(),
+            tx,
+            Arc::new(AtomicU64::new(0)),
+        ));
+        shared.apply(vec![summary(5)]);
+        // Frame 7's summary reaches the hub 50 ms after its picture is asked for.
+        let late = shared.clone();
+        let hub = std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(50));
+            late.apply(vec![summary(6), summary(7)]);
+        });
+        let t = Instant::now();
+        let o = shared.overlay(7, Duration::from_secs(10)).expect("it came");
+        let waited = t.elapsed();
+        hub.join().unwrap();
+        let v: serde_json::Value = serde_json::from_str(&o).unwrap();
+        assert_eq!(v["frame"], 7);
+        assert_eq!(v["sightings"][0]["corners"][0][0], 7.0);
+        assert!(waited >= Duration::from_millis(40), "{waited:?}");
+        let five: serde_json::Value =
+            serde_json::from_str(&shared.overlay(5, Duration::ZERO).unwrap()).unwrap();
+        assert_eq!(five["frame"], 5);
+        // Older than the newest and never processed: none, at once.
+        let t = Instant::now();
+        assert!(shared.overlay(4, Duration::from_secs(10)).is_none());
+        assert!(t.elapsed() < Duration::from_secs(5));
+        // Newer but never handed over (dropped): none once the wait is over.
+        let t = Instant::now();
+        assert!(shared.overlay(9, Duration::from_millis(100)).is_none());
+        assert!(t.elapsed() >= Duration::from_millis(90));
+        camera.close();
+        encoder.join().unwrap();
     }
 }

@@ -199,6 +199,99 @@ pub struct SightingJson {
     pub pose: Option<PoseJson>,
 }
 
+/// Longest `X-Overlay` value sent with a picture: a frame's few markers take a few hundred
+/// bytes; a frame full of unknown quads is cut to what fits, so a reply's head stays small.
+pub const OVERLAY_MAX: usize = 4096;
+
+/// What a picture's `X-Overlay` header says of its frame: what the grid draws over it.
+#[derive(Serialize)]
+struct OverlayJson<'a> {
+    frame: u64,
+    width: u32,
+    height: u32,
+    need: usize,
+    candidate: Option<&'a str>,
+}
+
+#[derive(Serialize)]
+struct OverlaySightingJson<'a> {
+    corners: [[f32; 2]; 4],
+    name: Option<&'a str>,
+    rotation_deg: Option<u32>,
+    votes: Option<usize>,
+}
+
+/// JSON in ASCII: every other character as `\uXXXX` (UTF-16), which is where serde_json
+/// leaves them (inside strings). A header's value is read as Latin-1 by browsers, so a name
+/// in UTF-8 would come out garbled; control characters are already escaped, so no CR or LF
+/// can end the header early.
+fn ascii_json(s: String) -> String {
+    if s.is_ascii() {
+        return s;
+    }
+    let mut out = String::with_capacity(s.len() + 16);
+    for c in s.chars() {
+        if c.is_ascii() {
+            out.push(c);
+        } else {
+            let mut units = [0u16; 2];
+            for u in c.encode_utf16(&mut units) {
+                out.push_str(&format!("\\u{u:04x}"));
+            }
+        }
+    }
+    out
+}
+
+/// The `X-Overlay` header of a picture of frame `f`: the frame's number, size, vote threshold
+/// and candidate, and its sightings (corners, name, rotation, votes), recognised ones first,
+/// as many as fit in [`OVERLAY_MAX`] bytes; `more` counts those left out. `None` when not even
+/// the frame's own fields fit (a candidate's name of kilobytes).
+pub fn overlay_header(f: &FrameJson) -> Option<String> {
+    let head = OverlayJson {
+        frame: f.frame,
+        width: f.width,
+        height: f.height,
+        need: f.need,
+        candidate: f.candidate.as_deref(),
+    };
+    let mut out = ascii_json(serde_json::to_string(&head).ok()?);
+    out.pop(); // the closing brace: the sightings follow
+    out.push_str(",\"sightings\":[");
+    // `],"more":` and a count of at most 20 digits, then `}`.
+    let tail_max = 9 + 20 + 1;
+    if out.len() + tail_max > OVERLAY_MAX {
+        return None;
+    }
+    let (known, unknown): (Vec<_>, Vec<_>) = f.sightings.iter().partition(|s| s.name.is_some());
+    let mut more = 0;
+    let mut first = true;
+    for s in known.into_iter().chain(unknown) {
+        let one = OverlaySightingJson {
+            corners: s.corners,
+            name: s.name.as_deref(),
+            rotation_deg: s.rotation_deg,
+            votes: s.votes,
+        };
+        let Ok(one) = serde_json::to_string(&one) else {
+            more += 1;
+            continue;
+        };
+        let one = ascii_json(one);
+        if out.len() + usize::from(!first) + one.len() + tail_max > OVERLAY_MAX {
+            more += 1;
+            continue;
+        }
+        if !first {
+            out.push(',');
+        }
+        out.push_str(&one);
+        first = false;
+    }
+    out.push_str(&format!("],\"more\":{more}}}"));
+    Some(out)
+}
+
 /// Where a marker is, seen from the camera.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct PoseJson {
@@ -391,6 +484,85 @@ mod tests {
         let reply = serde_json::to_value(from_event(&events[5])).unwrap();
         assert_eq!(reply["took_ms"], 1500.0);
         assert_eq!(reply["ok"], true);
+    }
+
+    fn sighting(name: Option<&str>, x: f32) -> SightingJson {
+        SightingJson {
+            corners: [[x, 1.5], [x + 10.0, 1.5], [x + 10.0, 11.5], [x, 11.5]],
+            name: name.map(String::from),
+            rotation_deg: name.map(|_| 90),
+            distance: name.map(|_| 2),
+            votes: name.map(|_| 3),
+            reason: name.is_none().then(|| "spurious".to_string()),
+            pose: None,
+        }
+    }
+
+    fn frame_of(sightings: Vec<SightingJson>, candidate: Option<&str>) -> FrameJson {
+        FrameJson {
+            frame: 41,
+            processed: 40,
+            width: 480,
+            height: 360,
+            age_ms: 3.0,
+            detect_ms: 2.0,
+            recognize_ms: 0.1,
+            sightings,
+            candidate: candidate.map(String::from),
+            need: 3,
+            window: 5,
+        }
+    }
+
+    #[test]
+    fn a_pictures_overlay_header_is_its_frames_markers_in_ascii_json() {
+        let f = frame_of(
+            vec![sighting(None, 5.0), sighting(Some("tour ↻ née"), 100.5)],
+            Some("tour ↻ née"),
+        );
+        let h = overlay_header(&f).expect("fits");
+        assert!(
+            h.is_ascii() && !h.contains('\r') && !h.contains('\n'),
+            "{h}"
+        );
+        let v: serde_json::Value = serde_json::from_str(&h).unwrap();
+        assert_eq!(
+            (v["frame"].as_u64(), v["width"].as_u64()),
+            (Some(41), Some(480))
+        );
+        assert_eq!(
+            (v["height"].as_u64(), v["need"].as_u64()),
+            (Some(360), Some(3))
+        );
+        assert_eq!(v["candidate"], "tour ↻ née");
+        assert_eq!(v["more"], 0);
+        let s = v["sightings"].as_array().unwrap();
+        assert_eq!(s.len(), 2);
+        // Recognised first, then the unknown one.
+        assert_eq!(s[0]["name"], "tour ↻ née");
+        assert_eq!(
+            (s[0]["rotation_deg"].as_u64(), s[0]["votes"].as_u64()),
+            (Some(90), Some(3))
+        );
+        assert_eq!(s[0]["corners"][1][0].as_f64(), Some(110.5));
+        assert!(s[1]["name"].is_null() && s[1]["votes"].is_null());
+        assert_eq!(s[1]["corners"][2][1].as_f64(), Some(11.5));
+    }
+
+    #[test]
+    fn a_frame_full_of_quads_is_cut_to_the_headers_bound_recognised_ones_kept() {
+        let mut many: Vec<SightingJson> = (0..200).map(|i| sighting(None, i as f32)).collect();
+        many.push(sighting(Some("turn"), 7.0));
+        let h = overlay_header(&frame_of(many, None)).expect("fits");
+        assert!(h.len() <= OVERLAY_MAX, "{}", h.len());
+        let v: serde_json::Value = serde_json::from_str(&h).unwrap();
+        let s = v["sightings"].as_array().unwrap();
+        assert_eq!(s[0]["name"], "turn");
+        let more = v["more"].as_u64().unwrap() as usize;
+        assert!(more > 0 && s.len() + more == 201, "{} + {more}", s.len());
+        // A candidate's name alone over the bound: no header rather than a broken one.
+        let huge = "x".repeat(OVERLAY_MAX);
+        assert!(overlay_header(&frame_of(vec![], Some(&huge))).is_none());
     }
 
     #[test]

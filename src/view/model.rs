@@ -16,6 +16,10 @@ use super::msg::{FrameSummary, Msg};
 use super::About;
 use crate::pilot::Event;
 
+/// Frame summaries kept by frame index for the pictures' overlays (`X-Overlay`): about 4 s of
+/// a 15 fps flight, where the newest picture is a frame or two behind the newest summary.
+const RECENT: usize = 64;
+
 #[derive(Debug, Clone, Serialize)]
 struct PatternJson {
     name: String,
@@ -103,6 +107,8 @@ pub(super) struct Model {
     frames: u64,
     frame: Option<FrameJson>,
     frame_arrived: Option<Instant>,
+    /// The newest [`RECENT`] summaries, oldest first (the newest is `frame`).
+    recent: VecDeque<FrameJson>,
     telemetry: Option<TelemetryJson>,
     telemetry_arrived: Option<Instant>,
     snr: Option<i32>,
@@ -162,6 +168,7 @@ impl Model {
             frames: 0,
             frame: None,
             frame_arrived: None,
+            recent: VecDeque::with_capacity(RECENT),
             telemetry: None,
             telemetry_arrived: None,
             snr: None,
@@ -213,6 +220,18 @@ impl Model {
         }
     }
 
+    /// The summary of frame `frame`, while it is among the newest [`RECENT`].
+    pub(super) fn summary(&self, frame: u64) -> Option<&FrameJson> {
+        self.recent.iter().rev().find(|f| f.frame == frame)
+    }
+
+    /// Whether frame `frame`'s summary may still come: a flight's pilot hands it over before
+    /// the picture, but the hub applies it on its next turn, which may be after the picture
+    /// is encoded. The simulator's camera (`sim --view`) has no summaries.
+    pub(super) fn awaits_summary(&self, frame: u64) -> bool {
+        self.mission.is_some() && self.recent.back().is_none_or(|f| f.frame < frame)
+    }
+
     fn pattern_mut(&mut self, name: &str) -> Option<&mut PatternJson> {
         self.mission
             .as_mut()?
@@ -233,6 +252,10 @@ impl Model {
                 let j = self.frame_json(&f);
                 self.frames = f.processed;
                 self.frame_arrived = now.checked_sub(f.age);
+                if self.recent.len() == RECENT {
+                    self.recent.pop_front();
+                }
+                self.recent.push_back(j.clone());
                 self.frame = Some(j.clone());
                 vec![(Message::Frame(j), false)]
             }
@@ -509,6 +532,53 @@ mod tests {
             .map(|&f| ev(&mut m, rej(f)))
             .collect();
         assert_eq!(logged, [true, false, false, true, false]);
+    }
+
+    fn summary(frame: u64, x: f32) -> FrameSummary {
+        FrameSummary {
+            frame,
+            processed: frame,
+            width: 480,
+            height: 360,
+            age: Duration::from_millis(5),
+            detect: Duration::from_millis(2),
+            recognize: Duration::from_micros(100),
+            sightings: vec![super::super::msg::SightingSummary {
+                corners: [[x, 0.0], [x + 10.0, 0.0], [x + 10.0, 10.0], [x, 10.0]],
+                known: None,
+                reason: Some("spurious".into()),
+                pose: None,
+            }],
+            candidate: None,
+        }
+    }
+
+    #[test]
+    fn the_newest_summaries_are_kept_by_frame_index_for_the_pictures() {
+        let mut m = model();
+        let now = Instant::now();
+        assert!(m.awaits_summary(0), "a flight's first summary is to come");
+        // Frames 10, 12, 14, … (the pilot may skip some): each its own corners.
+        for k in 0..(RECENT as u64 + 10) {
+            m.apply(Msg::Frame(summary(10 + 2 * k, k as f32)), now, now);
+        }
+        let newest = 10 + 2 * (RECENT as u64 + 9);
+        let mut found = 0;
+        for k in 10..(RECENT as u64 + 10) {
+            let f = m.summary(10 + 2 * k).expect("kept");
+            assert_eq!(
+                (f.frame, f.sightings[0].corners[0][0]),
+                (10 + 2 * k, k as f32)
+            );
+            found += 1;
+        }
+        assert_eq!(found, RECENT);
+        assert!(m.summary(10 + 2 * 9).is_none(), "fell out");
+        assert!(m.summary(11).is_none(), "never processed");
+        assert!(!m.awaits_summary(newest) && !m.awaits_summary(11));
+        assert!(m.awaits_summary(newest + 1));
+        let sim = Model::new(&About::simulator("sim", "lands"));
+        assert!(!sim.awaits_summary(5), "the simulator's camera has none");
     }
 
     #[test]

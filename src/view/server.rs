@@ -351,26 +351,32 @@ fn wait(params: &[(&str, &str)]) -> Duration {
     Duration::from_millis(ms)
 }
 
-/// The newest JPEG newer than `after` (waiting up to `wait`), or 204 when none came.
+/// How long a picture's reply waits for its frame's summary to reach the hub (which collects
+/// every 10 ms; the summary was handed over before the picture).
+const OVERLAY_WAIT: Duration = Duration::from_millis(200);
+
+/// The newest JPEG newer than `after` (waiting up to `wait`), or 204 when none came. The reply
+/// says which frame it shows (`X-Frame`) and carries that frame's overlay (`X-Overlay`) when
+/// its summary is known, so that a page draws each picture with its own markers.
 fn frame(shared: &Shared, conn: &mut Conn, after: u64, wait: Duration) {
     let camera = &shared.camera;
     camera.polled();
     match camera.wait_newer(after, wait) {
         Some(j) => {
-            let sent = conn.respond(
-                200,
-                &[
-                    ("Content-Type", "image/jpeg"),
-                    ("Cache-Control", "no-store"),
-                    ("X-Seq", &j.seq.to_string()),
-                    ("X-Frame", &j.frame.to_string()),
-                    (
-                        "X-Source-Size",
-                        &format!("{}x{}", j.source_width, j.source_height),
-                    ),
-                ],
-                &j.bytes,
-            );
+            let overlay = shared.overlay(j.frame, OVERLAY_WAIT);
+            let (seq, frame) = (j.seq.to_string(), j.frame.to_string());
+            let size = format!("{}x{}", j.source_width, j.source_height);
+            let mut headers = vec![
+                ("Content-Type", "image/jpeg"),
+                ("Cache-Control", "no-store"),
+                ("X-Seq", seq.as_str()),
+                ("X-Frame", frame.as_str()),
+                ("X-Source-Size", size.as_str()),
+            ];
+            if let Some(o) = &overlay {
+                headers.push(("X-Overlay", o.as_str()));
+            }
+            let sent = conn.respond(200, &headers, &j.bytes);
             if sent.is_ok() {
                 shared.jpegs_sent.fetch_add(1, Ordering::Relaxed);
             }
