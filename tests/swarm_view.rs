@@ -239,6 +239,174 @@ fn the_grid_lists_every_drone_and_each_drones_endpoints_give_its_own_state_and_p
     assert_eq!(checked, 3 * 2 + 3 * 6 + 2 + 3);
 }
 
+/// One picture as the grid gets it: its frame (`X-Frame`), its overlay (`X-Overlay`) and the
+/// JPEG.
+struct Picture {
+    frame: u64,
+    overlay: Option<Value>,
+    jpeg: Vec<u8>,
+}
+
+/// The recognised sightings' corners of an overlay (in the frame's pixels).
+fn known_corners(overlay: &Value) -> Vec<[[f64; 2]; 4]> {
+    overlay["sightings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| !s["name"].is_null())
+        .map(|s| {
+            let c = |k: usize, j: usize| s["corners"][k][j].as_f64().unwrap();
+            [0, 1, 2, 3].map(|k| [c(k, 0), c(k, 1)])
+        })
+        .collect()
+}
+
+/// The largest distance from a corner of `a` to the nearest corner of `b` (corner order
+/// differs: the overlay's starts at the printed top-left, the detector's where it found it).
+fn corner_gap(a: &[[f64; 2]; 4], b: &[[f64; 2]; 4]) -> f64 {
+    a.iter()
+        .map(|p| {
+            b.iter()
+                .map(|q| (p[0] - q[0]).hypot(p[1] - q[1]))
+                .fold(f64::MAX, f64::min)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn each_picture_carries_the_overlay_of_its_own_frame_with_the_markers_where_the_jpeg_shows_them() {
+    const N: usize = 3;
+    /// Recognised markers per drone to check, at least.
+    const MARKED: usize = 6;
+    let (f, (grids, pictures)) = fly_watched(N, |base, demo| {
+        let grids: Vec<_> = demo
+            .swarm
+            .drones
+            .iter()
+            .map(|d| d.mission.patterns.size)
+            .collect();
+        wait_airborne(demo, &[0, 1, 2]);
+        // As the grid asks: each drone's next picture without waiting, in turn. Only the bytes
+        // are kept here; decoding and detection wait until the swarm is down.
+        let mut pictures: Vec<Vec<Picture>> = (0..N).map(|_| Vec::new()).collect();
+        let mut seq = [0u64; N];
+        let marked = |p: &Vec<Picture>| {
+            p.iter()
+                .filter(|p| {
+                    p.overlay
+                        .as_ref()
+                        .is_some_and(|o| !known_corners(o).is_empty())
+                })
+                .count()
+        };
+        let t = Instant::now();
+        while pictures.iter().any(|p| marked(p) < 2 * MARKED)
+            && t.elapsed() < Duration::from_secs(60)
+            && demo.fleet.sims().iter().any(|s| s.status().flying)
+        {
+            let mut got = 0;
+            for i in 0..N {
+                let url = format!("{base}/api/drone/{i}/frame.jpg?after={}&wait_ms=0", seq[i]);
+                let mut r = agent().get(&url).call().unwrap();
+                if r.status() != 200 {
+                    assert_eq!(r.status(), 204, "{url}");
+                    continue;
+                }
+                got += 1;
+                let h = |k: &str| r.headers().get(k).map(|v| v.to_str().unwrap().to_string());
+                seq[i] = h("x-seq").unwrap().parse().unwrap();
+                let frame = h("x-frame").unwrap().parse().unwrap();
+                assert_eq!(h("x-source-size").as_deref(), Some("480x360"));
+                let overlay = h("x-overlay").map(|o| serde_json::from_str(&o).expect("JSON"));
+                let mut jpeg = Vec::new();
+                r.body_mut().as_reader().read_to_end(&mut jpeg).unwrap();
+                pictures[i].push(Picture {
+                    frame,
+                    overlay,
+                    jpeg,
+                });
+            }
+            if got == 0 {
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        }
+        (grids, pictures)
+    });
+    assert_eq!(f.report.completed(), N, "{:?}", f.report.last_line());
+    const TOL: f64 = 3.0;
+    let mut checked = 0;
+    let (mut moved, mut worst) = (0, 0.0f64);
+    for (i, pics) in pictures.iter().enumerate() {
+        let name = &f.report.drones[i].name;
+        let det =
+            hopdrone::detect::Detector::new(hopdrone::detect::DetectorConfig::for_grid(grids[i]));
+        let with = pics.iter().filter(|p| p.overlay.is_some()).count();
+        // Every picture of a flight has a summary; only one the hub dropped (counted in the
+        // drone's `dropped`) or applied over 200 ms late goes without.
+        assert!(
+            with * 10 >= pics.len() * 9,
+            "{name}: {with} of {} pictures with an overlay",
+            pics.len()
+        );
+        let (mut marked, mut previous): (usize, Option<Vec<[[f64; 2]; 4]>>) = (0, None);
+        for p in pics {
+            let Some(o) = &p.overlay else { continue };
+            // The overlay is that picture's frame's, whatever the newest summary is by now.
+            assert_eq!(o["frame"].as_u64(), Some(p.frame), "{name}");
+            assert_eq!(
+                (o["width"].as_u64(), o["height"].as_u64()),
+                (Some(480), Some(360))
+            );
+            checked += 1;
+            let known = known_corners(o);
+            if known.is_empty() {
+                continue;
+            }
+            // Where the marker is in this very JPEG (corners scaled if it were halved).
+            let img = image::load_from_memory(&p.jpeg).expect("a JPEG").to_luma8();
+            let k = img.width() as f64 / 480.0;
+            let found: Vec<[[f64; 2]; 4]> = det
+                .detect(&img)
+                .iter()
+                .map(|d| d.corners.map(|c| [c.x as f64 / k, c.y as f64 / k]))
+                .collect();
+            for c in &known {
+                let gap = found
+                    .iter()
+                    .map(|d| corner_gap(c, d))
+                    .fold(f64::MAX, f64::min);
+                assert!(
+                    gap <= TOL,
+                    "{name}, frame {}: overlay corners {c:?} are {gap:.1} px from the JPEG's markers {found:?}",
+                    p.frame
+                );
+                worst = worst.max(gap);
+                checked += 1;
+                // Would the previous picture's overlay have been off here? (What a lagging
+                // overlay would show.)
+                if let Some(prev) = &previous {
+                    if prev.iter().all(|q| corner_gap(c, q) > TOL) {
+                        moved += 1;
+                    }
+                }
+            }
+            previous = Some(known);
+            marked += 1;
+        }
+        println!(
+            "{name}: {} pictures, {with} with an overlay, {marked} with a recognised marker",
+            pics.len()
+        );
+        assert!(marked >= MARKED, "{name}: {marked} pictures with a marker");
+    }
+    println!(
+        "overlays checked {checked}; worst corner gap {worst:.2} px; {moved} markers more than {TOL} px from the previous picture's"
+    );
+    // The marker moved between pictures: an overlay from another frame would have shown it.
+    assert!(moved >= 3, "{moved} moved markers");
+    assert!(checked >= N * MARKED * 2, "{checked}");
+}
+
 #[test]
 fn a_drones_land_button_lands_that_drone_only_and_the_others_complete() {
     const N: usize = 3;
