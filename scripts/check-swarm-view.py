@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """Loads the swarm's grid view in headless Chromium over the DevTools protocol (as
 check-view.py does, whose client it uses), waits until every drone's tile has drawn camera
-pictures and one shows a recognised marker, and saves a screenshot.
+pictures with a recognised marker in the overlay of the picture's own frame (X-Overlay),
+checks that no tile was handed another frame's overlay, and saves a screenshot.
 
-Usage: check-swarm-view.py URL SCREENSHOT.png [--timeout S]
+Usage: check-swarm-view.py URL SCREENSHOT.png [--marked K] [--timeout S]
   with URL from `hopdrone demo --drones N --view 127.0.0.1:0 --time-scale 0.5` (the page
-  opening starts the swarm). Prints what it measured; exits 1 when the page never got there.
+  opening starts the swarm); --marked K: pictures with a recognised marker each tile must draw
+  first (default 5). Prints what it measured; exits 1 when the page never got there or a
+  picture came with another frame's overlay.
 """
 
 import argparse
@@ -27,21 +30,24 @@ spec.loader.exec_module(check_view)
 
 PROBE = """(() => {
   const tiles = [...document.querySelectorAll('.tile')];
-  return JSON.stringify({
-    tiles: tiles.map((t) => ({
+  return JSON.stringify(tiles.map((t) => {
+    const c = t.querySelector('canvas').dataset;
+    return {
       name: t.querySelector('.name').textContent,
-      drawn: +t.querySelector('canvas').dataset.framesDrawn || 0,
+      drawn: +c.framesDrawn || 0,
+      marked: +c.marked || 0,
+      bare: +c.bare || 0,
+      foreign: +c.foreignOverlays || 0,
       badge: t.querySelector('.badge').textContent,
-    })),
-    marker: typeof swarm !== 'undefined' && swarm !== null && swarm.drones.some((d) =>
-      d.state.frame && d.state.frame.sightings.some((s) => s.name !== null)),
-  }); })()"""
+    };
+  })); })()"""
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("url")
     ap.add_argument("screenshot")
+    ap.add_argument("--marked", type=int, default=5)
     ap.add_argument("--timeout", type=float, default=90)
     ap.add_argument("--chromium", default=shutil.which("chromium") or "chromium")
     a = ap.parse_args()
@@ -63,24 +69,27 @@ def main():
         page.call("Emulation.setDeviceMetricsOverride", width=1400, height=1000,
                   deviceScaleFactor=1, mobile=False)
         page.call("Page.navigate", url=a.url)
-        start, seen = time.time(), {}
+        start, tiles = time.time(), []
         while True:
             try:
-                seen = json.loads(page.eval(PROBE))
+                tiles = json.loads(page.eval(PROBE))
             except RuntimeError:
-                seen = {}  # still about:blank, or the page is loading
-            tiles = seen.get("tiles", [])
-            if tiles and all(t["drawn"] > 0 for t in tiles) and seen.get("marker"):
+                tiles = []  # still about:blank, or the page is loading
+            if any(t["foreign"] for t in tiles):
+                print(f"check-swarm-view: FAILED: a picture came with another frame's overlay: {tiles}")
+                sys.exit(1)
+            if tiles and all(t["marked"] >= a.marked for t in tiles):
                 break
             if time.time() - start > a.timeout:
-                print(f"check-swarm-view: FAILED: after {a.timeout:.0f} s the page shows {seen}")
+                print(f"check-swarm-view: FAILED: after {a.timeout:.0f} s the page shows {tiles}")
                 sys.exit(1)
             time.sleep(0.1)
         shot = base64.b64decode(page.call("Page.captureScreenshot", format="png")["data"])
         with open(a.screenshot, "wb") as f:
             f.write(shot)
         for t in tiles:
-            print(f"check-swarm-view: {t['name']}: {t['drawn']} pictures drawn, '{t['badge']}'")
+            print(f"check-swarm-view: {t['name']}: {t['drawn']} pictures drawn, {t['marked']} with a "
+                  f"recognised marker, {t['bare']} without an overlay, '{t['badge']}'")
         print(f"check-swarm-view: screenshot {a.screenshot}; ok")
     finally:
         check_view.close_browser(browser, profile)
