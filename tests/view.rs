@@ -241,6 +241,22 @@ fn the_page_the_camera_the_events_and_the_state_follow_a_whole_demo() {
     let url = demo.url("/events?since=0");
     let events = std::thread::spawn(move || read_events(url, Duration::from_secs(90)));
     let frames = read_mjpeg(&demo.url("/stream.mjpg"), 4);
+    // Pictures one by one, each with its frame's number and overlay.
+    let mut pictures: Vec<(u64, Value)> = Vec::new();
+    let (mut seq, t) = (0u64, Instant::now());
+    while pictures.len() < 6 && t.elapsed() < Duration::from_secs(20) {
+        let r = agent()
+            .get(&demo.url(&format!("/frame.jpg?after={seq}")))
+            .call()
+            .unwrap();
+        if r.status() != 200 {
+            continue;
+        }
+        let h = |k: &str| r.headers()[k].to_str().unwrap().to_string();
+        seq = h("x-seq").parse().unwrap();
+        let overlay = serde_json::from_str(&h("x-overlay")).expect("an overlay, as JSON");
+        pictures.push((h("x-frame").parse().unwrap(), overlay));
+    }
     let events = events.join().unwrap();
 
     for f in &frames {
@@ -279,6 +295,28 @@ fn the_page_the_camera_the_events_and_the_state_follow_a_whole_demo() {
         with_markers > 10,
         "frames carry their markers: {with_markers}"
     );
+    // Each picture's overlay is its own frame's summary, as the `frame` event of that number.
+    assert!(pictures.len() >= 4, "{} pictures", pictures.len());
+    for (frame, o) in &pictures {
+        let e = events
+            .iter()
+            .find(|e| e["type"] == "frame" && e["frame"] == *frame)
+            .unwrap_or_else(|| panic!("a frame event for picture {frame}"));
+        assert_eq!(o["frame"], *frame);
+        assert_eq!((&o["width"], &o["need"]), (&e["width"], &e["need"]));
+        let key = |s: &Value| {
+            (
+                s["corners"].to_string(),
+                s["name"].clone(),
+                s["votes"].clone(),
+            )
+        };
+        let mut want: Vec<_> = e["sightings"].as_array().unwrap().iter().map(key).collect();
+        let mut got: Vec<_> = o["sightings"].as_array().unwrap().iter().map(key).collect();
+        want.sort_by(|a, b| a.0.cmp(&b.0));
+        got.sort_by(|a, b| a.0.cmp(&b.0));
+        assert_eq!(got, want, "picture {frame}");
+    }
 
     // The state after the flight agrees with the summary the demo printed.
     demo.wait_for_line("view: still showing", Duration::from_secs(30));
