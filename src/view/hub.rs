@@ -296,22 +296,10 @@ mod tests {
     use std::sync::mpsc;
 
     fn summary(frame: u64) -> Msg {
-        Msg::Frame(super::super::msg::FrameSummary {
+        Msg::Frame(super::super::msg::FrameSummary::unknown_at(
             frame,
-            processed: frame,
-            width: 480,
-            height: 360,
-            age: Duration::from_millis(5),
-            detect: Duration::from_millis(2),
-            recognize: Duration::from_micros(100),
-            sightings: vec![super::super::msg::SightingSummary {
-                corners: [[frame as f32, 1.0], [20.0, 1.0], [20.0, 9.0], [1.0, 9.0]],
-                known: None,
-                reason: Some("spurious".into()),
-                pose: None,
-            }],
-            candidate: None,
-        })
+            frame as f32,
+        ))
     }
 
     #[test]

@@ -534,25 +534,6 @@ mod tests {
         assert_eq!(logged, [true, false, false, true, false]);
     }
 
-    fn summary(frame: u64, x: f32) -> FrameSummary {
-        FrameSummary {
-            frame,
-            processed: frame,
-            width: 480,
-            height: 360,
-            age: Duration::from_millis(5),
-            detect: Duration::from_millis(2),
-            recognize: Duration::from_micros(100),
-            sightings: vec![super::super::msg::SightingSummary {
-                corners: [[x, 0.0], [x + 10.0, 0.0], [x + 10.0, 10.0], [x, 10.0]],
-                known: None,
-                reason: Some("spurious".into()),
-                pose: None,
-            }],
-            candidate: None,
-        }
-    }
-
     #[test]
     fn the_newest_summaries_are_kept_by_frame_index_for_the_pictures() {
         let mut m = model();
@@ -560,7 +541,11 @@ mod tests {
         assert!(m.awaits_summary(0), "a flight's first summary is to come");
         // Frames 10, 12, 14, … (the pilot may skip some): each its own corners.
         for k in 0..(RECENT as u64 + 10) {
-            m.apply(Msg::Frame(summary(10 + 2 * k, k as f32)), now, now);
+            m.apply(
+                Msg::Frame(FrameSummary::unknown_at(10 + 2 * k, k as f32)),
+                now,
+                now,
+            );
         }
         let newest = 10 + 2 * (RECENT as u64 + 9);
         let mut found = 0;

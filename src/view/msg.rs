@@ -39,6 +39,29 @@ pub(crate) struct FrameSummary {
     pub candidate: Option<usize>,
 }
 
+#[cfg(test)]
+impl FrameSummary {
+    /// A 480×360 frame with one unrecognised 10-pixel quad whose left edge is at `x`.
+    pub(crate) fn unknown_at(frame: u64, x: f32) -> FrameSummary {
+        FrameSummary {
+            frame,
+            processed: frame,
+            width: 480,
+            height: 360,
+            age: Duration::from_millis(5),
+            detect: Duration::from_millis(2),
+            recognize: Duration::from_micros(100),
+            sightings: vec![SightingSummary {
+                corners: [[x, 0.0], [x + 10.0, 0.0], [x + 10.0, 10.0], [x, 10.0]],
+                known: None,
+                reason: Some("spurious".into()),
+                pose: None,
+            }],
+            candidate: None,
+        }
+    }
+}
+
 pub(crate) struct SightingSummary {
     pub corners: [[f32; 2]; 4],
     /// (name, rotation in quarter turns, bits off) when recognised.
