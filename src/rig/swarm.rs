@@ -37,6 +37,8 @@ pub struct SwarmDemoConfig {
     pub fps: u32,
     /// The simulators' camera.
     pub video: video::VideoSettings,
+    /// Every camera shooting at the same instant (see [`FleetConfig::cameras_in_step`]).
+    pub cameras_in_step: bool,
     /// The swarm's rules (the file's `[safety]`).
     pub safety: Safety,
     /// SDK 3.0 settings the pilots send (none by default: the simulator's own video).
@@ -59,6 +61,7 @@ impl Default for SwarmDemoConfig {
             time_scale: 2.0,
             fps: 15,
             video: video::VideoSettings::default(),
+            cameras_in_step: false,
             safety: Safety::default(),
             video_settings: VideoSettings::default(),
             client: None,
@@ -173,6 +176,7 @@ impl SwarmDemo {
                 fps: cfg.fps,
                 video: Some(cfg.video),
                 sdk_version: cfg.sdk_version,
+                cameras_in_step: cfg.cameras_in_step,
                 ..FleetConfig::default()
             },
         )?;

@@ -32,6 +32,11 @@ pub struct SwarmArgs {
     /// as real drones' cameras (on their own hardware) would not take them.
     #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(i32).range(0..=19))]
     pub sim_nice: i32,
+    /// Every simulated camera shoots at the same instant, so that each of the swarm's frames
+    /// reaches the pilot in one burst: the worst case (by default each camera has its own
+    /// phase in the frame period, as free-running real cameras do).
+    #[arg(long)]
+    pub cameras_in_step: bool,
 }
 
 fn ms(d: Duration) -> f64 {
@@ -72,17 +77,23 @@ pub fn swarm(a: SwarmArgs) -> anyhow::Result<ExitCode> {
             nice: a.sim_nice,
             ..VideoSettings::default()
         },
+        cameras_in_step: a.cameras_in_step,
         ..SwarmDemoConfig::default()
     };
     let mut demo = SwarmDemo::start(&cfg, &mut |_, _| {})?;
     demo.config.threads = a.threads;
     println!(
-        "bench swarm: {} simulated drones, {width}x{height} at {} fps, {:.0} s, one pilot process on {} cores, simulated cameras at nice {}",
+        "bench swarm: {} simulated drones, {width}x{height} at {} fps, {:.0} s, one pilot process on {} cores, simulated cameras at nice {}, {}",
         a.drones,
         a.fps,
         a.seconds,
         std::thread::available_parallelism().map_or(1, |p| p.get()),
-        a.sim_nice
+        a.sim_nice,
+        if a.cameras_in_step {
+            "all shooting at the same instant"
+        } else {
+            "each at its own phase"
+        }
     );
     let cancel = AtomicBool::new(false);
     let done = AtomicBool::new(false);

@@ -43,6 +43,9 @@ pub struct FleetConfig {
     pub sdk_version: u32,
     /// How often the true poses are sampled for the separation record (wall clock).
     pub sample_every: Duration,
+    /// Every camera at phase 0, all shooting at the same instant: the worst case, where each
+    /// of the swarm's frames reaches the pilot in one burst (`false`: each its own phase).
+    pub cameras_in_step: bool,
 }
 
 impl Default for FleetConfig {
@@ -54,6 +57,7 @@ impl Default for FleetConfig {
             video: Some(VideoSettings::default()),
             sdk_version: 30,
             sample_every: Duration::from_millis(5),
+            cameras_in_step: false,
         }
     }
 }
@@ -93,6 +97,17 @@ impl SeparationRecord {
     }
 }
 
+/// Drone `i`'s camera phase: a uniform draw in 0..1 from its index (SplitMix64).
+fn camera_phase(i: usize) -> f64 {
+    let mut z = (i as u64)
+        .wrapping_add(1)
+        .wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
+}
+
 /// A running fleet. Dropping it stops every drone.
 pub struct Fleet {
     sims: Vec<Simulator>,
@@ -130,8 +145,19 @@ impl Fleet {
         }
         let mut sims = Vec::with_capacity(drones.len());
         let mut cameras = Vec::new();
-        for d in drones {
-            let camera = cfg.video.map(RenderedVideo::new);
+        for (i, d) in drones.into_iter().enumerate() {
+            // Each camera at its own phase in the frame period, drawn from its index (the
+            // same for every run), as free-running cameras are: never all in step.
+            let camera = cfg.video.map(|v| {
+                RenderedVideo::new(VideoSettings {
+                    phase: if cfg.cameras_in_step {
+                        v.phase
+                    } else {
+                        camera_phase(i)
+                    },
+                    ..v
+                })
+            });
             let sim = Simulator::start(
                 SimConfig {
                     bind: d.bind,
@@ -262,5 +288,26 @@ fn sample_loop(
             }
         }
         std::thread::sleep(every);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::camera_phase;
+
+    #[test]
+    fn cameras_get_their_own_phases_spread_over_the_period() {
+        let phases: Vec<f64> = (0..16).map(camera_phase).collect();
+        assert!(phases.iter().all(|p| (0.0..1.0).contains(p)));
+        let mut sorted = phases.clone();
+        sorted.sort_by(f64::total_cmp);
+        sorted.dedup();
+        assert_eq!(sorted.len(), 16, "no two drones in step: {phases:?}");
+        // Every quarter of the period holds some of the 16 cameras.
+        for q in 0..4 {
+            let n = phases.iter().filter(|&&p| (p * 4.0) as usize == q).count();
+            assert!(n >= 1, "quarter {q} empty: {phases:?}");
+        }
+        assert_eq!(camera_phase(3), camera_phase(3), "the same every run");
     }
 }

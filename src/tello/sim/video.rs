@@ -154,6 +154,12 @@ pub struct VideoSettings {
     /// give them to the pilot first, so that a benchmark measures the pilot rather than the
     /// fight for CPU. Linux only; ignored elsewhere.
     pub nice: i32,
+    /// When in its frame period the camera shoots, as a fraction of the period (0..1) by which
+    /// its first frame follows `streamon`. Real drones' cameras run free, each at its own
+    /// phase; simulated drones started together would otherwise all shoot at the same instant,
+    /// and every frame of a swarm would reach the pilot in one burst. [`super::fleet::Fleet`]
+    /// gives each drone its own.
+    pub phase: f64,
 }
 
 impl Default for VideoSettings {
@@ -164,6 +170,7 @@ impl Default for VideoSettings {
             bitrate_bps: 4_000_000,
             camera_height_m: 0.05,
             nice: 0,
+            phase: 0.0,
         }
     }
 }
@@ -263,7 +270,12 @@ impl VideoBackend for RenderedVideo {
                 let period = Duration::from_secs_f64(1.0 / fps as f64);
                 let mut faults =
                     Faults::new(&ctx.scenario.faults, ctx.scenario.seed, Stream::Video);
-                let mut next = Instant::now();
+                let phase = if s.phase.is_finite() {
+                    s.phase.clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let mut next = Instant::now() + period.mul_f64(phase);
                 let mut index: u64 = 0;
                 let mut held: Option<Vec<u8>> = None;
                 // The encoder's IDR period counts frames; when the CPU falls behind and frames
