@@ -138,12 +138,12 @@ fn realphotos_are_read_with_no_false_positive_and_no_wrong_read() {
         "realphotos: recall {recall:.3} (issue 21's target: >= 0.99); {large:.3} at >= 2 px per \
          cell, {small:.3} below"
     );
-    // Floors one marker under what the detector reads now (267 of 274, 0.974; 179 of 182 at
+    // Floors one marker under what the detector reads now (268 of 274, 0.978; 180 of 182 at
     // >= 2 px per cell, 88 of 92 below), so that they hold today and are not hard-coded results.
-    assert!(recall >= 0.97, "recall {recall:.3} < 0.97");
+    assert!(recall >= 0.974, "recall {recall:.3} < 0.974");
     assert!(
-        large >= 0.978,
-        "recall at >= 2 px per cell {large:.3} < 0.978"
+        large >= 0.983,
+        "recall at >= 2 px per cell {large:.3} < 0.983"
     );
     assert!(
         small >= 0.945,
@@ -203,9 +203,9 @@ fn realphotos2_are_read_with_no_false_positive_and_no_wrong_read() {
         s.apriltag.found(),
         s.apriltag.truth()
     );
-    // Floors one marker under what the detector reads now (159 of 174, 0.914; 56 of the 64
+    // Floors one marker under what the detector reads now (160 of 174, 0.920; 56 of the 64
     // AprilTag-family markers).
-    assert!(recall >= 0.908, "recall {recall:.3} < 0.908");
+    assert!(recall >= 0.913, "recall {recall:.3} < 0.913");
     assert!(
         s.apriltag.found() >= 55,
         "AprilTag families: {} read < 55",

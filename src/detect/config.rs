@@ -48,6 +48,12 @@ pub struct DetectorConfig {
     /// outline at full resolution: plain dark shapes, never a marker, whose white cells stay
     /// light enough at 2 px per cell and blur σ ≤ 1 px (`blob.rs`). Default true.
     pub small_require_light: bool,
+    /// Look again, at full resolution and with half the threshold window, inside each dark
+    /// region of the search that holds white regions yet gave no candidate: a marker whose
+    /// border merged with a dark neighbour (a stand, a touching tag, a dark background across a
+    /// quiet zone thinner than the window or than the decimation) is such a region, and the
+    /// finer threshold separates it. Default true.
+    pub merged_search: bool,
 
     /// Stage 2. Side of the adaptive-threshold window as a fraction of the shorter image side
     /// (at the search resolution), rounded to an odd number of pixels, at least 3. Default 0.04
@@ -190,6 +196,7 @@ impl Default for DetectorConfig {
             small_search: SmallSearch::Windows,
             small_max_cell_px: 4.0,
             small_require_light: true,
+            merged_search: true,
             threshold_window_frac: 0.04,
             threshold_offset: 10.0,
             threshold_dark_level: 48.0,

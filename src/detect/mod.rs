@@ -436,6 +436,43 @@ impl Detector {
             times.small = t.elapsed();
         }
 
+        // The merged-region search: dark regions holding white ones that gave no candidate,
+        // thresholded again at full resolution with half the window (see `merged_regions`).
+        if cfg.merged_search {
+            let t = Instant::now();
+            merged_regions(&main.contours, &quads, img, d, cfg, blobs);
+            let win = threshold::window_size(w, h, 0.5 * cfg.threshold_window_frac);
+            for &[x0, y0, x1, y1] in blobs.iter() {
+                // The threshold's mean needs half a window beyond the traced box.
+                let pad = win / 2 + 1;
+                let (rx0, ry0) = (x0.saturating_sub(pad), y0.saturating_sub(pad));
+                let (rx1, ry1) = ((x1 + pad).min(w), (y1 + pad).min(h));
+                crop_into(img, rx0, ry0, rx1 - rx0, ry1 - ry0, roi_img);
+                let rect = [x0 - rx0, y0 - ry0, x1 - rx0, y1 - ry0];
+                let qs = self.quads_in(&view(roi_img), 1, win, Some(rect), roi, &mut times);
+                let origin = Vec2::new(x0 as f32, y0 as f32);
+                for q in &qs {
+                    let c = q.corners.map(|p| p + origin);
+                    let m = c.iter().copied().sum::<Vec2>() / 4.0;
+                    // A marker already read needs no second reading.
+                    if found.iter().any(|det| inside_convex(m, &det.corners)) {
+                        continue;
+                    }
+                    // Every candidate here is first tried on its rough rings: a finer threshold
+                    // of clutter makes many quads, and refining costs several times as much.
+                    if !self.rough_rings_pass(img, &c, &prm, dec, &mut trace) {
+                        continue;
+                    }
+                    let c = (c, q.from_hull);
+                    self.try_candidate(img, c, 1, &prm, dec, &mut found, &mut times, &mut trace);
+                }
+                if let Some(tr) = trace.as_deref_mut() {
+                    tr.windows.push([rx0, ry0, rx1, ry1]);
+                }
+            }
+            times.small += t.elapsed();
+        }
+
         // 8. Merge.
         let t = Instant::now();
         let out = merge::merge_detections(found, cfg.merge_frac);
@@ -835,6 +872,151 @@ fn small_blobs(
             (to_full(y1 + 2)).min(h),
         ]);
     }
+}
+
+/// Fewest white regions directly inside a dark region for [`merged_regions`] to look into it:
+/// a marker merged with its neighbour still holds its white cells, and clutter's dark shapes
+/// with a single hole (a frame, a ring) are not worth a second threshold.
+const MERGED_MIN_CHILDREN: usize = 2;
+
+/// Largest bounding box of a region [`merged_regions`] looks into, as a fraction of the image's
+/// area: a marker and the neighbour it merged with, not a shadow spread over half the frame.
+const MERGED_MAX_BOX_FRAC: f32 = 0.1;
+
+/// Full-resolution boxes `[x0, y0, x1, y1)` to search again for markers merged with a dark
+/// neighbour. A region qualifies when it is an outer border of the search holding at least
+/// [`MERGED_MIN_CHILDREN`] white regions, at least a marker's smallest side across, at most
+/// [`MERGED_MAX_BOX_FRAC`] of the image, and no quad candidate. A marker's white cells lie
+/// inside its data cells, so its border lies within a few cells of the box of those holes
+/// ([`MERGED_MARGIN_CELLS`] of the holes' span over the data cells across): the box is that of
+/// the region's holes so widened, cut to the region's own box (the border is part of the region).
+fn merged_regions(
+    set: &contours::ContourSet,
+    quads: &[quad::Quad],
+    img: &GrayView<'_>,
+    d: u32,
+    cfg: &DetectorConfig,
+    out: &mut Vec<[u32; 4]>,
+) {
+    let (w, h) = img.dimensions();
+    out.clear();
+    let df = d as f32;
+    let g = cfg.grid;
+    let lo = cfg.min_cell_px.max(1.0) * (g.rows.min(g.cols) + 2) as f32 / df;
+    let max_box = MERGED_MAX_BOX_FRAC * (set.width * set.height) as f32;
+    // The regions that qualify, each with its box and the box of its holes.
+    let mut regions: Vec<(usize, [i32; 4], [i32; 4])> = Vec::new();
+    for i in set.outer() {
+        if set.children[i] < MERGED_MIN_CHILDREN || quads.iter().any(|q| q.contour == i) {
+            continue;
+        }
+        let pts = set.points_of(i);
+        if (pts.len() as f32) < 2.8 * lo {
+            continue;
+        }
+        // Every eighth point's box is no larger than the whole one's: most large regions are
+        // ruled out from an eighth of their points (as in `small_blobs`).
+        let (sx0, sy0, sx1, sy1) = bounding_box(pts.iter().step_by(8));
+        if ((sx1 - sx0 + 1) * (sy1 - sy0 + 1)) as f32 > max_box {
+            continue;
+        }
+        let (x0, y0, x1, y1) = bounding_box(pts.iter());
+        let (bw, bh) = ((x1 - x0 + 1) as f32, (y1 - y0 + 1) as f32);
+        if bw.max(bh) < lo || bw * bh > max_box {
+            continue;
+        }
+        regions.push((
+            i,
+            [x0, y0, x1, y1],
+            [i32::MAX, i32::MAX, i32::MIN, i32::MIN],
+        ));
+    }
+    if regions.is_empty() {
+        return;
+    }
+    for c in &set.contours {
+        let Some(p) = c.parent else { continue };
+        if c.border_type != contours::BorderType::Hole {
+            continue;
+        }
+        // `regions` is in contour order.
+        let Ok(k) = regions.binary_search_by_key(&p, |r| r.0) else {
+            continue;
+        };
+        let r = &mut regions[k];
+        let (x0, y0, x1, y1) = bounding_box(c.points.iter());
+        let u = &mut r.2;
+        *u = [u[0].min(x0), u[1].min(y0), u[2].max(x1), u[3].max(y1)];
+    }
+    let n = g.rows.min(g.cols).max(1) as f32;
+    let to_full = |v: i32| (v.max(0) as u32) * d;
+    for (i, b, u) in regions {
+        if u[0] > u[2] {
+            continue;
+        }
+        // A marker's holes are ringed by its border: the middle of each side of their box lies
+        // within the region's outline (at any roll: the box's sides touch the holes, and the
+        // data cells between them are the region's or holes). Clutter's holes, strewn over a
+        // stringy region, mostly are not.
+        let pts = set.points_of(i);
+        let (mx, my) = ((u[0] + u[2]) / 2, (u[1] + u[3]) / 2);
+        let probes = [(mx, u[1]), (u[2], my), (mx, u[3]), (u[0], my)];
+        if !probes.iter().all(|&(x, y)| inside_outline(pts, x, y)) {
+            continue;
+        }
+        let span = (u[2] - u[0] + 1).max(u[3] - u[1] + 1) as f32;
+        let m = (MERGED_MARGIN_CELLS * span / n).ceil() as i32 + 1;
+        let slack = 1 + (TRACE_SLACK_PX / d) as i32;
+        let x0 = (u[0] - m).max(b[0] - slack);
+        let y0 = (u[1] - m).max(b[1] - slack);
+        let x1 = (u[2] + m).min(b[2] + slack);
+        let y1 = (u[3] + m).min(b[3] + slack);
+        out.push([
+            to_full(x0),
+            to_full(y0),
+            to_full(x1 + 1).min(w),
+            to_full(y1 + 1).min(h),
+        ]);
+    }
+}
+
+/// How far beyond the box of a merged region's holes its marker's border may lie, in the
+/// holes' span over the data cells across ([`merged_regions`]): two cells (the border and the
+/// first data cell, when it is dark) and one of slack.
+const MERGED_MARGIN_CELLS: f32 = 3.0;
+
+/// Whether pixel `(x, y)` lies inside or on the closed border `pts` (crossing number of a ray
+/// through the pixel's centre, the border's own pixels counted inside).
+fn inside_outline(pts: &[imageproc::point::Point<i32>], x: i32, y: i32) -> bool {
+    let Some(last) = pts.last() else {
+        return false;
+    };
+    let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+    let mut inside = false;
+    let mut prev = last;
+    for p in pts {
+        if p.x == x && p.y == y {
+            return true;
+        }
+        let (x0, y0, x1, y1) = (
+            prev.x as f32 + 0.5,
+            prev.y as f32 + 0.5,
+            p.x as f32 + 0.5,
+            p.y as f32 + 0.5,
+        );
+        if (y0 > py) != (y1 > py) && px < x0 + (py - y0) * (x1 - x0) / (y1 - y0) {
+            inside = !inside;
+        }
+        prev = p;
+    }
+    inside
+}
+
+/// Whether point `p` lies inside the convex quad `q` (either winding).
+fn inside_convex(p: Vec2, q: &[Vec2; 4]) -> bool {
+    let side = |i: usize| (q[(i + 1) % 4] - q[i]).perp_dot(p - q[i]);
+    let s: [f32; 4] = std::array::from_fn(side);
+    s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0)
 }
 
 /// Whether a border has a pixel in the outermost row or column of a `w × h` image.
