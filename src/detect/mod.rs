@@ -134,7 +134,8 @@ pub struct StageTimes {
     pub decode: Duration,
     /// Merging duplicates of one marker.
     pub merge: Duration,
-    /// The small-marker search (its threshold, contour and quad work is also in those stages).
+    /// The small-marker and merged-region searches (their threshold, contour and quad work is
+    /// also in those stages).
     pub small: Duration,
     /// The whole call.
     pub total: Duration,
@@ -885,8 +886,9 @@ const MERGED_MAX_BOX_FRAC: f32 = 0.1;
 
 /// Full-resolution boxes `[x0, y0, x1, y1)` to search again for markers merged with a dark
 /// neighbour. A region qualifies when it is an outer border of the search holding at least
-/// [`MERGED_MIN_CHILDREN`] white regions, at least a marker's smallest side across, at most
-/// [`MERGED_MAX_BOX_FRAC`] of the image, and no quad candidate. A marker's white cells lie
+/// [`MERGED_MIN_CHILDREN`] white regions (none over [`MERGED_MAX_HOLE_FRAC`] of their box) that
+/// it rings, at least a marker's smallest side across, at most [`MERGED_MAX_BOX_FRAC`] of the
+/// image, and no quad candidate. A marker's white cells lie
 /// inside its data cells, so its border lies within a few cells of the box of those holes
 /// ([`MERGED_MARGIN_CELLS`] of the holes' span over the data cells across): the box is that of
 /// the region's holes so widened, cut to the region's own box (the border is part of the region).
@@ -904,8 +906,9 @@ fn merged_regions(
     let g = cfg.grid;
     let lo = cfg.min_cell_px.max(1.0) * (g.rows.min(g.cols) + 2) as f32 / df;
     let max_box = MERGED_MAX_BOX_FRAC * (set.width * set.height) as f32;
-    // The regions that qualify, each with its box and the box of its holes.
-    let mut regions: Vec<(usize, [i32; 4], [i32; 4])> = Vec::new();
+    // The regions that qualify, each with its box, the box of its holes and the largest hole's
+    // area.
+    let mut regions: Vec<(usize, [i32; 4], [i32; 4], f32)> = Vec::new();
     for i in set.outer() {
         if set.children[i] < MERGED_MIN_CHILDREN || quads.iter().any(|q| q.contour == i) {
             continue;
@@ -929,6 +932,7 @@ fn merged_regions(
             i,
             [x0, y0, x1, y1],
             [i32::MAX, i32::MAX, i32::MIN, i32::MIN],
+            0.0,
         ));
     }
     if regions.is_empty() {
@@ -947,11 +951,18 @@ fn merged_regions(
         let (x0, y0, x1, y1) = bounding_box(c.points.iter());
         let u = &mut r.2;
         *u = [u[0].min(x0), u[1].min(y0), u[2].max(x1), u[3].max(y1)];
+        r.3 = r.3.max(polygon_area(&c.points));
     }
     let n = g.rows.min(g.cols).max(1) as f32;
     let to_full = |v: i32| (v.max(0) as u32) * d;
-    for (i, b, u) in regions {
+    for (i, b, u, largest) in regions {
         if u[0] > u[2] {
+            continue;
+        }
+        // A marker's white is split into cells by its black ones; one light shape covering
+        // most of the holes' box is a dark shape holding a light one.
+        let union_area = ((u[2] - u[0] + 1) * (u[3] - u[1] + 1)) as f32;
+        if largest > MERGED_MAX_HOLE_FRAC * union_area {
             continue;
         }
         // A marker's holes are ringed by its border: the middle of each side of their box lies
@@ -979,6 +990,10 @@ fn merged_regions(
         ]);
     }
 }
+
+/// Largest share of the box of a merged region's holes that one hole may cover
+/// ([`merged_regions`]).
+const MERGED_MAX_HOLE_FRAC: f32 = 0.5;
 
 /// How far beyond the box of a merged region's holes its marker's border may lie, in the
 /// holes' span over the data cells across ([`merged_regions`]): two cells (the border and the
