@@ -125,9 +125,10 @@ pub struct DetectorConfig {
     /// streak's length and its direction that best explain the pixels with a grey level per
     /// cell. Edge refinement leaves the sides across a streak of over a cell up to a quarter of
     /// the streak too far out; this model puts them back. A read keeps its bits (it only moves
-    /// when the new corners read the same). Default false: envelope 6×6 motion 10–16 px
-    /// 0.90/0.65/0.40/0.10 → 0.95/0.90/0.75/0.20, but 2.7× the real photos' time
-    /// (docs/detection.md, Decisions).
+    /// when the new corners read the same). Only on cells of 6 px or more where a first, coarse
+    /// look finds a streak of 1.25 cells or more. Default true: envelope 6×6 motion 10–16 px
+    /// 0.90/0.65/0.40/0.10 → 0.95/0.90/0.75/0.20, the real photos' readings unchanged for
+    /// about 1–2 % of their time (docs/detection.md, Decisions).
     pub motion_fit: bool,
 
     /// Stage 7. Half-width of the averaged patch at each cell centre, as a fraction of the cell.
@@ -209,7 +210,7 @@ impl Default for DetectorConfig {
             refine_min_inliers: 0.5,
             reregister: true,
             unstretch: true,
-            motion_fit: false,
+            motion_fit: true,
             patch_half_cells: 0.25,
             patch_samples: 3,
             min_contrast: 10.0,

@@ -37,9 +37,19 @@ pub struct MotionFit {
 /// that a side's ramp is sampled densely, few enough that a fit costs a few milliseconds.
 const TARGET_PIXELS: f32 = 1000.0;
 
-/// Most model evaluations of one fit (each a least-squares solve over the cells): the search
-/// stops where it is when they are spent.
-const MAX_EVALS: usize = 120;
+/// About this many pixels are modelled in the first, coarse round of the search (the streak's
+/// length, the sides' large steps), and never fewer than [`COARSE_PER_UNKNOWN`] per unknown.
+const COARSE_PIXELS: f32 = 300.0;
+
+/// Least pixels per unknown grey level in the coarse round.
+const COARSE_PER_UNKNOWN: f32 = 6.0;
+
+/// Most model evaluations (each a least-squares solve over the cells) of the first, coarse round
+/// of a fit: the search goes on to the fine round from where it is when they are spent.
+const MAX_EVALS: usize = 80;
+
+/// Most evaluations of the second, fine round: it starts near the minimum and only polishes.
+const MAX_FINE_EVALS: usize = 60;
 
 /// Sectors that share a grey level beyond the quiet zone.
 const SECTORS: usize = 8;
@@ -62,7 +72,7 @@ fn cost<C: Pixels>(
     q: &[Vec2; 4],
     grid: GridSize,
     streak: Vec2,
-    stride: u32,
+    stride: f32,
     nb: &mut Normal,
 ) -> Option<f32> {
     let (w, hh) = (grid.cols as i32 + 2, grid.rows as i32 + 2);
@@ -124,10 +134,12 @@ fn cost<C: Pixels>(
     let (mut yy, mut npix) = (0f64, 0usize);
     let mut terms: Vec<(usize, f64)> = Vec::with_capacity(16);
     let mut cuts: Vec<f32> = Vec::with_capacity(16);
-    let mut y = lo.y.floor() as u32;
-    while (y as f32) <= hi_p.y {
-        let mut x = lo.x.floor() as u32;
-        while (x as f32) <= hi_p.x {
+    let mut yf = lo.y.floor();
+    while yf <= hi_p.y {
+        let y = yf as u32;
+        let mut xf = lo.x.floor();
+        while xf <= hi_p.x {
+            let x = xf as u32;
             let m = hi.project_f32(x as f32 + 0.5, y as f32 + 0.5);
             if m.x >= -1.0 && m.y >= -1.0 && m.x <= w as f32 + 1.0 && m.y <= hh as f32 + 1.0 {
                 let g = raw[y as usize * width + x as usize] as f64;
@@ -172,9 +184,9 @@ fn cost<C: Pixels>(
                 yy += g * g;
                 npix += 1;
             }
-            x += stride;
+            xf += stride;
         }
-        y += stride;
+        yf += stride;
     }
     if npix < 4 * p {
         return None;
@@ -211,8 +223,10 @@ fn streak_direction<C: Pixels>(img: &ImageBuffer<Luma<u8>, C>, q: &[Vec2; 4]) ->
     let y1 = (hi.y as u32).min(img.height().saturating_sub(2));
     let (mut sxx, mut sxy, mut syy) = (0f64, 0f64, 0f64);
     let px = |x: u32, y: u32| img.get_pixel(x, y).0[0] as f64;
-    for y in y0..=y1 {
-        for x in x0..=x1 {
+    // Every pixel of a small quad; about 48 × 48 of a large one.
+    let step = (x1.saturating_sub(x0).max(y1.saturating_sub(y0)) / 48).max(1) as usize;
+    for y in (y0..=y1).step_by(step) {
+        for x in (x0..=x1).step_by(step) {
             let gx = px(x + 1, y) - px(x - 1, y);
             let gy = px(x, y + 1) - px(x, y - 1);
             sxx += gx * gx;
@@ -239,6 +253,10 @@ fn streak_direction<C: Pixels>(img: &ImageBuffer<Luma<u8>, C>, q: &[Vec2; 4]) ->
 /// marker, and most clutter, have no such direction, and the fit's cost is not spent on them.
 const MAX_TENSOR_RATIO: f32 = 0.6;
 
+/// Smallest ratio at which a fit is tried: a marker's cells keep some gradient along a streak of
+/// up to three cells; a ratio below this is a striped texture or a lone edge.
+const MIN_TENSOR_RATIO: f32 = 0.1;
+
 /// The quad (sides moved along their normals by up to a cell, then each corner by up to half a
 /// cell) and the motion
 /// streak under which the cell model best explains the pixels around `q`, a refined candidate of
@@ -255,10 +273,16 @@ pub fn fit_motion<C: Pixels>(
         return None;
     }
     let cells = (grid.rows.max(grid.cols) + 4) as f32;
-    let stride = ((cell * cells) / TARGET_PIXELS.sqrt()).floor().max(1.0) as u32;
+    let span = cell * cells;
+    let fine = (span / TARGET_PIXELS.sqrt()).floor().max(1.0);
+    // The coarse pass models fewer pixels, but always several per unknown (`cost` needs 4).
+    let unknowns = (2 + grid.rows * grid.cols + SECTORS) as f32;
+    let coarse_px = COARSE_PIXELS.max(COARSE_PER_UNKNOWN * unknowns);
+    let coarse = (span / coarse_px.sqrt()).max(1.0).max(fine);
+    let stride = std::cell::Cell::new(coarse);
     let mut nb = Normal::default();
     let (dir0, ratio) = streak_direction(img, q);
-    if min_streak_cells > 0.0 && ratio > MAX_TENSOR_RATIO {
+    if min_streak_cells > 0.0 && !(MIN_TENSOR_RATIO..=MAX_TENSOR_RATIO).contains(&ratio) {
         return None;
     }
     // The state: four side offsets along their normals, then each corner's own shift (x, y),
@@ -270,15 +294,16 @@ pub fn fit_motion<C: Pixels>(
         }
         super::quad::is_convex(&c).then_some(c)
     };
-    let mut evals = 0usize;
+    let evals = std::cell::Cell::new(0usize);
+    let budget = std::cell::Cell::new(MAX_EVALS);
     let mut ev = |st: &[f32; 12], len: f32, ang: f32| -> Option<f32> {
-        evals += 1;
-        if evals > MAX_EVALS {
+        evals.set(evals.get() + 1);
+        if evals.get() > budget.get() {
             return None;
         }
         let c = quad_of(st)?;
         let d = Vec2::new(ang.cos(), ang.sin()) * len * cell;
-        cost(img, &c, grid, d, stride, &mut nb)
+        cost(img, &c, grid, d, stride.get(), &mut nb)
     };
     let mut ang = dir0.y.atan2(dir0.x);
     let mut st = [0f32; 12];
@@ -287,26 +312,51 @@ pub fn fit_motion<C: Pixels>(
     let mut len = 0.0f32;
     let mut best = ev(&st, 0.0, ang)?;
     // A first look at a streak of one and two cells: a sharp candidate stops here.
+    let mut known: Vec<(f32, f32)> = Vec::with_capacity(2);
     if min_streak_cells > 0.0 {
         let one = ev(&st, 1.0, ang).unwrap_or(f32::INFINITY);
         let two = ev(&st, 2.0, ang).unwrap_or(f32::INFINITY);
         if one.min(two) >= best {
             return None;
         }
+        known.extend([(1.0, one), (2.0, two)]);
     }
-    let mut l = 0.25;
-    while l <= MAX_STREAK_CELLS + 1e-3 {
-        if let Some(c) = ev(&st, l, ang) {
+    // The length in half cells (the first look's reused), then a quarter cell either side.
+    for k in 1..=(2.0 * MAX_STREAK_CELLS) as usize {
+        let l = 0.5 * k as f32;
+        let c = match known.iter().find(|e| e.0 == l) {
+            Some(e) => Some(e.1),
+            None => ev(&st, l, ang),
+        };
+        if let Some(c) = c {
             if c < best {
                 (best, len) = (c, l);
             }
         }
-        l += 0.25;
+    }
+    if len > 0.0 {
+        let l0 = len;
+        for l in [l0 - 0.25, l0 + 0.25] {
+            if (0.25..=MAX_STREAK_CELLS).contains(&l) {
+                if let Some(c) = ev(&st, l, ang) {
+                    if c < best {
+                        (best, len) = (c, l);
+                    }
+                }
+            }
+        }
     }
     if len < min_streak_cells {
         return None;
     }
     for round in 0..2 {
+        if round == 1 && stride.get() != fine {
+            // The second round on the full sample: the costs of the coarse one do not compare.
+            stride.set(fine);
+            evals.set(0);
+            budget.set(MAX_FINE_EVALS);
+            best = ev(&st, len, ang)?;
+        }
         if len > 0.0 {
             for da in [0.2f32, 0.1, 0.05] {
                 for s in [-1.0, 1.0] {
@@ -369,20 +419,24 @@ pub fn fit_motion<C: Pixels>(
     })
 }
 
-/// Shortest streak, in cells, for which a read candidate's corners are replaced by the fit's:
-/// below a cell the ramps of the border's two edges do not overlap and the edge refinement's
-/// corners are the better ones.
-const MOVE_READ_MIN_STREAK_CELLS: f32 = 0.75;
+/// Shortest streak, in cells, that the first, coarse look must find for the fit to go on. Under
+/// a cell and a quarter the ramps of the border's two edges barely overlap: the edge
+/// refinement's corners are the better ones, and the rings' re-registration and the unstretch
+/// read what is rejected. On the real photos every fit tried on a shorter streak changed no
+/// reading (see docs/detection.md, Decisions).
+const MIN_STREAK_CELLS: f32 = 1.25;
 
-/// Smallest cell, in pixels, on which a read candidate is registered again (on smaller cells a
-/// streak of a cell moves its corners by under a pixel or two).
-const MOVE_READ_MIN_CELL_PX: f32 = 3.0;
+/// Smallest cell, in pixels, on which a candidate is registered again. On smaller cells a streak
+/// of a cell and a quarter moves the sides by a pixel or less, which the edge refinement and the
+/// rings' re-registration already cover; and it is where the real photos' blurred small
+/// markers and clutter are, on which fits read nothing.
+const MIN_CELL_PX: f32 = 6.0;
 
 /// The second look at a blurred candidate (`outcome` its reading at the refined quad `q`): the
 /// quad registered by [`fit_motion`] and read again. A rejected candidate (`LowMargin`,
 /// `Uncertain`) takes the new reading when it is accepted; a read one takes the new corners only
-/// when the streak is over [`MOVE_READ_MIN_STREAK_CELLS`] and they read the same bits. `None`
-/// when nothing changes.
+/// when they read the same bits. Only on cells of [`MIN_CELL_PX`] or more, and only when the
+/// first look finds a streak of [`MIN_STREAK_CELLS`] or more. `None` when nothing changes.
 pub(super) fn retry<C: Pixels>(
     img: &ImageBuffer<Luma<u8>, C>,
     q: &[Vec2; 4],
@@ -394,16 +448,10 @@ pub(super) fn retry<C: Pixels>(
     if !matches!(outcome, Ok(_) | Err(Reject::LowMargin | Reject::Uncertain)) {
         return None;
     }
-    let min = if outcome.is_ok() {
-        // A read's corners are off by more than its tolerance only on cells of several pixels.
-        if cell_px(q, grid) < MOVE_READ_MIN_CELL_PX {
-            return None;
-        }
-        MOVE_READ_MIN_STREAK_CELLS
-    } else {
-        0.25
-    };
-    let f = fit_motion(img, q, grid, min)?;
+    if cell_px(q, grid) < MIN_CELL_PX {
+        return None;
+    }
+    let f = fit_motion(img, q, grid, MIN_STREAK_CELLS)?;
     match (outcome, read_quad(img, &f.corners, grid, prm, dec)) {
         (Ok(a), Ok(b)) if a.bits == b.bits => Some((f.corners, Ok(b))),
         (Err(_), Ok(b)) => Some((f.corners, Ok(b))),

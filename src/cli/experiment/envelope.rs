@@ -46,6 +46,9 @@ pub struct Args {
     /// <condition>-<value>-<frame>-<missed|wrong>.png.
     #[arg(long, value_name = "DIR")]
     misses: Option<PathBuf>,
+    /// Detector settings (TOML, any `DetectorConfig` field; the grid is always `--grid`'s).
+    #[arg(long, value_name = "FILE.toml")]
+    config: Option<PathBuf>,
     #[command(flatten)]
     out: Output,
 }
@@ -95,7 +98,13 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     };
     let total = cfg.jobs().len() as u64;
     let bar = bar(total, "frames");
-    let det = DetectorConfig::for_grid(a.grid);
+    let det = match &a.config {
+        Some(p) => DetectorConfig {
+            grid: a.grid,
+            ..crate::cli::detector::load(p)?
+        },
+        None => DetectorConfig::for_grid(a.grid),
+    };
     let started = std::time::Instant::now();
     let saved = std::sync::Mutex::new(Vec::<String>::new());
     let each = |f: &EnvelopeFrame, o: &Outcome| {
