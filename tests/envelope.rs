@@ -73,12 +73,12 @@ fn envelope_10x10_has_no_wrong_read_and_holds_its_recall_floors() {
 
 #[test]
 fn envelope_6x6_has_no_wrong_read_and_holds_its_recall_floors() {
-    // The peers' grid (tag36h11, ArUco 6×6), random bits here. Read: motion 8, 8, 8, 6 of 8;
+    // The peers' grid (tag36h11, ArUco 6×6), random bits here. Read: motion 8 each;
     // defocus 8, 8, 8, 7; brightness 8 each; size 8 each.
     check(
         GridSize::new(6, 6).expect("6x6"),
         &[
-            (Condition::Motion, &[0.875, 0.875, 0.875, 0.625]),
+            (Condition::Motion, &[0.875, 0.875, 0.875, 0.875]),
             (Condition::Defocus, &[0.875, 0.875, 0.875, 0.75]),
             (Condition::Brightness, &[0.875, 0.875, 0.875, 0.875, 0.875]),
             (Condition::Size, &[0.875, 0.875, 0.875, 0.875]),
