@@ -127,8 +127,8 @@ pub struct DetectorConfig {
     /// the streak too far out; this model puts them back. A read keeps its bits (it only moves
     /// when the new corners read the same). Only on cells of 6 px or more where a first, coarse
     /// look finds a streak of 1.25 cells or more. Default true: envelope 6×6 motion 10–16 px
-    /// 0.90/0.65/0.40/0.10 → 0.95/0.90/0.75/0.20, the real photos' readings unchanged for
-    /// about 1–2 % of their time (docs/detection.md, Decisions).
+    /// 0.90/0.65/0.40/0.10 → 0.95/1.00/0.80/0.20, the real photos' readings unchanged for
+    /// 0.9–2.2 % more detection instructions (docs/detection.md, Decisions).
     pub motion_fit: bool,
 
     /// Stage 7. Half-width of the averaged patch at each cell centre, as a fraction of the cell.

@@ -251,7 +251,9 @@ fn streak_direction<C: Pixels>(img: &ImageBuffer<Luma<u8>, C>, q: &[Vec2; 4]) ->
 /// Largest ratio of the structure tensor's eigenvalues ([`streak_direction`]) at which a fit is
 /// tried: a streak of over a cell flattens the gradient along itself; a sharp or defocused
 /// marker, and most clutter, have no such direction, and the fit's cost is not spent on them.
-const MAX_TENSOR_RATIO: f32 = 0.6;
+/// At 0.6 the envelope's 6×6 motion reads 0.90 at 12 px and 0.75 at 14 (1.00 and 0.80 at 0.75),
+/// for 1.2 % instead of 2.2 % more detection instructions on realphotos2.
+const MAX_TENSOR_RATIO: f32 = 0.75;
 
 /// Smallest ratio at which a fit is tried: a marker's cells keep some gradient along a streak of
 /// up to three cells; a ratio below this is a striped texture or a lone edge.
