@@ -3,6 +3,7 @@
 //! Every connection goes to 127.0.0.1 only, even when the view is bound to 0.0.0.0 to make it
 //! need its token.
 
+mod common_http;
 mod common_swarm;
 
 use std::io::{BufRead, BufReader, Read, Write};
@@ -12,6 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use common_http::{agent, get_json};
 use hopdrone::pilot::{FlightConfig, Mission, Outcome};
 use hopdrone::rig::demo::expected_commands;
 use hopdrone::rig::swarm::{SwarmDemo, SwarmDemoConfig};
@@ -32,20 +34,6 @@ fn config(drones: usize) -> SwarmDemoConfig {
 fn marked(i: usize, s: &mut Scenario) {
     s.drone.battery = 95.0 - 15.0 * i as f64;
     s.lighting.offset = 25.0 * i as f64;
-}
-
-fn agent() -> ureq::Agent {
-    ureq::Agent::config_builder()
-        .http_status_as_error(false)
-        .timeout_global(Some(Duration::from_secs(30)))
-        .build()
-        .into()
-}
-
-fn get_json(url: &str) -> Value {
-    let mut r = agent().get(url).call().expect("GET");
-    assert_eq!(r.status(), 200, "{url}");
-    serde_json::from_str(&r.body_mut().read_to_string().unwrap()).unwrap()
 }
 
 fn post(url: &str, origin: Option<&str>) -> (u16, String) {

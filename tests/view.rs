@@ -2,6 +2,8 @@
 //! client (ureq). Every connection goes to 127.0.0.1 only, even when the view is bound to
 //! 0.0.0.0 to make it need its token.
 
+mod common_http;
+
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
@@ -9,6 +11,7 @@ use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use common_http::{agent, get_json};
 use hopdrone::pilot::Mission;
 use serde_json::Value;
 
@@ -108,20 +111,6 @@ impl Drop for Demo {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
-}
-
-fn agent() -> ureq::Agent {
-    ureq::Agent::config_builder()
-        .http_status_as_error(false)
-        .timeout_global(Some(Duration::from_secs(60)))
-        .build()
-        .into()
-}
-
-fn get_json(url: &str) -> Value {
-    let mut r = agent().get(url).call().expect("GET");
-    assert_eq!(r.status(), 200, "{url}");
-    serde_json::from_str(&r.body_mut().read_to_string().unwrap()).unwrap()
 }
 
 /// Reads `/events` until an `outcome` event (or `limit`), returning every event's JSON.
