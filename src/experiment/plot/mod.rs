@@ -610,6 +610,19 @@ impl Chart for HeatMaps<'_> {
 mod tests {
     use super::*;
 
+    /// One row of two cells, one of them empty: the smallest heat map that shows a value.
+    fn tiny_heat_map() -> HeatMap {
+        HeatMap {
+            title: "h".into(),
+            x_label: "K".into(),
+            y_label: "N".into(),
+            x_ticks: vec!["5".into(), "10".into()],
+            y_ticks: vec!["64".into()],
+            cells: vec![vec![Some(0.1), None]],
+            labels: None,
+        }
+    }
+
     #[test]
     fn line_chart_writes_svg_with_every_series() {
         let dir = std::env::temp_dir().join(format!("hopdrone-plot-{}", std::process::id()));
@@ -625,15 +638,7 @@ mod tests {
         line_chart(&path, "t", "x", "y", &[s("alpha", 1.0), s("beta", 2.0)]).unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("alpha") && svg.contains("beta"));
-        let hm = HeatMap {
-            title: "h".into(),
-            x_label: "K".into(),
-            y_label: "N".into(),
-            x_ticks: vec!["5".into(), "10".into()],
-            y_ticks: vec!["64".into()],
-            cells: vec![vec![Some(0.1), None]],
-            labels: None,
-        };
+        let hm = tiny_heat_map();
         let hp = dir.join("h.svg");
         heat_maps(&hp, "caps", &[hm], (0.0, 0.5)).unwrap();
         let svg = std::fs::read_to_string(&hp).unwrap();
@@ -719,15 +724,7 @@ mod tests {
         let blue = img.pixels().filter(|p| p.0 == [31, 119, 180]).count();
         assert!(blue > 500, "line missing: {blue} line pixels");
         let hp = dir.join("h.png");
-        let hm = HeatMap {
-            title: "h".into(),
-            x_label: "K".into(),
-            y_label: "N".into(),
-            x_ticks: vec!["5".into(), "10".into()],
-            y_ticks: vec!["64".into()],
-            cells: vec![vec![Some(0.1), None]],
-            labels: None,
-        };
+        let hm = tiny_heat_map();
         heat_maps(&hp, "caps", &[hm.clone(), hm], (0.0, 0.5)).unwrap();
         let img = image::open(&hp).unwrap().to_rgb8();
         assert_eq!(img.dimensions(), (840, 454));
